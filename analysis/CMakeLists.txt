@@ -1,0 +1,1 @@
+# Simulation and empirical checks (see analysis/README in the simulation issue).

@@ -1,0 +1,157 @@
+// bearing-cert: the command-line front end. Each subcommand parses, calls one
+// library stage and prints its Result; no mathematics lives here.
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "lib/design.h"
+#include "lib/errors.h"
+#include "lib/formation_io.h"
+#include "lib/spectrum.h"
+#include "reports/render.h"
+#include "verify/certify.h"
+
+#ifndef BEARING_CERT_VERSION
+#define BEARING_CERT_VERSION "0.0.0"
+#endif
+
+namespace bc = bearing_cert;
+
+namespace {
+
+struct Common {
+  std::string file;
+  bool json = false;
+  std::string path = "auto";
+  bc::Overrides overrides;
+  bool normalize = false;
+};
+
+void AddFile(CLI::App* cmd, Common& c) {
+  cmd->add_option("FILE", c.file, "Formation file (JSON; see README for the format)")->required();
+  cmd->add_flag("--json", c.json, "Print exactly one JSON object on stdout");
+  cmd->add_option("--spectrum-path", c.path, "Eigenvalue path: auto (dense up to dn = 600), dense, sparse")
+      ->check(CLI::IsMember({"auto", "dense", "sparse"}));
+}
+
+void AddOverrides(CLI::App* cmd, Common& c) {
+  auto opt = [&](const char* name, std::optional<double>* dst, const char* help) {
+    cmd->add_option_function<double>(name, [dst](const double& v) { *dst = v; }, help);
+  };
+  opt("--a", &c.overrides.gains.a, "Gain a > 0 of (2)/(18) (overrides gains.a)");
+  opt("--b", &c.overrides.gains.b, "Gain b > 0 of (2)/(18) (overrides gains.b)");
+  opt("--h", &c.overrides.gains.h, "Exponent h > 0 of mu in (3)/(23) (overrides gains.h)");
+  opt("--T", &c.overrides.gains.T, "Prescribed convergence time T > 0 (overrides gains.T)");
+  opt("--T-bar", &c.overrides.gains.T_bar, "T_bar > T selects the hardware schedule (23) (overrides gains.T_bar)");
+  opt("--gamma", &c.overrides.gamma, "Collision radius gamma > 0 of (7) (overrides gamma)");
+}
+
+bc::SpectrumOptions SpectrumOpts(const Common& c) {
+  bc::SpectrumOptions o;
+  if (c.path == "dense") o.path = bc::SpectrumOptions::Path::kDense;
+  if (c.path == "sparse") o.path = bc::SpectrumOptions::Path::kSparse;
+  return o;
+}
+
+bc::Formation Load(const Common& c) {
+  bc::Formation f = bc::LoadFormation(c.file);
+  bc::ApplyOverrides(c.overrides, &f);
+  return f;
+}
+
+void Print(const Common& c, const nlohmann::json& j, const std::string& text) {
+  if (c.json)
+    std::cout << j.dump(2) << "\n";
+  else
+    std::cout << text;
+  std::cout.flush();
+}
+
+int RunCheck(const Common& c) {
+  const bc::Formation f = Load(c);
+  const bc::SpectrumResult s = bc::ComputeSpectrum(f, SpectrumOpts(c));
+  const bc::CheckCertificate cert = bc::CertifyCheck(f, s);
+  Print(c, bc::CheckJson(f, s, cert), bc::CheckText(f, s, cert));
+  return 0;
+}
+
+int RunDesignOrCertify(const Common& c, bool certify) {
+  const bc::Formation f = Load(c);
+  // Input errors first, before any long computation.
+  bc::ResolveGains(f);
+  bc::RequireGamma(f);
+  bc::RequireInitial(f);
+  const bc::SpectrumResult s = bc::ComputeSpectrum(f, SpectrumOpts(c));
+  const bc::DesignResult d = bc::ComputeDesign(f, s);
+  bc::CertifyOptions o;
+  o.normalize = c.normalize;
+  const bc::CertifyResult r = bc::Certify(f, s, o);
+  if (certify) {
+    Print(c, bc::CertifyJson(f, s, d, r), bc::CertifyText(f, s, d, r));
+    return r.ExitCode();
+  }
+  Print(c, bc::DesignJson(f, s, d, r), bc::DesignText(f, s, d, r));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "bearing-cert: check, design and certify prescribed-time bearing-only formation control\n"
+      "(Li, Tnunay, Zhao, Meng, Xie, Ding). Values are floating-point estimates; [lower, upper]\n"
+      "are certified enclosures; verdicts are verified / refuted / inconclusive.\n"
+      "Exit status: 0 success (certify: all verified), 1 certify: something refuted,\n"
+      "2 bad input or usage, 3 certify: nothing refuted but something inconclusive."};
+  app.set_version_flag("--version", std::string("bearing-cert ") + BEARING_CERT_VERSION);
+  app.require_subcommand(1);
+
+  Common check_c, design_c, certify_c;
+  CLI::App* check = app.add_subcommand("check", "Bearing rigidity (exact), rank and the spectral quantities");
+  AddFile(check, check_c);
+  CLI::App* design = app.add_subcommand(
+      "design", "The paper's conditions (7), (9)/(20), b_min and the sharp gain thresholds for the file's gains");
+  AddFile(design, design_c);
+  AddOverrides(design, design_c);
+  design->add_flag("--normalize", design_c.normalize, "Certify the normalised start p0' (math.md 6.4)");
+  CLI::App* certify = app.add_subcommand(
+      "certify", "Certify every hypothesis of Theorem 2 (leaderless) or 4 (leaders); exit 0/1/3 = verified/refuted/inconclusive");
+  AddFile(certify, certify_c);
+  AddOverrides(certify, certify_c);
+  certify->add_flag("--normalize", certify_c.normalize,
+                    "Certify the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "bearing-cert: error: " << e.what() << " (see bearing-cert --help)\n";
+    return 2;
+  } catch (const bc::InputError& e) {
+    std::cerr << "bearing-cert: error: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    if (check->parsed()) return RunCheck(check_c);
+    if (design->parsed()) return RunDesignOrCertify(design_c, false);
+    if (certify->parsed()) return RunDesignOrCertify(certify_c, true);
+  } catch (const bc::InputError& e) {
+    std::cerr << "bearing-cert: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "bearing-cert: error: out of memory: the formation is too large for this machine\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "bearing-cert: internal error: " << e.what() << "\n";
+    return 4;
+  }
+  return 2;
+}

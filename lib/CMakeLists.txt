@@ -1,0 +1,14 @@
+add_library(bc_lib
+  bearing_laplacian.cc
+  control_law.cc
+  design.cc
+  formation.cc
+  formation_io.cc
+  geometry.cc
+  spectrum.cc)
+add_library(bearing_cert::lib ALIAS bc_lib)
+target_include_directories(bc_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> ${CHOLMOD_INCLUDE_DIR})
+target_compile_features(bc_lib PUBLIC cxx_std_17)
+target_link_libraries(bc_lib
+  PUBLIC Eigen3::Eigen Spectra::Spectra
+  PRIVATE nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY} bearing_cert_warnings)

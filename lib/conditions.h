@@ -1,0 +1,120 @@
+// The paper's sufficient conditions (7), (9), (20), the rates ᾱ, β̄, the peak
+// input bound (12)–(14) and the sharp thresholds of math.md §4, written once
+// for any scalar type (double here, intervals in verify/).
+#pragma once
+
+#include <cmath>
+
+namespace bearing_cert {
+
+/// The scalars every condition is built from.
+template <typename S>
+struct ConditionScalars {
+  S n;        ///< number of agents
+  S dmin;     ///< d*_min over all pairs of p*
+  S s_star;   ///< s*, the scale of p*
+  S lambda;   ///< λ_{d+2}(B*) leaderless, λ_min(B*_ff) with leaders
+  S lambda_w; ///< λ_{d+2}(B*_w) leaderless, λ_min((B*_w)_ff) with leaders
+  S sin2;     ///< sin²θ(t0), angle between δ(t0) and −r* (leaderless)
+  S delta0;   ///< ‖δ(t0)‖
+  S H2;       ///< ‖H‖²
+  S B_norm;   ///< ‖B*‖
+};
+
+/// Gains in the scalar type.
+template <typename S>
+struct GainScalars {
+  S a, b, h, T;
+  S horizon;  ///< T for (3), T̄ for (23)
+  S y_min;    ///< 0 for (3), 1 − T/T̄ for (23)
+};
+
+/// (7) right side: ‖δ(t0)‖ must be below (d*_min − γ)/√n.
+template <typename S>
+S CollisionBound7(const ConditionScalars<S>& c, const S& gamma) {
+  using std::sqrt;
+  return (c.dmin - gamma) / sqrt(c.n);
+}
+
+/// Largest γ that (7) allows: γ < d*_min − √n‖δ(t0)‖.
+template <typename S>
+S GammaMax(const ConditionScalars<S>& c) {
+  using std::sqrt;
+  return c.dmin - sqrt(c.n) * c.delta0;
+}
+
+/// (9) left side b h λ_{d+2}(B*) sin²θ(t0) d*_min.
+template <typename S>
+S Gain9Lhs(const ConditionScalars<S>& c, const GainScalars<S>& g) {
+  return g.b * g.h * c.lambda * c.sin2 * c.dmin;
+}
+/// (9) right side 8(n−1)(s*)².
+template <typename S>
+S Gain9Rhs(const ConditionScalars<S>& c) {
+  return S(8) * (c.n - S(1)) * c.s_star * c.s_star;
+}
+/// b_min of (9): 8(n−1)s*² / (h λ sin²θ d*_min).
+template <typename S>
+S BMin9(const ConditionScalars<S>& c, const S& h) {
+  return Gain9Rhs(c) / (h * c.lambda * c.sin2 * c.dmin);
+}
+
+/// (20) left side b h λ_min(B*_ff) d*_min.
+template <typename S>
+S Gain20Lhs(const ConditionScalars<S>& c, const GainScalars<S>& g) {
+  return g.b * g.h * c.lambda * c.dmin;
+}
+/// (20) right side 2‖H‖²(‖δ(t0)‖ + √n s*)².
+template <typename S>
+S Gain20Rhs(const ConditionScalars<S>& c) {
+  using std::sqrt;
+  const S q = c.delta0 + sqrt(c.n) * c.s_star;
+  return S(2) * c.H2 * q * q;
+}
+/// b_min of (20).
+template <typename S>
+S BMin20(const ConditionScalars<S>& c, const S& h) {
+  return Gain20Rhs(c) / (h * c.lambda * c.dmin);
+}
+
+/// K1 = λ sin²θ d*_min / (4(n−1)s*²) (Theorem 2); ᾱ1 = aK1, β̄1 = bK1.
+template <typename S>
+S RateK1(const ConditionScalars<S>& c) {
+  return c.lambda * c.sin2 * c.dmin / (S(4) * (c.n - S(1)) * c.s_star * c.s_star);
+}
+/// K2 = λ_min(B*_ff) d*_min / (‖H‖²(‖δ0‖ + √n s*)²) (Theorem 4).
+template <typename S>
+S RateK2(const ConditionScalars<S>& c) {
+  using std::sqrt;
+  const S q = c.delta0 + sqrt(c.n) * c.s_star;
+  return c.lambda * c.dmin / (c.H2 * q * q);
+}
+
+/// The time profile of the input bound (12)–(14) in y = (t0+H−t)/H:
+/// f(y) = (a + bh/(H y)) y^{hβ̄} e^{−ᾱH(1−y)}, H the horizon (T or T̄).
+template <typename S>
+S PeakProfile(const GainScalars<S>& g, const S& alpha, const S& beta, const S& y) {
+  using std::exp;
+  using std::pow;
+  return (g.a + g.b * g.h / (g.horizon * y)) * pow(y, g.h * beta) * exp(-alpha * g.horizon * (S(1) - y));
+}
+
+/// Constant factor of (12)–(14): ‖H‖ ‖B*‖^{1/2} ‖δ(t0)‖ / γ.
+template <typename S>
+S PeakFactor(const ConditionScalars<S>& c, const S& gamma) {
+  using std::sqrt;
+  return sqrt(c.H2) * sqrt(c.B_norm) * c.delta0 / gamma;
+}
+
+/// Sharp asymptotic threshold for a bounded input: b > 1/(hλ_w) (math.md §4).
+template <typename S>
+S BSharpBounded(const ConditionScalars<S>& c, const S& h) {
+  return S(1) / (h * c.lambda_w);
+}
+/// Sharp asymptotic threshold for a C¹ input: b > 2/(hλ_w) (math.md §4).
+template <typename S>
+S BSharpC1(const ConditionScalars<S>& c, const S& h) {
+  return S(2) / (h * c.lambda_w);
+}
+
+}  // namespace bearing_cert

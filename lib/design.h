@@ -1,0 +1,58 @@
+// The design stage: the paper's conditions and gain thresholds in floating point.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "lib/conditions.h"
+#include "lib/formation.h"
+#include "lib/spectrum.h"
+
+namespace bearing_cert {
+
+/// One condition compared in floating point: `lhs relation rhs`.
+struct ConditionEstimate {
+  std::string name;       ///< collision_7, gain_9, gain_20, centroid, scale, not_reflected
+  std::string lhs_label;  ///< what lhs is, e.g. "||delta(t0)||"
+  std::string rhs_label;
+  std::string relation;   ///< "<", ">", "=", "!="
+  double lhs = 0, rhs = 0;
+  bool holds = false;     ///< the floating-point comparison (an estimate)
+};
+
+/// Everything `design` reports. All values are floating-point estimates.
+struct DesignResult {
+  bool leader_follower = false;
+  Gains gains;
+  double gamma = 0;
+  ConditionScalars<double> scalars{};
+  double scale0 = 0;                 ///< s(t0)
+  double centroid_error = 0;         ///< ‖p̄(t0) − p̄*‖
+  double b_min = 0;                  ///< (9) or (20)
+  double b_sharp_bounded = 0, b_sharp_c1 = 0;
+  double gamma_max = 0;
+  double K = 0, alpha = 0, beta = 0;
+  /// Peak of the bound (12)–(14) over the whole horizon; nullopt when that
+  /// bound is infinite (hβ̄ < 1 with schedule (3)).
+  std::optional<double> peak_input_bound;
+  std::vector<ConditionEstimate> conditions;
+};
+
+/// The scalars of the conditions from the formation, its initial condition and
+/// its spectrum.
+ConditionScalars<double> ConditionScalarsOf(const Formation& f, const SpectrumResult& s);
+
+/// Gains as scalars, with the horizon and y_min of the schedule.
+GainScalars<double> GainScalarsOf(const Gains& g);
+
+/// sup over y ∈ [y_min, 1] of PeakProfile. f is increasing when hβ̄ ≥ 1 and
+/// decreasing-then-increasing otherwise, so the supremum is at an end point;
+/// +inf when y_min = 0 and hβ̄ < 1.
+double PeakProfileSup(const GainScalars<double>& g, double alpha, double beta);
+
+/// Evaluates every condition and threshold.
+/// @throws InputError when gains, gamma or the initial condition are missing.
+DesignResult ComputeDesign(const Formation& f, const SpectrumResult& s);
+
+}  // namespace bearing_cert

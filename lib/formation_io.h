@@ -1,0 +1,32 @@
+// Reading and writing formation files (JSON).
+#pragma once
+
+#include <string>
+
+#include "lib/formation.h"
+
+namespace bearing_cert {
+
+/// Limits on what a formation file may declare, so that hostile input fails
+/// fast with a clear message instead of exhausting memory.
+struct FormationLimits {
+  long long max_file_bytes = 512LL << 20;
+  int max_agents = 200000;
+  int max_dimension = 64;
+  long long max_edges = 3000000;
+  int max_json_depth = 32;
+};
+
+/// Parses a formation from JSON text. `source` names the input in messages.
+/// @throws InputError for every violation of the file format (see README).
+Formation ParseFormation(const std::string& text, const std::string& source,
+                         const FormationLimits& limits = {});
+
+/// Reads and parses a formation file.
+/// @throws InputError when the file cannot be read or is invalid.
+Formation LoadFormation(const std::string& path, const FormationLimits& limits = {});
+
+/// Serialises a formation back to JSON text (round-trips through ParseFormation).
+std::string FormationToJson(const Formation& f);
+
+}  // namespace bearing_cert

@@ -1,0 +1,252 @@
+#include "lib/spectrum.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCholesky>
+#include <Spectra/MatOp/SparseSymMatProd.h>
+#include <Spectra/SymEigsSolver.h>
+
+#include "lib/bearing_laplacian.h"
+#include "lib/geometry.h"
+
+namespace bearing_cert {
+namespace {
+
+using SpMat = Eigen::SparseMatrix<double>;
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+EigenEstimate Checked(const MatX& A, double lambda, const VecX& v, double scale, double tol) {
+  EigenEstimate e;
+  e.value = lambda;
+  e.vector = v;
+  e.residual = (A * v - lambda * v).norm();
+  e.ok = std::isfinite(lambda) && e.residual <= tol * std::max(scale, 1e-300);
+  return e;
+}
+
+EigenEstimate CheckedSparse(const SpMat& A, const VecX& v, double scale, double tol, const MatX* Q) {
+  EigenEstimate e;
+  e.vector = v.normalized();
+  const VecX Av = A * e.vector;
+  e.value = e.vector.dot(Av);  // Rayleigh quotient: the most accurate λ for v
+  e.residual = (Av - e.value * e.vector).norm();
+  e.ok = std::isfinite(e.value) && e.residual <= tol * std::max(scale, 1e-300);
+  if (Q && (Q->transpose() * e.vector).norm() > tol) e.ok = false;
+  return e;
+}
+
+// Factorisation of a sparse SPD matrix: CHOLMOD supernodal, with Eigen's
+// SimplicialLDLT as a fallback.
+class SparseSolver {
+ public:
+  explicit SparseSolver(const SpMat& A) {
+    chol_ = std::make_unique<Eigen::CholmodSupernodalLLT<SpMat>>();
+    chol_->compute(A);
+    if (chol_->info() == Eigen::Success) return;
+    chol_.reset();
+    ldlt_ = std::make_unique<Eigen::SimplicialLDLT<SpMat>>();
+    ldlt_->compute(A);
+  }
+  bool ok() const { return chol_ || (ldlt_ && ldlt_->info() == Eigen::Success); }
+  VecX solve(const VecX& b) const { return chol_ ? VecX(chol_->solve(b)) : VecX(ldlt_->solve(b)); }
+
+ private:
+  std::unique_ptr<Eigen::CholmodSupernodalLLT<SpMat>> chol_;
+  std::unique_ptr<Eigen::SimplicialLDLT<SpMat>> ldlt_;
+};
+
+// y = P (A − σI)⁻¹ P x with P = I − QQᵀ (Q may be empty): the deflated
+// shift-invert operator of libraries.md.
+class DeflatedInverseOp {
+ public:
+  using Scalar = double;
+  DeflatedInverseOp(const SparseSolver& s, const MatX& Q, Eigen::Index n) : s_(s), Q_(Q), n_(n) {}
+  Eigen::Index rows() const { return n_; }
+  Eigen::Index cols() const { return n_; }
+  void perform_op(const double* x_in, double* y_out) const {
+    Eigen::Map<const VecX> x(x_in, n_);
+    Eigen::Map<VecX> y(y_out, n_);
+    VecX px = x;
+    if (Q_.cols() > 0) px -= Q_ * (Q_.transpose() * px);
+    VecX z = s_.solve(px);
+    if (Q_.cols() > 0) z -= Q_ * (Q_.transpose() * z);
+    y = z;
+  }
+
+ private:
+  const SparseSolver& s_;
+  const MatX& Q_;
+  Eigen::Index n_;
+};
+
+// Largest eigenvalue of a sparse symmetric PSD matrix, by Lanczos.
+EigenEstimate LargestSparse(const SpMat& A, const SpectrumOptions& o) {
+  const Eigen::Index n = A.rows();
+  if (n <= 2) {
+    Eigen::SelfAdjointEigenSolver<MatX> es{MatX(A)};
+    return Checked(MatX(A), es.eigenvalues()(n - 1), es.eigenvectors().col(n - 1), es.eigenvalues()(n - 1),
+                   o.residual_tol);
+  }
+  Spectra::SparseSymMatProd<double> op(A);
+  const int ncv = static_cast<int>(std::min<Eigen::Index>(n, 20));
+  Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> eigs(op, 1, ncv);
+  eigs.init();
+  eigs.compute(Spectra::SortRule::LargestAlge, o.max_iterations, o.lanczos_tol);
+  EigenEstimate e;
+  if (eigs.info() != Spectra::CompInfo::Successful) return e;
+  VecX v = eigs.eigenvectors().col(0);
+  e = CheckedSparse(A, v, std::abs(eigs.eigenvalues()(0)), o.residual_tol, nullptr);
+  return e;
+}
+
+// Smallest eigenvalue of A on the complement of span Q (orthonormal), A ⪰ 0,
+// by shift-invert Lanczos with σ < 0.
+EigenEstimate SmallestDeflatedSparse(const SpMat& A, const MatX& Q, double norm, const SpectrumOptions& o,
+                                     std::string* why) {
+  const Eigen::Index n = A.rows();
+  const double sigma = -1e-6 * std::max(norm, 1e-300);
+  SpMat shifted = A;
+  for (Eigen::Index i = 0; i < n; ++i) shifted.coeffRef(i, i) -= sigma;
+  SparseSolver solver(shifted);
+  EigenEstimate e;
+  if (!solver.ok()) {
+    *why = "sparse factorisation of B - sigma*I failed";
+    return e;
+  }
+  DeflatedInverseOp op(solver, Q, n);
+  const Eigen::Index free_dim = n - Q.cols();
+  if (free_dim < 1) {
+    *why = "no eigenvalue outside the trivial null space";
+    return e;
+  }
+  const int nev = static_cast<int>(std::min<Eigen::Index>(3, std::max<Eigen::Index>(1, free_dim - 1)));
+  const int ncv = static_cast<int>(std::min<Eigen::Index>(n, std::max(20, 2 * nev + 1)));
+  if (ncv <= nev) {
+    *why = "formation too small for the sparse path";
+    return e;
+  }
+  Spectra::SymEigsSolver<DeflatedInverseOp> eigs(op, nev, ncv);
+  // Start away from the deflated space so Lanczos works inside its complement.
+  VecX start = VecX::LinSpaced(n, 1.0, 2.0).array().sin() + 1.3;
+  if (Q.cols() > 0) start -= Q * (Q.transpose() * start);
+  eigs.init(start.data());
+  eigs.compute(Spectra::SortRule::LargestAlge, o.max_iterations, o.lanczos_tol);
+  if (eigs.info() != Spectra::CompInfo::Successful) {
+    *why = "Lanczos on the deflated shift-invert operator did not converge";
+    return e;
+  }
+  VecX v = eigs.eigenvectors().col(0);
+  if (Q.cols() > 0) v -= Q * (Q.transpose() * v);
+  return CheckedSparse(A, v, norm, o.residual_tol, Q.cols() > 0 ? &Q : nullptr);
+}
+
+struct DenseEig {
+  VecX values;
+  MatX vectors;
+};
+
+DenseEig DenseEigen(const MatX& A) {
+  Eigen::SelfAdjointEigenSolver<MatX> es(A);
+  return {es.eigenvalues(), es.eigenvectors()};
+}
+
+}  // namespace
+
+MatX TrivialNullSpace(int d, const VecX& p) {
+  const Eigen::Index dn = p.size();
+  const Eigen::Index n = dn / d;
+  MatX Q = MatX::Zero(dn, d + 1);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (int k = 0; k < d; ++k) Q(i * d + k, k) = 1.0 / std::sqrt(static_cast<double>(n));
+  const VecX r = Centered<double>(d, p);
+  Q.col(d) = r / r.norm();
+  return Q;
+}
+
+SpectrumResult ComputeSpectrum(const Formation& f, const SpectrumOptions& o) {
+  SpectrumResult res;
+  const int d = f.d, n = f.n();
+  res.dn = d * n;
+  res.expected_rank = res.dn - d - 1;
+  res.has_ff = f.leader_follower();
+  const bool dense = o.path == SpectrumOptions::Path::kDense ||
+                     (o.path == SpectrumOptions::Path::kAuto && res.dn <= o.dense_max_dim);
+  res.path = dense ? "dense" : "sparse";
+  const std::vector<int> ff = f.follower_coordinates();
+  auto fail = [&](const std::string& what) {
+    res.ok = false;
+    if (!res.message.empty()) res.message += "; ";
+    res.message += what;
+  };
+
+  if (dense) {
+    const MatX B = BearingLaplacianDense<double>(d, f.target, f.edges);
+    const DenseEig eb = DenseEigen(B);
+    const double bmax = eb.values(res.dn - 1);
+    res.B_norm = Checked(B, bmax, eb.vectors.col(res.dn - 1), bmax, o.residual_tol);
+    res.lambda_d2 = Checked(B, eb.values(d + 1), eb.vectors.col(d + 1), bmax, o.residual_tol);
+    res.rank_tolerance = res.dn * kEps * std::max(bmax, 0.0);
+    res.rank = static_cast<int>((eb.values.array() > res.rank_tolerance).count());
+    res.rank_is_count = true;
+
+    const MatX Bw = BearingLaplacianDense<double>(d, f.target, f.edges, Weighting::kInverseLength);
+    const DenseEig ew = DenseEigen(Bw);
+    res.lambda_w = Checked(Bw, ew.values(d + 1), ew.vectors.col(d + 1), ew.values(res.dn - 1), o.residual_tol);
+    if (res.has_ff) {
+      const MatX Bff = PrincipalSubmatrix<double>(B, ff);
+      const DenseEig ef = DenseEigen(Bff);
+      res.lambda_ff = Checked(Bff, ef.values(0), ef.vectors.col(0), bmax, o.residual_tol);
+      const MatX Bwff = PrincipalSubmatrix<double>(Bw, ff);
+      const DenseEig ewf = DenseEigen(Bwff);
+      res.lambda_w_ff = Checked(Bwff, ewf.values(0), ewf.vectors.col(0), ew.values(res.dn - 1), o.residual_tol);
+    }
+    const MatX L = MatX(GraphLaplacian(n, f.edges));
+    const DenseEig el = DenseEigen(L);
+    res.H_norm2 = Checked(L, el.values(n - 1), el.vectors.col(n - 1), el.values(n - 1), o.residual_tol);
+  } else {
+    const SpMat B = BearingLaplacianSparse<double>(d, f.target, f.edges);
+    const SpMat Bw = BearingLaplacianSparse<double>(d, f.target, f.edges, Weighting::kInverseLength);
+    const MatX Q = TrivialNullSpace(d, f.target);
+    res.B_norm = LargestSparse(B, o);
+    if (!res.B_norm.ok) fail("Lanczos for ||B*|| did not converge");
+    const double bmax = res.B_norm.value;
+    const EigenEstimate bw_norm = LargestSparse(Bw, o);
+    std::string why;
+    res.lambda_d2 = SmallestDeflatedSparse(B, Q, bmax, o, &why);
+    if (!why.empty()) fail("lambda_d2: " + why);
+    why.clear();
+    res.lambda_w = SmallestDeflatedSparse(Bw, Q, bw_norm.value, o, &why);
+    if (!why.empty()) fail("lambda_w: " + why);
+    res.rank_tolerance = res.dn * kEps * bmax;
+    res.rank_is_count = false;
+    res.rank = res.lambda_d2.value > res.rank_tolerance ? res.expected_rank : res.expected_rank - 1;
+    if (res.has_ff) {
+      const MatX none(0, 0);
+      why.clear();
+      res.lambda_ff = SmallestDeflatedSparse(PrincipalSubmatrix(B, ff), none, bmax, o, &why);
+      if (!why.empty()) fail("lambda_min_ff: " + why);
+      why.clear();
+      res.lambda_w_ff = SmallestDeflatedSparse(PrincipalSubmatrix(Bw, ff), none, bw_norm.value, o, &why);
+      if (!why.empty()) fail("lambda_w_ff: " + why);
+    }
+    res.H_norm2 = LargestSparse(GraphLaplacian(n, f.edges), o);
+  }
+  auto check = [&](const EigenEstimate& e, const char* name) {
+    if (!e.ok) fail(std::string(name) + ": residual check failed (residual " + std::to_string(e.residual) + ")");
+  };
+  check(res.lambda_d2, "lambda_d2");
+  check(res.lambda_w, "lambda_w");
+  check(res.B_norm, "B_norm");
+  check(res.H_norm2, "H_norm2");
+  if (res.has_ff) {
+    check(res.lambda_ff, "lambda_min_ff");
+    check(res.lambda_w_ff, "lambda_w_ff");
+  }
+  return res;
+}
+
+}  // namespace bearing_cert

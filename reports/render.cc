@@ -1,0 +1,241 @@
+#include "reports/render.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "lib/internal/format.h"
+
+namespace bearing_cert {
+namespace {
+
+using nlohmann::json;
+using internal::Num;
+
+std::string Mode(const Formation& f) { return f.leader_follower() ? "leader-follower" : "leaderless"; }
+
+std::string Fmt(double x) {
+  if (!std::isfinite(x)) return std::isnan(x) ? "n/a" : (x > 0 ? "+inf" : "-inf");
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+std::string Range(const Interval& x) { return "[" + Fmt(x.lower()) + ", " + Fmt(x.upper()) + "]"; }
+
+json EigenJson(const EigenEstimate& e, const Enclosure& enc) {
+  json j = Quantity(e.value, &enc.range);
+  j["residual"] = Number(e.residual);
+  j["certified"] = enc.tight;
+  j["method"] = enc.method;
+  return j;
+}
+
+json ConditionJson(const ConditionEstimate& est, const CertifiedCondition& c) {
+  json j;
+  j["verdict"] = ToString(c.verdict);
+  j["relation"] = c.relation;
+  j["lhs"] = Quantity(est.lhs, &c.lhs);
+  j["lhs"]["label"] = c.lhs_label;
+  j["rhs"] = Quantity(est.rhs, &c.rhs);
+  j["rhs"]["label"] = c.rhs_label;
+  if (!c.note.empty()) j["note"] = c.note;
+  return j;
+}
+
+const ConditionEstimate* FindEstimate(const DesignResult& d, const std::string& name) {
+  for (const auto& c : d.conditions)
+    if (c.name == name) return &c;
+  return nullptr;
+}
+
+std::string Line(const std::string& key, const std::string& value) {
+  std::string k = "  " + key;
+  if (k.size() < 30) k.resize(30, ' ');
+  return k + " " + value + "\n";
+}
+
+std::string EigenLine(const char* name, const EigenEstimate& e, const Enclosure& enc) {
+  return Line(name, Fmt(e.value) + "   certified " + Range(enc.range) + (enc.tight ? "" : "  (lower bound trivial)"));
+}
+
+}  // namespace
+
+json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json Quantity(double value, const Interval* enc) {
+  json j;
+  j["value"] = Number(value);
+  if (enc) {
+    j["lower"] = Number(enc->lower());
+    j["upper"] = Number(enc->upper());
+  }
+  return j;
+}
+
+json CheckJson(const Formation& f, const SpectrumResult& s, const CheckCertificate& c) {
+  json j;
+  if (!f.name.empty()) j["name"] = f.name;
+  j["n"] = f.n();
+  j["d"] = f.d;
+  j["m"] = f.m();
+  j["mode"] = Mode(f);
+  if (f.leader_follower()) j["leaders"] = f.leaders;
+  j["expected_rank"] = s.expected_rank;
+  json rank;
+  rank["value"] = s.rank;
+  rank["estimate"] = s.rank_is_count ? "count of floating-point eigenvalues above the tolerance"
+                                     : "from lambda_d2 against the tolerance (sparse path)";
+  rank["tolerance"] = Number(s.rank_tolerance);
+  if (c.rigidity.rank_lower >= 0) rank["lower"] = c.rigidity.rank_lower;
+  if (c.rigidity.rank_upper >= 0) rank["upper"] = c.rigidity.rank_upper;
+  j["rank"] = rank;
+  j["rigid"] = ToString(c.rigidity.verdict);
+  json rig;
+  rig["verdict"] = ToString(c.rigidity.verdict);
+  rig["method"] = c.rigidity.method;
+  rig["reason"] = c.rigidity.reason;
+  if (c.rigidity.prime) {
+    rig["prime"] = c.rigidity.prime;
+    rig["rank_mod_prime"] = c.rigidity.rank_mod_p;
+  }
+  if (!c.rigidity.flex.empty()) rig["flex"] = c.rigidity.flex;
+  rig["seconds"] = c.rigidity.seconds;
+  rig["floating_point_estimate"] = s.rigid_estimate() ? "rigid" : "not rigid";
+  j["rigidity"] = rig;
+  j["spectrum_path"] = s.path;
+  j["lambda_d2"] = EigenJson(s.lambda_d2, c.spectrum.lambda_d2);
+  j["lambda_w"] = EigenJson(s.lambda_w, c.spectrum.lambda_w);
+  if (f.leader_follower()) {
+    j["lambda_min_ff"] = EigenJson(s.lambda_ff, c.spectrum.lambda_ff);
+    j["lambda_w_ff"] = EigenJson(s.lambda_w_ff, c.spectrum.lambda_w_ff);
+  }
+  j["H_norm2"] = EigenJson(s.H_norm2, c.spectrum.H_norm2);
+  j["B_norm"] = EigenJson(s.B_norm, c.spectrum.B_norm);
+  j["min_distance"] = Quantity(boost::numeric::median(c.dmin), &c.dmin);
+  j["scale"] = Quantity(boost::numeric::median(c.s_star), &c.s_star);
+  j["spectrum_ok"] = s.ok;
+  if (!s.ok) j["spectrum_message"] = s.message;
+  j["interval_selftest"] = c.selftest.message;
+  j["meaning"] = "value: floating-point estimate; lower/upper: certified enclosure of the exact value";
+  return j;
+}
+
+json DesignJson(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c) {
+  json j = CheckJson(f, s, c.check);
+  const auto& sc = c.scalars;
+  json g;
+  g["a"] = d.gains.a;
+  g["b"] = d.gains.b;
+  g["h"] = d.gains.h;
+  g["T"] = d.gains.T;
+  if (d.gains.T_bar) g["T_bar"] = *d.gains.T_bar;
+  j["gains"] = g;
+  j["gamma"] = d.gamma;
+  j["b_min"] = Quantity(d.b_min, &sc.b_min);
+  j["b_min"]["from"] = d.leader_follower ? "(20)" : "(9)";
+  j["b_sharp_bounded"] = Quantity(d.b_sharp_bounded, &sc.b_sharp_bounded);
+  j["b_sharp_c1"] = Quantity(d.b_sharp_c1, &sc.b_sharp_c1);
+  j["gamma_max"] = Quantity(d.gamma_max, &sc.gamma_max);
+  j["alpha"] = Quantity(d.alpha, &sc.alpha);
+  j["beta"] = Quantity(d.beta, &sc.beta);
+  j["delta0"] = Quantity(d.scalars.delta0, &sc.delta0);
+  j["sin2_theta0"] = Quantity(d.scalars.sin2, &sc.sin2);
+  if (d.peak_input_bound && sc.peak_input_bound) {
+    j["peak_input_bound"] = Quantity(*d.peak_input_bound, &*sc.peak_input_bound);
+  } else {
+    j["peak_input_bound"] = Quantity(d.peak_input_bound ? *d.peak_input_bound : NAN);
+    j["peak_input_bound"]["note"] = "no finite bound: (12)-(14) needs h*beta >= 1 (schedule (3))";
+  }
+  json conds = json::object();
+  for (const auto& k : c.conditions) {
+    const ConditionEstimate* est = FindEstimate(d, k.name);
+    ConditionEstimate fallback;
+    conds[k.name] = ConditionJson(est ? *est : fallback, k);
+  }
+  j["conditions"] = conds;
+  if (!c.normalization_note.empty()) j["normalization"] = c.normalization_note;
+  j["normalized"] = c.normalized;
+  return j;
+}
+
+json CertifyJson(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c) {
+  json j = DesignJson(f, s, d, c);
+  j["theorem"] = c.theorem;
+  j["conclusion"] = ToString(c.conclusion);
+  json claims;
+  const std::string v = ToString(c.conclusion);
+  claims["convergence_at_t0_plus_T"] = v;
+  claims["distance_above_gamma"] = v;
+  claims["input_bounded_and_C1"] = v;
+  if (c.scalars.peak_input_bound) claims["certified_peak_input"] = Number(c.scalars.peak_input_bound->upper());
+  j["claims"] = claims;
+  return j;
+}
+
+std::string CheckText(const Formation& f, const SpectrumResult& s, const CheckCertificate& c) {
+  std::ostringstream o;
+  o << (f.name.empty() ? std::string("formation") : f.name) << ": n = " << f.n() << " agents in R^" << f.d
+    << ", m = " << f.m() << " edges, " << Mode(f) << "\n";
+  o << "bearing rigidity: " << ToString(c.rigidity.verdict) << " (" << c.rigidity.method << ")\n";
+  o << "  " << c.rigidity.reason << "\n";
+  o << Line("rank B* (estimate)", std::to_string(s.rank) + " of expected " + std::to_string(s.expected_rank) +
+                                   "  (tolerance " + Fmt(s.rank_tolerance) + ", " + s.path + " path)");
+  o << "spectrum (estimate, then certified enclosure):\n";
+  o << EigenLine("lambda_d2(B*)", s.lambda_d2, c.spectrum.lambda_d2);
+  o << EigenLine("lambda_d2(B*_w)", s.lambda_w, c.spectrum.lambda_w);
+  if (f.leader_follower()) {
+    o << EigenLine("lambda_min(B*_ff)", s.lambda_ff, c.spectrum.lambda_ff);
+    o << EigenLine("lambda_min((B*_w)_ff)", s.lambda_w_ff, c.spectrum.lambda_w_ff);
+  }
+  o << EigenLine("||H||^2", s.H_norm2, c.spectrum.H_norm2);
+  o << EigenLine("||B*||", s.B_norm, c.spectrum.B_norm);
+  o << Line("d*_min (all pairs)", Range(c.dmin));
+  o << Line("scale s*", Range(c.s_star));
+  if (!s.ok) o << "warning: " << s.message << "\n";
+  return o.str();
+}
+
+std::string DesignText(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c) {
+  std::ostringstream o;
+  o << CheckText(f, s, c.check);
+  const auto& sc = c.scalars;
+  o << "gains: a = " << Fmt(d.gains.a) << ", b = " << Fmt(d.gains.b) << ", h = " << Fmt(d.gains.h)
+    << ", T = " << Fmt(d.gains.T);
+  if (d.gains.T_bar) o << ", T_bar = " << Fmt(*d.gains.T_bar);
+  o << ", gamma = " << Fmt(d.gamma) << "\n";
+  o << "thresholds on b (estimate, certified enclosure):\n";
+  o << Line(std::string("b_min ") + (d.leader_follower ? "(20)" : "(9)"), Fmt(d.b_min) + "   " + Range(sc.b_min));
+  o << Line("b_sharp bounded 1/(h lam_w)", Fmt(d.b_sharp_bounded) + "   " + Range(sc.b_sharp_bounded));
+  o << Line("b_sharp C1 2/(h lam_w)", Fmt(d.b_sharp_c1) + "   " + Range(sc.b_sharp_c1));
+  o << Line("gamma_max of (7)", Fmt(d.gamma_max) + "   " + Range(sc.gamma_max));
+  o << Line("alpha, beta", Fmt(d.alpha) + ", " + Fmt(d.beta));
+  o << Line("peak input bound", d.peak_input_bound ? Fmt(*d.peak_input_bound) +
+                                                        (sc.peak_input_bound ? "   certified <= " + Fmt(sc.peak_input_bound->upper()) : "")
+                                                  : std::string("none (h*beta < 1)"));
+  o << "conditions:\n";
+  for (const auto& k : c.conditions) {
+    std::string v = ToString(k.verdict);
+    v.resize(13, ' ');
+    o << "  " << v << k.name << ": " << k.lhs_label << " = " << Range(k.lhs) << "  " << k.relation << "  "
+      << k.rhs_label << " = " << Range(k.rhs) << "\n";
+    if (!k.note.empty()) o << "               " << k.note << "\n";
+  }
+  if (!c.normalization_note.empty()) o << "note: " << c.normalization_note << "\n";
+  return o.str();
+}
+
+std::string CertifyText(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c) {
+  std::ostringstream o;
+  o << "Theorem " << c.theorem << ": " << ToString(c.conclusion) << "\n";
+  o << DesignText(f, s, d, c);
+  o << "conclusion (Theorem " << c.theorem << "): " << ToString(c.conclusion);
+  if (c.conclusion == Verdict::kVerified) {
+    o << ": p(t) reaches p* at t0 + T, every inter-agent distance stays above gamma, u is bounded and C1";
+    if (c.scalars.peak_input_bound) o << ", ||u|| <= " << Fmt(c.scalars.peak_input_bound->upper());
+  }
+  o << "\n";
+  return o.str();
+}
+
+}  // namespace bearing_cert

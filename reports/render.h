@@ -1,0 +1,33 @@
+// Rendering of stage results as JSON (one object) and as readable text.
+#pragma once
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "lib/design.h"
+#include "lib/formation.h"
+#include "lib/spectrum.h"
+#include "verify/certify.h"
+
+namespace bearing_cert {
+
+/// {"value": estimate, "lower": l, "upper": u}; non-finite numbers become null.
+nlohmann::json Quantity(double value, const Interval* enclosure = nullptr);
+
+/// A finite double or null.
+nlohmann::json Number(double x);
+
+/// The `check` object: sizes, mode, rigidity verdict and witness, spectra.
+nlohmann::json CheckJson(const Formation& f, const SpectrumResult& s, const CheckCertificate& c);
+/// The `design` object: the `check` keys plus thresholds and conditions.
+nlohmann::json DesignJson(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c);
+/// The `certify` object: the `design` keys plus theorem and conclusion.
+nlohmann::json CertifyJson(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c);
+
+/// Human-readable reports of the same.
+std::string CheckText(const Formation& f, const SpectrumResult& s, const CheckCertificate& c);
+std::string DesignText(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c);
+std::string CertifyText(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c);
+
+}  // namespace bearing_cert

@@ -1,0 +1,277 @@
+#include "verify/enclosures.h"
+
+#include <cmath>
+#include <limits>
+
+#include "lib/bearing_laplacian.h"
+#include "lib/geometry.h"
+#include "verify/verified_cholesky.h"
+
+namespace bearing_cert {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// xᵀ B x = Σ_k w_k (x_j − x_i)ᵀ P_k (x_j − x_i), in intervals, for any size.
+Interval QuadraticForm(int d, const IVec& p, const std::vector<Edge>& edges, Weighting w, const VecX& x) {
+  Interval sum(0.0);
+  ForEachEdgeBlock<Interval>(d, p, edges, w, [&](int i, int j, const IMat& P) {
+    IVec dx(d);
+    for (int c = 0; c < d; ++c) dx[c] = Interval(x[j * d + c]) - Interval(x[i * d + c]);
+    for (int a = 0; a < d; ++a)
+      for (int b = 0; b < d; ++b) sum += dx[a] * P(a, b) * dx[b];
+  });
+  return sum;
+}
+
+Interval SquaredNorm(const VecX& x) {
+  Interval s(0.0);
+  for (Eigen::Index i = 0; i < x.size(); ++i) s += boost::numeric::square(Interval(x[i]));
+  return s;
+}
+
+// ‖x‖² − ‖P_Z x‖² for Z = [1⊗e_1..1⊗e_d, r*] (orthogonal columns): the squared
+// norm of x's component orthogonal to the trivial null space.
+Interval DeflatedSquaredNorm(int d, const IVec& r, const VecX& x) {
+  const Eigen::Index n = x.size() / d;
+  Interval out = SquaredNorm(x);
+  for (int c = 0; c < d; ++c) {
+    Interval s(0.0);
+    for (Eigen::Index i = 0; i < n; ++i) s += Interval(x[i * d + c]);
+    out -= boost::numeric::square(s) / Interval(static_cast<double>(n));
+  }
+  Interval rx(0.0);
+  for (Eigen::Index i = 0; i < x.size(); ++i) rx += r[i] * Interval(x[i]);
+  out -= boost::numeric::square(rx) / r.squaredNorm();
+  return out;
+}
+
+VecX Embed(const VecX& x_ff, const std::vector<int>& ff, Eigen::Index dn) {
+  VecX x = VecX::Zero(dn);
+  for (size_t k = 0; k < ff.size(); ++k) x[ff[k]] = x_ff[static_cast<Eigen::Index>(k)];
+  return x;
+}
+
+// Tries σ = est − t for growing t until λ_min(A) > σ is proven (down to σ = 0).
+// Returns the proven lower bound (0 if nothing better, which is always true for ⪰ 0).
+double ProveLowerBound(const IMat& A, double est, std::string* method) {
+  if (!(est > 0) || !std::isfinite(est)) {
+    *method = "trivial lower bound 0 (positive semidefinite)";
+    return 0;
+  }
+  double t = 1e-11 * est;
+  // Start above the expected size of Rump's shift.
+  Interval tr(0.0);
+  for (Eigen::Index i = 0; i < A.rows(); ++i) tr += A(i, i);
+  const double N = static_cast<double>(A.rows());
+  t = std::max(t, 4.0 * (N + 1) * std::ldexp(1.0, -53) * tr.upper());
+  for (int k = 0; k < 24 && t < est; ++k, t *= 4) {
+    const double sigma = est - t;
+    if (ProveMinEigenvalueAbove(A, sigma).proven) {
+      *method = "verified Cholesky (Rump's bound)";
+      return sigma;
+    }
+  }
+  if (ProveMinEigenvalueAbove(A, 0.0).proven) {
+    *method = "verified Cholesky at shift 0 (positive definite)";
+    return 0;
+  }
+  *method = "trivial lower bound 0 (positive semidefinite); verified Cholesky failed";
+  return 0;
+}
+
+// Proves λ_max(A) < σ by proving σI − A ≻ 0; returns the proven upper bound.
+double ProveUpperBound(const IMat& A, double est, double gershgorin, std::string* method) {
+  const Eigen::Index N = A.rows();
+  double t = std::max(1e-11 * std::abs(est), 1e-300);
+  Interval tr(0.0);
+  for (Eigen::Index i = 0; i < N; ++i) tr += A(i, i);
+  t = std::max(t, 4.0 * (N + 1) * std::ldexp(1.0, -53) * std::abs(tr.upper()));
+  for (int k = 0; k < 24; ++k, t *= 4) {
+    const double sigma = est + t;
+    if (sigma >= gershgorin) break;
+    IMat M = -A;
+    for (Eigen::Index i = 0; i < N; ++i) M(i, i) += Interval(sigma);
+    if (ProveMinEigenvalueAbove(M, 0.0).proven) {
+      *method = "verified Cholesky of sigma*I - A (Rump's bound)";
+      return sigma;
+    }
+  }
+  *method = "Gershgorin bound";
+  return gershgorin;
+}
+
+// max_i Σ_j |A_ij| (upper end): a sound upper bound on λ_max.
+double Gershgorin(const IMat& A) {
+  double best = 0;
+  for (Eigen::Index i = 0; i < A.rows(); ++i) {
+    Interval s(0.0);
+    for (Eigen::Index j = 0; j < A.cols(); ++j) s += Interval(boost::numeric::norm(A(i, j)));
+    best = std::max(best, s.upper());
+  }
+  return best;
+}
+
+// Gershgorin for B without forming it: row i sums ≤ Σ_{edges at i} 2·‖w P‖_rowsum.
+double GershgorinEdges(int d, const IVec& p, const std::vector<Edge>& edges, Weighting w, Eigen::Index n) {
+  std::vector<Interval> row(static_cast<size_t>(n) * d, Interval(0.0));
+  ForEachEdgeBlock<Interval>(d, p, edges, w, [&](int i, int j, const IMat& P) {
+    for (int r = 0; r < d; ++r) {
+      Interval s(0.0);
+      for (int c = 0; c < d; ++c) s += Interval(boost::numeric::norm(P(r, c)));
+      row[i * d + r] += Interval(2.0) * s;
+      row[j * d + r] += Interval(2.0) * s;
+    }
+  });
+  double best = 0;
+  for (const auto& x : row) best = std::max(best, x.upper());
+  return best;
+}
+
+Interval Hull(double lo, double hi) { return Interval(std::min(lo, hi), std::max(lo, hi)); }
+
+// λ_{d+2} of the (weighted) bearing Laplacian.
+Enclosure EncloseLambdaD2(const Formation& f, const IVec& P, const IVec& r, Weighting w, const EigenEstimate& est,
+                          double norm_est, const EnclosureOptions& o) {
+  Enclosure e;
+  const int d = f.d;
+  const Eigen::Index dn = P.size();
+  // Upper: Rayleigh quotient of x's component orthogonal to span Z.
+  double upper = kInf;
+  std::string up_method = "none";
+  if (est.vector.size() == dn) {
+    const Interval den = DeflatedSquaredNorm(d, r, est.vector);
+    if (den.lower() > 0) {
+      upper = (QuadraticForm(d, P, f.edges, w, est.vector) / den).upper();
+      up_method = "Rayleigh quotient";
+    }
+  }
+  if (!std::isfinite(upper)) {
+    upper = GershgorinEdges(d, P, f.edges, w, f.n());
+    up_method = "Gershgorin";
+  }
+  double lower = 0;
+  std::string lo_method = "trivial lower bound 0 (dn above the verified Cholesky limit)";
+  if (dn <= o.max_dense_dim) {
+    IMat B = BearingLaplacianDense<Interval>(d, P, f.edges, w);
+    // B + cN with N = (1/n)(11ᵀ⊗I) + r rᵀ/‖r‖², c ≈ ‖B‖ > σ.
+    const Interval c(std::max(norm_est, est.value) * 1.5 + 1e-300);
+    const Interval invn = Interval(1.0) / Interval(static_cast<double>(f.n()));
+    const Interval rr = r.squaredNorm();
+    for (Eigen::Index i = 0; i < dn; ++i)
+      for (Eigen::Index j = 0; j < dn; ++j) {
+        Interval nij = r[i] * r[j] / rr;
+        if (i % d == j % d) nij += invn;
+        B(i, j) += c * nij;
+      }
+    lower = ProveLowerBound(B, std::min(est.value, upper), &lo_method);
+  }
+  e.range = Hull(lower, upper);
+  e.tight = lower > 0;
+  e.method = "lower: " + lo_method + "; upper: " + up_method;
+  return e;
+}
+
+// λ_min of the follower block (no deflation needed: B_ff ≻ 0 when rigid).
+Enclosure EncloseLambdaFF(const Formation& f, const IVec& P, Weighting w, const EigenEstimate& est,
+                          const EnclosureOptions& o) {
+  Enclosure e;
+  const int d = f.d;
+  const Eigen::Index dn = P.size();
+  const std::vector<int> ff = f.follower_coordinates();
+  double upper = kInf;
+  std::string up_method = "Gershgorin";
+  if (est.vector.size() == static_cast<Eigen::Index>(ff.size())) {
+    const VecX x = Embed(est.vector, ff, dn);
+    const Interval den = SquaredNorm(x);
+    if (den.lower() > 0) {
+      upper = (QuadraticForm(d, P, f.edges, w, x) / den).upper();
+      up_method = "Rayleigh quotient";
+    }
+  }
+  if (!std::isfinite(upper)) upper = GershgorinEdges(d, P, f.edges, w, f.n());
+  double lower = 0;
+  std::string lo_method = "trivial lower bound 0 (size above the verified Cholesky limit)";
+  if (static_cast<int>(ff.size()) <= o.max_dense_dim) {
+    const IMat B = BearingLaplacianDense<Interval>(d, P, f.edges, w);
+    lower = ProveLowerBound(PrincipalSubmatrix<Interval>(B, ff), std::min(est.value, upper), &lo_method);
+  }
+  e.range = Hull(lower, upper);
+  e.tight = lower > 0;
+  e.method = "lower: " + lo_method + "; upper: " + up_method;
+  return e;
+}
+
+// λ_max of a PSD interval matrix (‖B*‖ or ‖H‖²).
+Enclosure EncloseLargest(const IMat& A, const EigenEstimate& est, const EnclosureOptions& o) {
+  Enclosure e;
+  const Eigen::Index N = A.rows();
+  double lower = 0;
+  std::string lo_method = "trivial lower bound 0";
+  if (est.vector.size() == N) {
+    const VecX& x = est.vector;
+    Interval num(0.0);
+    for (Eigen::Index i = 0; i < N; ++i) {
+      Interval row(0.0);
+      for (Eigen::Index j = 0; j < N; ++j) row += A(i, j) * Interval(x[j]);
+      num += Interval(x[i]) * row;
+    }
+    const Interval den = SquaredNorm(x);
+    if (den.lower() > 0) {
+      lower = std::max(0.0, (num / den).lower());
+      lo_method = "Rayleigh quotient";
+    }
+  }
+  const double gers = Gershgorin(A);
+  double upper = gers;
+  std::string up_method = "Gershgorin bound";
+  if (N <= o.max_dense_dim) upper = ProveUpperBound(A, est.value, gers, &up_method);
+  e.range = Hull(lower, upper);
+  e.tight = lower > 0;
+  e.method = "lower: " + lo_method + "; upper: " + up_method;
+  return e;
+}
+
+}  // namespace
+
+SpectralEnclosures EncloseSpectrum(const Formation& f, const SpectrumResult& s, const EnclosureOptions& o) {
+  SpectralEnclosures out;
+  out.has_ff = f.leader_follower();
+  const int d = f.d, n = f.n();
+  const IVec P = ToInterval(f.target);
+  const IVec r = Centered<Interval>(d, P);
+  const Eigen::Index dn = P.size();
+  out.lambda_d2 = EncloseLambdaD2(f, P, r, Weighting::kUnit, s.lambda_d2, s.B_norm.value, o);
+  // ‖B_w‖ estimate for the deflation constant: Gershgorin is cheap and safe.
+  const double bw_norm = GershgorinEdges(d, P, f.edges, Weighting::kInverseLength, n);
+  out.lambda_w = EncloseLambdaD2(f, P, r, Weighting::kInverseLength, s.lambda_w, bw_norm, o);
+  if (out.has_ff) {
+    out.lambda_ff = EncloseLambdaFF(f, P, Weighting::kUnit, s.lambda_ff, o);
+    out.lambda_w_ff = EncloseLambdaFF(f, P, Weighting::kInverseLength, s.lambda_w_ff, o);
+  }
+  if (dn <= o.max_dense_dim) {
+    out.B_norm = EncloseLargest(BearingLaplacianDense<Interval>(d, P, f.edges), s.B_norm, o);
+  } else {
+    out.B_norm.range = Hull(0.0, GershgorinEdges(d, P, f.edges, Weighting::kUnit, n));
+    if (s.B_norm.vector.size() == dn) {
+      const Interval q = QuadraticForm(d, P, f.edges, Weighting::kUnit, s.B_norm.vector) / SquaredNorm(s.B_norm.vector);
+      out.B_norm.range = Hull(std::max(0.0, q.lower()), out.B_norm.upper());
+      out.B_norm.tight = q.lower() > 0;
+    }
+    out.B_norm.method = "lower: Rayleigh quotient; upper: Gershgorin bound";
+  }
+  // ‖H‖² = λ_max(HᵀH), an integer matrix.
+  const Eigen::SparseMatrix<double> L = GraphLaplacian(n, f.edges);
+  if (n <= o.max_dense_dim) {
+    IMat IL = MatX(L).cast<Interval>();
+    out.H_norm2 = EncloseLargest(IL, s.H_norm2, o);
+  } else {
+    double maxdeg = 0;
+    for (int i = 0; i < n; ++i) maxdeg = std::max(maxdeg, L.coeff(i, i));
+    out.H_norm2.range = Hull(s.H_norm2.ok ? 0.0 : 0.0, 2 * maxdeg);
+    out.H_norm2.method = "upper: 2 * max degree";
+  }
+  return out;
+}
+
+}  // namespace bearing_cert

@@ -1,0 +1,375 @@
+#include "verify/exact_rigidity.h"
+
+#include <chrono>
+#include <functional>
+#include <cmath>
+#include <numeric>
+#include <optional>
+
+#include <gmpxx.h>
+
+#include "lib/bearing_laplacian.h"
+
+namespace bearing_cert {
+namespace {
+
+using u64 = std::uint64_t;
+using u128 = unsigned __int128;
+
+u64 MulMod(u64 a, u64 b, u64 p) { return static_cast<u64>(static_cast<u128>(a) * b % p); }
+
+u64 PowMod(u64 a, u64 e, u64 p) {
+  u64 r = 1 % p;
+  a %= p;
+  while (e) {
+    if (e & 1) r = MulMod(r, a, p);
+    a = MulMod(a, a, p);
+    e >>= 1;
+  }
+  return r;
+}
+
+u64 InvMod(u64 a, u64 p) { return PowMod(a, p - 2, p); }  // p prime
+
+bool IsPrime(u64 x) {
+  if (x < 2) return false;
+  for (u64 q = 2; q * q <= x; ++q)
+    if (x % q == 0) return false;
+  return true;
+}
+
+// The k-th prime below 2^bits.
+u64 PrimeBelow(int bits, int k) {
+  u64 x = (u64{1} << bits) - 1;
+  for (int found = -1;; --x)
+    if (IsPrime(x) && ++found == k) return x;
+}
+
+// A double x = m·2^e as an element of F_p (p odd).
+u64 DoubleModP(double x, u64 p) {
+  if (x == 0) return 0;
+  int e;
+  const double fr = std::frexp(x, &e);              // x = fr·2^e, 0.5 ≤ |fr| < 1
+  const long long m = static_cast<long long>(std::ldexp(fr, 53));  // exact
+  e -= 53;
+  u64 mm = static_cast<u64>(m < 0 ? -m : m) % p;
+  if (m < 0) mm = (p - mm) % p;
+  const u64 two = 2 % p;
+  const u64 scale = e >= 0 ? PowMod(two, static_cast<u64>(e), p) : InvMod(PowMod(two, static_cast<u64>(-e), p), p);
+  return MulMod(mm, scale, p);
+}
+
+// Dense K mod p, row-major, entries in [0, p).
+std::vector<u64> ScaledLaplacianModP(const Formation& f, u64 p) {
+  const int d = f.d, dn = d * f.n();
+  std::vector<u64> coord(static_cast<size_t>(dn));
+  for (int i = 0; i < dn; ++i) coord[i] = DoubleModP(f.target[i], p);
+  std::vector<u64> K(static_cast<size_t>(dn) * dn, 0);
+  std::vector<u64> e(d);
+  for (const Edge& k : f.edges) {
+    u64 ee = 0;
+    for (int c = 0; c < d; ++c) {
+      e[c] = (coord[k.j * d + c] + p - coord[k.i * d + c]) % p;
+      ee = (ee + MulMod(e[c], e[c], p)) % p;
+    }
+    for (int r = 0; r < d; ++r)
+      for (int c = 0; c < d; ++c) {
+        const u64 w = ((r == c ? ee : 0) + p - MulMod(e[r], e[c], p)) % p;  // (eᵀe)δ_rc − e_r e_c
+        const int ir = k.i * d + r, jr = k.j * d + r, ic = k.i * d + c, jc = k.j * d + c;
+        auto add = [&](int row, int col, u64 v) {
+          u64& x = K[static_cast<size_t>(row) * dn + col];
+          x = (x + v) % p;
+        };
+        add(ir, ic, w);
+        add(jr, jc, w);
+        add(ir, jc, (p - w) % p);
+        add(jr, ic, (p - w) % p);
+      }
+  }
+  return K;
+}
+
+// Rank of an N×N matrix over F_p, p < 2^20, by Gaussian elimination in
+// doubles with delayed reduction: |f·b| < p² < 2^40, so 2^12 unreduced updates
+// stay below 2^53 and every operation is exact.
+int RankModPDouble(std::vector<u64> entries, int N, u64 p) {
+  const double dp = static_cast<double>(p);
+  std::vector<double> a(entries.begin(), entries.end());
+  entries.clear();
+  entries.shrink_to_fit();
+  auto red = [dp](double x) {
+    double r = std::fmod(x, dp);
+    return r < 0 ? r + dp : r;
+  };
+  int rank = 0;
+  int since_reduce = 0;
+  for (int col = 0; col < N && rank < N; ++col) {
+    int piv = -1;
+    for (int r = rank; r < N; ++r) {
+      double& x = a[static_cast<size_t>(r) * N + col];
+      x = red(x);
+      if (piv < 0 && x != 0) piv = r;
+    }
+    if (piv < 0) continue;
+    double* prow = &a[static_cast<size_t>(piv) * N];
+    if (piv != rank) {
+      double* rrow = &a[static_cast<size_t>(rank) * N];
+      for (int c = col; c < N; ++c) std::swap(prow[c], rrow[c]);
+      prow = rrow;
+    }
+    for (int c = col; c < N; ++c) prow[c] = red(prow[c]);
+    const u64 inv = InvMod(static_cast<u64>(prow[col]), p);
+    for (int r = rank + 1; r < N; ++r) {
+      double* row = &a[static_cast<size_t>(r) * N];
+      if (row[col] == 0) continue;
+      const double fct = static_cast<double>(MulMod(static_cast<u64>(row[col]), inv, p));
+      for (int c = col; c < N; ++c) row[c] -= fct * prow[c];
+    }
+    ++rank;
+    if (++since_reduce == 2048) {
+      since_reduce = 0;
+      for (int r = rank; r < N; ++r)
+        for (int c = col + 1; c < N; ++c) a[static_cast<size_t>(r) * N + c] = red(a[static_cast<size_t>(r) * N + c]);
+    }
+  }
+  return rank;
+}
+
+// Reduced row echelon form over F_p (p < 2^31); returns the pivot columns.
+std::vector<int> RrefModP(std::vector<u64>& a, int N, u64 p) {
+  std::vector<int> pivots;
+  int rank = 0;
+  for (int col = 0; col < N && rank < N; ++col) {
+    int piv = -1;
+    for (int r = rank; r < N; ++r)
+      if (a[static_cast<size_t>(r) * N + col] != 0) {
+        piv = r;
+        break;
+      }
+    if (piv < 0) continue;
+    if (piv != rank)
+      for (int c = 0; c < N; ++c) std::swap(a[static_cast<size_t>(piv) * N + c], a[static_cast<size_t>(rank) * N + c]);
+    u64* prow = &a[static_cast<size_t>(rank) * N];
+    const u64 inv = InvMod(prow[col], p);
+    for (int c = col; c < N; ++c) prow[c] = prow[c] * inv % p;
+    for (int r = 0; r < N; ++r) {
+      if (r == rank) continue;
+      u64* row = &a[static_cast<size_t>(r) * N];
+      const u64 fct = row[col];
+      if (fct == 0) continue;
+      const u64 neg = p - fct;
+      for (int c = col; c < N; ++c) row[c] = (row[c] + neg * prow[c]) % p;
+    }
+    pivots.push_back(col);
+    ++rank;
+  }
+  return pivots;
+}
+
+// Rational reconstruction of x mod M with |num|, den ≤ sqrt(M/2).
+std::optional<mpq_class> Reconstruct(const mpz_class& x, const mpz_class& M) {
+  mpz_class bound = sqrt(mpz_class(M / 2));
+  mpz_class r0 = M, r1 = x, t0 = 0, t1 = 1;
+  while (r1 > bound) {
+    mpz_class q = r0 / r1;
+    mpz_class r2 = r0 - q * r1, t2 = t0 - q * t1;
+    r0 = r1; r1 = r2; t0 = t1; t1 = t2;
+  }
+  if (t1 == 0 || abs(t1) > bound) return std::nullopt;
+  mpq_class out(r1, t1);
+  out.canonicalize();
+  return out;
+}
+
+// Exact rank of a small dense rational matrix (rows × cols).
+int RationalRank(std::vector<std::vector<mpq_class>> a) {
+  const int rows = static_cast<int>(a.size());
+  if (rows == 0) return 0;
+  const int cols = static_cast<int>(a[0].size());
+  int rank = 0;
+  for (int c = 0; c < cols && rank < rows; ++c) {
+    int piv = -1;
+    for (int r = rank; r < rows; ++r)
+      if (a[r][c] != 0) { piv = r; break; }
+    if (piv < 0) continue;
+    std::swap(a[piv], a[rank]);
+    for (int r = rank + 1; r < rows; ++r) {
+      if (a[r][c] == 0) continue;
+      const mpq_class fct = a[r][c] / a[rank][c];
+      for (int k = c; k < cols; ++k) a[r][k] -= fct * a[rank][k];
+    }
+    ++rank;
+  }
+  return rank;
+}
+
+// Exact checks of a candidate flex: K v = 0 and v ∉ span{1⊗I_d, p*}.
+bool IsExactFlex(const Formation& f, const std::vector<mpq_class>& v) {
+  const int d = f.d, n = f.n();
+  std::vector<mpq_class> p(static_cast<size_t>(d) * n);
+  for (int i = 0; i < d * n; ++i) p[i] = mpq_class(f.target[i]);
+  // K v = Σ_k blocks: for edge k, w = ((eᵀe)I − eeᵀ)(v_j − v_i) contributes −w to i, +w to j.
+  std::vector<mpq_class> Kv(static_cast<size_t>(d) * n, 0);
+  std::vector<mpq_class> e(d), dv(d);
+  for (const Edge& k : f.edges) {
+    mpq_class ee = 0, edv = 0;
+    for (int c = 0; c < d; ++c) {
+      e[c] = p[k.j * d + c] - p[k.i * d + c];
+      dv[c] = v[k.j * d + c] - v[k.i * d + c];
+      ee += e[c] * e[c];
+      edv += e[c] * dv[c];
+    }
+    for (int c = 0; c < d; ++c) {
+      const mpq_class w = ee * dv[c] - e[c] * edv;
+      Kv[k.i * d + c] -= w;
+      Kv[k.j * d + c] += w;
+    }
+  }
+  for (const auto& x : Kv)
+    if (x != 0) return false;
+  // rank [1⊗e_1 .. 1⊗e_d, p*, v] must be d + 2 (as rows: (d+2) × dn).
+  std::vector<std::vector<mpq_class>> rows(d + 2, std::vector<mpq_class>(static_cast<size_t>(d) * n, 0));
+  for (int c = 0; c < d; ++c)
+    for (int i = 0; i < n; ++i) rows[c][i * d + c] = 1;
+  rows[d] = p;
+  std::vector<std::vector<mpq_class>> base(rows.begin(), rows.begin() + d + 1);
+  const int base_rank = RationalRank(base);
+  rows[d + 1] = v;
+  return RationalRank(rows) == base_rank + 1;
+}
+
+int Components(const Formation& f, std::vector<int>* label) {
+  const int n = f.n();
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+  for (const Edge& e : f.edges) parent[find(e.i)] = find(e.j);
+  label->assign(n, 0);
+  int count = 0;
+  std::vector<int> id(n, -1);
+  for (int i = 0; i < n; ++i) {
+    const int r = find(i);
+    if (id[r] < 0) id[r] = count++;
+    (*label)[i] = id[r];
+  }
+  return count;
+}
+
+std::vector<std::string> ToStrings(const std::vector<mpq_class>& v) {
+  std::vector<std::string> out;
+  out.reserve(v.size());
+  for (const auto& x : v) out.push_back(x.get_str());
+  return out;
+}
+
+}  // namespace
+
+int RankModPrime(const Formation& f, std::uint32_t p) {
+  const int dn = f.d * f.n();
+  return RankModPDouble(ScaledLaplacianModP(f, p), dn, p);
+}
+
+RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  RigidityCertificate c;
+  const int d = f.d, n = f.n(), dn = d * n;
+  c.expected_rank = dn - d - 1;
+  c.rank_upper = c.expected_rank;  // d+1 independent null vectors (p* is not one point: no edge is degenerate)
+
+  std::vector<int> label;
+  const int comps = Components(f, &label);
+  if (comps > 1) {
+    // Translate the component of agent 0 along the first axis: an exact flex.
+    std::vector<mpq_class> v(static_cast<size_t>(dn), 0);
+    for (int i = 0; i < n; ++i)
+      if (label[i] == label[0]) v[i * d] = 1;
+    if (IsExactFlex(f, v)) {
+      c.verdict = Verdict::kRefuted;
+      c.method = "exact rational flex";
+      c.reason = "the graph is disconnected (" + std::to_string(comps) +
+                 " components): translating one component is an infinitesimal flex";
+      c.flex = ToStrings(v);
+      c.rank_upper = c.expected_rank - 1;
+      c.seconds = elapsed();
+      return c;
+    }
+  }
+  if (dn > o.max_dim) {
+    c.method = "none";
+    c.reason = "dn = " + std::to_string(dn) + " exceeds the exact-rigidity limit of " + std::to_string(o.max_dim);
+    c.seconds = elapsed();
+    return c;
+  }
+  for (int k = 0; k < o.primes; ++k) {
+    const u64 p = PrimeBelow(20, k);
+    const int r = RankModPrime(f, static_cast<std::uint32_t>(p));
+    if (r > c.rank_lower) {
+      c.rank_lower = r;
+      c.prime = p;
+      c.rank_mod_p = r;
+    }
+    if (r == c.expected_rank) {
+      c.verdict = Verdict::kVerified;
+      c.method = "modular rank";
+      c.reason = "rank of the integer-scaled bearing Laplacian modulo " + std::to_string(p) + " is " +
+                 std::to_string(r) + " = dn - d - 1, a lower bound on the rank over Q";
+      c.seconds = elapsed();
+      return c;
+    }
+    if (elapsed() > o.time_limit_s) break;
+  }
+  // Rank deficient modulo every prime tried: look for an exact rational flex by
+  // reduced row echelon forms modulo two 31-bit primes, CRT and rational reconstruction.
+  if (dn > o.max_flex_dim || elapsed() > o.time_limit_s) {
+    c.method = "modular rank";
+    c.reason = "rank modulo primes is " + std::to_string(c.rank_lower) + " < " + std::to_string(c.expected_rank) +
+               ", but the exact flex search is limited to dn <= " + std::to_string(o.max_flex_dim);
+    c.seconds = elapsed();
+    return c;
+  }
+  const u64 p1 = PrimeBelow(31, 0), p2 = PrimeBelow(31, 1);
+  std::vector<u64> a1 = ScaledLaplacianModP(f, p1), a2 = ScaledLaplacianModP(f, p2);
+  const std::vector<int> piv1 = RrefModP(a1, dn, p1), piv2 = RrefModP(a2, dn, p2);
+  if (piv1 == piv2) {
+    const mpz_class M = mpz_class(static_cast<unsigned long>(p1)) * mpz_class(static_cast<unsigned long>(p2));
+    const mpz_class inv1 = mpz_class(static_cast<unsigned long>(InvMod(p1 % p2, p2)));
+    std::vector<bool> is_pivot(dn, false);
+    for (int col : piv1) is_pivot[col] = true;
+    for (int free = 0; free < dn && elapsed() < o.time_limit_s; ++free) {
+      if (is_pivot[free]) continue;
+      std::vector<mpq_class> v(static_cast<size_t>(dn), 0);
+      v[free] = 1;
+      bool ok = true;
+      for (size_t r = 0; r < piv1.size() && ok; ++r) {
+        const u64 x1 = (p1 - a1[r * dn + free]) % p1, x2 = (p2 - a2[r * dn + free]) % p2;
+        // CRT: x ≡ x1 (p1), x ≡ x2 (p2).
+        mpz_class x = mpz_class(static_cast<unsigned long>(x1)) +
+                      mpz_class(static_cast<unsigned long>(p1)) *
+                          ((mpz_class(static_cast<unsigned long>(x2)) - mpz_class(static_cast<unsigned long>(x1))) * inv1 % mpz_class(static_cast<unsigned long>(p2)));
+        x %= M;
+        if (x < 0) x += M;
+        auto q = Reconstruct(x, M);
+        if (!q) ok = false;
+        else v[piv1[r]] = *q;
+      }
+      if (ok && IsExactFlex(f, v)) {
+        c.verdict = Verdict::kRefuted;
+        c.method = "exact rational flex";
+        c.reason = "an exact rational v with B* v = 0 outside span{1 (x) I_d, p*} exists: rank B* <= " +
+                   std::to_string(c.expected_rank - 1) + " < dn - d - 1";
+        c.flex = ToStrings(v);
+        c.rank_upper = c.expected_rank - 1;
+        c.seconds = elapsed();
+        return c;
+      }
+    }
+  }
+  c.method = "modular rank";
+  c.reason = "rank modulo primes is " + std::to_string(c.rank_lower) + " < " + std::to_string(c.expected_rank) +
+             " and no exact flex was reconstructed";
+  c.seconds = elapsed();
+  return c;
+}
+
+}  // namespace bearing_cert

@@ -1,0 +1,73 @@
+// Interval arithmetic for certificates: Boost.Interval with its default
+// (save_state<rounded_arith_opp<double>>) policy, made usable as an Eigen scalar.
+#pragma once
+
+#include <boost/numeric/interval.hpp>
+#include <boost/numeric/interval/compare/explicit.hpp>
+#include <Eigen/Core>
+
+#include "lib/types.h"
+
+namespace bearing_cert {
+
+/// Outward-rounded interval. Only the default rounding policy is sound, and
+/// only with -frounding-math (libraries.md); interval_selftest.h checks it.
+using Interval = boost::numeric::interval<double>;
+
+}  // namespace bearing_cert
+
+namespace Eigen {
+template <>
+struct NumTraits<bearing_cert::Interval> : GenericNumTraits<bearing_cert::Interval> {
+  using Real = bearing_cert::Interval;
+  using NonInteger = bearing_cert::Interval;
+  using Nested = bearing_cert::Interval;
+  using Literal = double;
+  enum {
+    IsComplex = 0,
+    IsInteger = 0,
+    IsSigned = 1,
+    RequireInitialization = 1,
+    ReadCost = 2,
+    AddCost = 8,
+    MulCost = 16
+  };
+  static inline Real epsilon() { return Real(std::numeric_limits<double>::epsilon()); }
+  static inline Real dummy_precision() { return Real(1e-12); }
+  static inline int digits10() { return 15; }
+};
+}  // namespace Eigen
+
+namespace bearing_cert {
+
+using IVec = Vec<Interval>;
+using IMat = Mat<Interval>;
+
+inline double Lo(const Interval& x) { return x.lower(); }
+inline double Hi(const Interval& x) { return x.upper(); }
+/// Certainly x < y for every point of both intervals.
+inline bool CertLess(const Interval& x, const Interval& y) { return x.upper() < y.lower(); }
+/// Certainly x ≤ y.
+inline bool CertLessEq(const Interval& x, const Interval& y) { return x.upper() <= y.lower(); }
+/// Possibly x < y.
+inline bool PossLess(const Interval& x, const Interval& y) { return x.lower() < y.upper(); }
+
+/// Encloses a vector of exact doubles.
+inline IVec ToInterval(const VecX& x) {
+  IVec out(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) out[i] = Interval(x[i]);
+  return out;
+}
+
+/// Midpoints (rounded to nearest) of an interval vector.
+inline VecX Mid(const IVec& x) {
+  VecX out(x.size());
+  for (Eigen::Index i = 0; i < x.size(); ++i) out[i] = boost::numeric::median(x[i]);
+  return out;
+}
+
+/// Relative width (hi − lo)/|mid|, +inf for an interval containing 0 and wider than 0.
+double RelativeWidth(const Interval& x);
+
+}  // namespace bearing_cert
+
