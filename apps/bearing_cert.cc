@@ -18,17 +18,11 @@
 #define BEARING_CERT_VERSION "0.0.0"
 #endif
 
+#include "apps/commands.h"
+
 namespace bc = bearing_cert;
 
-namespace {
-
-struct Common {
-  std::string file;
-  bool json = false;
-  std::string path = "auto";
-  bc::Overrides overrides;
-  bool normalize = false;
-};
+namespace bearing_cert::apps {
 
 void AddFile(CLI::App* cmd, Common& c) {
   cmd->add_option("FILE", c.file, "Formation file (JSON; see README for the format)")->required();
@@ -70,6 +64,12 @@ void Print(const Common& c, const nlohmann::json& j, const std::string& text) {
   std::cout.flush();
 }
 
+}  // namespace bearing_cert::apps
+
+namespace {
+
+using namespace bearing_cert::apps;
+
 int RunCheck(const Common& c) {
   const bc::Formation f = Load(c);
   const bc::SpectrumResult s = bc::ComputeSpectrum(f, SpectrumOpts(c));
@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   Common check_c, design_c, certify_c;
+  std::vector<bc::apps::Command> analysis = bc::apps::RegisterAnalysisCommands(app);
   CLI::App* check = app.add_subcommand("check", "Bearing rigidity (exact), rank and the spectral quantities");
   AddFile(check, check_c);
   CLI::App* design = app.add_subcommand(
@@ -143,6 +144,8 @@ int main(int argc, char** argv) {
     if (check->parsed()) return RunCheck(check_c);
     if (design->parsed()) return RunDesignOrCertify(design_c, false);
     if (certify->parsed()) return RunDesignOrCertify(certify_c, true);
+    for (auto& cmd : analysis)
+      if (cmd.app->parsed()) return cmd.run();
   } catch (const bc::InputError& e) {
     std::cerr << "bearing-cert: error: " << e.what() << "\n";
     return 2;

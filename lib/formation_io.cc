@@ -50,6 +50,17 @@ class Parser {
     return x;
   }
 
+  // Coordinates are bounded so that squared distances and their products stay
+  // finite doubles: |x| <= 1e150.
+  double Coordinate(const std::string& key, const json& v) const {
+    const double x = Number(key, v);
+    if (std::abs(x) > kMaxCoordinate)
+      Fail(key, v, "|coordinate| must be at most 1e150 so that squared distances stay finite");
+    return x;
+  }
+  static constexpr double kMaxCoordinate = 1e150;
+  static constexpr double kMinEdgeLength = 1e-140;
+
   long long Integer(const std::string& key, const json& v) const {
     if (!v.is_number_integer()) Fail(key, v, "must be an integer");
     if (v.is_number_unsigned()) {
@@ -77,7 +88,7 @@ class Parser {
         Fail(ki, row, "has " + std::to_string(row.size()) + " numbers: must have dimension = " +
                           std::to_string(d));
       for (int k = 0; k < d; ++k)
-        p[static_cast<Eigen::Index>(i) * d + k] = Number(ki + "[" + std::to_string(k) + "]", row[k]);
+        p[static_cast<Eigen::Index>(i) * d + k] = Coordinate(ki + "[" + std::to_string(k) + "]", row[k]);
     }
     return p;
   }
@@ -141,6 +152,10 @@ class Parser {
       if (f.target.segment(edge.i * f.d, f.d) == f.target.segment(edge.j * f.d, f.d))
         Fail(key, e, "joins agents " + std::to_string(edge.i) + " and " + std::to_string(edge.j) +
                          " that coincide in target: the bearing is undefined");
+      const double len = (f.target.segment(edge.j * f.d, f.d) - f.target.segment(edge.i * f.d, f.d)).norm();
+      if (!(len >= kMinEdgeLength))
+        Fail(key, e, "joins agents " + std::to_string(edge.i) + " and " + std::to_string(edge.j) + " only " +
+                         internal::Num(len) + " apart in target: edge lengths must be at least 1e-140");
       f.edges.push_back(edge);
     }
 
@@ -164,9 +179,11 @@ class Parser {
       f.initial = Rows("initial", root["initial"], f.d, n);
       for (size_t k = 0; k < f.edges.size(); ++k) {
         const Edge& e = f.edges[k];
-        if (f.initial->segment(e.i * f.d, f.d) == f.initial->segment(e.j * f.d, f.d))
+        const double len = (f.initial->segment(e.j * f.d, f.d) - f.initial->segment(e.i * f.d, f.d)).norm();
+        if (!(len >= kMinEdgeLength))
           Fail("initial", "agents " + std::to_string(e.i) + " and " + std::to_string(e.j) + " of edges[" +
-                              std::to_string(k) + "] coincide: the bearing is undefined");
+                              std::to_string(k) + "] " + (len == 0 ? std::string("coincide") : "are only " + internal::Num(len) + " apart") +
+                              ": the bearing is undefined (edge lengths must be at least 1e-140)");
       }
       if (f.leader_follower()) {
         for (int l : f.leaders)
@@ -246,6 +263,8 @@ Formation ParseFormation(const std::string& text, const std::string& source,
     std::string what = e.what();
     auto pos = what.find("parse error");
     if (pos != std::string::npos) what = what.substr(pos);
+    for (char& ch : what)  // never echo raw bytes of a hostile file
+      if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) >= 0x7f) ch = '?';
     throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col) +
                      ": malformed JSON: " + what);
   } catch (const json::exception& e) {

@@ -1,0 +1,45 @@
+find_package(Catch2 2 REQUIRED)
+find_package(rapidcheck REQUIRED)
+
+# Catch's main lives in its own translation unit (compiled once).
+add_library(bc_catch_main STATIC main.cc)
+target_link_libraries(bc_catch_main PUBLIC Catch2::Catch2)
+
+# Unit tests: tests/<folder>/*_test.cc mirror the sources.
+file(GLOB BC_UNIT_TESTS CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/lib/*_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/verify/*_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/reports/*_test.cc)
+if(BC_UNIT_TESTS)
+add_executable(bc_unit_tests ${BC_UNIT_TESTS})
+target_link_libraries(bc_unit_tests PRIVATE bc_catch_main bc_reports ${GMPXX_LIBRARY} ${GMP_LIBRARY} bearing_cert_warnings)
+if(TARGET bc_analysis)
+  target_link_libraries(bc_unit_tests PRIVATE bc_analysis)
+endif()
+target_compile_definitions(bc_unit_tests PRIVATE BC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_test(NAME unit_tests COMMAND bc_unit_tests)
+endif()
+
+# Property tests (RapidCheck): heavy templates, few translation units.
+file(GLOB BC_PROPERTY_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/properties/*_test.cc)
+if(BC_PROPERTY_TESTS)
+  add_executable(bc_property_tests ${BC_PROPERTY_TESTS})
+  target_link_libraries(bc_property_tests PRIVATE bc_catch_main rapidcheck rapidcheck_catch bc_reports
+    ${GMPXX_LIBRARY} ${GMP_LIBRARY} bearing_cert_warnings)
+  if(TARGET bc_analysis)
+    target_link_libraries(bc_property_tests PRIVATE bc_analysis)
+  endif()
+  target_compile_definitions(bc_property_tests PRIVATE BC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_test(NAME property_tests COMMAND bc_property_tests)
+endif()
+
+# CLI tests: the bundled examples and the bad-input catalogue.
+add_executable(bc_cli_tests cli/cli_test.cc)
+target_link_libraries(bc_cli_tests PRIVATE bc_catch_main nlohmann_json::nlohmann_json bearing_cert_warnings)
+target_compile_definitions(bc_cli_tests PRIVATE BC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BEARING_CERT_BIN="$<TARGET_FILE:bearing-cert>")
+add_dependencies(bc_cli_tests bearing-cert)
+add_test(NAME cli_tests COMMAND bc_cli_tests)
+add_test(NAME bad_input_catalogue COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_catalogue.sh
+  $<TARGET_FILE:bearing-cert> ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs)

@@ -1,0 +1,84 @@
+#!/usr/bin/env bash
+# Runs the bad-input catalogue: every case must exit with status 2, print
+# nothing on stdout, exactly one line on stderr containing the expected text,
+# and finish within a bounded time and memory.
+# Usage: run_catalogue.sh BEARING_CERT_BINARY CATALOGUE_DIR
+set -uo pipefail
+BIN="$1"
+DIR="$(cd "$2" && pwd)"
+EX="$(cd "$DIR/../../examples" && pwd)"
+TIME_LIMIT=${BC_CATALOGUE_TIMEOUT:-60}
+MEM_LIMIT_KB=${BC_CATALOGUE_MEM_KB:-4000000}
+HELP="$("$BIN" --help)"
+FILE_COMMANDS=()
+for c in check design certify simulate compare campaign report; do
+  grep -qE "^  $c( |$)" <<<"$HELP" && FILE_COMMANDS+=("$c")
+done
+DESIGN_COMMANDS=()
+for c in design certify simulate compare campaign report; do
+  grep -qE "^  $c( |$)" <<<"$HELP" && DESIGN_COMMANDS+=("$c")
+done
+fail=0
+count=0
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+
+run_case() {  # subcommand, expected, args...
+  local sub="$1" expected="$2"
+  shift 2
+  count=$((count + 1))
+  local out="$tmp/out" err="$tmp/err" rc
+  # The report writer needs --out; point it into the scratch directory.
+  local extra=()
+  if [[ "$sub" == report ]]; then extra=(--out "$tmp/report"); fi
+  ( ulimit -v "$MEM_LIMIT_KB"; timeout "$TIME_LIMIT" "$BIN" "$sub" "$@" "${extra[@]}" ) >"$out" 2>"$err"
+  rc=$?
+  local lines
+  lines=$(wc -l <"$err")
+  if [[ $rc -ne 2 ]]; then
+    echo "FAIL [$sub $*]: exit status $rc, expected 2"; cat "$err"; fail=$((fail + 1)); return
+  fi
+  if [[ -s "$out" ]]; then
+    echo "FAIL [$sub $*]: stdout is not empty"; fail=$((fail + 1)); return
+  fi
+  if [[ $lines -ne 1 ]]; then
+    echo "FAIL [$sub $*]: $lines lines on stderr, expected 1"; cat "$err"; fail=$((fail + 1)); return
+  fi
+  if ! grep -qF -- "$expected" "$err"; then
+    echo "FAIL [$sub $*]: stderr lacks '$expected':"; cat "$err"; fail=$((fail + 1)); return
+  fi
+  if [[ -e "$tmp/report" ]]; then
+    echo "FAIL [$sub $*]: a report was written for bad input"; fail=$((fail + 1)); rm -rf "$tmp/report"; return
+  fi
+}
+
+while IFS=$'\t' read -r file scope expected; do
+  [[ -z "$file" || "$file" == \#* ]] && continue
+  for sub in "${FILE_COMMANDS[@]}"; do run_case "$sub" "$expected" "$DIR/$file"; done
+done <"$DIR/catalogue.tsv"
+
+while IFS=$'\t' read -r scope args expected; do
+  [[ -z "$scope" || "$scope" == \#* ]] && continue
+  args="${args//@EX@/$EX}"
+  args="${args//@BAD@/$DIR}"
+  read -r -a argv <<<"$args"
+  if [[ "$scope" == ALL ]]; then subs=("${FILE_COMMANDS[@]}"); else subs=("${DESIGN_COMMANDS[@]}"); fi
+  for sub in "${subs[@]}"; do run_case "$sub" "$expected" "${argv[@]}"; done
+done <"$DIR/args.tsv"
+
+# An unreadable file (skipped as root, who can read anything).
+if [[ $(id -u) -ne 0 ]]; then
+  cp "$EX/cube.json" "$tmp/unreadable.json"; chmod 000 "$tmp/unreadable.json"
+  for sub in "${FILE_COMMANDS[@]}"; do run_case "$sub" "cannot open the formation file" "$tmp/unreadable.json"; done
+fi
+
+# Absurd size: more agents than supported (generated, not committed).
+{
+  printf '{"dimension": 2, "target": ['
+  awk 'BEGIN { for (i = 0; i < 200001; ++i) printf("%s[%d, 0]", i ? "," : "", i) }'
+  printf '], "edges": [[0, 1]]}'
+} >"$tmp/too_many_agents.json"
+for sub in "${FILE_COMMANDS[@]}"; do run_case "$sub" "at most 200000 agents are supported" "$tmp/too_many_agents.json"; done
+
+echo "bad-input catalogue: $count cases over subcommands: ${FILE_COMMANDS[*]}; $fail failed"
+[[ $fail -eq 0 ]]
