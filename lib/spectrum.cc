@@ -249,4 +249,24 @@ SpectrumResult ComputeSpectrum(const Formation& f, const SpectrumOptions& o) {
   return res;
 }
 
+EigenEstimate ComputeLambdaD2(const Formation& f, const SpectrumOptions& o) {
+  const int d = f.d;
+  const int dn = d * f.n();
+  const bool dense = o.path == SpectrumOptions::Path::kDense ||
+                     (o.path == SpectrumOptions::Path::kAuto && dn <= o.dense_max_dim);
+  if (dense) {
+    const MatX B = BearingLaplacianDense<double>(d, f.target, f.edges);
+    const DenseEig eb = DenseEigen(B);
+    return Checked(B, eb.values(d + 1), eb.vectors.col(d + 1), eb.values(dn - 1), o.residual_tol);
+  }
+  const SpMat B = BearingLaplacianSparse<double>(d, f.target, f.edges);
+  // ‖B‖ ≤ 2·max degree (each projector has norm 1): enough to place the shift.
+  double maxdeg = 0;
+  std::vector<double> deg(static_cast<size_t>(f.n()), 0);
+  for (const Edge& e : f.edges) maxdeg = std::max({maxdeg, ++deg[e.i], ++deg[e.j]});
+  std::string why;
+  EigenEstimate e = SmallestDeflatedSparse(B, TrivialNullSpace(d, f.target), 2 * maxdeg, o, &why);
+  return e;
+}
+
 }  // namespace bearing_cert

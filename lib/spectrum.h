@@ -57,6 +57,9 @@ struct SpectrumResult {
 /// Orthonormal basis (dn × (d+1)) of span{1⊗I_d, p}: the trivial null space of B.
 MatX TrivialNullSpace(int d, const VecX& p);
 
+/// λ_{d+2}(B*) alone (the path chosen as in ComputeSpectrum), with its residual check.
+EigenEstimate ComputeLambdaD2(const Formation& f, const SpectrumOptions& options = {});
+
 /// Computes every spectral quantity of the target p*.
 SpectrumResult ComputeSpectrum(const Formation& f, const SpectrumOptions& options = {});
 

@@ -1,0 +1,12 @@
+# Benchmarks: programs that print tables (medians over repeats). Timing targets
+# live here, never in tests. Each bench_*.cc is its own program.
+file(GLOB BC_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cc)
+foreach(src ${BC_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE bc_reports ${GMPXX_LIBRARY} ${GMP_LIBRARY} bearing_cert_warnings)
+  if(TARGET bc_analysis)
+    target_link_libraries(${name} PRIVATE bc_analysis)
+  endif()
+  target_compile_definitions(${name} PRIVATE BC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endforeach()

@@ -1,0 +1,70 @@
+// Random 3D formations with about k nearest neighbours per agent, for benchmarks.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "lib/formation.h"
+
+namespace bearing_cert::bench {
+
+/// n agents uniform in a cube of side n^{1/3}, each joined to its k nearest
+/// neighbours (grid-bucketed search), plus a spanning chain so it is connected.
+inline Formation RandomFormation3D(int n, int k, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  const double side = std::cbrt(static_cast<double>(n));
+  std::uniform_real_distribution<double> u(0, side);
+  Formation f;
+  f.d = 3;
+  f.target.resize(3 * n);
+  for (int i = 0; i < 3 * n; ++i) f.target[i] = u(rng);
+  const int g = std::max(1, static_cast<int>(side / 1.5));
+  const double cell = side / g;
+  std::vector<std::vector<int>> buckets(static_cast<size_t>(g) * g * g);
+  auto idx = [&](double x) { return std::min(g - 1, static_cast<int>(x / cell)); };
+  for (int i = 0; i < n; ++i)
+    buckets[(idx(f.target[3 * i]) * g + idx(f.target[3 * i + 1])) * g + idx(f.target[3 * i + 2])].push_back(i);
+  std::set<std::pair<int, int>> edges;
+  for (int i = 0; i < n; ++i) {
+    std::vector<std::pair<double, int>> cand;
+    const int cx = idx(f.target[3 * i]), cy = idx(f.target[3 * i + 1]), cz = idx(f.target[3 * i + 2]);
+    for (int r = 1; cand.size() < static_cast<size_t>(k) + 1 && r <= g; ++r) {
+      cand.clear();
+      for (int x = std::max(0, cx - r); x <= std::min(g - 1, cx + r); ++x)
+        for (int y = std::max(0, cy - r); y <= std::min(g - 1, cy + r); ++y)
+          for (int z = std::max(0, cz - r); z <= std::min(g - 1, cz + r); ++z)
+            for (int j : buckets[(x * g + y) * g + z])
+              if (j != i) cand.emplace_back((f.target.segment(3 * j, 3) - f.target.segment(3 * i, 3)).squaredNorm(), j);
+    }
+    std::sort(cand.begin(), cand.end());
+    for (int t = 0; t < k && t < static_cast<int>(cand.size()); ++t)
+      edges.insert({std::min(i, cand[t].second), std::max(i, cand[t].second)});
+  }
+  for (int i = 0; i + 1 < n; ++i) {
+    // Keep the graph connected without long edges: chain along a sort order.
+    (void)i;
+  }
+  std::vector<int> order(n);
+  for (int i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return f.target[3 * a] < f.target[3 * b]; });
+  // Connectivity check via union-find; join components through their x-order neighbours.
+  std::vector<int> parent(n);
+  for (int i = 0; i < n; ++i) parent[i] = i;
+  std::function<int(int)> find = [&](int x) { return parent[x] == x ? x : parent[x] = find(parent[x]); };
+  for (auto& e : edges) parent[find(e.first)] = find(e.second);
+  for (int t = 0; t + 1 < n; ++t) {
+    const int a = order[t], b = order[t + 1];
+    if (find(a) != find(b)) {
+      edges.insert({std::min(a, b), std::max(a, b)});
+      parent[find(a)] = find(b);
+    }
+  }
+  for (auto& e : edges) f.edges.push_back({e.first, e.second});
+  return f;
+}
+
+}  // namespace bearing_cert::bench

@@ -1,0 +1,359 @@
+// Tests of lib/formation_io.h: every rule of the formation file format (issue 2,
+// item 3) gives an InputError whose message names the source, the key and the rule.
+#include "lib/formation_io.h"
+
+#include <cmath>
+#include <string>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include "lib/errors.h"
+
+using bearing_cert::Formation;
+using bearing_cert::FormationToJson;
+using bearing_cert::InputError;
+using bearing_cert::ParseFormation;
+using Catch::Matchers::Contains;
+using nlohmann::json;
+
+namespace {
+
+// A valid leader-follower triangle-plus-one in R², every optional key present.
+json Base() {
+  return json::parse(R"({
+    "name": "base",
+    "dimension": 2,
+    "target": [[0, 0], [2, 0], [0, 2], [2, 2]],
+    "edges": [[0, 1], [0, 2], [1, 3], [2, 3], [0, 3]],
+    "leaders": [0, 1],
+    "initial": [[0, 0], [2, 0], [0.25, 2], [2, 1.75]],
+    "gains": {"a": 0.5, "b": 2, "h": 3, "T": 4, "T_bar": 5},
+    "gamma": 0.25
+  })");
+}
+
+Formation Parse(const json& j) { return ParseFormation(j.dump(), "in.json"); }
+
+// The message of the InputError thrown for j (fails the test if none).
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseFormation(text, "in.json");
+  } catch (const InputError& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    FAIL("wrong exception type: " << e.what());
+  }
+  FAIL("no InputError for: " << text);
+  return "";
+}
+std::string ErrorOf(const json& j) { return ErrorOf(j.dump()); }
+
+}  // namespace
+
+TEST_CASE("a valid file parses into the formation it describes", "[lib][formation_io]") {
+  const Formation f = Parse(Base());
+  CHECK(f.name == "base");
+  CHECK(f.d == 2);
+  CHECK(f.n() == 4);
+  CHECK(f.m() == 5);
+  REQUIRE(f.target.size() == 8);
+  CHECK(f.target[2] == 2.0);  // agent 1 = (2, 0)
+  CHECK(f.target[5] == 2.0);  // agent 2 = (0, 2)
+  CHECK(f.edges[4].i == 0);
+  CHECK(f.edges[4].j == 3);
+  CHECK(f.leaders == std::vector<int>{0, 1});
+  REQUIRE(f.initial);
+  CHECK((*f.initial)[4] == 0.25);
+  CHECK(*f.gains.a == 0.5);
+  CHECK(*f.gains.T_bar == 5.0);
+  CHECK(*f.gamma == 0.25);
+}
+
+TEST_CASE("optional keys may be absent; leaders are sorted", "[lib][formation_io]") {
+  json j = Base();
+  j.erase("name");
+  j.erase("initial");
+  j.erase("gains");
+  j.erase("gamma");
+  j["leaders"] = {1, 0};
+  const Formation f = Parse(j);
+  CHECK(f.name.empty());
+  CHECK(!f.initial);
+  CHECK(!f.gains.a);
+  CHECK(!f.gamma);
+  CHECK(f.leaders == std::vector<int>{0, 1});
+  j.erase("leaders");
+  CHECK_FALSE(Parse(j).leader_follower());
+}
+
+TEST_CASE("a disconnected graph is not an input error", "[lib][formation_io]") {
+  json j = Base();
+  j.erase("leaders");
+  j.erase("initial");
+  j["edges"] = {{0, 1}, {2, 3}};
+  CHECK(Parse(j).m() == 2);
+}
+
+TEST_CASE("FormationToJson round-trips through ParseFormation", "[lib][formation_io]") {
+  json j = Base();
+  // 0.1 is not exactly representable: the round trip must keep the exact double.
+  j["target"][3] = {0.1, 2.3};
+  j["initial"][3] = {0.1, 2.3};
+  const Formation f = Parse(j);
+  const Formation g = ParseFormation(FormationToJson(f), "round-trip");
+  CHECK(g.target == f.target);
+  CHECK(*g.initial == *f.initial);
+  CHECK(g.leaders == f.leaders);
+  REQUIRE(g.m() == f.m());
+  for (int k = 0; k < f.m(); ++k) {
+    CHECK(g.edges[k].i == f.edges[k].i);
+    CHECK(g.edges[k].j == f.edges[k].j);
+  }
+  CHECK(*g.gains.b == *f.gains.b);
+  CHECK(*g.gains.T_bar == *f.gains.T_bar);
+  CHECK(*g.gamma == *f.gamma);
+}
+
+TEST_CASE("malformed JSON names the position", "[lib][formation_io][bad_input]") {
+  SECTION("truncated object") {
+    const std::string m = ErrorOf("{\n  \"dimension\": 2,\n  \"target\": [[0, 0]");
+    CHECK_THAT(m, Contains("in.json:") && Contains("malformed JSON"));
+  }
+  SECTION("trailing garbage, line and column") {
+    const std::string m = ErrorOf("{\"dimension\": 2}\nxyz");
+    CHECK_THAT(m, Contains("in.json:2:") && Contains("malformed JSON"));
+  }
+  SECTION("NaN is not JSON") { CHECK_THAT(ErrorOf("{\"dimension\": NaN}"), Contains("malformed JSON")); }
+  SECTION("empty file") { CHECK_THAT(ErrorOf("  \n"), Contains("empty")); }
+  SECTION("deep nesting is refused before parsing") {
+    CHECK_THAT(ErrorOf(std::string(100, '[') + std::string(100, ']')), Contains("nested deeper"));
+  }
+  SECTION("top level must be an object") { CHECK_THAT(ErrorOf("[1, 2]"), Contains("(top level)") && Contains("object")); }
+}
+
+TEST_CASE("wrong types name the key", "[lib][formation_io][bad_input]") {
+  json j = Base();
+  SECTION("dimension") {
+    j["dimension"] = "2";
+    CHECK_THAT(ErrorOf(j), Contains("dimension") && Contains("integer"));
+  }
+  SECTION("dimension not an integer") {
+    j["dimension"] = 2.5;
+    CHECK_THAT(ErrorOf(j), Contains("dimension") && Contains("2.5") && Contains("integer"));
+  }
+  SECTION("name") {
+    j["name"] = 7;
+    CHECK_THAT(ErrorOf(j), Contains("name") && Contains("string"));
+  }
+  SECTION("target") {
+    j["target"] = "square";
+    CHECK_THAT(ErrorOf(j), Contains("target") && Contains("array"));
+  }
+  SECTION("target coordinate") {
+    j["target"][2][1] = "2";
+    CHECK_THAT(ErrorOf(j), Contains("target[2][1]") && Contains("number"));
+  }
+  SECTION("target row") {
+    j["target"][1] = 3;
+    CHECK_THAT(ErrorOf(j), Contains("target[1]") && Contains("array"));
+  }
+  SECTION("edges") {
+    j["edges"] = json::object();
+    CHECK_THAT(ErrorOf(j), Contains("edges") && Contains("array"));
+  }
+  SECTION("edge not a pair") {
+    j["edges"][1] = {0, 1, 2};
+    CHECK_THAT(ErrorOf(j), Contains("edges[1]") && Contains("pair"));
+  }
+  SECTION("edge index not an integer") {
+    j["edges"][2] = {1, 2.5};
+    CHECK_THAT(ErrorOf(j), Contains("edges[2][1]") && Contains("integer"));
+  }
+  SECTION("leaders") {
+    j["leaders"] = 0;
+    CHECK_THAT(ErrorOf(j), Contains("leaders") && Contains("array"));
+  }
+  SECTION("gains") {
+    j["gains"] = {1, 2};
+    CHECK_THAT(ErrorOf(j), Contains("gains") && Contains("object"));
+  }
+  SECTION("gain value") {
+    j["gains"]["b"] = "big";
+    CHECK_THAT(ErrorOf(j), Contains("gains.b") && Contains("number"));
+  }
+  SECTION("gamma") {
+    j["gamma"] = {0.1};
+    CHECK_THAT(ErrorOf(j), Contains("gamma") && Contains("number"));
+  }
+  SECTION("unknown key") {
+    j["targets"] = 1;
+    CHECK_THAT(ErrorOf(j), Contains("targets") && Contains("unknown key"));
+  }
+  SECTION("unknown gain") {
+    j["gains"]["c"] = 1;
+    CHECK_THAT(ErrorOf(j), Contains("gains.c") && Contains("unknown key"));
+  }
+}
+
+TEST_CASE("missing required keys are named", "[lib][formation_io][bad_input]") {
+  for (const char* key : {"dimension", "target", "edges"}) {
+    json j = Base();
+    j.erase(key);
+    CHECK_THAT(ErrorOf(j), Contains(std::string(key) + ": is missing"));
+  }
+}
+
+TEST_CASE("rows must match the dimension and the number of agents", "[lib][formation_io][bad_input]") {
+  json j = Base();
+  SECTION("target row too short") {
+    j["target"][3] = {2};
+    CHECK_THAT(ErrorOf(j), Contains("target[3]") && Contains("1 numbers") && Contains("dimension = 2"));
+  }
+  SECTION("target row too long") {
+    j["target"][0] = {0, 0, 0};
+    CHECK_THAT(ErrorOf(j), Contains("target[0]") && Contains("3 numbers"));
+  }
+  SECTION("initial row wrong length") {
+    j["initial"][2] = {0.25, 2, 1};
+    CHECK_THAT(ErrorOf(j), Contains("initial[2]") && Contains("dimension = 2"));
+  }
+  SECTION("initial has the wrong number of rows") {
+    j["initial"].erase(3);
+    CHECK_THAT(ErrorOf(j), Contains("initial") && Contains("3 rows") && Contains("(4)"));
+  }
+}
+
+TEST_CASE("numbers must be finite", "[lib][formation_io][bad_input]") {
+  // JSON has no NaN/Infinity literals; an overflowing literal is the way to
+  // write an infinite number. It must be refused, never become inf.
+  json j = Base();
+  std::string text = j.dump();
+  const std::string from = "[2,2]]";  // last target row
+  REQUIRE(text.find(from) != std::string::npos);
+  text.replace(text.find(from), from.size(), "[2,1e400]]");
+  const std::string m = ErrorOf(text);
+  CHECK_THAT(m, Contains("in.json"));
+  CHECK_THAT(m, Contains("1e400"));
+  SECTION("an infinite gain") {
+    std::string t2 = j.dump();
+    const std::string g = "\"b\":2";
+    REQUIRE(t2.find(g) != std::string::npos);
+    t2.replace(t2.find(g), g.size(), "\"b\":-1e999");
+    CHECK_THAT(ErrorOf(t2), Contains("1e999"));
+  }
+}
+
+TEST_CASE("indices must be in range", "[lib][formation_io][bad_input]") {
+  json j = Base();
+  SECTION("edge index too large") {
+    j["edges"][3] = {2, 4};
+    CHECK_THAT(ErrorOf(j), Contains("edges[3]") && Contains("agent index 4 is out of range") && Contains("0 <= i < 4"));
+  }
+  SECTION("negative edge index") {
+    j["edges"][0] = {-1, 1};
+    CHECK_THAT(ErrorOf(j), Contains("edges[0]") && Contains("-1 is out of range"));
+  }
+  SECTION("leader index") {
+    j["leaders"] = {0, 9};
+    CHECK_THAT(ErrorOf(j), Contains("leaders[1]") && Contains("out of range"));
+  }
+}
+
+TEST_CASE("self and duplicate edges are refused", "[lib][formation_io][bad_input]") {
+  json j = Base();
+  SECTION("self edge") {
+    j["edges"][1] = {2, 2};
+    CHECK_THAT(ErrorOf(j), Contains("edges[1]") && Contains("self edge"));
+  }
+  SECTION("duplicate in the same orientation") {
+    j["edges"].push_back({0, 1});
+    CHECK_THAT(ErrorOf(j), Contains("edges[5]") && Contains("duplicates"));
+  }
+  SECTION("duplicate in the opposite orientation") {
+    j["edges"].push_back({3, 1});
+    CHECK_THAT(ErrorOf(j), Contains("edges[5]") && Contains("[3,1]") && Contains("duplicates"));
+  }
+}
+
+TEST_CASE("an edge whose agents coincide has no bearing", "[lib][formation_io][bad_input]") {
+  json j = Base();
+  SECTION("in the target") {
+    j["target"][3] = {2, 0};  // agent 3 on top of agent 1, edge [1, 3]
+    CHECK_THAT(ErrorOf(j), Contains("edges[2]") && Contains("coincide") && Contains("agents 1 and 3"));
+  }
+  SECTION("coincident agents without an edge are allowed in the target file") {
+    j["target"][3] = {0, 2};  // on top of agent 2; edge [2, 3] exists: refused
+    CHECK_THAT(ErrorOf(j), Contains("edges[3]") && Contains("coincide"));
+  }
+  SECTION("in the initial condition") {
+    j["initial"][3] = {0.25, 2};  // on top of agent 2, edge [2, 3]
+    CHECK_THAT(ErrorOf(j), Contains("initial") && Contains("coincide") && Contains("edges[3]"));
+  }
+}
+
+TEST_CASE("agents, leaders and dimension have lower bounds", "[lib][formation_io][bad_input]") {
+  json j = Base();
+  SECTION("one agent") {
+    j = json::parse(R"({"dimension": 2, "target": [[0, 0]], "edges": []})");
+    CHECK_THAT(ErrorOf(j), Contains("target") && Contains("at least 2 agents"));
+  }
+  SECTION("zero agents") {
+    j = json::parse(R"({"dimension": 3, "target": [], "edges": []})");
+    CHECK_THAT(ErrorOf(j), Contains("at least 2 agents"));
+  }
+  SECTION("dimension 1") {
+    j["dimension"] = 1;
+    CHECK_THAT(ErrorOf(j), Contains("dimension") && Contains(">= 2"));
+  }
+  SECTION("one leader") {
+    j["leaders"] = {0};
+    CHECK_THAT(ErrorOf(j), Contains("leaders") && Contains("at least 2"));
+  }
+  SECTION("a leader listed twice counts once") {
+    j["leaders"] = {0, 0};
+    CHECK_THAT(ErrorOf(j), Contains("leaders[1]") && Contains("twice"));
+  }
+  SECTION("no follower left") {
+    j["leaders"] = {0, 1, 2, 3};
+    CHECK_THAT(ErrorOf(j), Contains("leaders") && Contains("follower"));
+  }
+  SECTION("a leader must start at its target") {
+    j["initial"][1] = {2, 0.5};
+    CHECK_THAT(ErrorOf(j), Contains("initial[1]") && Contains("leader 1"));
+  }
+}
+
+TEST_CASE("gains and gamma must be positive; T_bar must exceed T", "[lib][formation_io][bad_input]") {
+  for (const char* key : {"a", "b", "h", "T", "T_bar"}) {
+    for (double bad : {0.0, -1.0}) {
+      json j = Base();
+      j["gains"][key] = bad;
+      INFO(key << " = " << bad);
+      CHECK_THAT(ErrorOf(j), Contains(std::string("gains.") + key) && Contains("> 0"));
+    }
+  }
+  json j = Base();
+  SECTION("gamma zero") {
+    j["gamma"] = 0;
+    CHECK_THAT(ErrorOf(j), Contains("gamma") && Contains("> 0"));
+  }
+  SECTION("T_bar equal to T") {
+    j["gains"]["T_bar"] = 4;
+    CHECK_THAT(ErrorOf(j), Contains("gains.T_bar") && Contains("greater than gains.T"));
+  }
+  SECTION("T_bar below T") {
+    j["gains"]["T_bar"] = 3.5;
+    CHECK_THAT(ErrorOf(j), Contains("gains.T_bar") && Contains("3.5") && Contains("greater than gains.T"));
+  }
+  SECTION("T_bar without T") {
+    j["gains"].erase("T");
+    CHECK_THAT(ErrorOf(j), Contains("gains.T_bar") && Contains("gains.T"));
+  }
+}
+
+TEST_CASE("LoadFormation reports unreadable paths", "[lib][formation_io][bad_input]") {
+  CHECK_THROWS_AS(bearing_cert::LoadFormation("/nonexistent/file.json"), InputError);
+  CHECK_THROWS_WITH(bearing_cert::LoadFormation("/"), Contains("directory"));
+  CHECK_NOTHROW(bearing_cert::LoadFormation(std::string(BC_SOURCE_DIR) + "/examples/cube.json"));
+}
