@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include "lib/internal/format.h"
@@ -21,7 +23,28 @@ std::string Fmt(double x) {
   return buf;
 }
 
-std::string Range(const Interval& x) { return "[" + Fmt(x.lower()) + ", " + Fmt(x.upper()) + "]"; }
+// 10 significant digits, rounded outward so a printed enclosure still encloses.
+std::string FmtDirected(double x, bool up) {
+  if (!std::isfinite(x) || x == 0) return Fmt(x);
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.9e", x);
+  const double printed = std::strtod(buf, nullptr);
+  if ((up && printed < x) || (!up && printed > x)) {
+    int e10 = 0;
+    std::sscanf(std::strchr(buf, 'e') + 1, "%d", &e10);
+    const double step = std::pow(10.0, e10 - 9);
+    std::snprintf(buf, sizeof buf, "%.9e", up ? printed + step : printed - step);
+  }
+  std::snprintf(buf, sizeof buf, "%.10g", std::strtod(buf, nullptr));
+  // %.10g of the adjusted decimal may round back; keep the %.9e text then.
+  const double again = std::strtod(buf, nullptr);
+  if ((up && again < x) || (!up && again > x)) std::snprintf(buf, sizeof buf, "%.9e", up ? std::nextafter(again, INFINITY) : std::nextafter(again, -INFINITY));
+  return buf;
+}
+
+std::string Range(const Interval& x) {
+  return "[" + FmtDirected(x.lower(), false) + ", " + FmtDirected(x.upper(), true) + "]";
+}
 
 json EigenJson(const EigenEstimate& e, const Enclosure& enc) {
   json j = Quantity(e.value, &enc.range);
@@ -132,13 +155,17 @@ json DesignJson(const Formation& f, const SpectrumResult& s, const DesignResult&
   if (d.gains.T_bar) g["T_bar"] = *d.gains.T_bar;
   j["gains"] = g;
   j["gamma"] = d.gamma;
-  j["b_min"] = Quantity(d.b_min, &sc.b_min);
+  // Floating-point values derived from λ are noise when the estimate says "not rigid".
+  const bool rigid_est = s.rigid_estimate();
+  auto rigid_value = [&](double x) { return rigid_est ? x : NAN; };
+  j["b_min"] = Quantity(rigid_value(d.b_min), &sc.b_min);
   j["b_min"]["from"] = d.leader_follower ? "(20)" : "(9)";
-  j["b_sharp_bounded"] = Quantity(d.b_sharp_bounded, &sc.b_sharp_bounded);
-  j["b_sharp_c1"] = Quantity(d.b_sharp_c1, &sc.b_sharp_c1);
+  j["b_sharp_bounded"] = Quantity(rigid_value(d.b_sharp_bounded), &sc.b_sharp_bounded);
+  j["b_sharp_c1"] = Quantity(rigid_value(d.b_sharp_c1), &sc.b_sharp_c1);
   j["gamma_max"] = Quantity(d.gamma_max, &sc.gamma_max);
-  j["alpha"] = Quantity(d.alpha, &sc.alpha);
-  j["beta"] = Quantity(d.beta, &sc.beta);
+  j["alpha"] = Quantity(rigid_value(d.alpha), &sc.alpha);
+  j["beta"] = Quantity(rigid_value(d.beta), &sc.beta);
+  if (!rigid_est) j["b_min"]["note"] = "no estimate: the floating-point spectrum says the target is not rigid";
   j["delta0"] = Quantity(d.scalars.delta0, &sc.delta0);
   j["sin2_theta0"] = Quantity(d.scalars.sin2, &sc.sin2);
   if (d.peak_input_bound && sc.peak_input_bound) {
@@ -204,14 +231,16 @@ std::string DesignText(const Formation& f, const SpectrumResult& s, const Design
     << ", T = " << Fmt(d.gains.T);
   if (d.gains.T_bar) o << ", T_bar = " << Fmt(*d.gains.T_bar);
   o << ", gamma = " << Fmt(d.gamma) << "\n";
+  const bool rigid_est = s.rigid_estimate();
+  auto est = [&](double x) { return rigid_est ? Fmt(x) : std::string("n/a"); };
   o << "thresholds on b (estimate, certified enclosure):\n";
-  o << Line(std::string("b_min ") + (d.leader_follower ? "(20)" : "(9)"), Fmt(d.b_min) + "   " + Range(sc.b_min));
-  o << Line("b_sharp bounded 1/(h lam_w)", Fmt(d.b_sharp_bounded) + "   " + Range(sc.b_sharp_bounded));
-  o << Line("b_sharp C1 2/(h lam_w)", Fmt(d.b_sharp_c1) + "   " + Range(sc.b_sharp_c1));
+  o << Line(std::string("b_min ") + (d.leader_follower ? "(20)" : "(9)"), est(d.b_min) + "   " + Range(sc.b_min));
+  o << Line("b_sharp bounded 1/(h lam_w)", est(d.b_sharp_bounded) + "   " + Range(sc.b_sharp_bounded));
+  o << Line("b_sharp C1 2/(h lam_w)", est(d.b_sharp_c1) + "   " + Range(sc.b_sharp_c1));
   o << Line("gamma_max of (7)", Fmt(d.gamma_max) + "   " + Range(sc.gamma_max));
-  o << Line("alpha, beta", Fmt(d.alpha) + ", " + Fmt(d.beta));
+  o << Line("alpha, beta", est(d.alpha) + ", " + est(d.beta) + "   certified " + Range(sc.alpha) + ", " + Range(sc.beta));
   o << Line("peak input bound", d.peak_input_bound ? Fmt(*d.peak_input_bound) +
-                                                        (sc.peak_input_bound ? "   certified <= " + Fmt(sc.peak_input_bound->upper()) : "")
+                                                        (sc.peak_input_bound ? "   certified <= " + FmtDirected(sc.peak_input_bound->upper(), true) : "")
                                                   : std::string("none (h*beta < 1)"));
   o << "conditions:\n";
   for (const auto& k : c.conditions) {
@@ -232,7 +261,7 @@ std::string CertifyText(const Formation& f, const SpectrumResult& s, const Desig
   o << "conclusion (Theorem " << c.theorem << "): " << ToString(c.conclusion);
   if (c.conclusion == Verdict::kVerified) {
     o << ": p(t) reaches p* at t0 + T, every inter-agent distance stays above gamma, u is bounded and C1";
-    if (c.scalars.peak_input_bound) o << ", ||u|| <= " << Fmt(c.scalars.peak_input_bound->upper());
+    if (c.scalars.peak_input_bound) o << ", ||u|| <= " << FmtDirected(c.scalars.peak_input_bound->upper(), true);
   }
   o << "\n";
   return o.str();

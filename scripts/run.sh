@@ -3,5 +3,5 @@
 # paper's Section V (Theorem 2 with a = 0.2, b = 5, h = 5, T = 4, gamma = 0.5).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/setup.sh build
+BC_TARGETS=bearing-cert scripts/setup.sh build
 exec build/apps/bearing-cert certify examples/cube.json "$@"

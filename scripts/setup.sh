@@ -2,6 +2,7 @@
 # Installs what is missing (Debian 12, apt-get), configures and builds bearing-cert.
 # Idempotent: with everything installed and built it only checks and returns.
 # Usage: scripts/setup.sh [build-dir] [extra cmake args...]
+# BC_TARGETS="bearing-cert" limits the build to those targets (default: all).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 BUILD_DIR="${1:-build}"
@@ -25,4 +26,6 @@ fi
 if [[ ! -f "$BUILD_DIR/CMakeCache.txt" ]]; then
   cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DBEARING_CERT_WERROR=ON "$@" >&2
 fi
-cmake --build "$BUILD_DIR" -j"$(nproc)" >&2
+targets=()
+for t in ${BC_TARGETS:-}; do targets+=(--target "$t"); done
+cmake --build "$BUILD_DIR" -j"$(nproc)" "${targets[@]}" >&2

@@ -83,6 +83,18 @@ mpq_class ExactScaleSquaredTimesN(int d, const VecX& p) {
   return s;
 }
 
+// "b = 0.3 but (20) needs b > b_min ∈ [l, u]: short by a factor ≥ l/b".
+std::string ShortfallNote(double b, const Interval& b_min, const char* eq) {
+  const Interval factor = b_min / Interval(b);
+  auto g6 = [](double x) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g", x);
+    return std::string(buf);
+  };
+  return "b = " + g6(b) + " but " + eq + " needs b > b_min, certified in [" + g6(b_min.lower()) + ", " +
+         g6(b_min.upper()) + "]: b is too small by a factor of at least " + g6(factor.lower());
+}
+
 double Ulp(double x) {
   x = std::abs(x);
   return std::nextafter(x, kInf) - x;
@@ -232,6 +244,7 @@ CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const Cert
       sc.alpha = sc.beta = Interval(0.0, kInf);
       k.note = "no positive lower bound on lambda_min(B*_ff) was proven";
     }
+    if (k.verdict == Verdict::kRefuted && lambda_pos) k.note = ShortfallNote(gains.b, sc.b_min, "(20)");
     r.conditions.push_back(k);
   } else {
     CertifiedCondition k{"gain_9", "b h lambda_d2(B*) sin^2(theta0) d*_min", "8 (n-1) s*^2", ">", Gain9Lhs(c, g),
@@ -247,6 +260,7 @@ CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const Cert
       sc.alpha = sc.beta = Interval(0.0, kInf);
       k.note = lambda_pos ? "sin^2(theta0) is not certainly positive" : "no positive lower bound on lambda_d2(B*) was proven";
     }
+    if (k.verdict == Verdict::kRefuted && lambda_pos && sin_pos) k.note = ShortfallNote(gains.b, sc.b_min, "(9)");
     r.conditions.push_back(k);
     for (auto& p : pre) r.conditions.push_back(p);
     // δ(t0) ≠ −2r*: decided exactly on the doubles unless p0 was normalised.

@@ -47,7 +47,7 @@ std::string ErrorOf(const std::string& text) {
   FAIL("no InputError for: " << text);
   return "";
 }
-std::string ErrorOf(const json& j) { return ErrorOf(j.dump()); }
+std::string ErrorOfJson(const json& j) { return ErrorOf(j.dump()); }
 
 }  // namespace
 
@@ -136,63 +136,63 @@ TEST_CASE("wrong types name the key", "[lib][formation_io][bad_input]") {
   json j = Base();
   SECTION("dimension") {
     j["dimension"] = "2";
-    CHECK_THAT(ErrorOf(j), Contains("dimension") && Contains("integer"));
+    CHECK_THAT(ErrorOfJson(j), Contains("dimension") && Contains("integer"));
   }
   SECTION("dimension not an integer") {
     j["dimension"] = 2.5;
-    CHECK_THAT(ErrorOf(j), Contains("dimension") && Contains("2.5") && Contains("integer"));
+    CHECK_THAT(ErrorOfJson(j), Contains("dimension") && Contains("2.5") && Contains("integer"));
   }
   SECTION("name") {
     j["name"] = 7;
-    CHECK_THAT(ErrorOf(j), Contains("name") && Contains("string"));
+    CHECK_THAT(ErrorOfJson(j), Contains("name") && Contains("string"));
   }
   SECTION("target") {
     j["target"] = "square";
-    CHECK_THAT(ErrorOf(j), Contains("target") && Contains("array"));
+    CHECK_THAT(ErrorOfJson(j), Contains("target") && Contains("array"));
   }
   SECTION("target coordinate") {
     j["target"][2][1] = "2";
-    CHECK_THAT(ErrorOf(j), Contains("target[2][1]") && Contains("number"));
+    CHECK_THAT(ErrorOfJson(j), Contains("target[2][1]") && Contains("number"));
   }
   SECTION("target row") {
     j["target"][1] = 3;
-    CHECK_THAT(ErrorOf(j), Contains("target[1]") && Contains("array"));
+    CHECK_THAT(ErrorOfJson(j), Contains("target[1]") && Contains("array"));
   }
   SECTION("edges") {
     j["edges"] = json::object();
-    CHECK_THAT(ErrorOf(j), Contains("edges") && Contains("array"));
+    CHECK_THAT(ErrorOfJson(j), Contains("edges") && Contains("array"));
   }
   SECTION("edge not a pair") {
     j["edges"][1] = {0, 1, 2};
-    CHECK_THAT(ErrorOf(j), Contains("edges[1]") && Contains("pair"));
+    CHECK_THAT(ErrorOfJson(j), Contains("edges[1]") && Contains("pair"));
   }
   SECTION("edge index not an integer") {
     j["edges"][2] = {1, 2.5};
-    CHECK_THAT(ErrorOf(j), Contains("edges[2][1]") && Contains("integer"));
+    CHECK_THAT(ErrorOfJson(j), Contains("edges[2][1]") && Contains("integer"));
   }
   SECTION("leaders") {
     j["leaders"] = 0;
-    CHECK_THAT(ErrorOf(j), Contains("leaders") && Contains("array"));
+    CHECK_THAT(ErrorOfJson(j), Contains("leaders") && Contains("array"));
   }
   SECTION("gains") {
     j["gains"] = {1, 2};
-    CHECK_THAT(ErrorOf(j), Contains("gains") && Contains("object"));
+    CHECK_THAT(ErrorOfJson(j), Contains("gains") && Contains("object"));
   }
   SECTION("gain value") {
     j["gains"]["b"] = "big";
-    CHECK_THAT(ErrorOf(j), Contains("gains.b") && Contains("number"));
+    CHECK_THAT(ErrorOfJson(j), Contains("gains.b") && Contains("number"));
   }
   SECTION("gamma") {
     j["gamma"] = {0.1};
-    CHECK_THAT(ErrorOf(j), Contains("gamma") && Contains("number"));
+    CHECK_THAT(ErrorOfJson(j), Contains("gamma") && Contains("number"));
   }
   SECTION("unknown key") {
     j["targets"] = 1;
-    CHECK_THAT(ErrorOf(j), Contains("targets") && Contains("unknown key"));
+    CHECK_THAT(ErrorOfJson(j), Contains("targets") && Contains("unknown key"));
   }
   SECTION("unknown gain") {
     j["gains"]["c"] = 1;
-    CHECK_THAT(ErrorOf(j), Contains("gains.c") && Contains("unknown key"));
+    CHECK_THAT(ErrorOfJson(j), Contains("gains.c") && Contains("unknown key"));
   }
 }
 
@@ -200,7 +200,7 @@ TEST_CASE("missing required keys are named", "[lib][formation_io][bad_input]") {
   for (const char* key : {"dimension", "target", "edges"}) {
     json j = Base();
     j.erase(key);
-    CHECK_THAT(ErrorOf(j), Contains(std::string(key) + ": is missing"));
+    CHECK_THAT(ErrorOfJson(j), Contains(std::string(key) + ": is missing"));
   }
 }
 
@@ -208,19 +208,19 @@ TEST_CASE("rows must match the dimension and the number of agents", "[lib][forma
   json j = Base();
   SECTION("target row too short") {
     j["target"][3] = {2};
-    CHECK_THAT(ErrorOf(j), Contains("target[3]") && Contains("1 numbers") && Contains("dimension = 2"));
+    CHECK_THAT(ErrorOfJson(j), Contains("target[3]") && Contains("1 numbers") && Contains("dimension = 2"));
   }
   SECTION("target row too long") {
     j["target"][0] = {0, 0, 0};
-    CHECK_THAT(ErrorOf(j), Contains("target[0]") && Contains("3 numbers"));
+    CHECK_THAT(ErrorOfJson(j), Contains("target[0]") && Contains("3 numbers"));
   }
   SECTION("initial row wrong length") {
     j["initial"][2] = {0.25, 2, 1};
-    CHECK_THAT(ErrorOf(j), Contains("initial[2]") && Contains("dimension = 2"));
+    CHECK_THAT(ErrorOfJson(j), Contains("initial[2]") && Contains("dimension = 2"));
   }
   SECTION("initial has the wrong number of rows") {
     j["initial"].erase(3);
-    CHECK_THAT(ErrorOf(j), Contains("initial") && Contains("3 rows") && Contains("(4)"));
+    CHECK_THAT(ErrorOfJson(j), Contains("initial") && Contains("3 rows") && Contains("(4)"));
   }
 }
 
@@ -248,15 +248,15 @@ TEST_CASE("indices must be in range", "[lib][formation_io][bad_input]") {
   json j = Base();
   SECTION("edge index too large") {
     j["edges"][3] = {2, 4};
-    CHECK_THAT(ErrorOf(j), Contains("edges[3]") && Contains("agent index 4 is out of range") && Contains("0 <= i < 4"));
+    CHECK_THAT(ErrorOfJson(j), Contains("edges[3]") && Contains("agent index 4 is out of range") && Contains("0 <= i < 4"));
   }
   SECTION("negative edge index") {
     j["edges"][0] = {-1, 1};
-    CHECK_THAT(ErrorOf(j), Contains("edges[0]") && Contains("-1 is out of range"));
+    CHECK_THAT(ErrorOfJson(j), Contains("edges[0]") && Contains("-1 is out of range"));
   }
   SECTION("leader index") {
     j["leaders"] = {0, 9};
-    CHECK_THAT(ErrorOf(j), Contains("leaders[1]") && Contains("out of range"));
+    CHECK_THAT(ErrorOfJson(j), Contains("leaders[1]") && Contains("out of range"));
   }
 }
 
@@ -264,15 +264,15 @@ TEST_CASE("self and duplicate edges are refused", "[lib][formation_io][bad_input
   json j = Base();
   SECTION("self edge") {
     j["edges"][1] = {2, 2};
-    CHECK_THAT(ErrorOf(j), Contains("edges[1]") && Contains("self edge"));
+    CHECK_THAT(ErrorOfJson(j), Contains("edges[1]") && Contains("self edge"));
   }
   SECTION("duplicate in the same orientation") {
     j["edges"].push_back({0, 1});
-    CHECK_THAT(ErrorOf(j), Contains("edges[5]") && Contains("duplicates"));
+    CHECK_THAT(ErrorOfJson(j), Contains("edges[5]") && Contains("duplicates"));
   }
   SECTION("duplicate in the opposite orientation") {
     j["edges"].push_back({3, 1});
-    CHECK_THAT(ErrorOf(j), Contains("edges[5]") && Contains("[3,1]") && Contains("duplicates"));
+    CHECK_THAT(ErrorOfJson(j), Contains("edges[5]") && Contains("[3,1]") && Contains("duplicates"));
   }
 }
 
@@ -280,15 +280,15 @@ TEST_CASE("an edge whose agents coincide has no bearing", "[lib][formation_io][b
   json j = Base();
   SECTION("in the target") {
     j["target"][3] = {2, 0};  // agent 3 on top of agent 1, edge [1, 3]
-    CHECK_THAT(ErrorOf(j), Contains("edges[2]") && Contains("coincide") && Contains("agents 1 and 3"));
+    CHECK_THAT(ErrorOfJson(j), Contains("edges[2]") && Contains("coincide") && Contains("agents 1 and 3"));
   }
   SECTION("coincident agents without an edge are allowed in the target file") {
     j["target"][3] = {0, 2};  // on top of agent 2; edge [2, 3] exists: refused
-    CHECK_THAT(ErrorOf(j), Contains("edges[3]") && Contains("coincide"));
+    CHECK_THAT(ErrorOfJson(j), Contains("edges[3]") && Contains("coincide"));
   }
   SECTION("in the initial condition") {
     j["initial"][3] = {0.25, 2};  // on top of agent 2, edge [2, 3]
-    CHECK_THAT(ErrorOf(j), Contains("initial") && Contains("coincide") && Contains("edges[3]"));
+    CHECK_THAT(ErrorOfJson(j), Contains("initial") && Contains("coincide") && Contains("edges[3]"));
   }
 }
 
@@ -296,31 +296,31 @@ TEST_CASE("agents, leaders and dimension have lower bounds", "[lib][formation_io
   json j = Base();
   SECTION("one agent") {
     j = json::parse(R"({"dimension": 2, "target": [[0, 0]], "edges": []})");
-    CHECK_THAT(ErrorOf(j), Contains("target") && Contains("at least 2 agents"));
+    CHECK_THAT(ErrorOfJson(j), Contains("target") && Contains("at least 2 agents"));
   }
   SECTION("zero agents") {
     j = json::parse(R"({"dimension": 3, "target": [], "edges": []})");
-    CHECK_THAT(ErrorOf(j), Contains("at least 2 agents"));
+    CHECK_THAT(ErrorOfJson(j), Contains("at least 2 agents"));
   }
   SECTION("dimension 1") {
     j["dimension"] = 1;
-    CHECK_THAT(ErrorOf(j), Contains("dimension") && Contains(">= 2"));
+    CHECK_THAT(ErrorOfJson(j), Contains("dimension") && Contains(">= 2"));
   }
   SECTION("one leader") {
     j["leaders"] = {0};
-    CHECK_THAT(ErrorOf(j), Contains("leaders") && Contains("at least 2"));
+    CHECK_THAT(ErrorOfJson(j), Contains("leaders") && Contains("at least 2"));
   }
   SECTION("a leader listed twice counts once") {
     j["leaders"] = {0, 0};
-    CHECK_THAT(ErrorOf(j), Contains("leaders[1]") && Contains("twice"));
+    CHECK_THAT(ErrorOfJson(j), Contains("leaders[1]") && Contains("twice"));
   }
   SECTION("no follower left") {
     j["leaders"] = {0, 1, 2, 3};
-    CHECK_THAT(ErrorOf(j), Contains("leaders") && Contains("follower"));
+    CHECK_THAT(ErrorOfJson(j), Contains("leaders") && Contains("follower"));
   }
   SECTION("a leader must start at its target") {
     j["initial"][1] = {2, 0.5};
-    CHECK_THAT(ErrorOf(j), Contains("initial[1]") && Contains("leader 1"));
+    CHECK_THAT(ErrorOfJson(j), Contains("initial[1]") && Contains("leader 1"));
   }
 }
 
@@ -330,25 +330,25 @@ TEST_CASE("gains and gamma must be positive; T_bar must exceed T", "[lib][format
       json j = Base();
       j["gains"][key] = bad;
       INFO(key << " = " << bad);
-      CHECK_THAT(ErrorOf(j), Contains(std::string("gains.") + key) && Contains("> 0"));
+      CHECK_THAT(ErrorOfJson(j), Contains(std::string("gains.") + key) && Contains("> 0"));
     }
   }
   json j = Base();
   SECTION("gamma zero") {
     j["gamma"] = 0;
-    CHECK_THAT(ErrorOf(j), Contains("gamma") && Contains("> 0"));
+    CHECK_THAT(ErrorOfJson(j), Contains("gamma") && Contains("> 0"));
   }
   SECTION("T_bar equal to T") {
     j["gains"]["T_bar"] = 4;
-    CHECK_THAT(ErrorOf(j), Contains("gains.T_bar") && Contains("greater than gains.T"));
+    CHECK_THAT(ErrorOfJson(j), Contains("gains.T_bar") && Contains("greater than gains.T"));
   }
   SECTION("T_bar below T") {
     j["gains"]["T_bar"] = 3.5;
-    CHECK_THAT(ErrorOf(j), Contains("gains.T_bar") && Contains("3.5") && Contains("greater than gains.T"));
+    CHECK_THAT(ErrorOfJson(j), Contains("gains.T_bar") && Contains("3.5") && Contains("greater than gains.T"));
   }
   SECTION("T_bar without T") {
     j["gains"].erase("T");
-    CHECK_THAT(ErrorOf(j), Contains("gains.T_bar") && Contains("gains.T"));
+    CHECK_THAT(ErrorOfJson(j), Contains("gains.T_bar") && Contains("gains.T"));
   }
 }
 
@@ -356,4 +356,27 @@ TEST_CASE("LoadFormation reports unreadable paths", "[lib][formation_io][bad_inp
   CHECK_THROWS_AS(bearing_cert::LoadFormation("/nonexistent/file.json"), InputError);
   CHECK_THROWS_WITH(bearing_cert::LoadFormation("/"), Contains("directory"));
   CHECK_NOTHROW(bearing_cert::LoadFormation(std::string(BC_SOURCE_DIR) + "/examples/cube.json"));
+}
+
+TEST_CASE("coordinates are bounded so squared distances stay finite", "[lib][formation_io][bad_input]") {
+  json j = Base();
+  SECTION("a huge target coordinate") {
+    j["target"][2][0] = 1e151;
+    CHECK_THAT(ErrorOfJson(j), Contains("target[2][0]") && Contains("1e150"));
+  }
+  SECTION("a huge initial coordinate") {
+    j["initial"][2][1] = -2e150;
+    CHECK_THAT(ErrorOfJson(j), Contains("initial[2][1]") && Contains("1e150"));
+  }
+  SECTION("1e150 itself is allowed") {
+    j.erase("leaders");
+    j.erase("initial");
+    j["target"][3] = {1e150, -1e150};
+    CHECK(Parse(j).target[6] == 1e150);
+  }
+  SECTION("an edge shorter than 1e-140") {
+    j.erase("initial");
+    j["target"][3] = {2, 1e-141};  // edge [1, 3] has length 1e-141
+    CHECK_THAT(ErrorOfJson(j), Contains("edges[2]") && Contains("1e-140"));
+  }
 }

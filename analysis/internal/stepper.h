@@ -1,0 +1,134 @@
+// A thin driver around Boost.Odeint's controlled Dormand–Prince 5(4) on an
+// Eigen state: one accepted step at a time, FSAL derivative kept, dense output
+// of the last step, and a reset after a projection (math.md §5.3).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Dense>
+#include <boost/numeric/odeint.hpp>
+#include <boost/numeric/odeint/external/eigen/eigen.hpp>
+
+namespace bearing_cert::analysis::internal {
+
+using State = Eigen::VectorXd;
+
+/// Norm-wise relative error: ‖err‖∞ / (abs + rel·‖x‖∞). Unlike odeint's
+/// component-wise default it neither divides 0 by 0 on components that never
+/// move (leaders) nor lets a component that happens to be tiny force tiny steps.
+struct NormwiseErrorChecker {
+  using value_type = double;
+  using algebra_type = boost::numeric::odeint::vector_space_algebra;
+  using operations_type = boost::numeric::odeint::default_operations;
+  double eps_abs = 1e-310;
+  double eps_rel = 1e-10;
+
+  template <class St, class De, class Er, class Ti>
+  double error(const St& x_old, const De& /*dxdt*/, Er& x_err, Ti /*dt*/) const {
+    return x_err.template lpNorm<Eigen::Infinity>() / (eps_abs + eps_rel * x_old.template lpNorm<Eigen::Infinity>());
+  }
+  template <class St, class De, class Er, class Ti>
+  double error(algebra_type& /*alg*/, const St& x_old, const De& dxdt, Er& x_err, Ti dt) const {
+    return error(x_old, dxdt, x_err, dt);
+  }
+};
+
+using Dopri5 = boost::numeric::odeint::runge_kutta_dopri5<State, double, State, double,
+                                                          boost::numeric::odeint::vector_space_algebra>;
+using Controlled = boost::numeric::odeint::controlled_runge_kutta<Dopri5, NormwiseErrorChecker>;
+
+/// One-step-at-a-time adaptive integration of x' = f(x, t).
+/// Sys: void(const State& x, State& dxdt, double t).
+template <class Sys>
+class Stepper {
+ public:
+  Stepper(Sys sys, double rtol) : sys_(sys), ctrl_(NormwiseErrorChecker{1e-310, rtol}) {}
+
+  /// Starts at (x, t) with a first trial step dt.
+  void Initialize(const State& x, double t, double dt) {
+    x_ = x;
+    t_ = t;
+    dt_ = dt;
+    dxdt_.resize(x.size());
+    Eval(x_, dxdt_, t_);
+    x_old_ = x_;
+    dxdt_old_ = dxdt_;
+    t_old_ = t_;
+  }
+
+  /// Replaces the current state (after a projection) and recomputes its derivative.
+  void Reset(const State& x) {
+    x_ = x;
+    Eval(x_, dxdt_, t_);
+  }
+
+  /// One accepted step that does not pass t_limit. False when the step size
+  /// controller gives up (500 rejections in a row or a vanishing step).
+  bool Step(double t_limit) {
+    x_old_.swap(x_);
+    dxdt_old_.swap(dxdt_);
+    t_old_ = t_;
+    int fails = 0;
+    for (;;) {
+      double dt = dt_;
+      bool clipped = false;
+      if (t_old_ + dt >= t_limit) {
+        dt = t_limit - t_old_;
+        clipped = true;
+      }
+      double t = t_old_;
+      const double dt_before = dt;
+      auto res = ctrl_.try_step(Counted(), x_old_, dxdt_old_, t, x_, dxdt_, dt);
+      if (res == boost::numeric::odeint::success) {
+        t_ = clipped ? t_limit : t;
+        // Keep the controller's proposal, but never shrink it because of a clip.
+        dt_ = clipped ? std::max(dt, dt_) : dt;
+        last_dt_ = dt_before;
+        return true;
+      }
+      ++rejected_;
+      dt_ = dt;
+      if (++fails > 500 || !(dt_ > 0) || t_old_ + dt_ == t_old_) {
+        x_.swap(x_old_);
+        dxdt_.swap(dxdt_old_);
+        t_ = t_old_;
+        return false;
+      }
+    }
+  }
+
+  /// The dense-output state at t in [t_old, t] of the last accepted step.
+  void DenseAt(double t, State* out) const {
+    out->resize(x_.size());
+    ctrl_.stepper().calc_state(t, *out, x_old_, dxdt_old_, t_old_, x_, dxdt_, t_);
+  }
+
+  const State& x() const { return x_; }
+  const State& dxdt() const { return dxdt_; }
+  const State& x_old() const { return x_old_; }
+  double t() const { return t_; }
+  double t_old() const { return t_old_; }
+  double last_dt() const { return last_dt_; }
+  long rhs_evaluations() const { return evals_; }
+  long rejected() const { return rejected_; }
+
+ private:
+  struct CountedSys {
+    Stepper* self;
+    void operator()(const State& x, State& dxdt, double t) const { self->Eval(x, dxdt, t); }
+  };
+  CountedSys Counted() { return CountedSys{this}; }
+  void Eval(const State& x, State& dxdt, double t) {
+    ++evals_;
+    sys_(x, dxdt, t);
+  }
+
+  Sys sys_;
+  Controlled ctrl_;
+  State x_, dxdt_, x_old_, dxdt_old_;
+  double t_ = 0, t_old_ = 0, dt_ = 0, last_dt_ = 0;
+  long evals_ = 0, rejected_ = 0;
+};
+
+}  // namespace bearing_cert::analysis::internal

@@ -1,0 +1,181 @@
+// Simulation of the prescribed-time law (2)/(18) exactly up to and past t0+T
+// (math.md §5), and the empirical checks of Theorems 2 and 4 on the result.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "lib/design.h"
+#include "lib/formation.h"
+#include "lib/spectrum.h"
+
+namespace bearing_cert::analysis {
+
+/// Options of the simulation stage. Every default is the documented behaviour.
+struct SimulateOptions {
+  /// Norm-wise relative tolerance of the controlled Dormand–Prince 5(4) step:
+  /// ‖err‖∞ ≤ rtol·‖δ‖∞ (+ 1e-310 so δ = 0 is handled).
+  double rtol = 1e-10;
+  /// Schedule (3): the s = ln μ integration ends when ‖δ‖∞ falls below this
+  /// (the state underflows: 1e-300 is 8 decades above DBL_MIN).
+  double delta_floor = 1e-300;
+  /// ... or when s reaches s_max (a stated end; 0 = no limit), ...
+  double s_max = 1e5;
+  /// ... or when the state stops changing (‖Δδ‖∞ ≤ 2⁻⁵²‖δ‖∞ for this many
+  /// consecutive steps: the solution has converged to a δ∞ ≠ 0), ...
+  int stall_steps = 50;
+  /// ... or after this many accepted steps (a stated end).
+  long max_steps = 2000000;
+  /// Duration simulated in t after t0+T with μ̇ = 0 (gain a). Negative =
+  /// automatic: T/4 for (3), T for (23) (where the state is not yet zero).
+  double post_time = -1;
+  /// time_to_tolerance is the first t with ‖δ(t)‖ ≤ tolerance·‖δ(t0)‖.
+  double tolerance = 1e-6;
+  /// The tail where κ and the input slopes are fitted: accepted steps of the
+  /// s-phase with ‖δ‖ ≤ tail_start·‖δ(t0)‖ (the linear regime of math.md §4).
+  double tail_start = 1e-8;
+  /// A fitted slope (per unit s = ln μ) within ±slope_tolerance of 0 is
+  /// "marginal": the judgement is left undecided (null).
+  double slope_tolerance = 1e-3;
+  /// Envelope (11) holds when ‖δ‖ ≤ (1 + envelope_slack)·bound everywhere
+  /// (slack for the integration error).
+  double envelope_slack = 1e-6;
+  /// Leaderless: project δ back onto the centroid/scale invariants whenever the
+  /// integrator's defect exceeds projection_threshold·‖δ‖ (math.md §5.3).
+  bool project = true;
+  double projection_threshold = 1e-12;
+  /// Leaderless: the start counts as normalised (p̄(t0) = p̄*, s(t0) = s*) when
+  /// both mismatches are below this relative tolerance; the projection then
+  /// enforces the target's invariants exactly. Otherwise the start's own
+  /// invariants are kept (and δ cannot converge to 0).
+  double normalized_tolerance = 1e-12;
+  /// Output rows: this many uniform in t on [t0, t0+T), one per decade of ‖δ‖
+  /// after them, and post_rows in the post-T phase. record = false keeps none.
+  bool record = true;
+  int grid = 200;
+  int post_rows = 20;
+
+  /// @throws InputError naming a bad option.
+  void Validate() const;
+};
+
+/// A judgement from simulation: a measured figure, yes/no/undecided, evidence.
+struct Judgement {
+  std::string name;            ///< JSON key, e.g. "envelope_holds"
+  std::string claim;           ///< what is claimed
+  std::optional<bool> holds;   ///< nullopt: could not be decided (see evidence)
+  std::optional<double> figure;
+  std::string evidence;
+};
+
+/// One output row (sampled trajectory).
+struct TrajectoryRow {
+  std::string phase;        ///< "s" (before t0+T, integrated in s = ln μ) or "t" (after)
+  double t = 0;             ///< time
+  double t_remaining = 0;   ///< t0+T − t, kept exactly (T e^{−s/h} for (3))
+  double s = 0;             ///< ln μ (held at its final value after t0+T)
+  VecX p;                   ///< positions
+  double delta_norm = 0;
+  std::vector<double> u_agent;  ///< ‖u_i‖ (may be +inf when it overflows a double)
+  double u_norm = 0;
+  double min_distance = 0;
+};
+
+enum class SimulationStatus { kOk, kStoppedEarly, kFailed };
+const char* ToString(SimulationStatus s);
+
+/// Why the s-integration ended.
+enum class StopReason { kUnderflow, kStalled, kHorizon, kSMax, kMaxSteps, kZeroStart, kStepFailure };
+const char* ToString(StopReason r);
+
+/// Everything a simulation measured. Figures are floating-point measurements
+/// from simulation, not certificates.
+struct SimulationResult {
+  SimulationStatus status = SimulationStatus::kOk;
+  std::string message;
+  StopReason stop = StopReason::kUnderflow;
+
+  // Setup.
+  bool leader_follower = false;
+  bool schedule23 = false;
+  Gains gains;
+  double gamma = 0;
+  double delta0 = 0;              ///< ‖δ(t0)‖ (after normalisation, see invariants)
+  double lambda_w = 0;            ///< λ of math.md §4 used for the prediction
+  bool hypotheses_hold = false;   ///< every condition of design holds (estimate)
+  std::string invariants;         ///< "target", "start" or "none"
+
+  // Integration.
+  double s_end = 0;               ///< last s of the s-phase
+  double t_end_s_phase = 0;       ///< t(s_end)
+  long steps = 0, rejected_steps = 0, rhs_evaluations = 0, projections = 0;
+  double elapsed_ms = 0;
+
+  // Figures.
+  double delta_final = 0;                 ///< ‖δ‖ at the end of the s-phase (t0+T)
+  double delta_after = 0;                 ///< ‖δ‖ at the end of the post phase
+  std::optional<double> time_to_tolerance;  ///< t − t0 of ‖δ‖ ≤ tolerance·‖δ0‖
+  std::optional<double> s_to_tolerance;
+  double min_distance = 0;
+  double min_distance_t = 0;
+  double envelope_max_log_ratio = 0;      ///< max ln(‖δ‖ / bound (11)) on [t0, t0+T)
+  double centroid_drift = 0;              ///< total centroid defect removed by projection
+  double scale_drift = 0;                 ///< total scale defect removed by projection
+  double v_max_log_increase = 0;          ///< max over steps of ln‖δ_{k+1}‖ − ln‖δ_k‖
+  double leader_max_motion = 0;           ///< max |δ_leader(t) − δ_leader(t0)|
+  double log_peak_input = 0;              ///< ln max ‖u‖ over the samples
+  double peak_input_t = 0;
+  std::optional<double> peak_input_bound; ///< (12)–(14) from design
+  std::optional<double> input_jump_at_T;  ///< (23): ‖u(T−) − u(T+)‖
+  std::optional<double> tail_exponent;    ///< κ fitted on the tail
+  double predicted_tail_exponent = 0;     ///< b λ
+  std::optional<double> tail_u_slope;     ///< d ln‖u‖/ds on the tail
+  std::optional<double> tail_du_slope;    ///< d ln‖du/dt‖/ds on the tail
+  double predicted_u_slope = 0;           ///< 1/h − bλ
+  double predicted_du_slope = 0;          ///< 2/h − bλ
+  int tail_points = 0;
+  double tail_s_begin = 0, tail_s_end = 0;
+  double log_peak_du = 0;                 ///< ln max ‖du/dt‖ over the samples
+
+  std::vector<Judgement> judgements;
+  std::vector<std::string> notes;
+  std::vector<TrajectoryRow> rows;
+
+  /// The judgement with this name, or nullptr.
+  const Judgement* Find(const std::string& name) const;
+  /// holds of a judgement (nullopt when undecided or missing).
+  std::optional<bool> Holds(const std::string& name) const;
+  /// Measured peak ‖u‖ (nullopt when it grows without bound or overflows).
+  std::optional<double> PeakInput() const;
+
+  /// One line: status, ‖δ‖ at t0+T, min distance, peak, judgements.
+  std::string BriefReport() const;
+  /// Human-readable report; says the judgements come from simulation.
+  std::string FullReport() const;
+  /// One JSON object with the keys of issue 4 (never NaN/inf: null + note).
+  nlohmann::json ToJson() const;
+};
+
+/// Simulates the formation's law from its initial condition.
+/// @param f formation with gains, gamma and initial condition
+/// @param spectrum ComputeSpectrum(f) (λ_w for the tail prediction)
+/// @throws InputError when gains, gamma or the initial condition are missing
+///   or the options are invalid. Numerical failures are in the Result.
+/// @note Eqs. (2), (3), (18), (23); checks (7), (11), (12)–(14).
+SimulationResult Simulate(const Formation& f, const SpectrumResult& spectrum, const SimulateOptions& options = {});
+
+/// Same, with a design already computed for f (campaigns reuse it).
+SimulationResult SimulateWithDesign(const Formation& f, const SpectrumResult& spectrum, const DesignResult& design,
+                                    const SimulateOptions& options = {});
+
+/// Writes rows as CSV (header: phase,t,t_remaining,s,p{i}_{x|y|z|c},delta_norm,
+/// u{i},u_norm,min_distance) to a temporary file in `dir`, then renames it to
+/// dir/trajectory.csv. Returns the path written.
+/// @throws InputError when dir is not a writable directory or the target path
+///   is `refuse` (the input file).
+std::string WriteTrajectoryCsv(const SimulationResult& r, int d, const std::string& dir, const std::string& refuse);
+
+}  // namespace bearing_cert::analysis
