@@ -1,1 +1,13 @@
-# Simulation and empirical checks (see analysis/README in the simulation issue).
+# Simulation, empirical checks, baselines and campaigns (issue 4).
+add_library(bc_analysis
+  simulate.cc
+  simulate_report.cc)
+add_library(bearing_cert::analysis ALIAS bc_analysis)
+target_compile_features(bc_analysis PUBLIC cxx_std_17)
+target_link_libraries(bc_analysis
+  PUBLIC bc_verify nlohmann_json::nlohmann_json NLopt::nlopt Threads::Threads
+  PRIVATE bearing_cert_warnings)
+if(EXISTS /tmp/scratch/drv.cc)
+  add_executable(bc_scratch_drv /tmp/scratch/drv.cc)
+  target_link_libraries(bc_scratch_drv PRIVATE bc_analysis)
+endif()

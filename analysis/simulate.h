@@ -107,6 +107,8 @@ struct SimulationResult {
   double lambda_w = 0;            ///< λ of math.md §4 used for the prediction
   bool hypotheses_hold = false;   ///< every condition of design holds (estimate)
   std::string invariants;         ///< "target", "start" or "none"
+  double tolerance = 0;           ///< SimulateOptions::tolerance
+  double post_time = 0;           ///< duration simulated after t0+T
 
   // Integration.
   double s_end = 0;               ///< last s of the s-phase

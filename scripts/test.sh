@@ -1,8 +1,17 @@
 #!/usr/bin/env bash
-# Command 2 of the README: install, build (warnings are errors) and run the
-# whole test suite with ctest.
+# Command 2 of the README: install what is missing, build (warnings are
+# errors) and run the whole test suite with ctest; then the same suite under
+# AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/), and a bounded
+# libFuzzer run on the formation parser (scripts/fuzz.sh).
+# BC_QUICK=1 skips the sanitizer and fuzz stages (for a quick local run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh build
-cd build
-ctest --output-on-failure -j"$(nproc)" "$@"
+(cd build && ctest --output-on-failure -j"$(nproc)" "$@")
+if [[ "${BC_QUICK:-0}" == 1 ]]; then exit 0; fi
+echo "== the same suite under AddressSanitizer + UBSan ==" >&2
+scripts/setup.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBEARING_CERT_SANITIZE=ON -DBEARING_CERT_BENCH=OFF
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  BC_CATALOGUE_MEM_KB=unlimited ctest --output-on-failure -j"$(nproc)" "$@")
+echo "== bounded fuzz run of the formation parser ==" >&2
+scripts/fuzz.sh "${BC_FUZZ_SECONDS:-60}"

@@ -31,7 +31,8 @@ run_case() {  # subcommand, expected, args...
   # The report writer needs --out; point it into the scratch directory.
   local extra=()
   if [[ "$sub" == report ]]; then extra=(--out "$tmp/report"); fi
-  ( ulimit -v "$MEM_LIMIT_KB"; timeout "$TIME_LIMIT" "$BIN" "$sub" "$@" "${extra[@]}" ) >"$out" 2>"$err"
+  # (Sanitizer builds reserve terabytes of virtual memory: they run with "unlimited".)
+  ( [[ "$MEM_LIMIT_KB" == unlimited ]] || ulimit -v "$MEM_LIMIT_KB"; timeout "$TIME_LIMIT" "$BIN" "$sub" "$@" "${extra[@]}" ) >"$out" 2>"$err"
   rc=$?
   local lines
   lines=$(wc -l <"$err")

@@ -1,0 +1,251 @@
+// Rendering of a SimulationResult: one line, a full text report, JSON, CSV.
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <sys/stat.h>
+
+#include "analysis/internal/numeric.h"
+#include "analysis/simulate.h"
+#include "lib/errors.h"
+
+namespace bearing_cert::analysis {
+
+using internal::Fmt;
+using internal::FmtLog;
+using internal::JsonBool;
+using internal::JsonNumber;
+using internal::JsonOptional;
+
+namespace {
+
+std::string YesNo(const std::optional<bool>& b) {
+  if (!b) return "undecided";
+  return *b ? "yes" : "NO";
+}
+
+}  // namespace
+
+std::string SimulationResult::BriefReport() const {
+  std::ostringstream os;
+  os << "simulate: " << ToString(status) << ", ||delta(t0+T)|| = " << Fmt(delta_final)
+     << ", min distance " << Fmt(min_distance, 6) << " (gamma " << Fmt(gamma) << "), peak ||u|| "
+     << FmtLog(log_peak_input) << ", bounded " << YesNo(Holds("input_bounded")) << ", C1 "
+     << YesNo(Holds("input_c1"));
+  return os.str();
+}
+
+std::string SimulationResult::FullReport() const {
+  std::ostringstream os;
+  os << "Simulation of the prescribed-time law " << (leader_follower ? "(18) with leaders" : "(2), leaderless")
+     << ", schedule " << (schedule23 ? "(23), T_bar = " + Fmt(*gains.T_bar, 8) : std::string("(3)")) << "\n";
+  os << "  gains a = " << Fmt(gains.a, 8) << ", b = " << Fmt(gains.b, 8) << ", h = " << Fmt(gains.h, 8)
+     << ", T = " << Fmt(gains.T, 8) << "; gamma = " << Fmt(gamma, 8) << "\n";
+  os << "  integrated in s = ln mu with controlled Dormand-Prince 5(4) (Boost.Odeint), deviation coordinates, "
+     << (leader_follower ? "no projection (leaders fixed)" : "projection onto the " + invariants + " invariants")
+     << "\n";
+  os << "  s-phase ended at s = " << Fmt(s_end, 8) << " (" << ToString(stop) << "), t - t0 = " << Fmt(t_end_s_phase, 17)
+     << "; " << steps << " steps, " << rejected_steps << " rejected, " << rhs_evaluations << " F evaluations, "
+     << projections << " projections, " << Fmt(elapsed_ms, 3) << " ms\n";
+  if (!message.empty()) os << "  status: " << ToString(status) << ": " << message << "\n";
+  os << "\n  Measured (floating-point simulation, not a certificate):\n";
+  os << "    ||delta(t0)||            " << Fmt(delta0, 8) << "\n";
+  os << "    ||delta(t0+T)||          " << Fmt(delta_final, 6) << "\n";
+  if (post_time > 0) os << "    ||delta(t0+T+" << Fmt(post_time) << ")||     " << Fmt(delta_after, 6) << "\n";
+  os << "    time to " << Fmt(tolerance) << " ||delta0||   "
+     << (time_to_tolerance ? Fmt(*time_to_tolerance, 8) + " (t - t0)" : std::string("not reached")) << "\n";
+  os << "    min distance             " << Fmt(min_distance, 8) << " at t - t0 = " << Fmt(min_distance_t, 6) << "\n";
+  os << "    peak ||u||               " << FmtLog(log_peak_input, 6) << " at t - t0 = " << Fmt(peak_input_t, 6)
+     << (peak_input_bound ? ", bound (12)-(14) " + Fmt(*peak_input_bound, 6) : std::string(", no finite bound"))
+     << "\n";
+  if (tail_exponent)
+    os << "    tail exponent kappa      " << Fmt(*tail_exponent, 8) << " (predicted b lambda_w = "
+       << Fmt(predicted_tail_exponent, 8) << ")\n";
+  else
+    os << "    tail exponent kappa      not measured (predicted b lambda_w = " << Fmt(predicted_tail_exponent, 8)
+       << ")\n";
+  if (tail_u_slope)
+    os << "    d ln||u||/ds (tail)      " << Fmt(*tail_u_slope, 6) << " (predicted " << Fmt(predicted_u_slope, 6)
+       << ")\n";
+  if (tail_du_slope)
+    os << "    d ln||du/dt||/ds (tail)  " << Fmt(*tail_du_slope, 6) << " (predicted " << Fmt(predicted_du_slope, 6)
+       << ")\n";
+  os << "\n  Judgements (from simulation; yes/NO/undecided):\n";
+  for (const Judgement& j : judgements) os << "    " << j.name << ": " << YesNo(j.holds) << "\n      " << j.evidence << "\n";
+  if (!hypotheses_hold)
+    os << "\n  Note: the start does not meet every hypothesis of Theorem " << (leader_follower ? "4" : "2")
+       << " (see design); the paper's claims are sufficient conditions, simulation shows what happens anyway.\n";
+  for (const std::string& n : notes) os << "  Note: " << n << "\n";
+  return os.str();
+}
+
+nlohmann::json SimulationResult::ToJson() const {
+  nlohmann::json j;
+  std::vector<std::string> null_notes;
+  auto opt = [&](const char* key, const std::optional<double>& x, const std::string& why) {
+    if (x && std::isfinite(*x)) {
+      j[key] = *x;
+    } else {
+      j[key] = nullptr;
+      null_notes.push_back(std::string(key) + " is null: " + why);
+    }
+  };
+  auto num = [&](const char* key, double x, const std::string& why) {
+    opt(key, std::isfinite(x) ? std::optional<double>(x) : std::nullopt, why);
+  };
+  auto judged = [&](const char* key) {
+    const Judgement* jd = Find(key);
+    if (!jd) return;
+    j[key] = JsonBool(jd->holds);
+    if (!jd->holds) null_notes.push_back(std::string(key) + " is null (undecided): " + jd->evidence);
+  };
+  j["command"] = "simulate";
+  j["judgements_from"] = "simulation: floating-point measurements and judgements, not certificates";
+  j["status"] = ToString(status);
+  if (!message.empty()) j["message"] = message;
+  j["stop_reason"] = ToString(stop);
+  j["mode"] = leader_follower ? "leader-follower" : "leaderless";
+  j["schedule"] = schedule23 ? "23" : "3";
+  j["gains"] = {{"a", gains.a}, {"b", gains.b}, {"h", gains.h}, {"T", gains.T},
+                {"T_bar", gains.T_bar ? nlohmann::json(*gains.T_bar) : nlohmann::json(nullptr)}};
+  j["gamma"] = gamma;
+  j["invariants"] = invariants;
+  j["hypotheses_hold"] = hypotheses_hold;
+  j["delta0"] = delta0;
+  j["delta_final"] = JsonNumber(delta_final);
+  j["delta_after_post"] = JsonNumber(delta_after);
+  j["post_time"] = post_time;
+  j["tolerance"] = tolerance;
+  opt("time_to_tolerance", time_to_tolerance, "||delta|| never fell below tolerance * ||delta(t0)||");
+  num("min_distance", min_distance, "no step was taken");
+  opt("peak_input", PeakInput(),
+      "||u|| grows without bound or overflows a double (measured ln max ||u|| = " + Fmt(log_peak_input, 8) + ")");
+  j["log_peak_input"] = JsonNumber(log_peak_input);
+  opt("peak_input_bound", peak_input_bound, "design gives no finite bound (h beta < 1 with schedule (3))");
+  {
+    const Judgement* pj = Find("peak_within_bound");
+    opt("peak_ratio", pj && pj->holds.has_value() ? pj->figure : std::nullopt, "no finite measured peak or bound");
+  }
+  judged("peak_within_bound");
+  judged("envelope_holds");
+  num("envelope_max_ratio", std::exp(envelope_max_log_ratio), "overflow");
+  if (!leader_follower) {
+    j["centroid_drift"] = JsonNumber(centroid_drift);
+    j["scale_drift"] = JsonNumber(scale_drift);
+    judged("invariants_conserved");
+  } else {
+    j["centroid_drift"] = nullptr;
+    j["scale_drift"] = nullptr;
+    null_notes.push_back("centroid_drift and scale_drift are null: leader-follower runs have no such invariants");
+    j["leader_max_motion"] = leader_max_motion;
+    judged("leaders_still");
+  }
+  judged("v_nonincreasing");
+  j["v_max_log_increase"] = JsonNumber(v_max_log_increase);
+  opt("tail_exponent", tail_exponent, "the tail was not reached");
+  j["predicted_tail_exponent"] = JsonNumber(predicted_tail_exponent);
+  j["lambda_w"] = JsonNumber(lambda_w);
+  judged("tail_exponent_matches");
+  opt("tail_u_slope", tail_u_slope, "the tail was not reached");
+  opt("tail_du_slope", tail_du_slope, "the tail was not reached");
+  j["predicted_u_slope"] = predicted_u_slope;
+  j["predicted_du_slope"] = predicted_du_slope;
+  judged("input_bounded");
+  judged("input_c1");
+  judged("collision_avoided");
+  judged("converged_at_T");
+  if (input_jump_at_T) j["input_jump_at_T"] = JsonNumber(*input_jump_at_T);
+  j["s_end"] = JsonNumber(s_end);
+  j["t_end_s_phase"] = JsonNumber(t_end_s_phase);
+  j["steps"] = steps;
+  j["rejected_steps"] = rejected_steps;
+  j["rhs_evaluations"] = rhs_evaluations;
+  j["projections"] = projections;
+  j["elapsed_ms"] = elapsed_ms;
+  nlohmann::json js = nlohmann::json::array();
+  for (const Judgement& jd : judgements)
+    js.push_back({{"name", jd.name},
+                  {"claim", jd.claim},
+                  {"holds", JsonBool(jd.holds)},
+                  {"figure", JsonOptional(jd.figure)},
+                  {"evidence", jd.evidence}});
+  j["judgements"] = js;
+  std::vector<std::string> all = notes;
+  all.insert(all.end(), null_notes.begin(), null_notes.end());
+  j["notes"] = all;
+  return j;
+}
+
+namespace {
+
+std::string CsvNum(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", x);
+  return buf;
+}
+
+std::string RealPathOrEmpty(const std::string& p) {
+  char* rp = ::realpath(p.c_str(), nullptr);
+  if (!rp) return {};
+  std::string out(rp);
+  std::free(rp);
+  return out;
+}
+
+}  // namespace
+
+std::string WriteTrajectoryCsv(const SimulationResult& r, int d, const std::string& dir, const std::string& refuse) {
+  struct stat st {};
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    throw InputError("--out " + dir + ": not an existing directory");
+  const std::string path = dir + "/trajectory.csv";
+  const std::string rp_target = RealPathOrEmpty(path);
+  const std::string rp_refuse = RealPathOrEmpty(refuse);
+  if (!rp_target.empty() && rp_target == rp_refuse)
+    throw InputError("--out " + dir + ": " + path + " is the input file; refusing to overwrite it");
+  const std::string tmp = dir + "/.trajectory.csv.tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(tmp);
+    if (!out) throw InputError("--out " + dir + ": cannot create " + tmp + ": " + std::strerror(errno));
+    const int n = r.rows.empty() ? 0 : static_cast<int>(r.rows.front().u_agent.size());
+    const char* axes = "xyz";
+    out << "phase,t,t_remaining,s";
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < d; ++c) {
+        out << ",p" << i << "_";
+        if (d <= 3)
+          out << axes[c];
+        else
+          out << c;
+      }
+    out << ",delta_norm";
+    for (int i = 0; i < n; ++i) out << ",u" << i;
+    out << ",u_norm,min_distance\n";
+    for (const TrajectoryRow& row : r.rows) {
+      out << row.phase << ',' << CsvNum(row.t) << ',' << CsvNum(row.t_remaining) << ',' << CsvNum(row.s);
+      for (Eigen::Index q = 0; q < row.p.size(); ++q) out << ',' << CsvNum(row.p[q]);
+      out << ',' << CsvNum(row.delta_norm);
+      for (double u : row.u_agent) out << ',' << CsvNum(u);
+      out << ',' << CsvNum(row.u_norm) << ',' << CsvNum(row.min_distance) << '\n';
+    }
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw InputError("--out " + dir + ": write to " + tmp + " failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw InputError("--out " + dir + ": cannot rename " + tmp + " to " + path + ": " + why);
+  }
+  return path;
+}
+
+}  // namespace bearing_cert::analysis
