@@ -111,6 +111,7 @@ int main(int argc, char** argv) {
 
   Common check_c, design_c, certify_c;
   std::vector<bc::apps::Command> analysis = bc::apps::RegisterAnalysisCommands(app);
+  for (auto& c : bc::apps::RegisterReportCommands(app)) analysis.push_back(c);
   CLI::App* check = app.add_subcommand("check", "Bearing rigidity (exact), rank and the spectral quantities");
   AddFile(check, check_c);
   CLI::App* design = app.add_subcommand(

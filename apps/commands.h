@@ -43,4 +43,8 @@ void Print(const Common& c, const nlohmann::json& j, const std::string& text);
 /// in static or heap storage captured by run().
 std::vector<Command> RegisterAnalysisCommands(CLI::App& app);
 
+/// Subcommands of the reports stage (report, reproduce), defined in
+/// apps/report_commands.cc.
+std::vector<Command> RegisterReportCommands(CLI::App& app);
+
 }  // namespace bearing_cert::apps

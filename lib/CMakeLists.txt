@@ -5,6 +5,7 @@ add_library(bc_lib
   formation.cc
   formation_io.cc
   geometry.cc
+  safe_output.cc
   spectrum.cc)
 add_library(bearing_cert::lib ALIAS bc_lib)
 target_include_directories(bc_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> ${CHOLMOD_INCLUDE_DIR})
