@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "analysis/internal/feedback_kernel.h"
+#include "analysis/internal/invariants.h"
 #include "analysis/internal/numeric.h"
 #include "analysis/internal/stepper.h"
 #include "lib/errors.h"
@@ -35,6 +36,7 @@ const char* ToString(StopReason r) {
     case StopReason::kHorizon: return "horizon";
     case StopReason::kSMax: return "s_max";
     case StopReason::kMaxSteps: return "max_steps";
+    case StopReason::kStatedEnd: return "stop_ratio";
     case StopReason::kZeroStart: return "zero_start";
     case StopReason::kStepFailure: return "step_failure";
   }
@@ -57,6 +59,8 @@ void SimulateOptions::Validate() const {
   need(post_rows >= 0 && post_rows <= 10000000, "simulate: post_rows must be in [0, 1e7]");
   need(max_steps > 0, "simulate: max_steps must be > 0");
   need(stall_steps > 0, "simulate: stall_steps must be > 0");
+  need(stop_ratio >= 0 && stop_ratio < 1, "simulate: stop_ratio = " + Fmt(stop_ratio, 17) + ": must be in [0, 1)");
+  for (double e : crossing_levels) need(e > 0 && std::isfinite(e), "simulate: crossing levels must be finite and > 0");
 }
 
 const Judgement* SimulationResult::Find(const std::string& name) const {
@@ -77,54 +81,6 @@ std::optional<double> SimulationResult::PeakInput() const {
 }
 
 namespace {
-
-/// The leaderless invariants p̄ and ‖r‖, enforced in deviation coordinates
-/// without cancellation: δ = 1⊗m + δc, ‖r* + δc‖² = ‖r*‖² + E with
-/// E = (2r* + δc)ᵀδc; the target invariants are (m_t, E_t).
-struct Invariants {
-  int d = 0, n = 0;
-  VecX rstar;
-  double R2 = 0;
-  VecX m_target;
-  double E_target = 0;
-  VecX centroid_acc;
-  double scale_acc = 0;
-
-  void Measure(const VecX& delta, VecX* m, double* E) const {
-    m->setZero(d);
-    for (int i = 0; i < n; ++i) *m += delta.segment(i * d, d);
-    *m /= n;
-    double e = 0;
-    for (int i = 0; i < n; ++i)
-      for (int c = 0; c < d; ++c) {
-        const double dc = delta[i * d + c] - (*m)[c];
-        e += (2.0 * rstar[i * d + c] + dc) * dc;
-      }
-    *E = e;
-  }
-
-  /// Projects when the defect exceeds thr·‖δ‖ (always when force).
-  bool Project(VecX* delta, double thr, bool force) {
-    VecX m;
-    double E;
-    Measure(*delta, &m, &E);
-    const VecX dm = m - m_target;
-    const double defect_c = dm.norm() * std::sqrt(static_cast<double>(n));
-    const double defect_s = std::abs(E - E_target) / (2.0 * std::sqrt(R2));
-    const double dnorm = std::exp(LogNorm(*delta));
-    if (!force && std::max(defect_c, defect_s) <= thr * dnorm) return false;
-    const double rho_m1 = std::expm1(0.5 * (std::log1p(E_target / R2) - std::log1p(E / R2)));
-    for (int i = 0; i < n; ++i)
-      for (int c = 0; c < d; ++c) {
-        const int q = i * d + c;
-        const double dc = (*delta)[q] - m[c];
-        (*delta)[q] = m_target[c] + dc + rho_m1 * (dc + rstar[q]);
-      }
-    centroid_acc += dm;
-    scale_acc += (E - E_target) / ((std::sqrt(R2 + E) + std::sqrt(R2 + E_target)) * std::sqrt(static_cast<double>(n)));
-    return true;
-  }
-};
 
 /// The simulation run: setup, both phases, and the bookkeeping of the checks.
 class Run {
@@ -229,6 +185,7 @@ class Run {
     r_.log_peak_input = kNegInf;
     r_.time_to_tolerance = 0.0;
     r_.s_to_tolerance = 0.0;
+    r_.crossing_times.assign(o_.crossing_levels.size(), 0.0);
     Judge();
   }
 
@@ -316,39 +273,76 @@ class Run {
     return row;
   }
 
-  /// Finds the first crossing of ‖δ‖ = tolerance·‖δ0‖ inside the last step.
+  /// First t inside the last step with ln‖δ‖ ≤ level (bisection on the dense output).
   template <class St>
-  void FindTolerance(St& st, bool s_phase) {
-    if (r_.time_to_tolerance) return;
-    const double target = lnd0_ + std::log(o_.tolerance);
-    if (LogNorm(st.x()) > target) return;
+  double Crossing(St& st, double level) {
     double lo = st.t_old(), hi = st.t();
     VecX x;
     for (int it = 0; it < 60 && hi - lo > 1e-15 * std::max(1.0, std::abs(hi)); ++it) {
       const double mid = 0.5 * (lo + hi);
       st.DenseAt(mid, &x);
-      if (LogNorm(x) > target)
+      if (LogNorm(x) > level)
         lo = mid;
       else
         hi = mid;
     }
-    if (s_phase) {
-      r_.s_to_tolerance = hi;
-      r_.time_to_tolerance = TauOfS(hi);
-    } else {
-      r_.s_to_tolerance = r_.s_end;
-      r_.time_to_tolerance = hi;
+    return hi;
+  }
+
+  /// The tolerance and the absolute crossing levels reached in the last step.
+  template <class St>
+  void FindTolerance(St& st, bool s_phase) {
+    const double lnx = LogNorm(st.x());
+    auto to_time = [&](double x) { return s_phase ? TauOfS(x) : x; };
+    if (!r_.time_to_tolerance) {
+      const double target = lnd0_ + std::log(o_.tolerance);
+      if (lnx <= target) {
+        const double hi = Crossing(st, target);
+        r_.s_to_tolerance = s_phase ? hi : r_.s_end;
+        r_.time_to_tolerance = to_time(hi);
+      }
+    }
+    for (size_t k = 0; k < o_.crossing_levels.size(); ++k) {
+      if (r_.crossing_times[k]) continue;
+      const double level = std::log(o_.crossing_levels[k]);
+      if (lnx <= level) r_.crossing_times[k] = to_time(Crossing(st, level));
     }
   }
 
   // --- the s-phase: [t0, t0+T) as s ∈ [0, ∞) (or [0, s_T] for (23)) ----------
-  void SPhase() {
-    auto sys = [this](const internal::State& x, internal::State& dxdt, double s) {
+  struct SSys {
+    Run* run;
+    void operator()(const internal::State& x, internal::State& dxdt, double s) const {
       dxdt.resize(x.size());
-      K_.Eval(x.data(), dxdt.data());
-      dxdt *= CofS(s);
-    };
-    internal::Stepper<decltype(sys)> st(sys, o_.rtol);
+      run->K_.Eval(x.data(), dxdt.data());
+      dxdt *= run->CofS(s);
+    }
+  };
+  struct TSys {
+    Run* run;
+    void operator()(const internal::State& x, internal::State& dxdt, double /*t*/) const {
+      dxdt.resize(x.size());
+      run->K_.Eval(x.data(), dxdt.data());
+      dxdt *= run->a_;
+    }
+  };
+
+  void SPhase() {
+    if (o_.method == SimulateOptions::Method::kFehlberg78)
+      SPhaseWith<internal::Method::kFehlberg78>();
+    else
+      SPhaseWith<internal::Method::kDopri5>();
+  }
+  void PostPhase() {
+    if (o_.method == SimulateOptions::Method::kFehlberg78)
+      PostPhaseWith<internal::Method::kFehlberg78>();
+    else
+      PostPhaseWith<internal::Method::kDopri5>();
+  }
+
+  template <internal::Method M>
+  void SPhaseWith() {
+    internal::Stepper<SSys, M> st(SSys{this}, o_.rtol);
     st.Initialize(delta_, 0.0, 1e-4);
     const double s_T = r_.schedule23 ? SOfTau(T_) : std::numeric_limits<double>::infinity();
     double s_limit = s_T;
@@ -372,7 +366,9 @@ class Run {
       r_.rows.push_back(MakeRow(pt, delta_));
       ++next_grid;
     }
-    if (r_.time_to_tolerance == std::nullopt && o_.tolerance >= 1) r_.time_to_tolerance = 0.0;
+    r_.crossing_times.assign(o_.crossing_levels.size(), std::nullopt);
+    for (size_t k = 0; k < o_.crossing_levels.size(); ++k)
+      if (lnd0_ <= std::log(o_.crossing_levels[k])) r_.crossing_times[k] = 0.0;
 
     int stall = 0;
     VecX xs;
@@ -398,8 +394,8 @@ class Run {
         ++next_grid;
       }
       FindTolerance(st, true);
-      const double change = (st.x() - st.x_old()).lpNorm<Eigen::Infinity>();
-      const double xinf = st.x().lpNorm<Eigen::Infinity>();
+      const double change = (st.x() - st.x_old()).template lpNorm<Eigen::Infinity>();
+      const double xinf = st.x().template lpNorm<Eigen::Infinity>();
       stall = (change <= 0x1p-52 * xinf) ? stall + 1 : 0;
       delta_ = st.x();
       const double c = CofS(s);
@@ -413,6 +409,10 @@ class Run {
       if (o_.record && next_grid >= grid_s.size() && last_lnd_ / ln10 < next_decade) {
         r_.rows.push_back(MakeRow(pt, delta_));
         next_decade = std::floor(last_lnd_ / ln10);
+      }
+      if (o_.stop_ratio > 0 && last_lnd_ <= lnd0_ + std::log(o_.stop_ratio)) {
+        r_.stop = StopReason::kStatedEnd;
+        break;
       }
       if (!r_.schedule23 && xinf <= o_.delta_floor) {
         r_.stop = StopReason::kUnderflow;
@@ -454,13 +454,9 @@ class Run {
   }
 
   // --- after t0+T: μ̇ = 0, gain a, integrated in t -------------------------------
-  void PostPhase() {
-    auto sys = [this](const internal::State& x, internal::State& dxdt, double /*t*/) {
-      dxdt.resize(x.size());
-      K_.Eval(x.data(), dxdt.data());
-      dxdt *= a_;
-    };
-    internal::Stepper<decltype(sys)> st(sys, o_.rtol);
+  template <internal::Method M>
+  void PostPhaseWith() {
+    internal::Stepper<TSys, M> st(TSys{this}, o_.rtol);
     st.Initialize(delta_, T_, std::min(1e-3, post_time_));
     const double t_end = T_ + post_time_;
     std::vector<double> grid_t;
@@ -512,7 +508,7 @@ class Run {
                        Fmt(r_.s_end, 6) + ", stop: " + ToString(r_.stop) + "), ||delta(t0)|| = " + Fmt(r_.delta0) +
                        "; rule: ||delta(t0+T)|| <= 1e-12 ||delta(t0)||";
       if (r_.schedule23) ev += "; schedule (23) keeps the gain finite, so delta(t0+T) is small but not 0 by design";
-      if (!r_.schedule23 && r_.stop == StopReason::kUnderflow)
+      if (!r_.schedule23 && (r_.stop == StopReason::kUnderflow || r_.stop == StopReason::kStatedEnd))
         ev += "; V is non-increasing, so this bounds ||delta(t0+T)||";
       Add("converged_at_T", "delta(t0+T) = 0 (Theorems 2/4)", zero ? true : ok, r_.delta_final, ev);
     }
@@ -659,7 +655,7 @@ class Run {
   long observed_ = 0;
   int tail_count_ = 0;
   std::vector<int> leader_coords_;
-  Invariants inv_;
+  internal::Invariants inv_;
   internal::LineFit fit_delta_, fit_u_, fit_du_;
   VecX scratch_F_, scratch_JF_, scratch_w_;
 };

@@ -16,6 +16,10 @@ namespace bearing_cert::analysis {
 
 /// Options of the simulation stage. Every default is the documented behaviour.
 struct SimulateOptions {
+  /// The embedded Runge–Kutta pair (Boost.Odeint, controlled): Dormand–Prince
+  /// 5(4) with its dense output, or Fehlberg 7(8) (fewer steps at tight rtol).
+  enum class Method { kDopri5, kFehlberg78 };
+  Method method = Method::kFehlberg78;
   /// Norm-wise relative tolerance of the controlled Dormand–Prince 5(4) step:
   /// ‖err‖∞ ≤ rtol·‖δ‖∞ (+ 1e-310 so δ = 0 is handled).
   double rtol = 1e-10;
@@ -27,8 +31,14 @@ struct SimulateOptions {
   /// ... or when the state stops changing (‖Δδ‖∞ ≤ 2⁻⁵²‖δ‖∞ for this many
   /// consecutive steps: the solution has converged to a δ∞ ≠ 0), ...
   int stall_steps = 50;
-  /// ... or after this many accepted steps (a stated end).
+  /// ... or after this many accepted steps (a stated end), ...
   long max_steps = 2000000;
+  /// ... or, when > 0, as soon as ‖δ‖ ≤ stop_ratio·‖δ(t0)‖ (a stated end for
+  /// campaigns: V is non-increasing, so ‖δ(t0+T)‖ is below that too).
+  double stop_ratio = 0;
+  /// Absolute levels ε: the result reports the first t with ‖δ(t)‖ ≤ ε for
+  /// each (compare uses them across starts).
+  std::vector<double> crossing_levels;
   /// Duration simulated in t after t0+T with μ̇ = 0 (gain a). Negative =
   /// automatic: T/4 for (3), T for (23) (where the state is not yet zero).
   double post_time = -1;
@@ -88,7 +98,7 @@ enum class SimulationStatus { kOk, kStoppedEarly, kFailed };
 const char* ToString(SimulationStatus s);
 
 /// Why the s-integration ended.
-enum class StopReason { kUnderflow, kStalled, kHorizon, kSMax, kMaxSteps, kZeroStart, kStepFailure };
+enum class StopReason { kUnderflow, kStalled, kHorizon, kSMax, kMaxSteps, kStatedEnd, kZeroStart, kStepFailure };
 const char* ToString(StopReason r);
 
 /// Everything a simulation measured. Figures are floating-point measurements
@@ -121,6 +131,7 @@ struct SimulationResult {
   double delta_after = 0;                 ///< ‖δ‖ at the end of the post phase
   std::optional<double> time_to_tolerance;  ///< t − t0 of ‖δ‖ ≤ tolerance·‖δ0‖
   std::optional<double> s_to_tolerance;
+  std::vector<std::optional<double>> crossing_times;  ///< t − t0 per crossing level
   double min_distance = 0;
   double min_distance_t = 0;
   double envelope_max_log_ratio = 0;      ///< max ln(‖δ‖ / bound (11)) on [t0, t0+T)

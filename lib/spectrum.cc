@@ -86,7 +86,7 @@ class DeflatedInverseOp {
 // Largest eigenvalue of a sparse symmetric PSD matrix, by Lanczos.
 EigenEstimate LargestSparse(const SpMat& A, const SpectrumOptions& o) {
   const Eigen::Index n = A.rows();
-  if (n <= 2) {
+  if (n <= 64) {  // Lanczos with ncv close to n is unreliable on repeated eigenvalues: solve densely
     Eigen::SelfAdjointEigenSolver<MatX> es{MatX(A)};
     return Checked(MatX(A), es.eigenvalues()(n - 1), es.eigenvectors().col(n - 1), es.eigenvalues()(n - 1),
                    o.residual_tol);

@@ -69,7 +69,14 @@ double ProveLowerBound(const IMat& A, double est, std::string* method) {
     const double sigma = est - t;
     if (ProveMinEigenvalueAbove(A, sigma).proven) {
       *method = "verified Cholesky (Rump's bound)";
-      return sigma;
+      // Bisect (geometrically) between the last failure t/4 and this success.
+      double good = t, bad = k == 0 ? 0 : t / 4;
+      for (int it = 0; it < 4 && bad > 0; ++it) {
+        const double mid = std::sqrt(good * bad);
+        if (ProveMinEigenvalueAbove(A, est - mid).proven) good = mid;
+        else bad = mid;
+      }
+      return est - good;
     }
   }
   if (ProveMinEigenvalueAbove(A, 0.0).proven) {

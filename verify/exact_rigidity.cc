@@ -203,18 +203,15 @@ int RationalRank(std::vector<std::vector<mpq_class>> a) {
   return rank;
 }
 
-// Exact checks of a candidate flex: K v = 0 and v ∉ span{1⊗I_d, p*}.
-bool IsExactFlex(const Formation& f, const std::vector<mpq_class>& v) {
+// Exact check K v = 0 (K: edge blocks (eᵀe)I − eeᵀ, the same kernel as B*).
+bool InKernel(const Formation& f, const std::vector<mpq_class>& v) {
   const int d = f.d, n = f.n();
-  std::vector<mpq_class> p(static_cast<size_t>(d) * n);
-  for (int i = 0; i < d * n; ++i) p[i] = mpq_class(f.target[i]);
-  // K v = Σ_k blocks: for edge k, w = ((eᵀe)I − eeᵀ)(v_j − v_i) contributes −w to i, +w to j.
   std::vector<mpq_class> Kv(static_cast<size_t>(d) * n, 0);
   std::vector<mpq_class> e(d), dv(d);
   for (const Edge& k : f.edges) {
     mpq_class ee = 0, edv = 0;
     for (int c = 0; c < d; ++c) {
-      e[c] = p[k.j * d + c] - p[k.i * d + c];
+      e[c] = mpq_class(f.target[k.j * d + c]) - mpq_class(f.target[k.i * d + c]);
       dv[c] = v[k.j * d + c] - v[k.i * d + c];
       ee += e[c] * e[c];
       edv += e[c] * dv[c];
@@ -227,16 +224,23 @@ bool IsExactFlex(const Formation& f, const std::vector<mpq_class>& v) {
   }
   for (const auto& x : Kv)
     if (x != 0) return false;
-  // rank [1⊗e_1 .. 1⊗e_d, p*, v] must be d + 2 (as rows: (d+2) × dn).
+  return true;
+}
+
+// Exact check v ∉ span{1⊗e_1, ..., 1⊗e_d, p*}.
+bool OutsideTrivial(const Formation& f, const std::vector<mpq_class>& v) {
+  const int d = f.d, n = f.n();
   std::vector<std::vector<mpq_class>> rows(d + 2, std::vector<mpq_class>(static_cast<size_t>(d) * n, 0));
   for (int c = 0; c < d; ++c)
     for (int i = 0; i < n; ++i) rows[c][i * d + c] = 1;
-  rows[d] = p;
+  for (int i = 0; i < d * n; ++i) rows[d][i] = mpq_class(f.target[i]);
   std::vector<std::vector<mpq_class>> base(rows.begin(), rows.begin() + d + 1);
   const int base_rank = RationalRank(base);
   rows[d + 1] = v;
   return RationalRank(rows) == base_rank + 1;
 }
+
+bool IsExactFlex(const Formation& f, const std::vector<mpq_class>& v) { return InKernel(f, v) && OutsideTrivial(f, v); }
 
 int Components(const Formation& f, std::vector<int>* label) {
   const int n = f.n();
@@ -336,8 +340,14 @@ RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& o
     const mpz_class inv1 = mpz_class(static_cast<unsigned long>(InvMod(p1 % p2, p2)));
     std::vector<bool> is_pivot(dn, false);
     for (int col : piv1) is_pivot[col] = true;
+    c.rank_lower = std::max(c.rank_lower, static_cast<int>(piv1.size()));
+    // Every reconstructed basis vector of the kernel that checks exactly lowers
+    // the rank bound; the first one outside the trivial span is the witness.
+    int in_kernel = 0, free_count = 0;
+    std::vector<mpq_class> witness;
     for (int free = 0; free < dn && elapsed() < o.time_limit_s; ++free) {
       if (is_pivot[free]) continue;
+      ++free_count;
       std::vector<mpq_class> v(static_cast<size_t>(dn), 0);
       v[free] = 1;
       bool ok = true;
@@ -353,16 +363,22 @@ RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& o
         if (!q) ok = false;
         else v[piv1[r]] = *q;
       }
-      if (ok && IsExactFlex(f, v)) {
-        c.verdict = Verdict::kRefuted;
-        c.method = "exact rational flex";
-        c.reason = "an exact rational v with B* v = 0 outside span{1 (x) I_d, p*} exists: rank B* <= " +
-                   std::to_string(c.expected_rank - 1) + " < dn - d - 1";
-        c.flex = ToStrings(v);
-        c.rank_upper = c.expected_rank - 1;
-        c.seconds = elapsed();
-        return c;
-      }
+      if (!ok || !InKernel(f, v)) continue;
+      ++in_kernel;  // independent of the others: its free coordinate is the only nonzero one among free columns
+      if (witness.empty() && OutsideTrivial(f, v)) witness = v;
+    }
+    if (!witness.empty()) {
+      c.verdict = Verdict::kRefuted;
+      c.method = "exact rational flex";
+      c.rank_upper = dn - in_kernel;
+      const bool exact = in_kernel == free_count && c.rank_upper == c.rank_lower;
+      c.reason = "an exact rational v with B* v = 0 outside span{1 (x) I_d, p*} exists; " +
+                 std::string(exact ? "rank B* = " + std::to_string(c.rank_upper) + " exactly"
+                                   : "rank B* <= " + std::to_string(c.rank_upper)) +
+                 " < dn - d - 1 = " + std::to_string(c.expected_rank);
+      c.flex = ToStrings(witness);
+      c.seconds = elapsed();
+      return c;
     }
   }
   c.method = "modular rank";

@@ -70,16 +70,25 @@ struct FeedbackKernel {
   /// F(δ) into out (size dn). F_i = Σ_j P_{e_ij}(δ_j − δ_i)/‖e*_ij‖; leaders 0.
   template <typename S>
   void Eval(const S* delta, S* out) const {
-    const int dn = n * d;
+    if (d == 2) return EvalD<S, 2>(delta, out);
+    if (d == 3) return EvalD<S, 3>(delta, out);
+    return EvalD<S, 0>(delta, out);
+  }
+
+  /// The kernel with the dimension fixed at compile time (D = 0: run time).
+  template <typename S, int D>
+  void EvalD(const S* delta, S* out) const {
+    const int dd = D > 0 ? D : d;
+    const int dn = n * dd;
     for (int q = 0; q < dn; ++q) out[q] = S(0.0);
-    S diff[64], e[64];
+    S diff[D > 0 ? D : 64], e[D > 0 ? D : 64];
     const int m = static_cast<int>(ei.size());
     for (int k = 0; k < m; ++k) {
-      const S* di = delta + ei[k] * d;
-      const S* dj = delta + ej[k] * d;
-      const double* es = &estar[static_cast<size_t>(k) * d];
+      const S* di = delta + ei[k] * dd;
+      const S* dj = delta + ej[k] * dd;
+      const double* es = &estar[static_cast<size_t>(k) * dd];
       S ee(0.0), ed(0.0);
-      for (int c = 0; c < d; ++c) {
+      for (int c = 0; c < dd; ++c) {
         diff[c] = dj[c] - di[c];
         e[c] = diff[c] + S(es[c]);
         ee += e[c] * e[c];
@@ -90,17 +99,17 @@ struct FeedbackKernel {
       if (alpha != 1.0) {
         // ‖t_k‖^{α−1} with t_k = P_e Δ/‖e*‖; t_k = 0 contributes nothing.
         S tt(0.0);
-        for (int c = 0; c < d; ++c) {
+        for (int c = 0; c < dd; ++c) {
           const S t = (diff[c] - e[c] * coef) * scale;
           tt += t * t;
         }
         if (Value(tt) == 0.0) continue;
         scale = scale * PowPositive(tt, 0.5 * (alpha - 1.0));
       }
-      S* Fi = out + ei[k] * d;
-      S* Fj = out + ej[k] * d;
+      S* Fi = out + ei[k] * dd;
+      S* Fj = out + ej[k] * dd;
       const bool mi = moves[ei[k]] != 0, mj = moves[ej[k]] != 0;
-      for (int c = 0; c < d; ++c) {
+      for (int c = 0; c < dd; ++c) {
         const S proj = (diff[c] - e[c] * coef) * scale;
         if (mi) Fi[c] += proj;
         if (mj) Fj[c] -= proj;
@@ -111,7 +120,9 @@ struct FeedbackKernel {
   /// F(δ) and the directional derivative J_F(δ)·v by one dual evaluation.
   void EvalWithDerivative(const VecX& delta, const VecX& v, VecX* F, VecX* JFv) const {
     const int dn = n * d;
-    std::vector<Dual> x(dn), y(dn);
+    thread_local std::vector<Dual> x, y;
+    x.resize(dn);
+    y.resize(dn);
     for (int q = 0; q < dn; ++q) x[q] = Dual(delta[q], v[q]);
     Eval(x.data(), y.data());
     F->resize(dn);

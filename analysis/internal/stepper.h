@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 #include <Eigen/Dense>
 #include <boost/numeric/odeint.hpp>
@@ -36,12 +37,22 @@ struct NormwiseErrorChecker {
 
 using Dopri5 = boost::numeric::odeint::runge_kutta_dopri5<State, double, State, double,
                                                           boost::numeric::odeint::vector_space_algebra>;
-using Controlled = boost::numeric::odeint::controlled_runge_kutta<Dopri5, NormwiseErrorChecker>;
+using Fehlberg78 = boost::numeric::odeint::runge_kutta_fehlberg78<State, double, State, double,
+                                                                  boost::numeric::odeint::vector_space_algebra>;
+
+/// The two embedded pairs math.md §5.5 names.
+enum class Method { kDopri5, kFehlberg78 };
 
 /// One-step-at-a-time adaptive integration of x' = f(x, t).
 /// Sys: void(const State& x, State& dxdt, double t).
-template <class Sys>
+/// Dormand–Prince: FSAL and its own 4th-order dense output. Fehlberg 7(8): the
+/// derivative at the new point is one extra evaluation, dense output is cubic
+/// Hermite on the step (used only for output rows and the tolerance crossing).
+template <class Sys, Method M = Method::kDopri5>
 class Stepper {
+  using ErrorStepper = std::conditional_t<M == Method::kDopri5, Dopri5, Fehlberg78>;
+  using Controlled = boost::numeric::odeint::controlled_runge_kutta<ErrorStepper, NormwiseErrorChecker>;
+
  public:
   Stepper(Sys sys, double rtol) : sys_(sys), ctrl_(NormwiseErrorChecker{1e-310, rtol}) {}
 
@@ -79,7 +90,13 @@ class Stepper {
       }
       double t = t_old_;
       const double dt_before = dt;
-      auto res = ctrl_.try_step(Counted(), x_old_, dxdt_old_, t, x_, dxdt_, dt);
+      boost::numeric::odeint::controlled_step_result res;
+      if constexpr (M == Method::kDopri5) {
+        res = ctrl_.try_step(Counted(), x_old_, dxdt_old_, t, x_, dxdt_, dt);
+      } else {
+        res = ctrl_.try_step(Counted(), x_old_, dxdt_old_, t, x_, dt);
+        if (res == boost::numeric::odeint::success) Eval(x_, dxdt_, clipped ? t_limit : t);
+      }
       if (res == boost::numeric::odeint::success) {
         t_ = clipped ? t_limit : t;
         // Keep the controller's proposal, but never shrink it because of a clip.
@@ -101,7 +118,15 @@ class Stepper {
   /// The dense-output state at t in [t_old, t] of the last accepted step.
   void DenseAt(double t, State* out) const {
     out->resize(x_.size());
-    ctrl_.stepper().calc_state(t, *out, x_old_, dxdt_old_, t_old_, x_, dxdt_, t_);
+    if constexpr (M == Method::kDopri5) {
+      ctrl_.stepper().calc_state(t, *out, x_old_, dxdt_old_, t_old_, x_, dxdt_, t_);
+    } else {
+      const double hh = t_ - t_old_;
+      const double th = hh > 0 ? (t - t_old_) / hh : 1.0;
+      const double th2 = th * th, th3 = th2 * th;
+      *out = (2 * th3 - 3 * th2 + 1) * x_old_ + ((th3 - 2 * th2 + th) * hh) * dxdt_old_ +
+             (-2 * th3 + 3 * th2) * x_ + ((th3 - th2) * hh) * dxdt_;
+    }
   }
 
   const State& x() const { return x_; }

@@ -1,0 +1,61 @@
+// The leaderless invariants (centroid and scale) enforced in deviation
+// coordinates without cancellation (math.md §5.3).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "analysis/internal/numeric.h"
+#include "lib/types.h"
+
+namespace bearing_cert::analysis::internal {
+
+/// The leaderless invariants p̄ and ‖r‖, enforced in deviation coordinates
+/// without cancellation: δ = 1⊗m + δc, ‖r* + δc‖² = ‖r*‖² + E with
+/// E = (2r* + δc)ᵀδc; the target invariants are (m_t, E_t).
+struct Invariants {
+  int d = 0, n = 0;
+  VecX rstar;
+  double R2 = 0;
+  VecX m_target;
+  double E_target = 0;
+  VecX centroid_acc;
+  double scale_acc = 0;
+
+  void Measure(const VecX& delta, VecX* m, double* E) const {
+    m->setZero(d);
+    for (int i = 0; i < n; ++i) *m += delta.segment(i * d, d);
+    *m /= n;
+    double e = 0;
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < d; ++c) {
+        const double dc = delta[i * d + c] - (*m)[c];
+        e += (2.0 * rstar[i * d + c] + dc) * dc;
+      }
+    *E = e;
+  }
+
+  /// Projects when the defect exceeds thr·‖δ‖ (always when force).
+  bool Project(VecX* delta, double thr, bool force) {
+    VecX m;
+    double E;
+    Measure(*delta, &m, &E);
+    const VecX dm = m - m_target;
+    const double defect_c = dm.norm() * std::sqrt(static_cast<double>(n));
+    const double defect_s = std::abs(E - E_target) / (2.0 * std::sqrt(R2));
+    const double dnorm = std::exp(LogNorm(*delta));
+    if (!force && std::max(defect_c, defect_s) <= thr * dnorm) return false;
+    const double rho_m1 = std::expm1(0.5 * (std::log1p(E_target / R2) - std::log1p(E / R2)));
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < d; ++c) {
+        const int q = i * d + c;
+        const double dc = (*delta)[q] - m[c];
+        (*delta)[q] = m_target[c] + dc + rho_m1 * (dc + rstar[q]);
+      }
+    centroid_acc += dm;
+    scale_acc += (E - E_target) / ((std::sqrt(R2 + E) + std::sqrt(R2 + E_target)) * std::sqrt(static_cast<double>(n)));
+    return true;
+  }
+};
+
+}  // namespace bearing_cert::analysis::internal
