@@ -50,6 +50,32 @@ add_subdirectory(lib)
 add_subdirectory(verify)
 add_subdirectory(analysis)
 add_subdirectory(reports)
+# Installation and an exported package, so another project can
+# find_package(bearing_cert) and link bearing_cert::lib / ::verify / ...
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(BC_EXPORTED bc_lib bc_verify bearing_cert_warnings)
+foreach(t bc_analysis bc_reports)
+  if(TARGET ${t})
+    list(APPEND BC_EXPORTED ${t})
+  endif()
+endforeach()
+if(TARGET bc_analysis)
+  set_target_properties(bc_analysis PROPERTIES EXPORT_NAME analysis)
+endif()
+set_target_properties(bc_reports PROPERTIES EXPORT_NAME reports)
+install(TARGETS ${BC_EXPORTED} EXPORT bearing_certTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY lib verify analysis reports DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/bearing_cert
+  FILES_MATCHING PATTERN "*.h")
+install(EXPORT bearing_certTargets NAMESPACE bearing_cert:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bearing_cert)
+configure_package_config_file(cmake/bearing_certConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/bearing_certConfig.cmake INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bearing_cert)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/bearing_certConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bearing_certConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/bearing_certConfigVersion.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/bearing_cert)
+
 if(BEARING_CERT_APPS)
   add_subdirectory(apps)
 endif()

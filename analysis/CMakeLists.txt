@@ -1,5 +1,7 @@
 # Simulation, empirical checks, baselines and campaigns (issue 4).
 add_library(bc_analysis
+  baselines.cc
+  campaign.cc
   simulate.cc
   simulate_report.cc)
 add_library(bearing_cert::analysis ALIAS bc_analysis)

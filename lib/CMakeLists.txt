@@ -8,7 +8,9 @@ add_library(bc_lib
   safe_output.cc
   spectrum.cc)
 add_library(bearing_cert::lib ALIAS bc_lib)
-target_include_directories(bc_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}> ${CHOLMOD_INCLUDE_DIR})
+target_include_directories(bc_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include/bearing_cert> ${CHOLMOD_INCLUDE_DIR})
+set_target_properties(bc_lib PROPERTIES EXPORT_NAME lib)
 target_compile_features(bc_lib PUBLIC cxx_std_17)
 target_link_libraries(bc_lib
   PUBLIC Eigen3::Eigen Spectra::Spectra

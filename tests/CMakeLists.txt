@@ -43,3 +43,11 @@ add_dependencies(bc_cli_tests bearing-cert)
 add_test(NAME cli_tests COMMAND bc_cli_tests)
 add_test(NAME bad_input_catalogue COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_catalogue.sh
   $<TARGET_FILE:bearing-cert> ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs)
+
+# The exported package works for a downstream project.
+set(BC_CONSUMER_FLAGS "")
+if(BEARING_CERT_SANITIZE)
+  set(BC_CONSUMER_FLAGS "-fsanitize=address,undefined")
+endif()
+add_test(NAME package_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR}
+  ${CMAKE_CURRENT_SOURCE_DIR}/package "${BC_CONSUMER_FLAGS}")

@@ -6,3 +6,4 @@ add_library(bc_verify
   verified_cholesky.cc)
 add_library(bearing_cert::verify ALIAS bc_verify)
 target_link_libraries(bc_verify PUBLIC bc_lib Boost::headers PRIVATE ${GMPXX_LIBRARY} ${GMP_LIBRARY} bearing_cert_warnings)
+set_target_properties(bc_verify PROPERTIES EXPORT_NAME verify)

@@ -1,0 +1,410 @@
+#include "analysis/campaign.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <mutex>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include <nlopt.hpp>
+
+#include "analysis/baselines.h"
+#include "analysis/internal/numeric.h"
+#include "lib/design.h"
+#include "lib/errors.h"
+#include "lib/geometry.h"
+
+namespace bearing_cert::analysis {
+
+using internal::Fmt;
+using internal::JsonBool;
+using internal::JsonNumber;
+using internal::JsonOptional;
+
+void CampaignOptions::Validate() const {
+  if (samples < 1 || samples > 100000000)
+    throw InputError("--samples = " + std::to_string(samples) + ": must be in [1, 1e8]");
+  if (threads < 0 || threads > 1024) throw InputError("--threads = " + std::to_string(threads) + ": must be in [0, 1024]");
+  if (!(radius_fraction > 0 && radius_fraction < 1))
+    throw InputError("--radius = " + Fmt(radius_fraction, 17) + ": must be in (0, 1)");
+  if (worst < 0) throw InputError("campaign: worst must be >= 0");
+  if (falsify_maxeval < 1) throw InputError("--falsify-evals = " + std::to_string(falsify_maxeval) + ": must be >= 1");
+  simulate.Validate();
+}
+
+std::uint64_t SampleSeed(std::uint64_t seed, int index) {
+  return internal::SplitMix64(internal::SplitMix64(seed) ^ (0x632be59bd9b4e019ULL * static_cast<std::uint64_t>(index + 1)));
+}
+
+namespace {
+
+double Bound7(const Formation& f) {
+  const double gamma = RequireGamma(f);
+  const double dmin = MinDistance(f.d, f.target).distance;
+  return (dmin - gamma) / std::sqrt(static_cast<double>(f.n()));
+}
+
+/// p* + δ with δ on the moving coordinates, normalised when leaderless.
+VecX StartFrom(const Formation& f, const std::vector<int>& moving, const double* x) {
+  VecX p = f.target;
+  for (size_t k = 0; k < moving.size(); ++k) p[moving[k]] += x[k];
+  if (!f.leader_follower()) p = NormalizedStart(f.d, f.target, p);
+  return p;
+}
+
+bool Admissible(const Formation& f, const VecX& p, double limit) {
+  const VecX delta = p - f.target;
+  if (!(delta.norm() < limit)) return false;
+  if (!f.leader_follower() && !(((delta + 2.0 * Centered<double>(f.d, f.target)).norm()) > 0)) return false;
+  return true;
+}
+
+}  // namespace
+
+VecX DrawStart(const Formation& f, double radius_fraction, std::uint64_t sample_seed) {
+  const double bound7 = Bound7(f);
+  if (!(bound7 > 0))
+    throw InputError("campaign: (7) admits no start: (d*_min - gamma)/sqrt(n) = " + Fmt(bound7) + " <= 0");
+  const std::vector<int> moving = f.follower_coordinates();
+  std::mt19937_64 rng(sample_seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> unif(0.0, 1.0);
+  std::vector<double> x(moving.size());
+  for (int attempt = 0; attempt < 1000; ++attempt) {
+    double nn = 0;
+    for (double& v : x) {
+      v = normal(rng);
+      nn += v * v;
+    }
+    nn = std::sqrt(nn);
+    const double radius = radius_fraction * bound7 * (1.0 - unif(rng));  // in (0, r]
+    for (double& v : x) v *= radius / nn;
+    const VecX p = StartFrom(f, moving, x.data());
+    if (Admissible(f, p, radius_fraction * bound7)) return p;
+  }
+  throw InputError("campaign: no admissible start found in 1000 draws (seed " + std::to_string(sample_seed) + ")");
+}
+
+SimulationResult RunSample(const Formation& f, const SpectrumResult& spectrum, double radius_fraction,
+                           std::uint64_t sample_seed, const SimulateOptions& options) {
+  Formation fs = f;
+  fs.initial = DrawStart(f, radius_fraction, sample_seed);
+  return Simulate(fs, spectrum, options);
+}
+
+namespace {
+
+const std::vector<std::string>& ClaimNames(bool leader_follower) {
+  static const std::vector<std::string> leaderless = {
+      "converged_at_T", "collision_avoided", "envelope_holds", "invariants_conserved", "v_nonincreasing",
+      "tail_exponent_matches", "input_bounded", "input_c1", "peak_within_bound"};
+  static const std::vector<std::string> leaders = {
+      "converged_at_T", "collision_avoided", "envelope_holds", "leaders_still", "v_nonincreasing",
+      "tail_exponent_matches", "input_bounded", "input_c1", "peak_within_bound"};
+  return leader_follower ? leaders : leaderless;
+}
+
+SampleOutcome Outcome(const SimulationResult& r, const std::vector<std::string>& claims) {
+  SampleOutcome o;
+  o.delta0 = r.delta0;
+  o.hypotheses_hold = r.hypotheses_hold;
+  for (const std::string& c : claims) o.holds.push_back(r.Holds(c));
+  o.delta_final = r.delta_final;
+  o.min_distance = r.min_distance;
+  if (const Judgement* j = r.Find("peak_within_bound"); j && r.peak_input_bound) {
+    const std::optional<double> peak = r.PeakInput();
+    o.peak_ratio = peak ? *peak / *r.peak_input_bound : std::numeric_limits<double>::infinity();
+  }
+  if (r.tail_exponent)
+    o.tail_rel_error = std::abs(*r.tail_exponent - r.predicted_tail_exponent) / r.predicted_tail_exponent;
+  o.envelope_ratio = std::exp(r.envelope_max_log_ratio);
+  o.elapsed_ms = r.elapsed_ms;
+  o.status = ToString(r.status);
+  return o;
+}
+
+void Falsify(const Formation& f, const SpectrumResult& spectrum, const CampaignOptions& o, CampaignResult* res) {
+  FalsifierResult& fr = res->falsifier;
+  const std::vector<int> moving = f.follower_coordinates();
+  const double limit = o.radius_fraction * Bound7(f);
+  const double b = ResolveGains(f).b;
+  // Start from the sample with the largest ratio among those meeting the hypotheses.
+  int best_i = -1;
+  for (const SampleOutcome& s : res->outcomes)
+    if (s.hypotheses_hold && s.peak_ratio && (best_i < 0 || *s.peak_ratio > *res->outcomes[best_i].peak_ratio))
+      best_i = s.index;
+  if (best_i < 0) {
+    fr.message = "not run: no sample met the theorem's hypotheses with a finite certified bound, so no bound is "
+                 "claimed to falsify";
+    return;
+  }
+  fr.ran = true;
+  const VecX p_init = DrawStart(f, o.radius_fraction, res->outcomes[best_i].seed);
+  std::vector<double> x(moving.size());
+  for (size_t k = 0; k < moving.size(); ++k) x[k] = p_init[moving[k]] - f.target[moving[k]];
+
+  struct Cache {
+    std::vector<double> x;
+    double c_radius = 0, c_gain = 0, ratio = 0;
+    bool has = false;
+  } cache;
+  SimulateOptions so = o.simulate;
+  auto evaluate = [&](const std::vector<double>& xv) {
+    if (cache.has && cache.x == xv) return;
+    cache.x = xv;
+    cache.has = true;
+    Formation fs = f;
+    fs.initial = StartFrom(f, moving, xv.data());
+    const double dn = (*fs.initial - f.target).norm();
+    cache.c_radius = dn - limit;
+    cache.ratio = 0;
+    if (cache.c_radius >= 0) {
+      cache.c_gain = 1;
+      return;
+    }
+    const DesignResult design = ComputeDesign(fs, spectrum);
+    cache.c_gain = design.b_min - b;  // ≤ 0 when (9)/(20) holds
+    bool hyp = true;
+    for (const auto& c : design.conditions) hyp = hyp && c.holds;
+    if (!hyp || !design.peak_input_bound) return;
+    const SimulationResult r = SimulateWithDesign(fs, spectrum, design, so);
+    ++fr.evaluations;
+    const std::optional<double> peak = r.PeakInput();
+    cache.ratio = peak ? *peak / *design.peak_input_bound : 1e300;
+    if (cache.ratio > fr.best_ratio) {
+      fr.best_ratio = cache.ratio;
+      fr.best_start = *fs.initial;
+    }
+  };
+  struct Ctx {
+    decltype(evaluate)* eval;
+    Cache* cache;
+    int which;
+  };
+  Ctx c_obj{&evaluate, &cache, 0}, c_rad{&evaluate, &cache, 1}, c_gain{&evaluate, &cache, 2};
+  auto cb = [](unsigned nv, const double* xp, double* grad, void* data) -> double {
+    (void)grad;  // derivative-free
+    Ctx* ctx = static_cast<Ctx*>(data);
+    (*ctx->eval)(std::vector<double>(xp, xp + nv));
+    if (ctx->which == 0) return ctx->cache->ratio;
+    return ctx->which == 1 ? ctx->cache->c_radius : ctx->cache->c_gain;
+  };
+  try {
+    nlopt::srand(o.seed);
+    nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(moving.size()));
+    opt.set_lower_bounds(std::vector<double>(moving.size(), -limit));
+    opt.set_upper_bounds(std::vector<double>(moving.size(), limit));
+    opt.set_max_objective(cb, &c_obj);
+    opt.add_inequality_constraint(cb, &c_rad, 0.0);
+    opt.add_inequality_constraint(cb, &c_gain, 0.0);
+    opt.set_maxeval(o.falsify_maxeval);
+    opt.set_initial_step(0.05 * limit);
+    double val = 0;
+    opt.optimize(x, val);
+    fr.message = "COBYLA, " + std::to_string(o.falsify_maxeval) + " evaluations at most, from sample " +
+                 std::to_string(best_i) + "; " + std::to_string(fr.evaluations) + " simulations";
+  } catch (const std::exception& e) {
+    fr.message = std::string("COBYLA stopped: ") + e.what() + "; " + std::to_string(fr.evaluations) + " simulations";
+  }
+  fr.exceeded = fr.best_ratio > 1.0;
+}
+
+}  // namespace
+
+CampaignResult RunCampaign(const Formation& f, const SpectrumResult& spectrum, const CampaignOptions& o) {
+  o.Validate();
+  const Gains g = ResolveGains(f);
+  RequireGamma(f);
+  CampaignResult res;
+  res.samples = o.samples;
+  res.seed = o.seed;
+  res.threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
+  res.claims = ClaimNames(f.leader_follower());
+  res.b = g.b;
+  // Validate the sampler (throws InputError when (7) admits nothing).
+  DrawStart(f, o.radius_fraction, SampleSeed(o.seed, 0));
+
+  res.outcomes.resize(o.samples);
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  const auto t_start = std::chrono::steady_clock::now();
+  auto worker = [&]() {
+    for (;;) {
+      const int i = next.fetch_add(1);
+      if (i >= o.samples) return;
+      SampleOutcome out;
+      const std::uint64_t seed = SampleSeed(o.seed, i);
+      try {
+        Formation fs = f;
+        fs.initial = DrawStart(f, o.radius_fraction, seed);
+        const DesignResult design = ComputeDesign(fs, spectrum);
+        const SimulationResult r = SimulateWithDesign(fs, spectrum, design, o.simulate);
+        out = Outcome(r, res.claims);
+      } catch (const std::exception& e) {
+        out.status = std::string("error: ") + e.what();
+        out.holds.assign(res.claims.size(), std::nullopt);
+      }
+      out.index = i;
+      out.seed = seed;
+      res.outcomes[i] = std::move(out);
+      const int d = ++done;
+      if (o.progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        o.progress(d, o.samples);
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < res.threads; ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  res.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  res.sims_per_second = res.elapsed_s > 0 ? o.samples / res.elapsed_s : 0;
+
+  // Statistics.
+  res.stats.resize(res.claims.size());
+  for (size_t c = 0; c < res.claims.size(); ++c) res.stats[c].name = res.claims[c];
+  double ratio_sum = 0;
+  int ratio_count = 0;
+  for (const SampleOutcome& s : res.outcomes) {
+    if (s.status.rfind("error", 0) == 0) res.status = "errors";
+    if (s.hypotheses_hold) ++res.hypotheses_count;
+    for (size_t c = 0; c < res.claims.size(); ++c) {
+      ClaimStats& st = res.stats[c];
+      const std::optional<bool>& h = s.holds[c];
+      (h ? (*h ? st.yes : st.no) : st.undecided)++;
+      if (s.hypotheses_hold) (h ? (*h ? st.yes_h : st.no_h) : st.undecided_h)++;
+    }
+    if (s.peak_ratio && std::isfinite(*s.peak_ratio)) {
+      ratio_sum += *s.peak_ratio;
+      ++ratio_count;
+      res.max_peak_ratio = std::max(res.max_peak_ratio.value_or(0.0), *s.peak_ratio);
+    }
+  }
+  if (ratio_count) res.mean_peak_ratio = ratio_sum / ratio_count;
+  {
+    Formation f0 = f;
+    f0.initial = DrawStart(f, o.radius_fraction, SampleSeed(o.seed, 0));
+    const DesignResult d0 = ComputeDesign(f0, spectrum);
+    res.b_sharp_bounded = d0.b_sharp_bounded;
+    res.b_sharp_c1 = d0.b_sharp_c1;
+  }
+  // Worst cases.
+  auto add_worst = [&](const std::string& name, auto value, bool largest) {
+    std::vector<std::pair<double, int>> v;
+    for (const SampleOutcome& s : res.outcomes) {
+      const std::optional<double> x = value(s);
+      if (x) v.push_back({*x, s.index});
+    }
+    std::sort(v.begin(), v.end(), [&](const auto& p, const auto& q) { return largest ? p.first > q.first : p.first < q.first; });
+    for (int k = 0; k < o.worst && k < static_cast<int>(v.size()); ++k)
+      res.worst.push_back({name, v[k].second, res.outcomes[v[k].second].seed, v[k].first});
+  };
+  add_worst("min_distance", [](const SampleOutcome& s) { return std::optional<double>(s.min_distance); }, false);
+  add_worst("peak_ratio", [](const SampleOutcome& s) { return s.peak_ratio; }, true);
+  add_worst("delta_final_ratio",
+            [](const SampleOutcome& s) { return std::optional<double>(s.delta0 > 0 ? s.delta_final / s.delta0 : 0.0); },
+            true);
+  add_worst("tail_rel_error", [](const SampleOutcome& s) { return s.tail_rel_error; }, true);
+  add_worst("envelope_ratio", [](const SampleOutcome& s) { return std::optional<double>(s.envelope_ratio); }, true);
+
+  if (o.falsify) Falsify(f, spectrum, o, &res);
+  if (res.falsifier.exceeded) {
+    res.status = "FALSIFIED";
+    res.message = "a start meeting the hypotheses has measured peak ||u|| above the certified bound (ratio " +
+                  Fmt(res.falsifier.best_ratio, 8) + "): this is a bug in a certificate or in the simulation";
+  }
+  return res;
+}
+
+std::string CampaignResult::FullReport() const {
+  std::ostringstream os;
+  if (falsifier.exceeded) {
+    os << "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!\n"
+       << "!!! FALSIFIED: " << message << "\n"
+       << "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!\n";
+  }
+  os << "Campaign: " << samples << " admissible starts (seed " << seed << "), " << threads << " threads, "
+     << Fmt(elapsed_s, 4) << " s (" << Fmt(sims_per_second, 4) << " simulations/s)\n";
+  os << "  starts meet (7) (radius uniform, direction uniform) and, leaderless, centroid and scale of p*;\n"
+     << "  " << hypotheses_count << " of " << samples << " also meet every hypothesis of the theorem (design, estimate)\n";
+  os << "  b = " << Fmt(b) << "; sharp thresholds (math.md 4): bounded iff b > " << Fmt(b_sharp_bounded, 5)
+     << ", C1 iff b > " << Fmt(b_sharp_c1, 5) << "\n\n";
+  char line[256];
+  std::snprintf(line, sizeof line, "  %-24s %8s %8s %10s   %s\n", "claim (from simulation)", "yes", "NO", "undecided",
+                "rate (all / meeting hypotheses)");
+  os << line;
+  for (const ClaimStats& s : stats) {
+    const int judged = s.yes + s.no, judged_h = s.yes_h + s.no_h;
+    std::snprintf(line, sizeof line, "  %-24s %8d %8d %10d   %s / %s\n", s.name.c_str(), s.yes, s.no, s.undecided,
+                  judged ? (Fmt(100.0 * s.yes / judged, 4) + "%").c_str() : "-",
+                  judged_h ? (Fmt(100.0 * s.yes_h / judged_h, 4) + "%").c_str() : "-");
+    os << line;
+  }
+  os << "\n  measured/certified peak input: max "
+     << (max_peak_ratio ? Fmt(*max_peak_ratio, 5) : std::string("-")) << ", mean "
+     << (mean_peak_ratio ? Fmt(*mean_peak_ratio, 5) : std::string("-")) << "\n";
+  os << "\n  Worst cases (reproduce one with --sample-seed SEED):\n";
+  for (const WorstCase& w : worst)
+    os << "    " << w.figure << " = " << Fmt(w.value, 6) << "  sample " << w.index << "  seed " << w.seed << "\n";
+  os << "\n  Falsifier: " << (falsifier.ran ? "" : "") << falsifier.message << "\n";
+  if (falsifier.ran)
+    os << "    best measured/certified peak found: " << Fmt(falsifier.best_ratio, 6)
+       << (falsifier.exceeded ? "  <-- EXCEEDS THE BOUND" : "  (bound held)") << "\n";
+  if (status == "errors") os << "  some samples failed with an error (see --json)\n";
+  return os.str();
+}
+
+nlohmann::json CampaignResult::ToJson() const {
+  nlohmann::json j;
+  j["command"] = "campaign";
+  j["judgements_from"] = "simulation: floating-point measurements and judgements, not certificates";
+  j["status"] = status;
+  if (!message.empty()) j["message"] = message;
+  j["samples"] = samples;
+  j["seed"] = seed;
+  j["threads"] = threads;
+  j["elapsed_s"] = elapsed_s;
+  j["sims_per_second"] = sims_per_second;
+  j["hypotheses_count"] = hypotheses_count;
+  j["b"] = b;
+  j["b_sharp_bounded"] = b_sharp_bounded;
+  j["b_sharp_c1"] = b_sharp_c1;
+  nlohmann::json st = nlohmann::json::object();
+  for (const ClaimStats& s : stats) {
+    const int judged = s.yes + s.no, judged_h = s.yes_h + s.no_h;
+    st[s.name] = {{"yes", s.yes},
+                  {"no", s.no},
+                  {"undecided", s.undecided},
+                  {"success_rate", judged ? nlohmann::json(static_cast<double>(s.yes) / judged) : nlohmann::json(nullptr)},
+                  {"yes_meeting_hypotheses", s.yes_h},
+                  {"no_meeting_hypotheses", s.no_h},
+                  {"undecided_meeting_hypotheses", s.undecided_h},
+                  {"success_rate_meeting_hypotheses",
+                   judged_h ? nlohmann::json(static_cast<double>(s.yes_h) / judged_h) : nlohmann::json(nullptr)}};
+  }
+  j["claims"] = st;
+  j["max_peak_ratio"] = JsonOptional(max_peak_ratio);
+  j["mean_peak_ratio"] = JsonOptional(mean_peak_ratio);
+  nlohmann::json w = nlohmann::json::array();
+  for (const WorstCase& x : worst)
+    w.push_back({{"figure", x.figure}, {"sample", x.index}, {"seed", x.seed}, {"value", JsonNumber(x.value)}});
+  j["worst_cases"] = w;
+  j["falsifier"] = {{"ran", falsifier.ran},
+                    {"message", falsifier.message},
+                    {"simulations", falsifier.evaluations},
+                    {"best_ratio", JsonNumber(falsifier.best_ratio)},
+                    {"exceeded", falsifier.exceeded}};
+  if (falsifier.exceeded) {
+    nlohmann::json p = nlohmann::json::array();
+    for (Eigen::Index q = 0; q < falsifier.best_start.size(); ++q) p.push_back(falsifier.best_start[q]);
+    j["falsifier"]["start"] = p;
+  }
+  return j;
+}
+
+}  // namespace bearing_cert::analysis

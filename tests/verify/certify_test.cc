@@ -1,0 +1,245 @@
+// Tests of verify/certify.h: the certificates of Theorems 2 and 4 against a
+// 50-digit recomputation, the exact preconditions, the normalised start, the
+// reflection trap, and the exit codes.
+#include "verify/certify.h"
+
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "lib/errors.h"
+#include "tests/support/certify_check.h"
+#include "tests/support/fixtures.h"
+
+using namespace bearing_cert;
+using bc_test::Stack;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const CertifiedCondition& Find(const CertifyResult& r, const std::string& name) {
+  for (const auto& c : r.conditions)
+    if (c.name == name) return c;
+  FAIL("no condition " << name);
+  return r.conditions.front();
+}
+
+CertifyResult Run(const Formation& f, const CertifyOptions& o = {}) { return Certify(f, ComputeSpectrum(f), o); }
+
+// Certifies and checks soundness against 50 digits; returns the result.
+CertifyResult RunChecked(const Formation& f, const CertifyOptions& o = {}) {
+  const CertifyResult r = Run(f, o);
+  bc_test::CheckCertifyAgainstHp(f, r, bc_test::ComputeHpSpectrum(f));
+  return r;
+}
+
+// A rectangle is its own point reflection through its centroid.
+Formation Rectangle() {
+  Formation f = bc_test::MakeFormation(2, Stack({{-2, -1}, {2, -1}, {2, 1}, {-2, 1}}), bc_test::CompleteGraph(4));
+  bc_test::SetProblem(&f, f.target, 0.2, 5, 5, 4, 0.1);
+  return f;
+}
+
+}  // namespace
+
+TEST_CASE("cube: Theorem 2 verified for the paper's gains", "[verify][certify]") {
+  const Formation f = bc_test::Example("cube.json");
+  const CertifyResult r = RunChecked(f);
+  CHECK(r.theorem == "2");
+  CHECK(r.conclusion == Verdict::kVerified);
+  CHECK(r.ExitCode() == 0);
+  CHECK(r.check.rigidity.verdict == Verdict::kVerified);
+  CHECK(r.check.selftest.ok);
+  for (const char* name : {"collision_7", "gain_9", "centroid", "scale", "not_reflected"})
+    CHECK(Find(r, name).verdict == Verdict::kVerified);
+  // The file's start meets the preconditions exactly (its name says so): no normalisation.
+  CHECK_FALSE(r.normalized);
+  CHECK_THAT(Find(r, "centroid").note, Contains("exactly"));
+  // b = 5 exceeds the certified b_min, and γ = 0.5 is below the certified γ_max.
+  CHECK(r.scalars.b_min.upper() < 5);
+  CHECK(r.scalars.gamma_max.lower() > 0.5);
+  REQUIRE(r.scalars.peak_input_bound);
+  CHECK(r.scalars.peak_input_bound->lower() > 0);
+  CHECK(RelativeWidth(r.scalars.b_min) <= 1e-8);
+}
+
+TEST_CASE("six robots: Theorem 4, the verdict of (20) agrees with 50 digits", "[verify][certify]") {
+  const Formation f = bc_test::Example("six_robots.json");
+  const CertifyResult r = RunChecked(f);
+  CHECK(r.theorem == "4");
+  CHECK(r.check.rigidity.verdict == Verdict::kVerified);
+  const auto& g = Find(r, "gain_20");
+  const bc_test::HpConditions hp = bc_test::HpConditionsFor(f, r, bc_test::ComputeHpSpectrum(f));
+  // Decide (20) in 50 digits and demand the same verdict (the paper's gains
+  // b = 0.3 are far from the boundary either way).
+  const bool holds = hp.lhs20 > hp.rhs20;
+  CHECK(g.verdict == (holds ? Verdict::kVerified : Verdict::kRefuted));
+  if (!holds) {
+    CHECK(r.conclusion == Verdict::kRefuted);
+    CHECK(r.ExitCode() == 1);
+    // How much is missing: the certified b_min is above the paper's b.
+    CHECK(r.scalars.b_min.lower() > 0.3);
+  }
+  // Leader-follower has no centroid/scale/reflection hypotheses.
+  for (const auto& c : r.conditions) CHECK((c.name == "collision_7" || c.name == "gain_20"));
+}
+
+TEST_CASE("trap: a formation that is its own point reflection", "[verify][certify][trap]") {
+  SECTION("rectangle, p0 = 2p̄* − p*") {
+    Formation f = Rectangle();
+    f.initial = -f.target;  // p̄* = 0
+    const CertifyResult r = RunChecked(f);
+    // Centroid and scale hold exactly, the start is a permutation of p*, yet
+    // δ(t0) = −2r*: excluded by Theorem 2.
+    CHECK(Find(r, "centroid").verdict == Verdict::kVerified);
+    CHECK(Find(r, "scale").verdict == Verdict::kVerified);
+    CHECK(Find(r, "not_reflected").verdict == Verdict::kRefuted);
+    CHECK(r.conclusion == Verdict::kRefuted);
+    CHECK(r.ExitCode() == 1);
+  }
+  SECTION("the bundled cube, with a centroid away from the origin") {
+    Formation f = bc_test::Example("cube.json");
+    for (int i = 0; i < 8; ++i) f.target.segment(i * 3, 3) += Stack({{0.5, -3, 10}});
+    // 2p̄* − p* with p̄* = (0.5, −3, 10): exact in binary.
+    VecX p0(24);
+    for (int i = 0; i < 8; ++i) p0.segment(i * 3, 3) = 2 * Stack({{0.5, -3, 10}}) - f.target.segment(i * 3, 3);
+    f.initial = p0;
+    const CertifyResult r = RunChecked(f);
+    CHECK(Find(r, "not_reflected").verdict == Verdict::kRefuted);
+    CHECK(r.conclusion == Verdict::kRefuted);
+  }
+  SECTION("one ulp away from the reflection is not the reflection") {
+    Formation f = Rectangle();
+    VecX p0 = -f.target;
+    p0[0] = std::nextafter(p0[0], 10.0);
+    f.initial = p0;
+    CertifyOptions o;
+    o.normalize = false;
+    const CertifyResult r = RunChecked(f, o);
+    CHECK(Find(r, "not_reflected").verdict != Verdict::kRefuted);
+  }
+}
+
+TEST_CASE("normalised start: within a few ulps it is accepted, beyond it refuted", "[verify][certify]") {
+  const Formation base = bc_test::Example("cube.json");
+  SECTION("one ulp off in one coordinate") {
+    Formation f = base;
+    VecX p0 = *f.initial;
+    p0[4] = std::nextafter(p0[4], 10.0);
+    f.initial = p0;
+    const CertifyResult r = RunChecked(f);
+    CHECK(r.normalized);
+    CHECK(r.normalization_distance > 0);
+    CHECK(r.normalization_distance <= 16 * std::ldexp(1.0, -52) * 2);
+    CHECK_THAT(r.normalization_note, Contains("normalised start"));
+    CHECK(Find(r, "centroid").verdict == Verdict::kVerified);
+    CHECK(Find(r, "scale").verdict == Verdict::kVerified);
+    CHECK(r.conclusion == Verdict::kVerified);
+  }
+  SECTION("decimal offsets that cancel in decimal but not in binary") {
+    Formation f = base;
+    VecX p0 = *f.initial;
+    p0[0] += 0.1;  // agent 0 x
+    p0[3] -= 0.1;  // agent 1 x: centroid unchanged in decimal
+    f.initial = p0;
+    const CertifyResult r = RunChecked(f);
+    // The scale changed by O(0.1): far beyond a few ulps: refuted with a hint.
+    CHECK_FALSE(r.normalized);
+    CHECK(Find(r, "scale").verdict == Verdict::kRefuted);
+    CHECK_THAT(r.normalization_note, Contains("--normalize"));
+    CHECK(r.conclusion == Verdict::kRefuted);
+    SECTION("--normalize certifies p0' instead") {
+      CertifyOptions o;
+      o.normalize = true;
+      const CertifyResult n = RunChecked(f, o);
+      CHECK(n.normalized);
+      CHECK_THAT(n.normalization_note, Contains("--normalize"));
+      CHECK(Find(n, "centroid").verdict == Verdict::kVerified);
+      CHECK(Find(n, "scale").verdict == Verdict::kVerified);
+      CHECK(n.normalization_distance > 1e-3);
+    }
+  }
+}
+
+TEST_CASE("non-rigid target: the conclusion is refuted by the rigidity certificate", "[verify][certify]") {
+  const Formation f = bc_test::Example("box_not_rigid.json");
+  const CertifyResult r = RunChecked(f);
+  CHECK(r.check.rigidity.verdict == Verdict::kRefuted);
+  CHECK(r.conclusion == Verdict::kRefuted);
+  CHECK(r.ExitCode() == 1);
+  // λ_{d+2} = 0: (9) can never be verified.
+  CHECK(Find(r, "gain_9").verdict != Verdict::kVerified);
+}
+
+TEST_CASE("trap: the flat triangle is rigid but its tiny λ leaves (9) inconclusive", "[verify][certify][trap]") {
+  Formation f = bc_test::MakeFormation(2, Stack({{0, 0}, {1, 0}, {0.5, 1e-7}}), bc_test::CompleteGraph(3));
+  VecX p0 = f.target + Stack({{0.001, 0.002}, {-0.002, 0.001}, {0.0005, -0.001}});
+  bc_test::SetProblem(&f, p0, 0.2, 5, 5, 4, 1e-3);
+  CertifyOptions o;
+  o.normalize = true;
+  const CertifyResult r = RunChecked(f, o);
+  CHECK(r.check.rigidity.verdict == Verdict::kVerified);
+  // Whatever the enclosure of λ_{d+2} ≈ 1e-14 achieves, the verdict of (9) must
+  // match the 50-digit value (b_min is astronomically large: refuted if decided).
+  CHECK(Find(r, "gain_9").verdict != Verdict::kVerified);
+  CHECK(r.conclusion != Verdict::kVerified);
+  CHECK(r.ExitCode() == (r.conclusion == Verdict::kRefuted ? 1 : 3));
+}
+
+TEST_CASE("huge and tiny coordinate scales: certificates stay sound", "[verify][certify][scale]") {
+  for (double s : {1e6, 1e-6}) {
+    for (const char* name : {"cube.json", "six_robots.json"}) {
+      Formation f = bc_test::Example(name);
+      f.target *= s;
+      *f.initial *= s;
+      *f.gamma *= s;
+      INFO(name << " scaled by " << s);
+      CertifyOptions o;
+      o.normalize = true;
+      const CertifyResult r = RunChecked(f, o);
+      CHECK(r.check.rigidity.verdict == Verdict::kVerified);
+    }
+  }
+}
+
+TEST_CASE("(7) with γ ≥ d*_min is refuted with a note", "[verify][certify]") {
+  Formation f = bc_test::Example("cube.json");
+  f.gamma = 2.5;  // d*_min = 2
+  const CertifyResult r = RunChecked(f);
+  CHECK(Find(r, "collision_7").verdict == Verdict::kRefuted);
+  CHECK_THAT(Find(r, "collision_7").note, Contains("d*_min"));
+  CHECK(r.conclusion == Verdict::kRefuted);
+}
+
+TEST_CASE("CertifyWith reuses a CheckCertificate; Certify needs gains, gamma, initial", "[verify][certify]") {
+  const Formation f = bc_test::Example("cube.json");
+  const SpectrumResult s = ComputeSpectrum(f);
+  const CheckCertificate check = CertifyCheck(f, s);
+  CHECK(check.rigidity.verdict == Verdict::kVerified);
+  CHECK(check.dmin.lower() <= 2.0);
+  CHECK(check.dmin.upper() >= 2.0);
+  const CertifyResult a = CertifyWith(f, check);
+  const CertifyResult b = Certify(f, s);
+  CHECK(a.conclusion == b.conclusion);
+  CHECK(a.scalars.b_min.lower() == b.scalars.b_min.lower());
+  CHECK(a.scalars.b_min.upper() == b.scalars.b_min.upper());
+  Formation g = f;
+  g.gains = {};
+  CHECK_THROWS_AS(Certify(g, s), InputError);
+  g = f;
+  g.initial.reset();
+  CHECK_THROWS_WITH(Certify(g, s), Contains("initial"));
+  g = f;
+  g.gamma.reset();
+  CHECK_THROWS_WITH(Certify(g, s), Contains("gamma"));
+}
+
+TEST_CASE("ExitCode maps verdicts to 0, 1, 3", "[verify][certify]") {
+  CertifyResult r;
+  r.conclusion = Verdict::kVerified;
+  CHECK(r.ExitCode() == 0);
+  r.conclusion = Verdict::kRefuted;
+  CHECK(r.ExitCode() == 1);
+  r.conclusion = Verdict::kInconclusive;
+  CHECK(r.ExitCode() == 3);
+}
