@@ -168,8 +168,9 @@ void Falsify(const Formation& f, const SpectrumResult& spectrum, const CampaignO
     }
     const DesignResult design = ComputeDesign(fs, spectrum);
     cache.c_gain = design.b_min - b;  // ≤ 0 when (9)/(20) holds
-    bool hyp = true;
-    for (const auto& c : design.conditions) hyp = hyp && c.holds;
+    bool hyp = true;  // centroid and scale hold by construction (StartFrom normalises)
+    for (const auto& c : design.conditions)
+      if (c.name != "centroid" && c.name != "scale") hyp = hyp && c.holds;
     if (!hyp || !design.peak_input_bound) return;
     const SimulationResult r = SimulateWithDesign(fs, spectrum, design, so);
     ++fr.evaluations;

@@ -27,7 +27,7 @@ struct CampaignOptions {
   /// then normalised (p̄ = p̄*, s = s*) and redrawn unless (7) still holds.
   double radius_fraction = 0.999;
   /// Simulation options of every sample. The defaults of a campaign stop the
-  /// s-phase at the stated end ‖δ‖ ≤ 1e-40‖δ(t0)‖ (see SimulateOptions).
+  /// s-phase at the stated end ‖δ‖ ≤ 1e-100‖δ(t0)‖ (see SimulateOptions).
   SimulateOptions simulate = DefaultSimulate();
   /// How many worst cases to list per figure.
   int worst = 3;
@@ -43,7 +43,7 @@ struct CampaignOptions {
     o.rtol = 1e-8;
     o.record = false;
     o.post_time = 0;
-    o.stop_ratio = 1e-40;
+    o.stop_ratio = 1e-100;
     return o;
   }
   /// @throws InputError naming a bad option.

@@ -106,12 +106,18 @@ class Run {
     r_.predicted_u_slope = 1.0 / h_ - b_ * r_.lambda_w;
     r_.predicted_du_slope = 2.0 / h_ - b_ * r_.lambda_w;
     r_.peak_input_bound = design.peak_input_bound;
+    // Centroid and scale are exact equalities that a floating-point start meets
+    // only to rounding: they are judged by SetupInvariants (normalised within
+    // normalized_tolerance) instead of by design's == comparison.
     r_.hypotheses_hold = true;
-    for (const auto& c : design.conditions) r_.hypotheses_hold = r_.hypotheses_hold && c.holds;
+    for (const auto& c : design.conditions)
+      if (c.name != "centroid" && c.name != "scale") r_.hypotheses_hold = r_.hypotheses_hold && c.holds;
     for (int l : f.leaders)
       for (int c = 0; c < d_; ++c) leader_coords_.push_back(l * d_ + c);
     post_time_ = o.post_time >= 0 ? o.post_time : (r_.schedule23 ? T_ : 0.25 * T_);
     r_.tolerance = o.tolerance;
+    r_.method = o.method == SimulateOptions::Method::kDopri5 ? "Dormand-Prince 5(4)" : "Fehlberg 7(8)";
+    r_.rtol = o.rtol;
     r_.post_time = post_time_;
   }
 
@@ -121,6 +127,11 @@ class Run {
     SetupInvariants();
     delta0_vec_ = delta_;
     lnd0_ = LogNorm(delta_);
+    polar_ = o_.coordinates == SimulateOptions::Coordinates::kPolar;
+    for (int q : leader_coords_) polar_ = polar_ && delta_[q] == 0.0;
+    if (o_.coordinates == SimulateOptions::Coordinates::kPolar && !polar_)
+      r_.notes.push_back("a leader does not start on its target: integrated in deviation coordinates");
+    r_.coordinates = polar_ ? "polar" : "deviation";
     r_.delta0 = std::exp(lnd0_);
     if (!(lnd0_ > kNegInf)) {
       ZeroStart();
@@ -157,6 +168,7 @@ class Run {
     const double s_star = std::sqrt(inv_.R2 / n_);
     const bool normalized = m.norm() <= o_.normalized_tolerance * s_star &&
                             std::abs(E) <= o_.normalized_tolerance * inv_.R2;
+    if (!normalized) r_.hypotheses_hold = false;
     if (normalized) {
       inv_.m_target = VecX::Zero(d_);
       inv_.E_target = 0;
@@ -248,9 +260,7 @@ class Run {
     }
     if (tail) {
       ++tail_count_;
-      fit_delta_.Add(pt.s, lnd);
-      fit_u_.Add(pt.s, lnu);
-      if (std::isfinite(lndu)) fit_du_.Add(pt.s, lndu);
+      tail_pts_.push_back({pt.s, lnd, lnu, lndu});
     }
   }
 
@@ -281,7 +291,7 @@ class Run {
     for (int it = 0; it < 60 && hi - lo > 1e-15 * std::max(1.0, std::abs(hi)); ++it) {
       const double mid = 0.5 * (lo + hi);
       st.DenseAt(mid, &x);
-      if (LogNorm(x) > level)
+      if (LnDelta(x) > level)
         lo = mid;
       else
         hi = mid;
@@ -292,7 +302,7 @@ class Run {
   /// The tolerance and the absolute crossing levels reached in the last step.
   template <class St>
   void FindTolerance(St& st, bool s_phase) {
-    const double lnx = LogNorm(st.x());
+    const double lnx = LnDelta(st.x());
     auto to_time = [&](double x) { return s_phase ? TauOfS(x) : x; };
     if (!r_.time_to_tolerance) {
       const double target = lnd0_ + std::log(o_.tolerance);
@@ -314,10 +324,48 @@ class Run {
     Run* run;
     void operator()(const internal::State& x, internal::State& dxdt, double s) const {
       dxdt.resize(x.size());
-      run->K_.Eval(x.data(), dxdt.data());
-      dxdt *= run->CofS(s);
+      const double c = run->CofS(s);
+      if (!run->polar_) {
+        run->K_.Eval(x.data(), dxdt.data());
+        dxdt *= c;
+        return;
+      }
+      // δ = e^z y; G = F(δ)/e^z. Below e^-600, F(δ)/‖δ‖ equals its linear limit
+      // to ~1e-260 relative, so z is clamped there and δ never underflows.
+      const int dn = run->dn_;
+      const double ez = std::exp(std::max(x[dn], -600.0));
+      VecX& dl = run->scratch_delta_;
+      dl = ez * x.head(dn);
+      run->K_.Eval(dl.data(), dxdt.data());
+      dxdt.head(dn) /= ez;
+      const double yy = x.head(dn).squaredNorm();
+      const double gdot = x.head(dn).dot(dxdt.head(dn)) / yy;
+      dxdt.head(dn) -= gdot * x.head(dn);
+      dxdt.head(dn) *= c;
+      dxdt[dn] = c * gdot;
     }
   };
+
+  /// δ from the integrated state (polar or deviation).
+  void ToDelta(const internal::State& x, VecX* delta) const {
+    if (!polar_) {
+      *delta = x;
+      return;
+    }
+    *delta = std::exp(x[dn_]) * x.head(dn_);
+  }
+  double LnDelta(const internal::State& x) const {
+    return polar_ ? x[dn_] + LogNorm(x.data(), dn_) : LogNorm(x);
+  }
+  /// F(δ) at the current state from the stored derivative (no new evaluation).
+  void FeedbackFromDerivative(const internal::State& x, const internal::State& dxdt, double c, VecX* F) const {
+    if (!polar_) {
+      *F = dxdt / c;
+      return;
+    }
+    const double yy = x.head(dn_).squaredNorm();
+    *F = (std::exp(x[dn_]) / c) * (dxdt.head(dn_) + (dxdt[dn_] / yy) * x.head(dn_));
+  }
   struct TSys {
     Run* run;
     void operator()(const internal::State& x, internal::State& dxdt, double /*t*/) const {
@@ -342,8 +390,16 @@ class Run {
 
   template <internal::Method M>
   void SPhaseWith() {
-    internal::Stepper<SSys, M> st(SSys{this}, o_.rtol);
-    st.Initialize(delta_, 0.0, 1e-4);
+    internal::Stepper<SSys, M> st(SSys{this}, o_.rtol, polar_ ? dn_ : -1);
+    internal::State X;
+    if (polar_) {
+      X.resize(dn_ + 1);
+      X.head(dn_) = delta_ / std::exp(lnd0_);
+      X[dn_] = lnd0_;
+    } else {
+      X = delta_;
+    }
+    st.Initialize(X, 0.0, 1e-4);
     const double s_T = r_.schedule23 ? SOfTau(T_) : std::numeric_limits<double>::infinity();
     double s_limit = s_T;
     if (o_.s_max > 0) s_limit = std::min(s_limit, o_.s_max);
@@ -359,7 +415,8 @@ class Run {
     const double ln10 = std::log(10.0);
     double next_decade = std::floor(lnd0_ / ln10);
 
-    VecX F = st.dxdt() / CofS(0.0);
+    VecX F;
+    FeedbackFromDerivative(st.x(), st.dxdt(), CofS(0.0), &F);
     Point pt{true, 0.0, 0.0, TremOfS(0.0)};
     Observe(pt, delta_, F);
     if (o_.record && next_grid < grid_s.size() && grid_s[0] == 0.0) {
@@ -371,7 +428,7 @@ class Run {
       if (lnd0_ <= std::log(o_.crossing_levels[k])) r_.crossing_times[k] = 0.0;
 
     int stall = 0;
-    VecX xs;
+    VecX xs, ds;
     r_.stop = StopReason::kUnderflow;
     for (;;) {
       if (r_.steps >= o_.max_steps) {
@@ -389,21 +446,47 @@ class Run {
       // Dense-output rows inside this step (before any projection).
       while (next_grid < grid_s.size() && grid_s[next_grid] <= s) {
         st.DenseAt(grid_s[next_grid], &xs);
+        ToDelta(xs, &ds);
         const double sg = grid_s[next_grid];
-        r_.rows.push_back(MakeRow(Point{true, sg, TauOfS(sg), TremOfS(sg)}, xs));
+        r_.rows.push_back(MakeRow(Point{true, sg, TauOfS(sg), TremOfS(sg)}, ds));
         ++next_grid;
       }
       FindTolerance(st, true);
       const double change = (st.x() - st.x_old()).template lpNorm<Eigen::Infinity>();
-      const double xinf = st.x().template lpNorm<Eigen::Infinity>();
-      stall = (change <= 0x1p-52 * xinf) ? stall + 1 : 0;
-      delta_ = st.x();
+      stall = (change <= 0x1p-52 * st.x().template lpNorm<Eigen::Infinity>()) ? stall + 1 : 0;
       const double c = CofS(s);
-      if (project_ && inv_.Project(&delta_, o_.projection_threshold, false)) {
-        ++r_.projections;
-        st.Reset(delta_);
+      if (polar_) {
+        X = st.x();
+        if (project_ && !f_.leader_follower() && r_.invariants == "target") {
+          VecX y = X.head(dn_);
+          double z = X[dn_];
+          if (inv_.ProjectPolar(&y, &z, o_.projection_threshold, false)) {
+            ++r_.projections;
+            X.head(dn_) = y;
+            X[dn_] = z;
+            st.Reset(X);
+          }
+        } else if (project_ && !f_.leader_follower()) {
+          ToDelta(X, &delta_);
+          if (inv_.Project(&delta_, o_.projection_threshold, false)) {
+            ++r_.projections;
+            const double ln = LogNorm(delta_);
+            X.head(dn_) = delta_ / std::exp(ln);
+            X[dn_] = ln;
+            st.Reset(X);
+          }
+        }
+        ToDelta(st.x(), &delta_);
+      } else {
+        delta_ = st.x();
+        if (project_ && inv_.Project(&delta_, o_.projection_threshold, false)) {
+          ++r_.projections;
+          st.Reset(delta_);
+        }
       }
-      F = st.dxdt() / c;
+      const double xinf = polar_ ? std::exp(st.x()[dn_]) * st.x().head(dn_).template lpNorm<Eigen::Infinity>()
+                                 : st.x().template lpNorm<Eigen::Infinity>();
+      FeedbackFromDerivative(st.x(), st.dxdt(), c, &F);
       pt = Point{true, s, TauOfS(s), TremOfS(s)};
       Observe(pt, delta_, F);
       if (o_.record && next_grid >= grid_s.size() && last_lnd_ / ln10 < next_decade) {
@@ -456,6 +539,7 @@ class Run {
   // --- after t0+T: μ̇ = 0, gain a, integrated in t -------------------------------
   template <internal::Method M>
   void PostPhaseWith() {
+    polar_ = false;  // δ is tiny but representable here: plain deviation coordinates
     internal::Stepper<TSys, M> st(TSys{this}, o_.rtol);
     st.Initialize(delta_, T_, std::min(1e-3, post_time_));
     const double t_end = T_ + post_time_;
@@ -548,19 +632,29 @@ class Run {
         r_.v_max_log_increase,
         "largest increase of ln||delta|| between accepted steps = " + Fmt(r_.v_max_log_increase) +
             "; rule: <= 1e-9 (integration error)");
-    // Tail.
-    const bool tail_ok = fit_delta_.ok() && tail_count_ >= 8;
+    // Tail: fitted on its second half in s, where the a-term of the gain and
+    // the faster modes have decayed (math.md §4 is about the limit s → ∞).
+    if (!tail_pts_.empty()) {
+      const double s_mid = 0.5 * (tail_pts_.front().s + tail_pts_.back().s);
+      for (const TailPoint& q : tail_pts_) {
+        if (q.s < s_mid) continue;
+        fit_delta_.Add(q.s, q.lnd);
+        fit_u_.Add(q.s, q.lnu);
+        if (std::isfinite(q.lndu)) fit_du_.Add(q.s, q.lndu);
+      }
+    }
+    const bool tail_ok = fit_delta_.ok() && fit_delta_.count >= 8;
     if (tail_ok) {
       r_.tail_exponent = -fit_delta_.slope();
       r_.tail_u_slope = fit_u_.slope();
       if (fit_du_.ok()) r_.tail_du_slope = fit_du_.slope();
-      r_.tail_points = tail_count_;
+      r_.tail_points = static_cast<int>(fit_delta_.count);
       r_.tail_s_begin = fit_delta_.x_min;
       r_.tail_s_end = fit_delta_.x_max;
     }
     const std::string tail_where = tail_ok ? " on the tail s in [" + Fmt(r_.tail_s_begin, 5) + ", " +
                                                  Fmt(r_.tail_s_end, 5) + "] (" + std::to_string(r_.tail_points) +
-                                                 " steps with ||delta|| <= " + Fmt(o_.tail_start) + " ||delta(t0)||)"
+                                                 " steps: the second half of the tail ||delta|| <= " + Fmt(o_.tail_start) + " ||delta(t0)||)"
                                            : "";
     const std::string no_tail = "the integration did not reach the tail ||delta|| <= " + Fmt(o_.tail_start) +
                                 " ||delta(t0)|| of the s-phase";
@@ -651,12 +745,17 @@ class Run {
   double a_ = 0, b_ = 0, h_ = 0, T_ = 0, H_ = 0, post_time_ = 0;
   const double f_t0_ = 0.0;
   double lnd0_ = 0, prev_lnd_ = 0, last_lnd_ = 0;
-  bool have_prev_ = false, project_ = false;
+  bool have_prev_ = false, project_ = false, polar_ = false;
+  VecX scratch_delta_;
   long observed_ = 0;
   int tail_count_ = 0;
   std::vector<int> leader_coords_;
   internal::Invariants inv_;
   internal::LineFit fit_delta_, fit_u_, fit_du_;
+  struct TailPoint {
+    double s, lnd, lnu, lndu;
+  };
+  std::vector<TailPoint> tail_pts_;
   VecX scratch_F_, scratch_JF_, scratch_w_;
 };
 

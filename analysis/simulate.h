@@ -20,9 +20,17 @@ struct SimulateOptions {
   /// 5(4) with its dense output, or Fehlberg 7(8) (fewer steps at tight rtol).
   enum class Method { kDopri5, kFehlberg78 };
   Method method = Method::kFehlberg78;
+  /// Coordinates of the s-phase. kDeviation integrates δ itself (math.md §5.2).
+  /// kPolar integrates δ = e^z·y with ‖y‖ = 1: dz/ds = c yᵀG, dy/ds = c(G − (yᵀG)y),
+  /// G = F(δ)/e^z, the same cancellation-free F. In the tail y settles on the
+  /// slowest mode and z is linear in s, so the steps are limited by stability
+  /// only (several times fewer than kDeviation at the same rtol). Used when
+  /// the leaders (if any) start exactly on their targets; else kDeviation.
+  enum class Coordinates { kPolar, kDeviation };
+  Coordinates coordinates = Coordinates::kPolar;
   /// Norm-wise relative tolerance of the controlled Dormand–Prince 5(4) step:
   /// ‖err‖∞ ≤ rtol·‖δ‖∞ (+ 1e-310 so δ = 0 is handled).
-  double rtol = 1e-10;
+  double rtol = 1e-9;
   /// Schedule (3): the s = ln μ integration ends when ‖δ‖∞ falls below this
   /// (the state underflows: 1e-300 is 8 decades above DBL_MIN).
   double delta_floor = 1e-300;
@@ -118,6 +126,9 @@ struct SimulationResult {
   bool hypotheses_hold = false;   ///< every condition of design holds (estimate)
   std::string invariants;         ///< "target", "start" or "none"
   double tolerance = 0;           ///< SimulateOptions::tolerance
+  std::string method;             ///< the Runge–Kutta pair used
+  std::string coordinates;        ///< "polar" or "deviation"
+  double rtol = 0;
   double post_time = 0;           ///< duration simulated after t0+T
 
   // Integration.

@@ -45,7 +45,7 @@ std::string SimulationResult::FullReport() const {
      << ", schedule " << (schedule23 ? "(23), T_bar = " + Fmt(*gains.T_bar, 8) : std::string("(3)")) << "\n";
   os << "  gains a = " << Fmt(gains.a, 8) << ", b = " << Fmt(gains.b, 8) << ", h = " << Fmt(gains.h, 8)
      << ", T = " << Fmt(gains.T, 8) << "; gamma = " << Fmt(gamma, 8) << "\n";
-  os << "  integrated in s = ln mu with controlled Dormand-Prince 5(4) (Boost.Odeint), deviation coordinates, "
+  os << "  integrated in s = ln mu with controlled " << method << " (Boost.Odeint, rtol " << Fmt(rtol) << "), " << coordinates << " coordinates, "
      << (leader_follower ? "no projection (leaders fixed)" : "projection onto the " + invariants + " invariants")
      << "\n";
   os << "  s-phase ended at s = " << Fmt(s_end, 8) << " (" << ToString(stop) << "), t - t0 = " << Fmt(t_end_s_phase, 17)
@@ -55,8 +55,8 @@ std::string SimulationResult::FullReport() const {
   os << "\n  Measured (floating-point simulation, not a certificate):\n";
   os << "    ||delta(t0)||            " << Fmt(delta0, 8) << "\n";
   os << "    ||delta(t0+T)||          " << Fmt(delta_final, 6) << "\n";
-  if (post_time > 0) os << "    ||delta(t0+T+" << Fmt(post_time) << ")||     " << Fmt(delta_after, 6) << "\n";
-  os << "    time to " << Fmt(tolerance) << " ||delta0||   "
+  if (post_time > 0) os << "    ||delta(t0+T+" << Fmt(post_time) << ")||  " << Fmt(delta_after, 6) << "\n";
+  os << "    time to " << Fmt(tolerance) << "||delta0|| "
      << (time_to_tolerance ? Fmt(*time_to_tolerance, 8) + " (t - t0)" : std::string("not reached")) << "\n";
   os << "    min distance             " << Fmt(min_distance, 8) << " at t - t0 = " << Fmt(min_distance_t, 6) << "\n";
   os << "    peak ||u||               " << FmtLog(log_peak_input, 6) << " at t - t0 = " << Fmt(peak_input_t, 6)
@@ -106,6 +106,9 @@ nlohmann::json SimulationResult::ToJson() const {
   j["command"] = "simulate";
   j["judgements_from"] = "simulation: floating-point measurements and judgements, not certificates";
   j["status"] = ToString(status);
+  j["method"] = method;
+  j["coordinates"] = coordinates;
+  j["rtol"] = rtol;
   if (!message.empty()) j["message"] = message;
   j["stop_reason"] = ToString(stop);
   j["mode"] = leader_follower ? "leader-follower" : "leaderless";

@@ -1,8 +1,224 @@
-// Analysis subcommands (simulate, compare, campaign): registered here.
+// Analysis subcommands (simulate, compare, campaign): parse, call one
+// analysis/ entry point, print its Result.
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "analysis/baselines.h"
+#include "analysis/campaign.h"
+#include "analysis/simulate.h"
 #include "apps/commands.h"
+#include "lib/errors.h"
 
 namespace bearing_cert::apps {
 
-std::vector<Command> RegisterAnalysisCommands(CLI::App& /*app*/) { return {}; }
+namespace an = bearing_cert::analysis;
+
+namespace {
+
+struct SimulateArgs {
+  Common c;
+  std::string out;
+  std::string method = "fehlberg78";
+  double rtol = an::SimulateOptions{}.rtol;
+  double tolerance = an::SimulateOptions{}.tolerance;
+  double post_time = -1;
+  double s_max = an::SimulateOptions{}.s_max;
+  int grid = an::SimulateOptions{}.grid;
+  bool no_project = false;
+};
+
+void AddSimulateOptions(CLI::App* cmd, SimulateArgs& a, bool with_out) {
+  if (with_out)
+    cmd->add_option("--out", a.out, "Directory for trajectory.csv (written to a temporary file, then renamed)");
+  cmd->add_option("--method", a.method, "Embedded Runge-Kutta pair: fehlberg78 (default) or dopri5")
+      ->check(CLI::IsMember({"fehlberg78", "dopri5"}));
+  cmd->add_option("--rtol", a.rtol, "Norm-wise relative error per step (default 1e-9)");
+  cmd->add_option("--tolerance", a.tolerance, "time_to_tolerance: first t with ||delta|| <= tolerance ||delta(t0)||");
+  cmd->add_option("--post-time", a.post_time, "Time simulated after t0+T (default T/4 for (3), T for (23))");
+  cmd->add_option("--s-max", a.s_max, "Stated end of the s = ln(mu) integration (0 = none; default 1e5)");
+  cmd->add_option("--grid", a.grid, "Output rows uniform in t on [t0, t0+T) (then one per decade of ||delta||)");
+  cmd->add_flag("--no-project", a.no_project,
+                "Leaderless: do not project onto the centroid/scale invariants (shows why it is needed)");
+}
+
+an::SimulateOptions SimOptions(const SimulateArgs& a) {
+  an::SimulateOptions o;
+  o.method = a.method == "dopri5" ? an::SimulateOptions::Method::kDopri5 : an::SimulateOptions::Method::kFehlberg78;
+  o.rtol = a.rtol;
+  o.tolerance = a.tolerance;
+  o.post_time = a.post_time;
+  o.s_max = a.s_max;
+  o.grid = a.grid;
+  o.project = !a.no_project;
+  o.record = !a.out.empty();
+  o.Validate();
+  return o;
+}
+
+Formation LoadForSimulation(const Common& c) {
+  Formation f = Load(c);
+  ResolveGains(f);
+  RequireGamma(f);
+  RequireInitial(f);
+  return f;
+}
+
+int RunSimulate(const SimulateArgs& a) {
+  const an::SimulateOptions o = SimOptions(a);
+  const Formation f = LoadForSimulation(a.c);
+  const SpectrumResult s = ComputeSpectrum(f, SpectrumOpts(a.c));
+  const an::SimulationResult r = an::Simulate(f, s, o);
+  nlohmann::json j = r.ToJson();
+  j["formation"] = f.name;
+  std::string text = "Formation: " + f.name + "\n" + r.FullReport();
+  if (!a.out.empty()) {
+    const std::string path = an::WriteTrajectoryCsv(r, f.d, a.out, a.c.file);
+    j["trajectory_csv"] = path;
+    text += "  Trajectory: " + path + " (" + std::to_string(r.rows.size()) + " rows)\n";
+  }
+  Print(a.c, j, text);
+  return r.status == an::SimulationStatus::kFailed ? 1 : 0;
+}
+
+struct CompareArgs {
+  SimulateArgs sim;
+  double alpha = 0.5;
+  double gain = 0;
+  std::vector<double> fractions = an::CompareOptions{}.fractions;
+};
+
+int RunCompare(const CompareArgs& a) {
+  an::CompareOptions o;
+  o.simulate = SimOptions(a.sim);
+  o.simulate.record = false;
+  o.baseline.alpha = a.alpha;
+  if (a.gain > 0) o.baseline.gain = a.gain;
+  o.fractions = a.fractions;
+  const Formation f = LoadForSimulation(a.sim.c);
+  const SpectrumResult s = ComputeSpectrum(f, SpectrumOpts(a.sim.c));
+  const an::CompareResult r = an::Compare(f, s, o);
+  nlohmann::json j = r.ToJson();
+  j["formation"] = f.name;
+  Print(a.sim.c, j, "Formation: " + f.name + "\n" + r.FullReport());
+  return 0;
+}
+
+struct CampaignArgs {
+  Common c;
+  int samples = 100;
+  std::uint64_t seed = 1;
+  int threads = 0;
+  double radius = an::CampaignOptions{}.radius_fraction;
+  std::uint64_t sample_seed = 0;
+  bool has_sample_seed = false;
+  bool no_falsify = false;
+  int falsify_evals = an::CampaignOptions{}.falsify_maxeval;
+  double rtol = an::CampaignOptions::DefaultSimulate().rtol;
+};
+
+int RunCampaign(const CampaignArgs& a) {
+  const Formation f = Load(a.c);
+  ResolveGains(f);
+  RequireGamma(f);
+  an::CampaignOptions o;
+  o.samples = a.samples;
+  o.seed = a.seed;
+  o.threads = a.threads;
+  o.radius_fraction = a.radius;
+  o.falsify = !a.no_falsify;
+  o.falsify_maxeval = a.falsify_evals;
+  o.simulate.rtol = a.rtol;
+  o.Validate();
+  const SpectrumResult s = ComputeSpectrum(f, SpectrumOpts(a.c));
+  if (a.has_sample_seed) {
+    // One sample alone, full report (the same options as inside the campaign).
+    Formation fs = f;
+    fs.initial = an::DrawStart(f, o.radius_fraction, a.sample_seed);
+    const an::SimulationResult r = an::Simulate(fs, s, o.simulate);
+    nlohmann::json j = r.ToJson();
+    j["formation"] = f.name;
+    j["sample_seed"] = a.sample_seed;
+    nlohmann::json p = nlohmann::json::array();
+    for (Eigen::Index i = 0; i < f.n(); ++i) {
+      nlohmann::json row = nlohmann::json::array();
+      for (int c = 0; c < f.d; ++c) row.push_back((*fs.initial)[i * f.d + c]);
+      p.push_back(row);
+    }
+    j["initial"] = p;
+    Print(a.c, j, "Formation: " + f.name + ", campaign sample seed " + std::to_string(a.sample_seed) + "\n" +
+                      r.FullReport());
+    return r.status == an::SimulationStatus::kFailed ? 1 : 0;
+  }
+  const bool bar = !a.c.json && ::isatty(STDOUT_FILENO);
+  if (bar) {
+    o.progress = [](int done, int total) {
+      if (done != total && done % std::max(1, total / 200) != 0) return;
+      const int width = 40;
+      const int fill = static_cast<int>(static_cast<long long>(width) * done / total);
+      std::printf("\r  [%s%s] %d/%d", std::string(fill, '#').c_str(), std::string(width - fill, '.').c_str(), done,
+                  total);
+      std::fflush(stdout);
+    };
+  }
+  const an::CampaignResult r = an::RunCampaign(f, s, o);
+  if (bar) std::printf("\r%80s\r", "");
+  nlohmann::json j = r.ToJson();
+  j["formation"] = f.name;
+  Print(a.c, j, "Formation: " + f.name + "\n" + r.FullReport());
+  return r.falsifier.exceeded ? 1 : 0;
+}
+
+}  // namespace
+
+std::vector<Command> RegisterAnalysisCommands(CLI::App& app) {
+  std::vector<Command> out;
+
+  auto sim = std::make_shared<SimulateArgs>();
+  CLI::App* simulate = app.add_subcommand(
+      "simulate",
+      "Simulate the prescribed-time law exactly up to and past t0+T and judge the paper's claims empirically");
+  AddFile(simulate, sim->c);
+  AddOverrides(simulate, sim->c);
+  AddSimulateOptions(simulate, *sim, true);
+  out.push_back({simulate, [sim]() { return RunSimulate(*sim); }});
+
+  auto cmp = std::make_shared<CompareArgs>();
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Prescribed-time law vs the exponential law [13] and a finite-time law [17] from starts at growing distance");
+  AddFile(compare, cmp->sim.c);
+  AddOverrides(compare, cmp->sim.c);
+  AddSimulateOptions(compare, cmp->sim, false);
+  compare->add_option("--alpha", cmp->alpha, "Exponent of the finite-time law, in (0, 1) (default 0.5)");
+  compare->add_option("--gain", cmp->gain, "Constant gain k of both baselines (default a + b h/T)");
+  compare->add_option("--fractions", cmp->fractions,
+                      "Starts at ||delta0|| = q (d*_min - gamma)/sqrt(n) for each q in (0, 1)")
+      ->delimiter(',');
+  out.push_back({compare, [cmp]() { return RunCompare(*cmp); }});
+
+  auto cam = std::make_shared<CampaignArgs>();
+  CLI::App* campaign = app.add_subcommand(
+      "campaign", "Monte Carlo over admissible starts on all cores, plus an NLopt falsifier of the peak-input bound");
+  AddFile(campaign, cam->c);
+  AddOverrides(campaign, cam->c);
+  campaign->add_option("--samples", cam->samples, "Number of starts (default 100)");
+  campaign->add_option("--seed", cam->seed, "Campaign seed (default 1)");
+  campaign->add_option("--threads", cam->threads, "Worker threads (default: all cores)");
+  campaign->add_option("--radius", cam->radius, "Starts within this fraction of the radius allowed by (7) (default 0.999)");
+  campaign->add_option_function<std::uint64_t>(
+      "--sample-seed",
+      [cam](const std::uint64_t& v) {
+        cam->sample_seed = v;
+        cam->has_sample_seed = true;
+      },
+      "Simulate only the sample with this seed (as listed among the worst cases) and report it in full");
+  campaign->add_flag("--no-falsify", cam->no_falsify, "Skip the NLopt falsifier");
+  campaign->add_option("--falsify-evals", cam->falsify_evals, "Evaluations of the falsifier (default 200)");
+  campaign->add_option("--rtol", cam->rtol, "Relative error per step of each sample (default 1e-8)");
+  out.push_back({campaign, [cam]() { return RunCampaign(*cam); }});
+  return out;
+}
 
 }  // namespace bearing_cert::apps

@@ -1,8 +1,158 @@
-// Report subcommands (report, reproduce): registered here.
+// Report subcommands: `report` (one formation's certification report) and
+// `reproduce` (the paper's §V and §VI examples and the comparison page).
+#include <unistd.h>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
 #include "apps/commands.h"
+#include "reports/report.h"
+#include "reports/reproduce.h"
 
 namespace bearing_cert::apps {
+namespace {
 
-std::vector<Command> RegisterReportCommands(CLI::App& /*app*/) { return {}; }
+struct ReportArgs {
+  Common common;
+  std::string out;
+  bool force = false;
+};
+
+struct ReproduceArgs {
+  std::string out, examples;
+  bool force = false, json = false;
+};
+
+// Progress goes to a terminal only: quiet when stdout is a file or a pipe, or
+// when --json asks for exactly one JSON object.
+struct TerminalProgress {
+  bool on = false;
+  explicit TerminalProgress(bool json) : on(!json && ::isatty(STDOUT_FILENO)) {}
+  Progress callback() const {
+    if (!on) return {};
+    return [](const std::string& what) { std::cout << "\r\033[Kbearing-cert: " << what << " ..." << std::flush; };
+  }
+  void Clear() const {
+    if (on) std::cout << "\r\033[K" << std::flush;
+  }
+};
+
+std::string Arg(double x) {
+  char buf[40];
+  for (int prec = 6; prec <= 17; ++prec) {
+    std::snprintf(buf, sizeof buf, "%.*g", prec, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
+// The command line that regenerates the report (the options that change it).
+std::string CommandLine(const ReportArgs& a) {
+  const Common& c = a.common;
+  std::string s = "bearing-cert report " + c.file + " --out " + a.out;
+  auto add = [&](const char* name, const std::optional<double>& v) {
+    if (v) s += std::string(" ") + name + " " + Arg(*v);
+  };
+  add("--a", c.overrides.gains.a);
+  add("--b", c.overrides.gains.b);
+  add("--h", c.overrides.gains.h);
+  add("--T", c.overrides.gains.T);
+  add("--T-bar", c.overrides.gains.T_bar);
+  add("--gamma", c.overrides.gamma);
+  if (c.normalize) s += " --normalize";
+  if (c.path != "auto") s += " --spectrum-path " + c.path;
+  return s;
+}
+
+int RunReport(const ReportArgs& a) {
+  const Formation f = Load(a.common);
+  ReportOptions o;
+  o.spectrum = SpectrumOpts(a.common);
+  o.certify.normalize = a.common.normalize;
+  o.input_path = a.common.file;
+  o.command = CommandLine(a);
+  const TerminalProgress progress(a.common.json);
+  o.progress = progress.callback();
+  ReportOutcome r;
+  try {
+    r = MakeReport(f, o, a.out, a.force);
+  } catch (...) {
+    progress.Clear();
+    throw;
+  }
+  progress.Clear();
+  nlohmann::json j;
+  j["command"] = "report";
+  j["out"] = r.out_dir;
+  j["verdict"] = r.verdict;
+  j["conclusion"] = ToString(r.conclusion);
+  j["files"] = r.files;
+  int figures = 0;
+  for (const auto& file : r.files) figures += file.size() > 4 && file.compare(file.size() - 4, 4, ".png") == 0;
+  const std::string text = r.verdict + "\nreport written to " + r.out_dir + "/: report.html, report.md, certificate.json, " +
+                           std::to_string(figures) + " figures as PNG and SVG\n";
+  Print(a.common, j, text);
+  return r.exit_code;
+}
+
+int RunReproduce(const ReproduceArgs& a) {
+  ReproduceOptions o;
+  o.examples_dir = a.examples;
+  o.command = "bearing-cert reproduce --out " + a.out + (a.examples.empty() ? "" : " --examples " + a.examples);
+  const TerminalProgress progress(a.json);
+  o.progress = progress.callback();
+  ReproduceOutcome r;
+  try {
+    r = Reproduce(o, a.out, a.force);
+  } catch (...) {
+    progress.Clear();
+    throw;
+  }
+  progress.Clear();
+  if (a.json) {
+    std::cout << r.ToJson().dump(2) << "\n";
+  } else {
+    char secs[32];
+    std::snprintf(secs, sizeof secs, "%.1f", r.seconds);
+    std::cout << "reproduce: wrote " << r.out_dir << "/reproduce.html and reproduce.md, with the reports "
+              << r.out_dir << "/cube/ and " << r.out_dir << "/six_robots/, in " << secs << " s\n";
+    for (const auto& c : r.claims)
+      std::cout << "  " << c.example << ": " << c.claim << " (" << c.where << "): "
+                << (c.agreement == "agrees" ? "agrees" : "DIFFERS") << "; measured " << c.measured << "\n";
+  }
+  std::cout.flush();
+  return 0;
+}
+
+}  // namespace
+
+std::vector<Command> RegisterReportCommands(CLI::App& app) {
+  // Option storage outlives parsing: owned by the run() closures.
+  auto ra = std::make_shared<ReportArgs>();
+  CLI::App* report = app.add_subcommand(
+      "report",
+      "Certification report of FILE in DIR: report.html, report.md, figures (PNG, SVG), certificate.json; "
+      "exit status as certify (needs gnuplot)");
+  AddFile(report, ra->common);
+  AddOverrides(report, ra->common);
+  report->add_flag("--normalize", ra->common.normalize,
+                   "Certify (and simulate) the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
+  report->add_option("--out", ra->out, "Output directory DIR (built beside it, then renamed into place)")->required();
+  report->add_flag("--force", ra->force, "Replace DIR when it exists");
+
+  auto pa = std::make_shared<ReproduceArgs>();
+  CLI::App* reproduce = app.add_subcommand(
+      "reproduce",
+      "Regenerate the paper's section V (cube) and section VI (six robots) examples as reports in DIR, with a page "
+      "comparing the paper's claims with the toolkit's figures (needs gnuplot)");
+  reproduce->add_option("--out", pa->out, "Output directory DIR")->required();
+  reproduce->add_flag("--force", pa->force, "Replace DIR when it exists");
+  reproduce->add_option("--examples", pa->examples,
+                        "Directory holding cube.json and six_robots.json (default: " + DefaultExamplesDir() + ")");
+  reproduce->add_flag("--json", pa->json, "Print exactly one JSON object on stdout");
+
+  return {Command{report, [ra] { return RunReport(*ra); }}, Command{reproduce, [pa] { return RunReproduce(*pa); }}};
+}
 
 }  // namespace bearing_cert::apps

@@ -1,6 +1,18 @@
-add_library(bc_reports render.cc)
+# Rendering: JSON/text of the stages, certification reports (Markdown, HTML,
+# figures through gnuplot) and the reproduction of the paper's examples.
+add_library(bc_reports
+  render.cc
+  document.cc
+  figures.cc
+  gnuplot.cc
+  internal/process.cc
+  report.cc
+  reproduce.cc
+  sha256.cc
+  versions.cc)
 add_library(bearing_cert::reports ALIAS bc_reports)
-target_link_libraries(bc_reports PUBLIC bc_verify nlohmann_json::nlohmann_json PRIVATE bearing_cert_warnings)
-if(TARGET bc_analysis)
-  target_link_libraries(bc_reports PUBLIC bc_analysis)
-endif()
+target_link_libraries(bc_reports PUBLIC bc_verify bc_analysis nlohmann_json::nlohmann_json
+  PRIVATE ${GMP_LIBRARY} bearing_cert_warnings)
+# The version printed in reports, and the bundled examples `reproduce` uses by default.
+target_compile_definitions(bc_reports PRIVATE BC_VERSION="${PROJECT_VERSION}"
+  BC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")

@@ -84,6 +84,10 @@ std::string EigenLine(const char* name, const EigenEstimate& e, const Enclosure&
 
 }  // namespace
 
+std::string FormatValue(double x) { return Fmt(x); }
+std::string FormatEnclosure(const Interval& x) { return Range(x); }
+std::string FormatBound(double x, bool up) { return FmtDirected(x, up); }
+
 json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 json Quantity(double value, const Interval* enc) {

@@ -25,6 +25,14 @@ nlohmann::json DesignJson(const Formation& f, const SpectrumResult& s, const Des
 /// The `certify` object: the `design` keys plus theorem and conclusion.
 nlohmann::json CertifyJson(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c);
 
+/// A floating-point value with 10 significant digits ("n/a", "+inf", "-inf" when not finite).
+std::string FormatValue(double x);
+/// An enclosure as "[lower, upper]" with 10 significant digits, rounded
+/// outward so the printed interval still encloses the exact value.
+std::string FormatEnclosure(const Interval& x);
+/// One bound of an enclosure, rounded up (`up`) or down.
+std::string FormatBound(double x, bool up);
+
 /// Human-readable reports of the same.
 std::string CheckText(const Formation& f, const SpectrumResult& s, const CheckCertificate& c);
 std::string DesignText(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c);

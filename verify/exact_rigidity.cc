@@ -9,6 +9,7 @@
 #include <gmpxx.h>
 
 #include "lib/bearing_laplacian.h"
+#include "lib/internal/format.h"
 
 namespace bearing_cert {
 namespace {
@@ -324,7 +325,11 @@ RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& o
     if (elapsed() > o.time_limit_s) break;
   }
   // Rank deficient modulo every prime tried: look for an exact rational flex by
-  // reduced row echelon forms modulo two 31-bit primes, CRT and rational reconstruction.
+  // reduced row echelon forms modulo 31-bit primes, CRT and rational
+  // reconstruction. Primes are added until a reconstructed kernel vector checks
+  // exactly: dyadic coordinates with 53-bit mantissas give flexes whose
+  // rationals need far more than the 62 bits of two primes (e.g. agents on a
+  // line through (0.1, 0.3)).
   if (dn > o.max_flex_dim || elapsed() > o.time_limit_s) {
     c.method = "modular rank";
     c.reason = "rank modulo primes is " + std::to_string(c.rank_lower) + " < " + std::to_string(c.expected_rank) +
@@ -332,42 +337,63 @@ RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& o
     c.seconds = elapsed();
     return c;
   }
-  const u64 p1 = PrimeBelow(31, 0), p2 = PrimeBelow(31, 1);
-  std::vector<u64> a1 = ScaledLaplacianModP(f, p1), a2 = ScaledLaplacianModP(f, p2);
-  const std::vector<int> piv1 = RrefModP(a1, dn, p1), piv2 = RrefModP(a2, dn, p2);
-  if (piv1 == piv2) {
-    const mpz_class M = mpz_class(static_cast<unsigned long>(p1)) * mpz_class(static_cast<unsigned long>(p2));
-    const mpz_class inv1 = mpz_class(static_cast<unsigned long>(InvMod(p1 % p2, p2)));
-    std::vector<bool> is_pivot(dn, false);
-    for (int col : piv1) is_pivot[col] = true;
-    c.rank_lower = std::max(c.rank_lower, static_cast<int>(piv1.size()));
+  std::vector<int> piv;                      // pivot columns shared by the accumulated primes
+  std::vector<int> free_cols;                // the other columns
+  std::vector<std::vector<mpz_class>> acc;   // acc[r][k]: entry piv[r] of the kernel vector of free_cols[k], mod M
+  mpz_class M = 1;
+  int primes_used = 0;
+  u64 next = (u64{1} << 31) - 1;
+  for (int k = 0; k < o.max_flex_primes && elapsed() < o.time_limit_s; ++k) {
+    while (!IsPrime(next)) --next;
+    const u64 p = next--;
+    std::vector<u64> a = ScaledLaplacianModP(f, p);
+    const std::vector<int> pk = RrefModP(a, dn, p);
+    if (pk.size() > piv.size() || k == 0) {
+      // A larger rank modulo p: the earlier primes were unlucky; start over.
+      piv = pk;
+      std::vector<bool> is_pivot(dn, false);
+      for (int col : piv) is_pivot[col] = true;
+      free_cols.clear();
+      for (int col = 0; col < dn; ++col)
+        if (!is_pivot[col]) free_cols.push_back(col);
+      acc.assign(piv.size(), std::vector<mpz_class>(free_cols.size(), 0));
+      M = 1;
+      primes_used = 0;
+    } else if (pk != piv) {
+      continue;  // unlucky prime
+    }
+    c.rank_lower = std::max(c.rank_lower, static_cast<int>(piv.size()));
+    // CRT: x ≡ acc (mod M), x ≡ −a[r][free] (mod p).
+    const u64 inv_m = InvMod(static_cast<u64>(mpz_fdiv_ui(M.get_mpz_t(), static_cast<unsigned long>(p))), p);
+    for (size_t r = 0; r < piv.size(); ++r)
+      for (size_t q = 0; q < free_cols.size(); ++q) {
+        const u64 xp = (p - a[r * dn + free_cols[q]]) % p;
+        const u64 am = static_cast<u64>(mpz_fdiv_ui(acc[r][q].get_mpz_t(), static_cast<unsigned long>(p)));
+        const u64 t = MulMod((xp + p - am) % p, inv_m, p);
+        acc[r][q] += M * mpz_class(static_cast<unsigned long>(t));
+      }
+    M *= mpz_class(static_cast<unsigned long>(p));
+    ++primes_used;
+    if (primes_used < 2) continue;  // a single prime cannot confirm a reconstruction
     // Every reconstructed basis vector of the kernel that checks exactly lowers
     // the rank bound; the first one outside the trivial span is the witness.
-    int in_kernel = 0, free_count = 0;
+    int in_kernel = 0;
     std::vector<mpq_class> witness;
-    for (int free = 0; free < dn && elapsed() < o.time_limit_s; ++free) {
-      if (is_pivot[free]) continue;
-      ++free_count;
+    for (size_t q = 0; q < free_cols.size() && elapsed() < o.time_limit_s; ++q) {
       std::vector<mpq_class> v(static_cast<size_t>(dn), 0);
-      v[free] = 1;
+      v[free_cols[q]] = 1;
       bool ok = true;
-      for (size_t r = 0; r < piv1.size() && ok; ++r) {
-        const u64 x1 = (p1 - a1[r * dn + free]) % p1, x2 = (p2 - a2[r * dn + free]) % p2;
-        // CRT: x ≡ x1 (p1), x ≡ x2 (p2).
-        mpz_class x = mpz_class(static_cast<unsigned long>(x1)) +
-                      mpz_class(static_cast<unsigned long>(p1)) *
-                          ((mpz_class(static_cast<unsigned long>(x2)) - mpz_class(static_cast<unsigned long>(x1))) * inv1 % mpz_class(static_cast<unsigned long>(p2)));
-        x %= M;
-        if (x < 0) x += M;
-        auto q = Reconstruct(x, M);
-        if (!q) ok = false;
-        else v[piv1[r]] = *q;
+      for (size_t r = 0; r < piv.size() && ok; ++r) {
+        auto rq = Reconstruct(acc[r][q], M);
+        if (!rq) ok = false;
+        else v[piv[r]] = *rq;
       }
       if (!ok || !InKernel(f, v)) continue;
       ++in_kernel;  // independent of the others: its free coordinate is the only nonzero one among free columns
       if (witness.empty() && OutsideTrivial(f, v)) witness = v;
     }
     if (!witness.empty()) {
+      const int free_count = static_cast<int>(free_cols.size());
       c.verdict = Verdict::kRefuted;
       c.method = "exact rational flex";
       c.rank_upper = dn - in_kernel;
@@ -375,7 +401,8 @@ RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& o
       c.reason = "an exact rational v with B* v = 0 outside span{1 (x) I_d, p*} exists; " +
                  std::string(exact ? "rank B* = " + std::to_string(c.rank_upper) + " exactly"
                                    : "rank B* <= " + std::to_string(c.rank_upper)) +
-                 " < dn - d - 1 = " + std::to_string(c.expected_rank);
+                 " < dn - d - 1 = " + std::to_string(c.expected_rank) + " (reconstructed modulo " +
+                 std::to_string(primes_used) + " primes)";
       c.flex = ToStrings(witness);
       c.seconds = elapsed();
       return c;
@@ -383,7 +410,8 @@ RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& o
   }
   c.method = "modular rank";
   c.reason = "rank modulo primes is " + std::to_string(c.rank_lower) + " < " + std::to_string(c.expected_rank) +
-             " and no exact flex was reconstructed";
+             " and no exact flex was reconstructed within " + std::to_string(o.max_flex_primes) + " primes and " +
+             internal::Num(o.time_limit_s) + " s";
   c.seconds = elapsed();
   return c;
 }

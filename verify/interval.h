@@ -1,6 +1,9 @@
-// Interval arithmetic for certificates: Boost.Interval with its default
-// (save_state<rounded_arith_opp<double>>) policy, made usable as an Eigen scalar.
+// Interval arithmetic for certificates: Boost.Interval with the default
+// (save_state<rounded_arith_opp<double>>) rounding, sqrt hardened, usable as an Eigen scalar.
 #pragma once
+
+#include <cmath>
+#include <limits>
 
 #include <boost/numeric/interval.hpp>
 #include <boost/numeric/interval/compare/explicit.hpp>
@@ -10,9 +13,36 @@
 
 namespace bearing_cert {
 
-/// Outward-rounded interval. Only the default rounding policy is sound, and
-/// only with -frounding-math (libraries.md); interval_selftest.h checks it.
-using Interval = boost::numeric::interval<double>;
+namespace internal {
+
+/// The default rounding policy save_state<rounded_arith_opp<double>>, except
+/// for sqrt. rounded_arith_opp evaluates sqrt_down and sqrt_up as the same
+/// expression sqrt(x) under two rounding modes, and GCC (even with
+/// -frounding-math) merges them when it can prove both operands equal, e.g.
+/// sqrt(Interval(2.0)) gave [s, s] with s rounded down: an enclosure that
+/// misses sqrt(2) (tests/verify/interval_test.cc). Here each end is one sqrt
+/// in whatever mode is current, widened by one ulp outward: a result rounded
+/// in any mode is within one ulp of the exact root, so this is sound even if
+/// the two evaluations are merged.
+struct SafeSqrtRounding : boost::numeric::interval_lib::rounded_arith_opp<double> {
+  double sqrt_down(const double& x) {
+    return std::nextafter(std::sqrt(x), -std::numeric_limits<double>::infinity());
+  }
+  double sqrt_up(const double& x) {
+    return std::nextafter(std::sqrt(x), std::numeric_limits<double>::infinity());
+  }
+};
+
+}  // namespace internal
+
+/// Outward-rounded interval. Only the default rounding policy (opposite
+/// trick, saved rounding state) is sound, and only with -frounding-math
+/// (libraries.md); interval_selftest.h checks it. sqrt is made immune to
+/// merged evaluations, see internal::SafeSqrtRounding.
+using Interval = boost::numeric::interval<
+    double, boost::numeric::interval_lib::policies<
+                boost::numeric::interval_lib::save_state<internal::SafeSqrtRounding>,
+                boost::numeric::interval_lib::checking_strict<double>>>;
 
 }  // namespace bearing_cert
 

@@ -24,7 +24,10 @@ PdCertificate ProveMinEigenvalueAbove(const IMat& A, double sigma) {
       if (i == j) a -= Interval(sigma);
       const double m = boost::numeric::median(a);
       M(i, j) = m;
-      const double rad = std::max(m - a.lower(), a.upper() - m);
+      // Rounded up: m − lo in round-to-nearest can fall below the true radius
+      // (e.g. [−1e-20, 1] with m = 0.5).
+      const double rad =
+          std::max((Interval(m) - Interval(a.lower())).upper(), (Interval(a.upper()) - Interval(m)).upper());
       r = Interval(std::max(r.upper(), rad));
     }
   // Symmetrise: the enclosure must contain X for the exact symmetric matrix;

@@ -56,6 +56,44 @@ struct Invariants {
     scale_acc += (E - E_target) / ((std::sqrt(R2 + E) + std::sqrt(R2 + E_target)) * std::sqrt(static_cast<double>(n)));
     return true;
   }
+
+  /// The same for the target invariants (m = 0, E = 0) on a polar state
+  /// δ = e^z y, without ever forming δ (e^z may be far below DBL_MIN):
+  /// y ← y_c + (ρ−1) y_c + [(ρ−1)e^{−z}] r*, then ‖y‖ is folded into z.
+  bool ProjectPolar(VecX* y, double* z, double thr, bool force) {
+    VecX m;
+    double Ey;  // E/e^z = (2r* + e^z y_c)ᵀ y_c
+    m.setZero(d);
+    for (int i = 0; i < n; ++i) m += y->segment(i * d, d);
+    m /= n;
+    const double ez = std::exp(*z);
+    Ey = 0;
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < d; ++c) {
+        const double yc = (*y)[i * d + c] - m[c];
+        Ey += (2.0 * rstar[i * d + c] + ez * yc) * yc;
+      }
+    const double ynorm = std::exp(LogNorm(*y));
+    const double defect_c = m.norm() * std::sqrt(static_cast<double>(n));
+    const double defect_s = std::abs(Ey) / (2.0 * std::sqrt(R2));
+    if (!force && std::max(defect_c, defect_s) <= thr * ynorm) return false;
+    const double t = ez * Ey / R2;
+    const double phi = t != 0.0 ? std::expm1(-0.5 * std::log1p(t)) / t : -0.5;  // (ρ−1)/t
+    const double rho_m1 = phi * t;
+    const double coef_r = phi * Ey / R2;  // (ρ−1) e^{−z}
+    for (int i = 0; i < n; ++i)
+      for (int c = 0; c < d; ++c) {
+        const int q = i * d + c;
+        const double yc = (*y)[q] - m[c];
+        (*y)[q] = yc + rho_m1 * yc + coef_r * rstar[q];
+      }
+    centroid_acc += ez * m;
+    scale_acc += ez * Ey / ((std::sqrt(R2 + ez * Ey) + std::sqrt(R2)) * std::sqrt(static_cast<double>(n)));
+    const double ln_y = LogNorm(*y);
+    *y /= std::exp(ln_y);
+    *z += ln_y;
+    return true;
+  }
 };
 
 }  // namespace bearing_cert::analysis::internal

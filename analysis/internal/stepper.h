@@ -24,9 +24,17 @@ struct NormwiseErrorChecker {
   using operations_type = boost::numeric::odeint::default_operations;
   double eps_abs = 1e-310;
   double eps_rel = 1e-10;
+  /// Polar state [y; z] (δ = e^z y): when ≥ 0, the index of z, whose error is
+  /// absolute (an error in ln‖δ‖ is a relative error of δ); y's is norm-wise.
+  Eigen::Index polar_index = -1;
 
   template <class St, class De, class Er, class Ti>
   double error(const St& x_old, const De& /*dxdt*/, Er& x_err, Ti /*dt*/) const {
+    if (polar_index >= 0) {
+      const double ey = x_err.head(polar_index).template lpNorm<Eigen::Infinity>() /
+                        (eps_abs + x_old.head(polar_index).template lpNorm<Eigen::Infinity>());
+      return std::max(ey, std::abs(x_err[polar_index])) / eps_rel;
+    }
     return x_err.template lpNorm<Eigen::Infinity>() / (eps_abs + eps_rel * x_old.template lpNorm<Eigen::Infinity>());
   }
   template <class St, class De, class Er, class Ti>
@@ -54,7 +62,8 @@ class Stepper {
   using Controlled = boost::numeric::odeint::controlled_runge_kutta<ErrorStepper, NormwiseErrorChecker>;
 
  public:
-  Stepper(Sys sys, double rtol) : sys_(sys), ctrl_(NormwiseErrorChecker{1e-310, rtol}) {}
+  Stepper(Sys sys, double rtol, Eigen::Index polar_index = -1)
+      : sys_(sys), ctrl_(NormwiseErrorChecker{1e-310, rtol, polar_index}) {}
 
   /// Starts at (x, t) with a first trial step dt.
   void Initialize(const State& x, double t, double dt) {

@@ -170,6 +170,7 @@ class HpSymmetricEigen {
 /// The spectral quantities of a target, in Big.
 struct HpSpectrum {
   Big lambda_d2, lambda_w, lambda_ff, lambda_w_ff, B_norm, H_norm2;
+  Big Bw_norm;  ///< ‖B*_w‖, the scale of the weighted quantities' rounding
   bool has_ff = false;
 };
 
@@ -183,7 +184,11 @@ inline HpSpectrum ComputeHpSpectrum(const bearing_cert::Formation& f) {
     s.lambda_d2 = eb.Eigenvalue(d + 1);
     s.B_norm = eb.Eigenvalue(dn - 1);
   }
-  s.lambda_w = HpSymmetricEigen(Bw).Eigenvalue(d + 1);
+  {
+    HpSymmetricEigen ew(Bw);
+    s.lambda_w = ew.Eigenvalue(d + 1);
+    s.Bw_norm = ew.Eigenvalue(dn - 1);
+  }
   s.H_norm2 = HpSymmetricEigen(HpGraphLaplacian(f.n(), f.edges)).Eigenvalue(f.n() - 1);
   if (f.leader_follower()) {
     s.has_ff = true;

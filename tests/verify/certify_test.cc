@@ -156,7 +156,7 @@ TEST_CASE("normalised start: within a few ulps it is accepted, beyond it refuted
       CHECK_THAT(n.normalization_note, Contains("--normalize"));
       CHECK(Find(n, "centroid").verdict == Verdict::kVerified);
       CHECK(Find(n, "scale").verdict == Verdict::kVerified);
-      CHECK(n.normalization_distance > 1e-3);
+      CHECK(n.normalization_distance > 1e-6);  // far beyond 16 ulps (~4e-15)
     }
   }
 }

@@ -19,24 +19,28 @@ using bc_test::Stack;
 
 namespace {
 
-// x ∈ [lower, upper] for the exact Big value (endpoints are exact doubles).
-bool Encloses(const Enclosure& e, const Big& x) { return Big(e.lower()) <= x && x <= Big(e.upper()); }
+// x ∈ [lower, upper] for the 50-digit value x (endpoints are exact doubles),
+// allowing the recomputation's own error, about 1e-46·‖A‖ (we allow 1e-40·‖A‖).
+bool Encloses(const Enclosure& e, const Big& x, const Big& norm) {
+  const Big slack = Big("1e-40") * norm;
+  return Big(e.lower()) - slack <= x && x <= Big(e.upper()) + slack;
+}
 
 void CheckAll(const Formation& f, const SpectralEnclosures& e, const bc_test::HpSpectrum& hp) {
   INFO("lambda_d2 [" << e.lambda_d2.lower() << ", " << e.lambda_d2.upper() << "] hp " << bc_test::Str(hp.lambda_d2)
                      << "; " << e.lambda_d2.method);
-  CHECK(Encloses(e.lambda_d2, hp.lambda_d2));
+  CHECK(Encloses(e.lambda_d2, hp.lambda_d2, hp.B_norm));
   INFO("lambda_w [" << e.lambda_w.lower() << ", " << e.lambda_w.upper() << "] hp " << bc_test::Str(hp.lambda_w));
-  CHECK(Encloses(e.lambda_w, hp.lambda_w));
+  CHECK(Encloses(e.lambda_w, hp.lambda_w, hp.Bw_norm));
   INFO("B_norm [" << e.B_norm.lower() << ", " << e.B_norm.upper() << "] hp " << bc_test::Str(hp.B_norm));
-  CHECK(Encloses(e.B_norm, hp.B_norm));
+  CHECK(Encloses(e.B_norm, hp.B_norm, hp.B_norm));
   INFO("H_norm2 [" << e.H_norm2.lower() << ", " << e.H_norm2.upper() << "] hp " << bc_test::Str(hp.H_norm2));
-  CHECK(Encloses(e.H_norm2, hp.H_norm2));
+  CHECK(Encloses(e.H_norm2, hp.H_norm2, hp.H_norm2));
   CHECK(e.has_ff == f.leader_follower());
   if (e.has_ff) {
     INFO("lambda_ff [" << e.lambda_ff.lower() << ", " << e.lambda_ff.upper() << "] hp " << bc_test::Str(hp.lambda_ff));
-    CHECK(Encloses(e.lambda_ff, hp.lambda_ff));
-    CHECK(Encloses(e.lambda_w_ff, hp.lambda_w_ff));
+    CHECK(Encloses(e.lambda_ff, hp.lambda_ff, hp.B_norm));
+    CHECK(Encloses(e.lambda_w_ff, hp.lambda_w_ff, hp.Bw_norm));
   }
 }
 

@@ -39,9 +39,20 @@ TEST_CASE("0.1 + 0.2 and 1/3 are enclosed, with positive width where inexact", "
   const Interval third = Interval(1.0) / Interval(3.0);
   CHECK(Contains(third, mpq_class(1, 3)));
   CHECK(third.lower() < third.upper());
-  const Interval r2 = sqrt(Interval(2.0));
-  CHECK(mpq_class(r2.lower()) * mpq_class(r2.lower()) <= 2);
-  CHECK(mpq_class(r2.upper()) * mpq_class(r2.upper()) >= 2);
+  // Regression: with the stock policy, GCC merged sqrt_down and sqrt_up of a
+  // point interval of a constant and sqrt(Interval(2.0)) was [s, s] with s
+  // rounded down: sqrt(2) was not enclosed (see verify/interval.h).
+  for (double x : {2.0, 3.0, 8.0, 0.1, 1e-300, 6.0}) {
+    const Interval r = sqrt(Interval(x));
+    INFO("sqrt(" << x << ") = [" << r.lower() << ", " << r.upper() << "]");
+    CHECK(mpq_class(r.lower()) * mpq_class(r.lower()) <= mpq_class(x));
+    CHECK(mpq_class(r.upper()) * mpq_class(r.upper()) >= mpq_class(x));
+    CHECK(r.lower() >= 0);
+  }
+  const Interval four = sqrt(Interval(4.0));  // exact root: still enclosed
+  CHECK(four.lower() <= 2.0);
+  CHECK(four.upper() >= 2.0);
+  CHECK(sqrt(Interval(0.0)).lower() == 0.0);
   // Exact operations give point intervals.
   const Interval e = Interval(0.5) * Interval(8.0) + Interval(1.0);
   CHECK(e.lower() == 5.0);

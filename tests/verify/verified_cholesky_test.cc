@@ -5,6 +5,7 @@
 #include <random>
 
 #include <catch2/catch.hpp>
+#include <gmpxx.h>
 
 #include "tests/support/high_precision.h"
 
@@ -49,21 +50,35 @@ TEST_CASE("identity and a 2×2 with eigenvalues 1 and 3", "[verify][cholesky]") 
 }
 
 TEST_CASE("the enclosure's radius is honoured", "[verify][cholesky]") {
-  // A = [[1 ± 0.5, 0], [0, 1]]: some X in the enclosure has λ_min = 0.5.
+  // A = [[1 ± 0.1, 0], [0, 1]]: some X in the enclosure has λ_min = 0.9.
+  // Rump's bound charges N·r = 0.2 for the radius, so σ = 0.75 is provable.
   IMat A(2, 2);
-  A(0, 0) = Interval(0.5, 1.5);
+  A(0, 0) = Interval(0.9, 1.1);
   A(0, 1) = A(1, 0) = Interval(0.0);
   A(1, 1) = Interval(1.0);
-  CHECK_FALSE(ProveMinEigenvalueAbove(A, 0.6).proven);
-  CHECK(ProveMinEigenvalueAbove(A, 0.4).proven);
-  const PdCertificate c = ProveMinEigenvalueAbove(A, 0.4);
-  CHECK(c.radius >= 0.5);
+  CHECK_FALSE(ProveMinEigenvalueAbove(A, 0.95).proven);  // false for X = diag(0.9, 1)
+  CHECK_FALSE(ProveMinEigenvalueAbove(A, 0.9).proven);
+  const PdCertificate c = ProveMinEigenvalueAbove(A, 0.75);
+  CHECK(c.proven);
+  CHECK(c.radius >= 0.1);
   // Off-diagonal uncertainty: [[1, ±0.9], [±0.9, 1]] contains λ_min = 0.1.
   IMat B(2, 2);
   B(0, 0) = B(1, 1) = Interval(1.0);
   B(0, 1) = B(1, 0) = Interval(-0.9, 0.9);
   CHECK_FALSE(ProveMinEigenvalueAbove(B, 0.2).proven);
   CHECK(ProveMinEigenvalueAbove(B, -1.0).proven);
+}
+
+TEST_CASE("regression: the reported radius bounds the true radius (rounded up)", "[verify][cholesky]") {
+  // [−1e-20, 1] has midpoint 0.5 and true radius 0.5 + 1e-20; round-to-nearest
+  // m − lo gives exactly 0.5, which is too small.
+  IMat A(1, 1);
+  A(0, 0) = Interval(-1e-20, 1.0);
+  const double m = boost::numeric::median(A(0, 0));
+  const PdCertificate c = ProveMinEigenvalueAbove(A, 0.0);
+  CHECK_FALSE(c.proven);  // X = −1e-20 is in the enclosure
+  CHECK(mpq_class(c.radius) >= mpq_class(m) - mpq_class(-1e-20));
+  CHECK(mpq_class(c.radius) >= mpq_class(1.0) - mpq_class(m));
 }
 
 TEST_CASE("Hilbert matrix: proven just below λ_min, not just above", "[verify][cholesky]") {

@@ -1,0 +1,520 @@
+#include "reports/figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace bearing_cert {
+namespace {
+
+using analysis::SimulationResult;
+using analysis::TrajectoryRow;
+
+// The 3D view: gnuplot's orthographic `set view ROT_X, ROT_Z`. Not the exact
+// isometric view (54.74, 45), which draws opposite cube corners on one point.
+constexpr double kRotX = 62, kRotZ = 28;
+
+std::string Num(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  return buf;
+}
+
+std::string Short(double x) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+
+bool Finite(double x) { return std::isfinite(x); }
+bool Positive(double x) { return std::isfinite(x) && x > 0; }
+
+// Number of coordinates drawn: 2 in the plane, 3 otherwise (first three of R^d).
+int Dims(int d) { return d >= 3 ? 3 : 2; }
+
+std::string Coords(const VecX& p, int d, int i) {
+  std::string s;
+  for (int c = 0; c < Dims(d); ++c) s += (c ? " " : "") + Num(p[d * i + c]);
+  return s;
+}
+
+std::string AxisName(int d, int c) {
+  if (d <= 3) return std::string(1, "xyz"[c]);
+  return "x_" + std::to_string(c + 1);
+}
+
+// Axis labels, aspect and view shared by every picture of positions.
+std::string PositionSetup(int d) {
+  std::string s;
+  const char* unit = " (length unit of the file)";
+  s += "set xlabel " + GnuplotQuote(AxisName(d, 0) + unit) + "\n";
+  s += "set ylabel " + GnuplotQuote(AxisName(d, 1) + unit) + "\n";
+  if (Dims(d) == 3) {
+    s += "set zlabel " + GnuplotQuote(AxisName(d, 2)) + " rotate parallel\n";
+    s += "set view " + Num(kRotX) + ", " + Num(kRotZ) + "\n";
+    s += "set view equal xyz\nset xyplane relative 0\nset grid x y z lc rgb '#dddddd'\n";
+  } else {
+    s += "set size ratio -1\nset grid lc rgb '#dddddd'\n";
+  }
+  s += "set key outside right top\nset offsets graph 0.06, graph 0.06, graph 0.06, graph 0.06\n";
+  return s;
+}
+
+std::string PlotVerb(int d) { return Dims(d) == 3 ? "splot " : "plot "; }
+std::string XY(int d) { return Dims(d) == 3 ? "1:2:3" : "1:2"; }
+std::string XYL(int d) { return Dims(d) == 3 ? "1:2:3:4" : "1:2:3"; }
+
+// Which agents get a curve: followers with leaders (the leaders do not move),
+// everyone otherwise; at most kMaxCurves, evenly spaced.
+std::vector<int> CurveAgents(const Formation& f, bool followers_only) {
+  std::vector<int> all;
+  if (followers_only && f.leader_follower())
+    all = f.followers();
+  else
+    for (int i = 0; i < f.n(); ++i) all.push_back(i);
+  if (static_cast<int>(all.size()) <= kMaxCurves) return all;
+  std::vector<int> pick;
+  for (int k = 0; k < kMaxCurves; ++k)
+    pick.push_back(all[static_cast<std::size_t>(k) * (all.size() - 1) / (kMaxCurves - 1)]);
+  return pick;
+}
+
+std::string SubsetNote(const Formation& f, const std::vector<int>& agents, bool followers_only) {
+  const int total = followers_only && f.leader_follower() ? static_cast<int>(f.followers().size()) : f.n();
+  if (static_cast<int>(agents.size()) >= total) return "";
+  return " Only " + std::to_string(agents.size()) + " of the " + std::to_string(total) +
+         " agents are drawn (evenly spaced indices), to keep the figure readable.";
+}
+
+// "no data" plot: keeps every figure present when the data cannot be drawn.
+std::string EmptyPlot(const std::string& why, bool logy) {
+  std::string s = "set label 1 " + GnuplotQuote("no data to plot: " + why) + " at graph 0.5, 0.5 center font ',13'\n";
+  s += "set xrange [0:1]\n";
+  s += logy ? "set logscale y\nset yrange [1e-10:1]\n" : "set yrange [0:1]\n";
+  s += "plot NaN notitle\n";
+  return s;
+}
+
+// Agents (with labels) and edges at positions p: data files and plot clauses.
+struct Picture {
+  std::vector<std::pair<std::string, std::string>> data;
+  std::vector<std::string> clauses;
+  int edges_drawn = 0;
+};
+
+void AddEdges(const Formation& f, const VecX& p, const std::string& file, const std::string& style,
+              const std::string& title, Picture* pic) {
+  std::ostringstream o;
+  int k = 0;
+  for (const Edge& e : f.edges) {
+    if (k++ >= kMaxEdges) break;
+    o << Coords(p, f.d, e.i) << "\n" << Coords(p, f.d, e.j) << "\n\n";
+  }
+  pic->edges_drawn = std::min(f.m(), kMaxEdges);
+  if (f.m() == 0) return;
+  pic->data.emplace_back(file, o.str());
+  pic->clauses.push_back("'gnuplot/" + file + "' using " + XY(f.d) + " with lines " + style + " title " +
+                         GnuplotQuote(title));
+}
+
+void AddAgents(const Formation& f, const VecX& p, const std::string& stem, const std::string& follower_style,
+               const std::string& follower_title, bool labels, Picture* pic) {
+  const std::vector<bool> leader = f.leader_mask();
+  std::ostringstream fo, lo, la;
+  int leader_no = 0;
+  for (int i = 0; i < f.n(); ++i) {
+    std::string label = std::to_string(i);
+    if (leader[i]) {
+      label += " (L" + std::to_string(++leader_no) + ")";
+      lo << Coords(p, f.d, i) << "\n";
+    } else {
+      fo << Coords(p, f.d, i) << "\n";
+    }
+    la << Coords(p, f.d, i) << " \"" << label << "\"\n";
+  }
+  pic->data.emplace_back(stem + "_followers.dat", fo.str());
+  pic->clauses.push_back("'gnuplot/" + stem + "_followers.dat' using " + XY(f.d) + " with points " + follower_style +
+                         " title " + GnuplotQuote(follower_title));
+  if (f.leader_follower()) {
+    pic->data.emplace_back(stem + "_leaders.dat", lo.str());
+    pic->clauses.push_back("'gnuplot/" + stem + "_leaders.dat' using " + XY(f.d) +
+                           " with points pt 5 ps 2.2 lc rgb '#d62728' title 'leader (L1, L2, ...)'");
+  }
+  if (labels && f.n() <= 100) {
+    pic->data.emplace_back(stem + "_labels.dat", la.str());
+    pic->clauses.push_back("'gnuplot/" + stem + "_labels.dat' using " + XYL(f.d) +
+                           " with labels offset char 1.2, 1.0 font ',10' tc rgb '#333333' notitle");
+  }
+}
+
+void AddCentroid(const Formation& f, const VecX& p, const std::string& file, Picture* pic) {
+  VecX c = VecX::Zero(f.d);
+  for (int i = 0; i < f.n(); ++i) c += p.segment(f.d * i, f.d);
+  c /= f.n();
+  std::string line;
+  for (int k = 0; k < Dims(f.d); ++k) line += (k ? " " : "") + Num(c[k]);
+  pic->data.emplace_back(file, line + "\n");
+  pic->clauses.push_back("'gnuplot/" + file + "' using " + XY(f.d) +
+                         " with points pt 1 ps 3 lw 2 lc rgb 'black' title 'centroid'");
+}
+
+std::string Join(const std::vector<std::string>& clauses) {
+  std::string s;
+  for (std::size_t k = 0; k < clauses.size(); ++k) s += (k ? ", \\\n  " : "") + clauses[k];
+  return s;
+}
+
+FigureSpec FormationFigure(const FigureContext& c) {
+  const Formation& f = c.formation;
+  FigureSpec fig;
+  fig.plot.stem = "formation";
+  fig.title = "Target formation p* with the graph's edges";
+  Picture pic;
+  AddEdges(f, f.target, "formation_edges.dat", "lc rgb '#7f7f7f' lw 1.2", "edge of G", &pic);
+  AddAgents(f, f.target, "formation", "pt 7 ps 1.8 lc rgb '#1f77b4'",
+            f.leader_follower() ? "follower" : "agent", true, &pic);
+  fig.plot.data = pic.data;
+  fig.plot.commands = "set title " + GnuplotQuote("target formation p*: n = " + std::to_string(f.n()) +
+                                                   ", m = " + std::to_string(f.m()) + " edges") +
+                      "\n" + PositionSetup(f.d) + PlotVerb(f.d) + Join(pic.clauses) + "\n";
+  fig.caption = "Target positions p* (agent index as in the file, 0-based) and the " + std::to_string(f.m()) +
+                " edges of the graph." +
+                (f.leader_follower() ? " Leaders are the red squares, labelled L1, L2, ... in the paper's notation." : "") +
+                " View: " + ProjectionNote(f.d) + "." +
+                (f.m() > kMaxEdges ? " Only the first " + std::to_string(kMaxEdges) + " edges are drawn." : "");
+  return fig;
+}
+
+FigureSpec InitialFigure(const FigureContext& c) {
+  const Formation& f = c.formation;
+  FigureSpec fig;
+  fig.plot.stem = "initial";
+  fig.paper = "Fig. 3(a)";
+  fig.title = "Initial positions p(t0)";
+  Picture pic;
+  AddEdges(f, f.target, "initial_target_edges.dat", "lc rgb '#c7c7c7' dt 3 lw 1", "target p* (edges)", &pic);
+  AddEdges(f, c.start, "initial_edges.dat", "lc rgb '#7f7f7f' dt 2 lw 1.2", "bearing p_j - p_i at t0", &pic);
+  AddAgents(f, c.start, "initial", "pt 7 ps 1.8 lc rgb '#1f77b4'", "p_i(t0)", true, &pic);
+  if (!f.leader_follower()) AddCentroid(f, c.start, "initial_centroid.dat", &pic);
+  fig.plot.data = pic.data;
+  fig.plot.commands = "set title 'initial positions p(t_0)'\n" + PositionSetup(f.d) + PlotVerb(f.d) +
+                      Join(pic.clauses) + "\n";
+  fig.caption = "The start p(t0) the simulation uses, with the graph's edges drawn between the agents (dashed) and "
+                "the target p* faintly behind." +
+                std::string(f.leader_follower() ? "" : " The plus sign is the centroid p̄(t0).") +
+                " View: " + ProjectionNote(f.d) + ".";
+  return fig;
+}
+
+FigureSpec TrajectoryFigure(const FigureContext& c) {
+  const Formation& f = c.formation;
+  const SimulationResult& sim = c.simulation;
+  FigureSpec fig;
+  fig.plot.stem = "trajectories";
+  fig.paper = "Fig. 3(b), 7(a)";
+  fig.title = "Trajectories p_i(t) with start and end positions";
+  const std::string header = "set title 'trajectories'\n" + PositionSetup(f.d);
+  if (sim.rows.empty()) {
+    fig.plot.commands = EmptyPlot("the simulation recorded no rows (" + sim.message + ")", false);
+    fig.caption = "No trajectory: the simulation recorded no samples.";
+    return fig;
+  }
+  const VecX& end = sim.rows.back().p;
+  const std::vector<int> agents = CurveAgents(f, false);
+  const bool legend = agents.size() <= 12;
+  Picture pic;
+  std::ostringstream traj;
+  std::vector<std::string> curves;
+  for (std::size_t k = 0; k < agents.size(); ++k) {
+    const int i = agents[k];
+    for (const TrajectoryRow& row : sim.rows) {
+      bool ok = row.p.size() == f.target.size();
+      for (int q = 0; ok && q < Dims(f.d); ++q) ok = Finite(row.p[f.d * i + q]);
+      if (ok) traj << Coords(row.p, f.d, i) << "\n";
+    }
+    traj << "\n\n";
+    curves.push_back("'gnuplot/trajectories.dat' index " + std::to_string(k) + " using " + XY(f.d) +
+                     " with lines lw 2 lc " + std::to_string(k % 8 + 1) + " " +
+                     (legend ? "title " + GnuplotQuote("agent " + std::to_string(i)) : std::string("notitle")));
+  }
+  pic.data.emplace_back("trajectories.dat", traj.str());
+  pic.clauses = curves;
+  if (!legend) pic.clauses.front() += " title 'trajectories'";
+  AddEdges(f, end, "trajectories_end_edges.dat", "lc rgb '#7f7f7f' dt 2 lw 1", "edges at the end", &pic);
+  {
+    std::ostringstream so;
+    for (int i = 0; i < f.n(); ++i) so << Coords(c.start, f.d, i) << "\n";
+    pic.data.emplace_back("trajectories_start.dat", so.str());
+    pic.clauses.push_back("'gnuplot/trajectories_start.dat' using " + XY(f.d) +
+                          " with points pt 6 ps 1.6 lw 1.5 lc rgb 'black' title 'start p_i(t_0)'");
+  }
+  AddAgents(f, end, "trajectories_end", "pt 7 ps 1.6 lc rgb '#1f77b4'", "end p_i(t_{end})", false, &pic);
+  if (!f.leader_follower()) AddCentroid(f, end, "trajectories_centroid.dat", &pic);
+  fig.plot.data = pic.data;
+  fig.plot.commands = header + PlotVerb(f.d) + Join(pic.clauses) + "\n";
+  fig.caption = "Solid lines: the agents' paths from the start (open circles) to the last sample at t - t0 = " +
+                Short(sim.rows.back().t) + " s (filled; t0 + T = " + Short(sim.gains.T) +
+                " s), with the edges drawn dashed between the end positions." +
+                (f.leader_follower() ? " Leaders (red squares) do not move." : " The plus sign is the centroid, which the law keeps fixed.") +
+                " View: " + ProjectionNote(f.d) + "." + SubsetNote(f, agents, false);
+  return fig;
+}
+
+// Vertical dashed line at t0 + T on a time axis.
+std::string MarkT(double T) {
+  return "set arrow 10 from " + Num(T) + ", graph 0 to " + Num(T) +
+         ", graph 1 nohead dt 2 lc rgb '#555555'\nset label 10 't_0 + T' at " + Num(T) +
+         ", graph 0.96 right offset char -0.5, 0 tc rgb '#555555'\n";
+}
+
+std::string LogY() { return "set logscale y\nset format y '10^{%T}'\nset grid lc rgb '#dddddd'\n"; }
+
+FigureSpec ErrorTimeFigure(const FigureContext& c) {
+  const SimulationResult& sim = c.simulation;
+  const DesignResult& d = c.design;
+  FigureSpec fig;
+  fig.plot.stem = "error_t";
+  fig.paper = "Fig. 4(a), 7(b)";
+  fig.title = "Position error ‖δ(t)‖ = ‖p(t) − p*‖ against time (log scale)";
+  std::ostringstream o;
+  int points = 0;
+  for (const TrajectoryRow& row : sim.rows)
+    if (Positive(row.delta_norm) && Finite(row.t)) {
+      o << Num(row.t) << " " << Num(row.delta_norm) << "\n";
+      ++points;
+    }
+  std::string s = "set title 'position error'\nset xlabel 't - t_0 [s]'\nset ylabel '‖p(t) - p*‖ (log scale)'\n"
+                  "set key top right\n";
+  if (points == 0) {
+    fig.plot.commands = s + EmptyPlot("no sample with ‖δ‖ > 0", true);
+    fig.caption = "No positive ‖δ‖ was recorded.";
+    return fig;
+  }
+  fig.plot.data.emplace_back("error_t.dat", o.str());
+  s += LogY() + MarkT(sim.gains.T);
+  std::string plot = "plot 'gnuplot/error_t.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc rgb '#1f77b4' title "
+                     "'‖δ(t)‖ (simulation)'";
+  // The envelope (11) with the design's ᾱ, β̄: μ^{-β̄} e^{-ᾱ t} ‖δ0‖ before t0+T.
+  const bool envelope = Finite(d.alpha) && Finite(d.beta) && d.alpha > 0 && d.beta > 0 && sim.delta0 > 0;
+  if (envelope) {
+    const double H = sim.gains.T_bar ? *sim.gains.T_bar : sim.gains.T;
+    s += "set samples 2000\n";
+    s += "env(t) = (t >= 0 && t < " + Num(sim.gains.T) + ") ? " + Num(sim.delta0) + " * ((" + Num(H) + " - t) / " +
+         Num(H) + ")**(" + Num(sim.gains.h * d.beta) + ") * exp(-" + Num(d.alpha) + " * t) : NaN\n";
+    plot += ", env(x) with lines dt 2 lw 1.5 lc rgb '#d62728' title 'bound (11): μ^{-β̄} e^{-ᾱ(t-t_0)} ‖δ(t_0)‖'";
+  }
+  fig.plot.commands = s + plot + "\n";
+  fig.caption = "‖δ‖ at the recorded samples (uniform in t before t0 + T, then one per decade of ‖δ‖, then after t0 + T"
+                " with μ̇ = 0). The dashed vertical line is t0 + T = " + Short(sim.gains.T) + " s." +
+                (envelope ? " The red dashed curve is the envelope (11) with the design's ᾱ = " + Short(d.alpha) +
+                                ", β̄ = " + Short(d.beta) + "; it is a claim of the theorem only when its hypotheses hold."
+                          : " The envelope (11) is not drawn: the design has no finite positive ᾱ, β̄.");
+  return fig;
+}
+
+FigureSpec ErrorSFigure(const FigureContext& c) {
+  const SimulationResult& sim = c.simulation;
+  FigureSpec fig;
+  fig.plot.stem = "error_s";
+  fig.paper = "Fig. 4(a), 7(b) against s";
+  fig.title = "Position error ‖δ‖ against s = ln μ(t) (log scale): the tail exponent";
+  std::ostringstream o;
+  int points = 0;
+  double s_last = 0, d_last = 0;
+  for (const TrajectoryRow& row : sim.rows)
+    if (row.phase == "s" && Positive(row.delta_norm) && Finite(row.s)) {
+      o << Num(row.s) << " " << Num(row.delta_norm) << "\n";
+      ++points;
+      s_last = row.s;
+      d_last = row.delta_norm;
+    }
+  std::string s = "set title 'position error against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
+                  "set ylabel '‖p - p*‖ (log scale)'\nset key top right\n";
+  if (points == 0) {
+    fig.plot.commands = s + EmptyPlot("no sample before t0 + T with ‖δ‖ > 0", true);
+    fig.caption = "No positive ‖δ‖ was recorded before t0 + T.";
+    return fig;
+  }
+  fig.plot.data.emplace_back("error_s.dat", o.str());
+  s += LogY();
+  const std::string measured =
+      sim.tail_exponent ? "simulation; fitted tail κ = " + Short(*sim.tail_exponent) : std::string("simulation");
+  std::string plot = "plot 'gnuplot/error_s.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc rgb '#1f77b4' title " +
+                     GnuplotQuote("‖δ‖ (" + measured + ")");
+  const double k = sim.predicted_tail_exponent;
+  const bool predicted = Finite(k) && k > 0 && points > 1;
+  if (predicted) {
+    s += "set samples 1000\npred(s) = " + Num(d_last) + " * exp(-" + Num(k) + " * (s - " + Num(s_last) + "))\n";
+    plot += ", pred(x) with lines dt 2 lw 1.5 lc rgb '#d62728' title " +
+            GnuplotQuote("slope of the prediction e^{-bλ_w s}, bλ_w = " + Short(k));
+  }
+  fig.plot.commands = s + plot + "\n";
+  fig.caption = "In s = ln μ the finite-time convergence becomes exponential: the tail of ‖δ‖ decays like "
+                "μ^{-bλ} = e^{-bλ s} (math.md §4), a straight line on this axis." +
+                (sim.tail_exponent ? " Fitted tail exponent κ = " + Short(*sim.tail_exponent) + " against bλ = " +
+                                         Short(k) + "."
+                                   : " The tail was not reached, so no exponent was fitted.") +
+                (predicted ? " The red dashed line has the predicted slope, anchored at the last sample." : "");
+  return fig;
+}
+
+FigureSpec InputFigure(const FigureContext& c) {
+  const Formation& f = c.formation;
+  const SimulationResult& sim = c.simulation;
+  FigureSpec fig;
+  fig.plot.stem = "inputs";
+  fig.paper = "Fig. 4(b), 7(c)";
+  fig.title = "Control input ‖u_i(t)‖ of each agent against time";
+  const std::vector<int> agents = CurveAgents(f, true);
+  const bool legend = agents.size() <= 12;
+  std::string s = "set title 'control inputs'\nset xlabel 't - t_0 [s]'\nset ylabel '‖u_i‖ (length unit / s)'\n"
+                  "set key outside right top\nset grid lc rgb '#dddddd'\nset yrange [0:*]\n";
+  std::ostringstream o;
+  std::vector<std::string> clauses;
+  int points = 0;
+  for (std::size_t k = 0; k < agents.size(); ++k) {
+    const int i = agents[k];
+    for (const TrajectoryRow& row : sim.rows)
+      if (static_cast<int>(row.u_agent.size()) > i && Finite(row.u_agent[i]) && Finite(row.t)) {
+        o << Num(row.t) << " " << Num(row.u_agent[i]) << "\n";
+        ++points;
+      }
+    o << "\n\n";
+    clauses.push_back("'gnuplot/inputs.dat' index " + std::to_string(k) + " using 1:2 with lines lw 2 lc " +
+                      std::to_string(k % 8 + 1) + " " +
+                      (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
+  }
+  if (points == 0) {
+    fig.plot.commands = s + EmptyPlot("no finite ‖u_i‖ was recorded", false);
+    fig.caption = "No finite input was recorded.";
+    return fig;
+  }
+  fig.plot.data.emplace_back("inputs.dat", o.str());
+  fig.plot.commands = s + MarkT(sim.gains.T) + "plot " + Join(clauses) + "\n";
+  const auto peak = sim.PeakInput();
+  fig.caption = std::string("‖u_i‖ = ‖ṗ_i‖ at the recorded samples (linear scale)") +
+                (f.leader_follower() ? ", followers only (the leaders do not move, u = 0)" : "") + "." +
+                (peak ? " Measured peak ‖u‖ = " + Short(*peak) + " at t - t0 = " + Short(sim.peak_input_t) + " s."
+                      : " The measured ‖u‖ grows without bound or overflows (non-finite samples are left out).") +
+                (sim.peak_input_bound ? " The bound (12)–(14) is " + Short(*sim.peak_input_bound) + "." : "") +
+                SubsetNote(f, agents, true);
+  return fig;
+}
+
+FigureSpec InputTailFigure(const FigureContext& c) {
+  const Formation& f = c.formation;
+  const SimulationResult& sim = c.simulation;
+  FigureSpec fig;
+  fig.plot.stem = "inputs_s";
+  fig.paper = "Fig. 4(b), 7(c) against s";
+  fig.title = "Control input ‖u_i‖ against s = ln μ(t) (log scale): bounded and smooth in the tail?";
+  const std::vector<int> agents = CurveAgents(f, true);
+  const bool legend = agents.size() <= 12;
+  std::string s = "set title 'control inputs against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
+                  "set ylabel '‖u_i‖ (length unit / s, log scale)'\nset key outside right top\n";
+  std::ostringstream o;
+  std::vector<std::string> clauses;
+  int points = 0;
+  double s_last = 0, u_last = 0;
+  for (std::size_t k = 0; k < agents.size(); ++k) {
+    const int i = agents[k];
+    for (const TrajectoryRow& row : sim.rows)
+      if (row.phase == "s" && static_cast<int>(row.u_agent.size()) > i && Positive(row.u_agent[i]) && Finite(row.s)) {
+        o << Num(row.s) << " " << Num(row.u_agent[i]) << "\n";
+        ++points;
+      }
+    o << "\n\n";
+    clauses.push_back("'gnuplot/inputs_s.dat' index " + std::to_string(k) + " using 1:2 with lines lw 2 lc " +
+                      std::to_string(k % 8 + 1) + " " +
+                      (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
+  }
+  for (const TrajectoryRow& row : sim.rows)
+    if (row.phase == "s" && Positive(row.u_norm) && Finite(row.s)) {
+      s_last = row.s;
+      u_last = row.u_norm;
+    }
+  if (points == 0) {
+    fig.plot.commands = s + EmptyPlot("no positive finite ‖u_i‖ before t0 + T", true);
+    fig.caption = "No positive finite input was recorded before t0 + T.";
+    return fig;
+  }
+  fig.plot.data.emplace_back("inputs_s.dat", o.str());
+  s += LogY();
+  const double slope = sim.predicted_u_slope;
+  if (Finite(slope) && u_last > 0) {
+    s += "set samples 1000\npred(s) = " + Num(u_last) + " * exp(" + Num(slope) + " * (s - " + Num(s_last) + "))\n";
+    clauses.push_back("pred(x) with lines dt 2 lw 1.5 lc rgb '#d62728' title " +
+                      GnuplotQuote("predicted slope 1/h - bλ_w = " + Short(slope) + " (of ‖u‖)"));
+  }
+  fig.plot.commands = s + "plot " + Join(clauses) + "\n";
+  fig.caption = "In the tail ‖u‖ ~ μ^{1/h − bλ} and ‖du/dt‖ ~ μ^{2/h − bλ} (math.md §4): u is bounded when the slope "
+                "on this axis is negative, C¹ when 2/h − bλ < 0." +
+                std::string(sim.tail_u_slope ? " Fitted d ln‖u‖/ds = " + Short(*sim.tail_u_slope) + ", predicted " +
+                                                   Short(slope) + "."
+                                             : " The tail was not reached, so no slope was fitted.") +
+                (sim.tail_du_slope ? " Fitted d ln‖du/dt‖/ds = " + Short(*sim.tail_du_slope) + ", predicted " +
+                                         Short(sim.predicted_du_slope) + "."
+                                   : "") +
+                SubsetNote(f, agents, true);
+  return fig;
+}
+
+FigureSpec MinDistanceFigure(const FigureContext& c) {
+  const SimulationResult& sim = c.simulation;
+  FigureSpec fig;
+  fig.plot.stem = "min_distance";
+  fig.paper = "Fig. 3(c)";
+  fig.title = "Minimum inter-agent distance min_{i≠j} ‖p_i − p_j‖ against time, with γ";
+  std::string s = "set title 'minimum distance between agents'\nset xlabel 't - t_0 [s]'\n"
+                  "set ylabel 'min_{i≠j} ‖p_i - p_j‖ (length unit of the file)'\nset key bottom right\n"
+                  "set grid lc rgb '#dddddd'\n";
+  std::ostringstream o;
+  int points = 0;
+  for (const TrajectoryRow& row : sim.rows)
+    if (Finite(row.min_distance) && Finite(row.t)) {
+      o << Num(row.t) << " " << Num(row.min_distance) << "\n";
+      ++points;
+    }
+  if (points == 0) {
+    fig.plot.commands = s + EmptyPlot("no finite distance was recorded", false);
+    fig.caption = "No distance was recorded.";
+    return fig;
+  }
+  fig.plot.data.emplace_back("min_distance.dat", o.str());
+  const double dmin = boost::numeric::median(c.certificate.scalars.dmin);
+  s += "set yrange [0:*]\n" + MarkT(sim.gains.T);
+  std::string plot = "plot 'gnuplot/min_distance.dat' using 1:2 with lines lw 2.5 lc rgb '#1f77b4' title "
+                     "'min distance (simulation)', " +
+                     Num(sim.gamma) + " with lines dt 2 lw 2 lc rgb '#d62728' title " +
+                     GnuplotQuote("γ = " + Short(sim.gamma) + " (collision radius of (7))");
+  if (Finite(dmin) && dmin > 0)
+    plot += ", " + Num(dmin) + " with lines dt 3 lw 1.5 lc rgb '#7f7f7f' title " +
+            GnuplotQuote("d*_{min} = " + Short(dmin) + " (target)");
+  fig.plot.commands = s + plot + "\n";
+  fig.caption = "The smallest distance over all pairs of agents at each recorded sample; the measured minimum over "
+                "every accepted step is " + Short(sim.min_distance) + " at t - t0 = " + Short(sim.min_distance_t) +
+                " s, against γ = " + Short(sim.gamma) + ".";
+  return fig;
+}
+
+}  // namespace
+
+std::vector<std::string> FigureStems() {
+  return {"formation", "initial", "trajectories", "error_t", "error_s", "inputs", "inputs_s", "min_distance"};
+}
+
+std::string ProjectionNote(int d) {
+  if (d == 2) return "the x-y plane, equal axis scales";
+  std::string which = d == 3 ? "R^3" : "the first three coordinates of R^" + std::to_string(d);
+  return "orthographic projection of " + which + " by gnuplot's `set view " + Num(kRotX) + ", " + Num(kRotZ) +
+         "` (rotated " + Num(kRotX) + "° about the screen's horizontal axis, then " + Num(kRotZ) +
+         "° about the vertical z axis), equal axis scales";
+}
+
+std::vector<FigureSpec> BuildFigures(const FigureContext& c) {
+  return {FormationFigure(c), InitialFigure(c), TrajectoryFigure(c), ErrorTimeFigure(c),
+          ErrorSFigure(c),    InputFigure(c),   InputTailFigure(c),  MinDistanceFigure(c)};
+}
+
+}  // namespace bearing_cert

@@ -1,0 +1,48 @@
+// The figures of a certification report (the paper's Figs. 3, 4 and 7 and the
+// formation itself), each as a gnuplot script over data files.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "analysis/simulate.h"
+#include "lib/design.h"
+#include "lib/formation.h"
+#include "reports/gnuplot.h"
+#include "verify/certify.h"
+
+namespace bearing_cert {
+
+/// What the figures are drawn from. References must outlive the call.
+struct FigureContext {
+  const Formation& formation;
+  const DesignResult& design;
+  const CertifyResult& certificate;
+  const analysis::SimulationResult& simulation;
+  VecX start;  ///< p(t0) the simulation started from
+};
+
+/// One figure of the report: the plot and what to say about it.
+struct FigureSpec {
+  PlotScript plot;      ///< plot.stem names the files stem.png and stem.svg
+  std::string title;    ///< one line
+  std::string paper;    ///< the paper's figure it corresponds to, e.g. "Fig. 4(a), 7(b)"; may be empty
+  std::string caption;  ///< what is drawn, the view for 3D, what was left out
+};
+
+/// Most agents drawn one curve each; above it an evenly spaced subset is drawn.
+constexpr int kMaxCurves = 64;
+/// Most edges drawn in a formation picture.
+constexpr int kMaxEdges = 20000;
+
+/// The stems of every figure, in report order.
+std::vector<std::string> FigureStems();
+
+/// How positions are drawn: "the x-y plane" (d = 2) or the stated 3D view.
+std::string ProjectionNote(int d);
+
+/// Builds every figure (always all of them: a figure whose data is missing or
+/// not plottable says so inside the plot). No gnuplot is run here.
+std::vector<FigureSpec> BuildFigures(const FigureContext& context);
+
+}  // namespace bearing_cert

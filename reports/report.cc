@@ -1,0 +1,539 @@
+#include "reports/report.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "lib/errors.h"
+#include "lib/safe_output.h"
+#include "reports/render.h"
+#include "reports/sha256.h"
+#include "reports/versions.h"
+
+namespace bearing_cert {
+namespace {
+
+using analysis::Judgement;
+using analysis::SimulationResult;
+
+std::string Short(double x) {
+  if (!std::isfinite(x)) return std::isnan(x) ? "n/a" : (x > 0 ? "+inf" : "-inf");
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.4g", x);
+  return buf;
+}
+std::string Val(double x) { return FormatValue(x); }
+std::string Enc(const Interval& x) { return FormatEnclosure(x); }
+std::string Opt(const std::optional<double>& x, const std::string& none) { return x ? Val(*x) : none; }
+
+std::string ShortName(const ReportData& r) {
+  std::string name = r.formation.name.substr(0, r.formation.name.find(':'));
+  while (!name.empty() && name.back() == ' ') name.pop_back();
+  if (name.empty() && !r.input_path.empty()) name = std::filesystem::path(r.input_path).stem().string();
+  if (name.empty()) name = "the formation";
+  return name;
+}
+
+// The paper's name of each hypothesis.
+std::string HypothesisLabel(const std::string& name) {
+  if (name == "collision_7") return "(7) collision avoidance";
+  if (name == "gain_9") return "(9) gain condition";
+  if (name == "gain_20") return "(20) gain condition";
+  if (name == "centroid") return "centroid p̄(t0) = p̄*";
+  if (name == "scale") return "scale s(t0) = s*";
+  if (name == "not_reflected") return "δ(t0) ≠ −2r*";
+  return name;
+}
+
+std::string Verdicts(Verdict v) {
+  switch (v) {
+    case Verdict::kVerified: return "verified";
+    case Verdict::kRefuted: return "**refuted**";
+    case Verdict::kInconclusive: return "**inconclusive**";
+  }
+  return "inconclusive";
+}
+
+std::string YesNo(const std::optional<bool>& b) { return !b ? "undecided" : (*b ? "yes" : "**NO**"); }
+
+double Horizon(const Gains& g) { return g.T_bar ? *g.T_bar : g.T; }
+
+// Why a refuted hypothesis fails, in a few words.
+std::string RefutedBrief(const ReportData& r, const CertifiedCondition& k) {
+  const Interval& bmin = r.certificate.scalars.b_min;
+  if ((k.name == "gain_9" || k.name == "gain_20") && std::isfinite(bmin.upper()) && bmin.lower() > 0)
+    return HypothesisLabel(k.name) + " refuted: b = " + Short(r.design.gains.b) + ", it needs b > " +
+           Short(bmin.lower());
+  return HypothesisLabel(k.name) + " refuted";
+}
+
+std::string Join(const std::vector<std::string>& parts, const std::string& sep) {
+  std::string s;
+  for (std::size_t k = 0; k < parts.size(); ++k) s += (k ? sep : "") + parts[k];
+  return s;
+}
+
+VecX NormalisedStart(const Formation& f, const VecX& p0) {
+  // p0' = p̄* + (s*/s0)(p0 − p̄0) (math.md §6.4), the start the certificate is for.
+  const int n = f.n(), d = f.d;
+  VecX c0 = VecX::Zero(d), cs = VecX::Zero(d);
+  for (int i = 0; i < n; ++i) {
+    c0 += p0.segment(d * i, d);
+    cs += f.target.segment(d * i, d);
+  }
+  c0 /= n;
+  cs /= n;
+  double s0 = 0, ss = 0;
+  for (int i = 0; i < n; ++i) {
+    s0 += (p0.segment(d * i, d) - c0).squaredNorm();
+    ss += (f.target.segment(d * i, d) - cs).squaredNorm();
+  }
+  const double ratio = s0 > 0 ? std::sqrt(ss / s0) : 1.0;
+  VecX p(p0.size());
+  for (int i = 0; i < n; ++i) p.segment(d * i, d) = cs + ratio * (p0.segment(d * i, d) - c0);
+  return p;
+}
+
+std::string DefaultCommand(const ReportData& r) {
+  return "bearing-cert report " + (r.input_path.empty() ? std::string("FILE") : r.input_path) + " --out DIR";
+}
+
+const FigureSpec* FindFigure(const std::vector<FigureSpec>& figures, const std::string& stem) {
+  for (const auto& f : figures)
+    if (f.plot.stem == stem) return &f;
+  return nullptr;
+}
+
+Block FigureBlock(const std::vector<FigureSpec>& figures, const std::string& stem) {
+  const FigureSpec* f = FindFigure(figures, stem);
+  if (!f) return Block::Paragraph("(figure `" + stem + "` was not built)");
+  return Block::Figure({f->plot.stem, f->title, f->paper, f->caption});
+}
+
+// ---- sections ---------------------------------------------------------------
+
+Section FormationSection(const ReportData& r, const std::vector<FigureSpec>& figures) {
+  const Formation& f = r.formation;
+  Section s{"formation", "Formation", {}};
+  std::string what = "**" + Literal(f.name.empty() ? ShortName(r) : f.name) + "**: n = " + std::to_string(f.n()) +
+                     " agents in R^" + std::to_string(f.d) + ", m = " + std::to_string(f.m()) + " edges, " +
+                     (f.leader_follower() ? "leader–follower with leaders " : "leaderless");
+  if (f.leader_follower()) {
+    std::vector<std::string> l;
+    for (int i : f.leaders) l.push_back(std::to_string(i));
+    what += Join(l, ", ") + " (law (18), Theorem 4)";
+  } else {
+    what += " (law (2), Theorem 2)";
+  }
+  what += ". Input file: `" + (r.input_path.empty() ? std::string("(none)") : r.input_path) + "`.";
+  s.blocks.push_back(Block::Paragraph(what));
+  s.blocks.push_back(FigureBlock(figures, "formation"));
+  return s;
+}
+
+Section RigiditySection(const ReportData& r) {
+  const Formation& f = r.formation;
+  const CheckCertificate& c = r.certificate.check;
+  const RigidityCertificate& rig = c.rigidity;
+  const SpectrumResult& sp = r.spectrum;
+  Section s{"rigidity", "Bearing rigidity", {}};
+  s.blocks.push_back(Block::Paragraph("Infinitesimal bearing rigidity (Definition 1, Lemma 1: rank B* = dn − d − 1 = " +
+                                      std::to_string(sp.expected_rank) + "): " + Verdicts(rig.verdict) +
+                                      ", by **" + rig.method + "**. " + rig.reason + "."));
+  std::vector<std::string> witness;
+  if (rig.prime)
+    witness.push_back("Witness: the rank of the integer-scaled bearing Laplacian modulo the prime " +
+                      std::to_string(rig.prime) + " is " + std::to_string(rig.rank_mod_p) +
+                      "; a rank modulo a prime is a lower bound on the rank over Q.");
+  if (rig.rank_lower >= 0 || rig.rank_upper >= 0)
+    witness.push_back("Proven bounds: " + (rig.rank_lower >= 0 ? std::to_string(rig.rank_lower) : std::string("?")) +
+                      " ≤ rank B* ≤ " + (rig.rank_upper >= 0 ? std::to_string(rig.rank_upper) : std::string("?")) + ".");
+  witness.push_back("Floating-point estimate: rank " + std::to_string(sp.rank) + " of " +
+                    std::to_string(sp.expected_rank) + " (tolerance " + Val(sp.rank_tolerance) + ", " + sp.path +
+                    " path) — an estimate only; the verdict above is exact.");
+  witness.push_back("Decided in " + Short(rig.seconds) + " s.");
+  s.blocks.push_back(Block::List(witness));
+  if (!rig.flex.empty()) {
+    std::ostringstream o;
+    const int rows = std::min(f.n(), 64);
+    for (int i = 0; i < rows; ++i) {
+      o << "v_" << i << " = (";
+      for (int k = 0; k < f.d; ++k) {
+        const std::size_t q = static_cast<std::size_t>(f.d) * i + k;
+        o << (k ? ", " : "") << (q < rig.flex.size() ? rig.flex[q] : "?");
+      }
+      o << ")\n";
+    }
+    if (rows < f.n()) o << "... (" << f.n() - rows << " more agents in certificate.json)\n";
+    s.blocks.push_back(Block::Paragraph(
+        "The exact rational infinitesimal flex v (B* v = 0, v outside span{1 ⊗ I_d, p*}): moving the agents along v "
+        "keeps every bearing to first order, so p* is not determined by its bearings."));
+    s.blocks.push_back(Block::Code(o.str()));
+  }
+  Table t{{"quantity", "estimate", "certified enclosure", "how"}, {}};
+  auto eig = [&](const std::string& name, const EigenEstimate& e, const Enclosure& en) {
+    t.rows.push_back({name, Val(e.value), Enc(en.range) + (en.tight ? "" : " (lower bound trivial)"), Literal(en.method)});
+  };
+  eig("λ_{d+2}(B*)", sp.lambda_d2, c.spectrum.lambda_d2);
+  eig("λ_{d+2}(B*_w) (1/‖e*‖-weighted)", sp.lambda_w, c.spectrum.lambda_w);
+  if (f.leader_follower()) {
+    eig("λ_min(B*_ff)", sp.lambda_ff, c.spectrum.lambda_ff);
+    eig("λ_min((B*_w)_ff)", sp.lambda_w_ff, c.spectrum.lambda_w_ff);
+  }
+  eig("‖H‖²", sp.H_norm2, c.spectrum.H_norm2);
+  eig("‖B*‖", sp.B_norm, c.spectrum.B_norm);
+  t.rows.push_back({"d*_min (all pairs)", Val(boost::numeric::median(c.dmin)), Enc(c.dmin), "interval arithmetic"});
+  t.rows.push_back({"scale s*", Val(boost::numeric::median(c.s_star)), Enc(c.s_star), "interval arithmetic"});
+  s.blocks.push_back(Block::Paragraph("Spectral quantities the conditions use (estimate, then certified enclosure of the "
+                                      "exact value, printed with outward rounding):"));
+  s.blocks.push_back(Block::Tab(t));
+  if (!sp.ok) s.blocks.push_back(Block::Paragraph("Warning from the eigen-solver: " + Literal(sp.message)));
+  return s;
+}
+
+Section HypothesesSection(const ReportData& r) {
+  const CertifyResult& c = r.certificate;
+  Section s{"hypotheses", "Hypotheses of Theorem " + c.theorem, {}};
+  s.blocks.push_back(Block::Paragraph(
+      "Every hypothesis of Theorem " + c.theorem + (c.theorem == "2" ? " (leaderless)" : " (leader–follower)") +
+      ", decided in interval arithmetic on the whole enclosure: **verified** means it certainly holds for the exact "
+      "input, **refuted** that it certainly fails, **inconclusive** that the enclosures overlap."));
+  Table t{{"hypothesis", "left side", "relation", "right side", "verdict", "note"}, {}};
+  const RigidityCertificate& rig = c.check.rigidity;
+  t.rows.push_back({"infinitesimal bearing rigidity (Def. 1)", "rank B*", "=", "dn − d − 1 = " +
+                                                                                   std::to_string(rig.expected_rank),
+                    Verdicts(rig.verdict), rig.method});
+  if (c.theorem == "4")
+    t.rows.push_back({"B*_ff ≻ 0 (leaders fix the formation)", "λ_min(B*_ff) = " + Enc(c.check.spectrum.lambda_ff.range),
+                      ">", "0",
+                      Verdicts(c.check.spectrum.lambda_ff.range.lower() > 0 ? Verdict::kVerified
+                                                                            : (c.check.spectrum.lambda_ff.range.upper() <= 0
+                                                                                   ? Verdict::kRefuted
+                                                                                   : Verdict::kInconclusive)),
+                      "from the certified enclosure"});
+  for (const CertifiedCondition& k : c.conditions)
+    t.rows.push_back({HypothesisLabel(k.name) + " `" + k.name + "`", k.lhs_label + " = " + Enc(k.lhs), k.relation,
+                      k.rhs_label + " = " + Enc(k.rhs), Verdicts(k.verdict), k.note});
+  s.blocks.push_back(Block::Tab(t));
+  std::string concl = "Conclusion (Theorem " + c.theorem + "): " + Verdicts(c.conclusion);
+  if (c.conclusion == Verdict::kVerified) {
+    concl += ": p(t) reaches p* at t0 + T, every inter-agent distance stays above γ, u is bounded and C¹";
+    if (c.scalars.peak_input_bound) concl += ", ‖u‖ ≤ " + FormatBound(c.scalars.peak_input_bound->upper(), true);
+  } else {
+    concl += ": the theorem does not guarantee convergence at t0 + T, collision avoidance or a bounded C¹ input for "
+             "this formation and start (its conditions are sufficient, not necessary)";
+  }
+  s.blocks.push_back(Block::Paragraph(concl + "."));
+  if (!c.normalization_note.empty()) s.blocks.push_back(Block::Paragraph("Note: " + Literal(c.normalization_note)));
+  return s;
+}
+
+std::string Meets(double b, const Interval& thr) {
+  if (!(thr.upper() < INFINITY) && thr.lower() <= 0) return "undecided (no finite enclosure)";
+  if (b > thr.upper()) return "met: b = " + Short(b) + " > " + FormatBound(thr.upper(), true);
+  if (b <= thr.lower()) return "**not met**: b = " + Short(b) + " ≤ " + FormatBound(thr.lower(), false);
+  return "undecided: b lies inside the enclosure";
+}
+
+Section GainsSection(const ReportData& r) {
+  const DesignResult& d = r.design;
+  const CertifiedScalars& sc = r.certificate.scalars;
+  const Gains& g = d.gains;
+  const bool rigid_est = r.spectrum.rigid_estimate();
+  auto est = [&](double x) { return rigid_est ? Val(x) : std::string("n/a"); };
+  Section s{"gains", "Gains against the paper's b_min and the sharp thresholds", {}};
+  std::string gains = "a = " + Val(g.a) + ", b = " + Val(g.b) + ", h = " + Val(g.h) + ", T = " + Val(g.T) + " s";
+  if (g.T_bar) gains += ", T̄ = " + Val(*g.T_bar) + " s (schedule (23): μ stays finite at t0 + T)";
+  else gains += " (schedule (3))";
+  gains += "; γ = " + Val(d.gamma) + ".";
+  s.blocks.push_back(Block::Paragraph("Gains: " + gains));
+  const std::string eq = d.leader_follower ? "(20)" : "(9)";
+  Table t{{"threshold", "estimate", "certified enclosure", "meaning", "the chosen gain"}, {}};
+  t.rows.push_back({"b_min " + eq, est(d.b_min), Enc(sc.b_min),
+                    "the paper's sufficient condition " + eq + " ⇔ b > b_min", Meets(g.b, sc.b_min)});
+  t.rows.push_back({"b > 1/(h λ_w)", est(d.b_sharp_bounded), Enc(sc.b_sharp_bounded),
+                    "sharp asymptotic threshold for a bounded u (math.md §4, local)", Meets(g.b, sc.b_sharp_bounded)});
+  t.rows.push_back({"b > 2/(h λ_w)", est(d.b_sharp_c1), Enc(sc.b_sharp_c1),
+                    "sharp asymptotic threshold for a C¹ u (math.md §4, local)", Meets(g.b, sc.b_sharp_c1)});
+  const bool gamma_ok = d.gamma < sc.gamma_max.lower();
+  t.rows.push_back({"γ_max of (7)", Val(d.gamma_max), Enc(sc.gamma_max), "largest collision radius (7) allows",
+                    gamma_ok ? "met: γ = " + Short(d.gamma) + " < " + FormatBound(sc.gamma_max.lower(), false)
+                             : (d.gamma >= sc.gamma_max.upper() ? "**not met**: γ = " + Short(d.gamma)
+                                                                : "undecided for γ = " + Short(d.gamma))});
+  t.rows.push_back({"ᾱ, β̄ (rates of (11))", est(d.alpha) + ", " + est(d.beta), Enc(sc.alpha) + ", " + Enc(sc.beta),
+                    "‖δ(t)‖ ≤ μ^{−β̄} e^{−ᾱ(t−t0)} ‖δ(t0)‖ when the hypotheses hold", "h β̄ = " + est(g.h * d.beta)});
+  t.rows.push_back({"peak input bound (12)–(14)", d.peak_input_bound ? Val(*d.peak_input_bound) : "none",
+                    sc.peak_input_bound ? "≤ " + FormatBound(sc.peak_input_bound->upper(), true) : "no finite bound",
+                    "bound on ‖u‖ over the whole horizon", sc.peak_input_bound ? "certified" : "h β̄ < 1 with (3)"});
+  s.blocks.push_back(Block::Tab(t));
+  if (rigid_est && d.b_sharp_c1 > 0 && std::isfinite(d.b_min) && std::isfinite(d.b_sharp_c1))
+    s.blocks.push_back(Block::Paragraph(
+        "The paper's " + eq + " asks for b > " + Short(d.b_min) + "; the sharp C¹ threshold is " +
+        Short(d.b_sharp_c1) + ", so " + eq + " is " + Short(d.b_min / d.b_sharp_c1) +
+        "× more demanding here. The sharp thresholds are local statements about the tail near p* for generic starts "
+        "(math.md §4), not a global certificate; the simulation below tests them."));
+  return s;
+}
+
+Section SimulationSection(const ReportData& r, const std::vector<FigureSpec>& figures) {
+  const SimulationResult& sim = r.simulation;
+  Section s{"simulation", "Simulation: the paper's figures", {}};
+  std::string intro = std::string("The law ") + (sim.leader_follower ? "(18) with fixed leaders" : "(2)") +
+                      " simulated from p(t0)" + (r.simulated_normalized ? "' (the normalised start the certificate is for)" : "") +
+                      " with schedule " + (sim.schedule23 ? "(23), T̄ = " + Short(*sim.gains.T_bar) + " s" : std::string("(3)")) +
+                      ", integrated in s = ln μ with a controlled Dormand–Prince 5(4) step on the deviation δ "
+                      "(math.md §5), then " + Short(sim.post_time) + " s after t0 + T with μ̇ = 0. Status: **" +
+                      analysis::ToString(sim.status) + "** (s-phase ended: " + analysis::ToString(sim.stop) + " at s = " +
+                      Short(sim.s_end) + "; " + std::to_string(sim.steps) + " steps, " + Short(sim.elapsed_ms) + " ms)." +
+                      (sim.message.empty() ? "" : " " + Literal(sim.message) + ".") +
+                      " Everything in this section is a floating-point measurement, not a certificate.";
+  s.blocks.push_back(Block::Paragraph(intro));
+  for (const char* stem : {"initial", "trajectories", "error_t", "error_s", "inputs", "inputs_s", "min_distance"})
+    s.blocks.push_back(FigureBlock(figures, stem));
+
+  Table t{{"measured", "value", "compare with"}, {}};
+  t.rows.push_back({"‖δ(t0)‖", Val(sim.delta0), ""});
+  t.rows.push_back({"‖δ(t0 + T)‖ (end of the s-phase)", Val(sim.delta_final),
+                    "tolerance · ‖δ(t0)‖ = " + Short(sim.tolerance * sim.delta0)});
+  if (sim.post_time > 0)
+    t.rows.push_back({"‖δ(t0 + T + " + Short(sim.post_time) + " s)‖", Val(sim.delta_after), ""});
+  t.rows.push_back({"time to ‖δ‖ ≤ " + Short(sim.tolerance) + " ‖δ(t0)‖",
+                    sim.time_to_tolerance ? Val(*sim.time_to_tolerance) + " s" : std::string("not reached"),
+                    "T = " + Short(sim.gains.T) + " s"});
+  t.rows.push_back({"minimum inter-agent distance", Val(sim.min_distance) + " at t − t0 = " + Short(sim.min_distance_t) + " s",
+                    "γ = " + Short(sim.gamma)});
+  const auto peak = sim.PeakInput();
+  t.rows.push_back({"peak ‖u‖", peak ? Val(*peak) + " at t − t0 = " + Short(sim.peak_input_t) + " s"
+                                     : "unbounded or overflows (ln max ‖u‖ = " + Short(sim.log_peak_input) + ")",
+                    sim.peak_input_bound ? "bound (12)–(14) = " + Short(*sim.peak_input_bound) : "no finite bound"});
+  t.rows.push_back({"**tail exponent κ** = −d ln‖δ‖/ds", sim.tail_exponent ? Val(*sim.tail_exponent) : "not measured (tail not reached)",
+                    "predicted bλ = " + Short(sim.predicted_tail_exponent) + " (λ = " + Short(sim.lambda_w) + ")"});
+  t.rows.push_back({"d ln‖u‖/ds in the tail", Opt(sim.tail_u_slope, "not measured"),
+                    "predicted 1/h − bλ = " + Short(sim.predicted_u_slope) + " (bounded iff < 0)"});
+  t.rows.push_back({"d ln‖du/dt‖/ds in the tail", Opt(sim.tail_du_slope, "not measured"),
+                    "predicted 2/h − bλ = " + Short(sim.predicted_du_slope) + " (C¹ iff < 0)"});
+  if (sim.input_jump_at_T) t.rows.push_back({"jump of u at t0 + T (schedule (23))", Val(*sim.input_jump_at_T), "0 for a C¹ input"});
+  s.blocks.push_back(Block::Paragraph(
+      sim.tail_exponent
+          ? "**Tail exponent**: the measured κ = " + Short(*sim.tail_exponent) + " against the predicted bλ = " +
+                Short(sim.predicted_tail_exponent) + " (fitted on " + std::to_string(sim.tail_points) +
+                " steps with s in [" + Short(sim.tail_s_begin) + ", " + Short(sim.tail_s_end) + "])."
+          : "**Tail exponent**: not measured — the integration did not reach the tail ‖δ‖ ≤ " +
+                Short(r.simulate_options.tail_start) + " ‖δ(t0)‖ before t0 + T; the predicted bλ is " +
+                Short(sim.predicted_tail_exponent) + "."));
+  s.blocks.push_back(Block::Tab(t));
+  Table j{{"judgement", "claim", "holds", "evidence"}, {}};
+  for (const Judgement& jd : sim.judgements)
+    j.rows.push_back({"`" + jd.name + "`", Literal(jd.claim), YesNo(jd.holds), Literal(jd.evidence)});
+  s.blocks.push_back(Block::Paragraph("Judgements from the simulation (yes / NO / undecided, with the rule applied):"));
+  s.blocks.push_back(Block::Tab(j));
+  return s;
+}
+
+Section NotVerifiedSection(const ReportData& r) {
+  const CertifyResult& c = r.certificate;
+  const SimulationResult& sim = r.simulation;
+  Section s{"not-verified", "What was not verified, and why", {}};
+  std::vector<std::string> items;
+  if (c.check.rigidity.verdict == Verdict::kRefuted)
+    items.push_back("The target is **not infinitesimally bearing rigid** (" + c.check.rigidity.method +
+                    "): its bearings do not determine p*, so no choice of gains makes Theorem " + c.theorem +
+                    " apply; the simulation converges, if at all, to some formation with the same bearings.");
+  if (c.check.rigidity.verdict == Verdict::kInconclusive)
+    items.push_back("Bearing rigidity could not be decided: " + Literal(c.check.rigidity.reason) + ".");
+  for (const CertifiedCondition& k : c.conditions) {
+    if (k.verdict == Verdict::kRefuted)
+      items.push_back(HypothesisLabel(k.name) + " is **refuted**" + (k.note.empty() ? "" : " (" + Literal(k.note) + ")") +
+                      ": Theorem " + c.theorem + "'s guarantees do not follow for this formation and start. The paper's "
+                      "conditions are sufficient, not necessary: the simulation shows what happens for this start only.");
+    if (k.verdict == Verdict::kInconclusive)
+      items.push_back(HypothesisLabel(k.name) + " is **inconclusive**: the certified enclosures of its two sides overlap" +
+                      (k.note.empty() ? "" : " (" + Literal(k.note) + ")") + ".");
+  }
+  for (const auto* e : {&c.check.spectrum.lambda_d2, &c.check.spectrum.lambda_w})
+    if (!e->tight) {
+      items.push_back("Some spectral lower bounds are the trivial 0 (no positive definiteness could be proven, or the "
+                      "formation is beyond the size where it is attempted): the conditions that need them cannot be verified.");
+      break;
+    }
+  items.push_back("The simulation (figures, measured values, judgements) is floating-point integration with relative "
+                  "tolerance " + Short(r.simulate_options.rtol) +
+                  ", not a certificate; it covers this one start p(t0) only.");
+  items.push_back("The tail exponent and the sharp thresholds b > 1/(hλ_w), b > 2/(hλ_w) are asymptotic statements about "
+                  "the linearised tail near p* (math.md §4) for generic starts; they are compared with the simulation, "
+                  "not proven.");
+  if (sim.schedule23)
+    items.push_back("Schedule (23) (T̄ = " + Short(*sim.gains.T_bar) + " s > T) keeps the gain finite, so δ(t0 + T) is small "
+                    "but not 0 and u jumps at t0 + T: the paper's convergence at T and C¹ input are not claimed for it.");
+  items.push_back("Single integrators ṗ_i = u_i are simulated: no unicycle dynamics, hand-position linearisation, "
+                  "control sampling, bearing noise or motion-capture errors (paper §VI).");
+  if (r.simulated_normalized)
+    items.push_back("The certificate and the simulation are for the normalised start p0', not the file's p0: " +
+                    Literal(c.normalization_note) + ".");
+  else if (!c.normalization_note.empty())
+    items.push_back("Normalisation: " + Literal(c.normalization_note) + ".");
+  if (sim.status != analysis::SimulationStatus::kOk)
+    items.push_back("The simulation ended with status " + std::string(analysis::ToString(sim.status)) + ": " +
+                    Literal(sim.message) + ".");
+  for (const std::string& n : sim.notes) items.push_back("Simulation note: " + Literal(n) + ".");
+  if (!r.spectrum.ok) items.push_back("Eigen-solver warning: " + Literal(r.spectrum.message) + ".");
+  s.blocks.push_back(Block::List(items));
+  return s;
+}
+
+Section ReproduceSection(const ReportData& r, const std::string& gnuplot_version) {
+  Section s{"reproduce", "How to reproduce", {}};
+  const std::string cmd = r.command.empty() ? DefaultCommand(r) : r.command;
+  const std::string file = r.input_path.empty() ? "FILE" : r.input_path;
+  s.blocks.push_back(Block::Paragraph("Regenerate this report, or only its certificate:"));
+  s.blocks.push_back(Block::Code(cmd + "\nbearing-cert certify " + file + " --json   # = certificate.json\n"));
+  Table t{{"what", "value"}, {}};
+  t.rows.push_back({"input file", "`" + file + "`"});
+  t.rows.push_back({"SHA-256 of the input file", r.input_sha256.empty() ? "n/a" : "`" + r.input_sha256 + "`"});
+  t.rows.push_back({"bearing-cert", ToolVersion()});
+  t.rows.push_back({"gnuplot (figures)", gnuplot_version});
+  for (const auto& [lib, v] : LibraryVersions()) t.rows.push_back({Literal(lib), Literal(v)});
+  s.blocks.push_back(Block::Tab(t));
+  s.blocks.push_back(Block::Paragraph(
+      "Files beside this report: `certificate.json` (the `certify --json` object), `simulation.json` (the simulation's "
+      "measurements and judgements), `trajectory.csv` (the recorded samples), each figure as PNG and SVG, and under "
+      "`gnuplot/` each figure's script and data: `gnuplot gnuplot/error_t.gp` run in this directory redraws "
+      "`error_t.png` and `error_t.svg`."));
+  return s;
+}
+
+}  // namespace
+
+ReportData ComputeReport(const Formation& f, const ReportOptions& o) {
+  ResolveGains(f);
+  RequireGamma(f);
+  RequireInitial(f);
+  o.simulate.Validate();
+  auto progress = [&](const std::string& what) {
+    if (o.progress) o.progress(what);
+  };
+  ReportData r;
+  r.formation = f;
+  r.input_path = o.input_path;
+  r.command = o.command;
+  r.simulate_options = o.simulate;
+  if (!o.input_path.empty()) r.input_sha256 = Sha256File(o.input_path);
+  progress("spectrum of B*");
+  r.spectrum = ComputeSpectrum(f, o.spectrum);
+  r.design = ComputeDesign(f, r.spectrum);
+  progress("certificate (exact rigidity, interval enclosures)");
+  r.certificate = Certify(f, r.spectrum, o.certify);
+  r.certificate_json = CertifyJson(f, r.spectrum, r.design, r.certificate);
+  progress("simulation");
+  r.simulated_start = RequireInitial(f);
+  Formation sim_f = f;
+  if (r.certificate.normalized) {
+    r.simulated_start = NormalisedStart(f, r.simulated_start);
+    sim_f.initial = r.simulated_start;
+    r.simulated_normalized = true;
+  }
+  const DesignResult sim_design = r.simulated_normalized ? ComputeDesign(sim_f, r.spectrum) : r.design;
+  r.simulation = analysis::SimulateWithDesign(sim_f, r.spectrum, sim_design, o.simulate);
+  return r;
+}
+
+std::string VerdictLine(const ReportData& r) {
+  const CertifyResult& c = r.certificate;
+  const std::string who = Literal(ShortName(r));
+  const std::string th = "Theorem " + c.theorem;
+  switch (c.conclusion) {
+    case Verdict::kVerified: {
+      std::string s = "VERIFIED: every hypothesis of " + th + " holds for " + who + ": p(t) reaches p* at t0 + T = " +
+                      Short(r.design.gains.T) + " s, every inter-agent distance stays above γ = " +
+                      Short(r.design.gamma) + ", u is bounded and C¹";
+      if (c.scalars.peak_input_bound) s += " (‖u‖ ≤ " + Short(c.scalars.peak_input_bound->upper()) + ")";
+      return s;
+    }
+    case Verdict::kRefuted: {
+      std::vector<std::string> why;
+      if (c.check.rigidity.verdict == Verdict::kRefuted) why.push_back("the target is not bearing rigid");
+      for (const auto& k : c.conditions)
+        if (k.verdict == Verdict::kRefuted) why.push_back(RefutedBrief(r, k));
+      return "FAILS: " + th + " is refuted for " + who + ": " + Join(why, "; ") +
+             ". The paper's guarantees do not apply.";
+    }
+    case Verdict::kInconclusive: {
+      std::vector<std::string> why;
+      if (c.check.rigidity.verdict == Verdict::kInconclusive) why.push_back("bearing rigidity");
+      for (const auto& k : c.conditions)
+        if (k.verdict == Verdict::kInconclusive) why.push_back(HypothesisLabel(k.name));
+      return "NOT CERTIFIED: " + th + " is inconclusive for " + who + ": could not decide " + Join(why, ", ") +
+             " (nothing was refuted).";
+    }
+  }
+  return "NOT CERTIFIED";
+}
+
+std::vector<std::string> ReportSectionIds() {
+  return {"formation", "rigidity", "hypotheses", "gains", "simulation", "not-verified", "reproduce"};
+}
+
+Document BuildReportDocument(const ReportData& r, const std::vector<FigureSpec>& figures,
+                             const std::string& gnuplot_version) {
+  Document doc;
+  doc.verdict = VerdictLine(r);
+  doc.verdict_class = ToString(r.certificate.conclusion);
+  doc.title = "Certification report: " + Literal(r.formation.name.empty() ? ShortName(r) : r.formation.name);
+  doc.sections.push_back(FormationSection(r, figures));
+  doc.sections.push_back(RigiditySection(r));
+  doc.sections.push_back(HypothesesSection(r));
+  doc.sections.push_back(GainsSection(r));
+  doc.sections.push_back(SimulationSection(r, figures));
+  doc.sections.push_back(NotVerifiedSection(r));
+  doc.sections.push_back(ReproduceSection(r, gnuplot_version));
+  return doc;
+}
+
+std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g, const std::string& dir,
+                                          const Progress& progress) {
+  const std::vector<std::string> inputs = r.input_path.empty() ? std::vector<std::string>{}
+                                                                : std::vector<std::string>{r.input_path};
+  const FigureContext ctx{r.formation, r.design, r.certificate, r.simulation, r.simulated_start};
+  const std::vector<FigureSpec> figures = BuildFigures(ctx);
+  std::vector<std::string> files;
+  int k = 0;
+  for (const FigureSpec& fig : figures) {
+    if (progress) progress("figure " + std::to_string(++k) + "/" + std::to_string(figures.size()) + ": " + fig.plot.stem);
+    RenderFigure(g, fig.plot, dir);
+    files.push_back(fig.plot.stem + ".png");
+    files.push_back(fig.plot.stem + ".svg");
+  }
+  if (progress) progress("writing report.html, report.md, certificate.json");
+  const Document doc = BuildReportDocument(r, figures, g.version);
+  WriteFileAtomic(dir + "/certificate.json", r.certificate_json.dump(2) + "\n", inputs);
+  WriteFileAtomic(dir + "/simulation.json", r.simulation.ToJson().dump(2) + "\n", inputs);
+  analysis::WriteTrajectoryCsv(r.simulation, r.formation.d, dir, r.input_path);
+  WriteFileAtomic(dir + "/report.md", ToMarkdown(doc), inputs);
+  WriteFileAtomic(dir + "/report.html", ToHtml(doc), inputs);
+  files.insert(files.begin(), {"report.html", "report.md", "certificate.json", "simulation.json", "trajectory.csv"});
+  return files;
+}
+
+ReportOutcome MakeReport(const Formation& f, const ReportOptions& o, const std::string& out, bool force) {
+  // Input errors and a missing gnuplot first, before any long computation.
+  ResolveGains(f);
+  RequireGamma(f);
+  RequireInitial(f);
+  o.simulate.Validate();
+  const Gnuplot g = FindGnuplot(o.gnuplot);
+  const std::vector<std::string> inputs = o.input_path.empty() ? std::vector<std::string>{}
+                                                                : std::vector<std::string>{o.input_path};
+  StagedDirectory staged(out, force, inputs);
+  const ReportData r = ComputeReport(f, o);
+  ReportOutcome outcome;
+  outcome.files = WriteReportFiles(r, g, staged.path(), o.progress);
+  staged.Commit();
+  outcome.out_dir = out;
+  outcome.verdict = VerdictLine(r);
+  outcome.conclusion = r.certificate.conclusion;
+  outcome.exit_code = r.certificate.ExitCode();
+  return outcome;
+}
+
+}  // namespace bearing_cert
