@@ -144,7 +144,7 @@ LawRun SimulateBaseline(const Formation& f, Law law, const BaselineOptions& o) {
       run.crossing_times[k] = hi;
     }
     const double change = (st.x() - st.x_old()).lpNorm<Eigen::Infinity>();
-    stall = change <= 0x1p-52 * st.x().lpNorm<Eigen::Infinity>() ? stall + 1 : 0;
+    stall = change <= std::max(0x1p-46, 10 * o.rtol) * st.x().lpNorm<Eigen::Infinity>() ? stall + 1 : 0;
     delta = st.x();
     if (leaderless && inv.Project(&delta, 1e-12, false)) st.Reset(delta);
     F = st.dxdt() / run.gain;

@@ -452,8 +452,12 @@ class Run {
         ++next_grid;
       }
       FindTolerance(st, true);
-      const double change = (st.x() - st.x_old()).template lpNorm<Eigen::Infinity>();
-      stall = (change <= 0x1p-52 * st.x().template lpNorm<Eigen::Infinity>()) ? stall + 1 : 0;
+      // Stalled: the step moved δ by no more than its own error allowance
+      // (the state then wanders on the set of equilibria at the rtol level).
+      ToDelta(st.x(), &ds);
+      ToDelta(st.x_old(), &xs);
+      const double change = (ds - xs).template lpNorm<Eigen::Infinity>();
+      stall = (change <= std::max(0x1p-46, 10 * o_.rtol) * ds.template lpNorm<Eigen::Infinity>()) ? stall + 1 : 0;
       const double c = CofS(s);
       if (polar_) {
         X = st.x();

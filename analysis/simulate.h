@@ -36,7 +36,8 @@ struct SimulateOptions {
   double delta_floor = 1e-300;
   /// ... or when s reaches s_max (a stated end; 0 = no limit), ...
   double s_max = 1e5;
-  /// ... or when the state stops changing (‖Δδ‖∞ ≤ 2⁻⁵²‖δ‖∞ for this many
+  /// ... or when the state stops changing (a step moves δ by at most
+  /// max(2⁻⁴⁶, 10·rtol)·‖δ‖∞, its own error allowance, for this many
   /// consecutive steps: the solution has converged to a δ∞ ≠ 0), ...
   int stall_steps = 50;
   /// ... or after this many accepted steps (a stated end), ...

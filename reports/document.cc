@@ -1,5 +1,6 @@
 #include "reports/document.h"
 
+#include <cctype>
 #include <sstream>
 
 namespace bearing_cert {
@@ -47,6 +48,13 @@ std::string InlineHtml(const std::string& s) {
     } else if (!code && c == '[' && ParseLink(s, k, &text, &url, &end)) {
       out += "<a href=\"" + EscapeHtml(url) + "\">" + InlineHtml(text) + "</a>";
       k = end;
+    } else if (!code && (c == '_' || c == '^') && k + 1 < s.size() && s[k + 1] == '{' &&
+               s.find('}', k + 2) != std::string::npos) {
+      // λ_{d+2} and μ^{−β̄}: subscripts and superscripts (one level).
+      const std::size_t close = s.find('}', k + 2);
+      const char* tag = c == '_' ? "sub" : "sup";
+      out += std::string("<") + tag + ">" + InlineHtml(s.substr(k + 2, close - k - 2)) + "</" + tag + ">";
+      k = close;
     } else if (c == '`') {
       out += code ? "</code>" : "<code>";
       code = !code;
@@ -107,7 +115,9 @@ std::string InlineMd(const std::string& s) {
     } else if (c == '*' && k + 1 < s.size() && s[k + 1] == '*') {
       out += "**";
       ++k;
-    } else if (c == '*' || c == '_' || c == '<' || c == '>' || c == '[' || c == ']') {
+    } else if (c == '*' || c == '_' || (c == ']' && k + 1 < s.size() && s[k + 1] == '(') ||
+               (c == '<' && k + 1 < s.size() && (std::isalpha(static_cast<unsigned char>(s[k + 1])) ||
+                                                 s[k + 1] == '/' || s[k + 1] == '!' || s[k + 1] == '?'))) {
       out += '\\';
       out += c;
     } else if (c == '\n') {

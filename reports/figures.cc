@@ -27,6 +27,13 @@ std::string Short(double x) {
   return buf;
 }
 
+// Ten colours that stay distinguishable (matplotlib's tab10), cycled.
+std::string Color(std::size_t k) {
+  static const char* kColors[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                  "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+  return std::string("lc rgb '") + kColors[k % 10] + "'";
+}
+
 bool Finite(double x) { return std::isfinite(x); }
 bool Positive(double x) { return std::isfinite(x) && x > 0; }
 
@@ -47,7 +54,8 @@ std::string AxisName(int d, int c) {
 // Axis labels, aspect and view shared by every picture of positions.
 std::string PositionSetup(int d) {
   std::string s;
-  const char* unit = " (length unit of the file)";
+  // In 3D long axis labels collide with the tick labels: the caption states the unit.
+  const std::string unit = Dims(d) == 3 ? "" : " (length unit of the file)";
   s += "set xlabel " + GnuplotQuote(AxisName(d, 0) + unit) + "\n";
   s += "set ylabel " + GnuplotQuote(AxisName(d, 1) + unit) + "\n";
   if (Dims(d) == 3) {
@@ -235,7 +243,7 @@ FigureSpec TrajectoryFigure(const FigureContext& c) {
     }
     traj << "\n\n";
     curves.push_back("'gnuplot/trajectories.dat' index " + std::to_string(k) + " using " + XY(f.d) +
-                     " with lines lw 2 lc " + std::to_string(k % 8 + 1) + " " +
+                     " with lines lw 2 " + Color(k) + " " +
                      (legend ? "title " + GnuplotQuote("agent " + std::to_string(i)) : std::string("notitle")));
   }
   pic.data.emplace_back("trajectories.dat", traj.str());
@@ -265,7 +273,7 @@ FigureSpec TrajectoryFigure(const FigureContext& c) {
 std::string MarkT(double T) {
   return "set arrow 10 from " + Num(T) + ", graph 0 to " + Num(T) +
          ", graph 1 nohead dt 2 lc rgb '#555555'\nset label 10 't_0 + T' at " + Num(T) +
-         ", graph 0.96 right offset char -0.5, 0 tc rgb '#555555'\n";
+         ", graph 0.5 center rotate by 90 offset char -1, 0 tc rgb '#555555'\n";
 }
 
 std::string LogY() { return "set logscale y\nset format y '10^{%T}'\nset grid lc rgb '#dddddd'\n"; }
@@ -285,7 +293,7 @@ FigureSpec ErrorTimeFigure(const FigureContext& c) {
       ++points;
     }
   std::string s = "set title 'position error'\nset xlabel 't - t_0 [s]'\nset ylabel '‖p(t) - p*‖ (log scale)'\n"
-                  "set key top right\n";
+                  "set key top right opaque box\n";
   if (points == 0) {
     fig.plot.commands = s + EmptyPlot("no sample with ‖δ‖ > 0", true);
     fig.caption = "No positive ‖δ‖ was recorded.";
@@ -330,7 +338,7 @@ FigureSpec ErrorSFigure(const FigureContext& c) {
       d_last = row.delta_norm;
     }
   std::string s = "set title 'position error against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
-                  "set ylabel '‖p - p*‖ (log scale)'\nset key top right\n";
+                  "set ylabel '‖p - p*‖ (log scale)'\nset key top right opaque box\n";
   if (points == 0) {
     fig.plot.commands = s + EmptyPlot("no sample before t0 + T with ‖δ‖ > 0", true);
     fig.caption = "No positive ‖δ‖ was recorded before t0 + T.";
@@ -381,8 +389,7 @@ FigureSpec InputFigure(const FigureContext& c) {
         ++points;
       }
     o << "\n\n";
-    clauses.push_back("'gnuplot/inputs.dat' index " + std::to_string(k) + " using 1:2 with lines lw 2 lc " +
-                      std::to_string(k % 8 + 1) + " " +
+    clauses.push_back("'gnuplot/inputs.dat' index " + std::to_string(k) + " using 1:2 with lines lw 2 " + Color(k) + " " +
                       (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
   }
   if (points == 0) {
@@ -412,7 +419,7 @@ FigureSpec InputTailFigure(const FigureContext& c) {
   const std::vector<int> agents = CurveAgents(f, true);
   const bool legend = agents.size() <= 12;
   std::string s = "set title 'control inputs against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
-                  "set ylabel '‖u_i‖ (length unit / s, log scale)'\nset key outside right top\n";
+                  "set ylabel '‖u_i‖ (length unit / s, log scale)'\nset key top right opaque box\n";
   std::ostringstream o;
   std::vector<std::string> clauses;
   int points = 0;
@@ -425,8 +432,7 @@ FigureSpec InputTailFigure(const FigureContext& c) {
         ++points;
       }
     o << "\n\n";
-    clauses.push_back("'gnuplot/inputs_s.dat' index " + std::to_string(k) + " using 1:2 with lines lw 2 lc " +
-                      std::to_string(k % 8 + 1) + " " +
+    clauses.push_back("'gnuplot/inputs_s.dat' index " + std::to_string(k) + " using 1:2 with lines lw 2 " + Color(k) + " " +
                       (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
   }
   for (const TrajectoryRow& row : sim.rows)
@@ -467,7 +473,8 @@ FigureSpec MinDistanceFigure(const FigureContext& c) {
   fig.paper = "Fig. 3(c)";
   fig.title = "Minimum inter-agent distance min_{i≠j} ‖p_i − p_j‖ against time, with γ";
   std::string s = "set title 'minimum distance between agents'\nset xlabel 't - t_0 [s]'\n"
-                  "set ylabel 'min_{i≠j} ‖p_i - p_j‖ (length unit of the file)'\nset key bottom right\n"
+                  "set ylabel 'min_{i≠j} ‖p_i - p_j‖ (length unit of the file)'\nset key bottom right opaque box\n"
+                  "set offsets 0, 0, graph 0.08, 0\n"
                   "set grid lc rgb '#dddddd'\n";
   std::ostringstream o;
   int points = 0;
@@ -509,7 +516,7 @@ std::string ProjectionNote(int d) {
   std::string which = d == 3 ? "R^3" : "the first three coordinates of R^" + std::to_string(d);
   return "orthographic projection of " + which + " by gnuplot's `set view " + Num(kRotX) + ", " + Num(kRotZ) +
          "` (rotated " + Num(kRotX) + "° about the screen's horizontal axis, then " + Num(kRotZ) +
-         "° about the vertical z axis), equal axis scales";
+         "° about the vertical z axis), equal axis scales, coordinates in the file's length unit";
 }
 
 std::vector<FigureSpec> BuildFigures(const FigureContext& c) {

@@ -81,7 +81,7 @@ Gnuplot FindGnuplot(const GnuplotOptions& options) {
   if (g.path[0] != '/') g.path = std::filesystem::absolute(g.path).string();
   // Both terminals must exist: an unknown terminal is a gnuplot error (non-zero exit).
   const internal::ProcessResult r = internal::RunProcess(
-      {g.path, "-e", "set terminal pngcairo; set terminal svg; print sprintf('gnuplot %s patchlevel %s', GPVAL_VERSION, GPVAL_PATCHLEVEL)"});
+      {g.path, "-e", "set terminal pngcairo; set terminal svg; print sprintf('gnuplot %g patchlevel %s', GPVAL_VERSION, GPVAL_PATCHLEVEL)"});
   if (!r.started || r.exit_code != 0)
     throw ToolMissing(g.path + " cannot render PNG (pngcairo) and SVG: " + FirstLine(r.output) + "; " + install);
   g.version = FirstLine(LastLines(r.output, 1));

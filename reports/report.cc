@@ -57,8 +57,6 @@ std::string Verdicts(Verdict v) {
 
 std::string YesNo(const std::optional<bool>& b) { return !b ? "undecided" : (*b ? "yes" : "**NO**"); }
 
-double Horizon(const Gains& g) { return g.T_bar ? *g.T_bar : g.T; }
-
 // Why a refuted hypothesis fails, in a few words.
 std::string RefutedBrief(const ReportData& r, const CertifiedCondition& k) {
   const Interval& bmin = r.certificate.scalars.b_min;
@@ -66,6 +64,11 @@ std::string RefutedBrief(const ReportData& r, const CertifiedCondition& k) {
     return HypothesisLabel(k.name) + " refuted: b = " + Short(r.design.gains.b) + ", it needs b > " +
            Short(bmin.lower());
   return HypothesisLabel(k.name) + " refuted";
+}
+
+std::string Capitalised(std::string s) {
+  if (!s.empty() && s[0] >= 'a' && s[0] <= 'z') s[0] = static_cast<char>(s[0] - 'a' + 'A');
+  return s;
 }
 
 std::string Join(const std::vector<std::string>& parts, const std::string& sep) {
@@ -140,7 +143,7 @@ Section RigiditySection(const ReportData& r) {
   Section s{"rigidity", "Bearing rigidity", {}};
   s.blocks.push_back(Block::Paragraph("Infinitesimal bearing rigidity (Definition 1, Lemma 1: rank B* = dn − d − 1 = " +
                                       std::to_string(sp.expected_rank) + "): " + Verdicts(rig.verdict) +
-                                      ", by **" + rig.method + "**. " + rig.reason + "."));
+                                      ", by **" + rig.method + "**. " + Capitalised(rig.reason) + "."));
   std::vector<std::string> witness;
   if (rig.prime)
     witness.push_back("Witness: the rank of the integer-scaled bearing Laplacian modulo the prime " +

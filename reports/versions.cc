@@ -8,7 +8,7 @@
 #include <nlopt.hpp>
 #include <Spectra/Util/Version.h>
 
-#include "cholmod_core.h"
+#include "cholmod.h"
 
 #ifndef BC_VERSION
 #define BC_VERSION "unknown"

@@ -1,0 +1,109 @@
+// analysis/campaign.h: admissible draws, determinism across threads, claim
+// statistics on the cube, and the falsifier.
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "analysis/baselines.h"
+#include "analysis/campaign.h"
+#include "lib/errors.h"
+#include "lib/formation_io.h"
+#include "lib/geometry.h"
+#include "lib/spectrum.h"
+
+namespace bc = bearing_cert;
+namespace an = bearing_cert::analysis;
+
+namespace {
+bc::Formation Example(const char* name) { return bc::LoadFormation(std::string(BC_SOURCE_DIR) + "/examples/" + name); }
+}  // namespace
+
+TEST_CASE("DrawStart: admissible, normalised, reproducible", "[analysis][campaign]") {
+  const bc::Formation f = Example("cube.json");
+  const double bound7 = (2.0 - 0.5) / std::sqrt(8.0);
+  for (int i = 0; i < 50; ++i) {
+    const std::uint64_t seed = an::SampleSeed(42, i);
+    const bc::VecX p = an::DrawStart(f, 0.999, seed);
+    CHECK((p - f.target).norm() < bound7);  // (7)
+    CHECK((bc::Centroid<double>(3, p) - bc::Centroid<double>(3, f.target)).norm() <= 1e-14);
+    CHECK(bc::Scale<double>(3, p) == Approx(bc::Scale<double>(3, f.target)).epsilon(1e-14));
+    CHECK(an::DrawStart(f, 0.999, seed) == p);
+  }
+  CHECK(an::SampleSeed(42, 0) != an::SampleSeed(42, 1));
+  CHECK(an::SampleSeed(42, 0) != an::SampleSeed(43, 0));
+  // Leaders stay on their targets in every draw.
+  bc::Formation g = Example("six_robots.json");
+  const bc::VecX q = an::DrawStart(g, 0.999, 5);
+  CHECK(q.head(4) == g.target.head(4));
+}
+
+TEST_CASE("Campaign on the cube: every claim holds, results do not depend on the threads",
+          "[analysis][campaign]") {
+  const bc::Formation f = Example("cube.json");
+  const bc::SpectrumResult s = bc::ComputeSpectrum(f);
+  an::CampaignOptions o;
+  o.samples = 40;
+  o.seed = 3;
+  o.threads = 2;
+  o.falsify_maxeval = 30;
+  int calls = 0;
+  o.progress = [&](int done, int total) {
+    ++calls;
+    CHECK(done <= total);
+  };
+  const an::CampaignResult r = an::RunCampaign(f, s, o);
+  CHECK(calls == 40);
+  CHECK(r.status == "ok");
+  for (const an::ClaimStats& c : r.stats) {
+    INFO(c.name);
+    CHECK(c.no == 0);
+    CHECK(c.undecided == 0);
+    CHECK(c.yes == 40);
+  }
+  REQUIRE(r.max_peak_ratio);
+  CHECK(*r.max_peak_ratio < 1.0);
+  CHECK(r.falsifier.ran);
+  CHECK(r.falsifier.evaluations > 0);
+  CHECK(!r.falsifier.exceeded);
+  CHECK(r.falsifier.best_ratio < 1.0);
+  CHECK(r.falsifier.best_ratio >= *r.max_peak_ratio * (1 - 1e-9));  // started from the worst sample
+
+  o.threads = 1;
+  o.falsify = false;
+  o.progress = nullptr;
+  const an::CampaignResult r1 = an::RunCampaign(f, s, o);
+  REQUIRE(r1.outcomes.size() == r.outcomes.size());
+  for (size_t i = 0; i < r.outcomes.size(); ++i) {
+    CHECK(r1.outcomes[i].seed == r.outcomes[i].seed);
+    CHECK(r1.outcomes[i].delta_final == r.outcomes[i].delta_final);
+    CHECK(r1.outcomes[i].min_distance == r.outcomes[i].min_distance);
+  }
+  // A worst case is reproducible alone from its seed.
+  REQUIRE(!r.worst.empty());
+  const an::WorstCase& w = r.worst.front();
+  const an::SimulationResult alone = an::RunSample(f, s, o.radius_fraction, w.seed, o.simulate);
+  CHECK(alone.min_distance == r.outcomes[w.index].min_distance);
+  const nlohmann::json j = r.ToJson();
+  CHECK(j["claims"]["collision_avoided"]["success_rate"] == 1.0);
+  CHECK(j.dump().find("NaN") == std::string::npos);
+}
+
+TEST_CASE("Campaign below the bounded-input threshold: the claims that fail are reported",
+          "[analysis][campaign]") {
+  bc::Formation f = Example("cube.json");
+  f.gains.b = 0.18;  // bounded but not C¹ (math.md §4)
+  const bc::SpectrumResult s = bc::ComputeSpectrum(f);
+  an::CampaignOptions o;
+  o.samples = 8;
+  o.falsify = false;
+  const an::CampaignResult r = an::RunCampaign(f, s, o);
+  for (const an::ClaimStats& c : r.stats) {
+    INFO(c.name);
+    if (c.name == "input_c1") CHECK(c.no == 8);
+    if (c.name == "input_bounded") CHECK(c.yes == 8);
+    if (c.name == "converged_at_T") CHECK(c.yes == 8);
+  }
+  an::CampaignOptions bad;
+  bad.samples = 0;
+  CHECK_THROWS_AS(an::RunCampaign(f, s, bad), bc::InputError);
+}
