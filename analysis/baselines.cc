@@ -36,7 +36,8 @@ void BaselineOptions::Validate() const {
   if (gain && !(*gain > 0 && std::isfinite(*gain)))
     throw InputError("baseline gain = " + Fmt(*gain, 17) + ": must be a finite number > 0");
   if (!(alpha > 0 && alpha < 1)) throw InputError("--alpha = " + Fmt(alpha, 17) + ": must be in (0, 1)");
-  if (!(rtol > 0 && rtol < 1e-2)) throw InputError("baseline rtol must be in (0, 1e-2)");
+  if (!(rtol > 0 && rtol < 1e-2) || !(rtol_finite_time > 0 && rtol_finite_time < 1e-2))
+    throw InputError("baseline rtol must be in (0, 1e-2)");
   if (!(end_level > 0)) throw InputError("baseline end_level must be > 0");
   if (!(t_max_factor > 0)) throw InputError("baseline t_max_factor must be > 0");
   if (!(tail_start > 0 && tail_start < 1)) throw InputError("baseline tail_start must be in (0, 1)");
@@ -110,62 +111,77 @@ LawRun SimulateBaseline(const Formation& f, Law law, const BaselineOptions& o) {
     return run;
   }
 
-  internal::Stepper<BaselineSys, internal::Method::kFehlberg78> st(BaselineSys{&K, run.gain}, o.rtol);
-  st.Initialize(delta, 0.0, 1e-4);
+  const double rtol = law == Law::kFiniteTime ? o.rtol_finite_time : o.rtol;
+  internal::Stepper<BaselineSys, internal::Method::kFehlberg78> st78(BaselineSys{&K, run.gain}, rtol);
+  internal::Stepper<BaselineSys, internal::Method::kDopri5> st5(BaselineSys{&K, run.gain}, rtol);
+  // Fehlberg 7(8) for the smooth exponential law; Dormand–Prince 5(4) for the
+  // finite-time law, whose right-hand side is only Hölder where an edge term vanishes.
   const double t_max = o.t_max_factor * g.T;
-  internal::LineFit fit_u, fit_du;
   const double ln_tail = lnd0 + std::log(o.tail_start);
   const double ln_end = std::log(o.end_level);
-  VecX F = st.dxdt() / run.gain, Fs, JF, xs;
-  double log_peak = std::log(run.gain) + LogNorm(F);
+  internal::LineFit fit_u, fit_du;
+  double log_peak = kNegInf;
   double lnd = lnd0;
-  int stall = 0;
-  while (st.t() < t_max && lnd > ln_end) {
-    if (run.steps >= o.max_steps) {
-      run.status = "max_steps";
-      break;
-    }
-    if (!st.Step(t_max)) {
-      run.status = "step_failure at t = " + Fmt(st.t(), 10);
-      break;
-    }
-    ++run.steps;
-    const double lnx = LogNorm(st.x());
-    for (size_t k = 0; k < o.crossing_levels.size(); ++k) {
-      if (run.crossing_times[k]) continue;
-      const double level = std::log(o.crossing_levels[k]);
-      if (lnx > level) continue;
-      double lo = st.t_old(), hi = st.t();
-      for (int it = 0; it < 60 && hi - lo > 1e-15 * std::max(1.0, hi); ++it) {
-        const double mid = 0.5 * (lo + hi);
-        st.DenseAt(mid, &xs);
-        (LogNorm(xs) > level ? lo : hi) = mid;
+  auto integrate = [&](auto& st) {
+    st.Initialize(delta, 0.0, 1e-4);
+    VecX F = st.dxdt() / run.gain, Fs, JF, xs;
+    log_peak = std::log(run.gain) + LogNorm(F);
+    int stall = 0;
+    while (st.t() < t_max && lnd > ln_end) {
+      if (run.steps >= o.max_steps) {
+        run.status = "max_steps";
+        break;
       }
-      run.crossing_times[k] = hi;
+      if (!st.Step(t_max)) {
+        run.status = "step_failure at t = " + Fmt(st.t(), 10);
+        break;
+      }
+      ++run.steps;
+      const double lnx = LogNorm(st.x());
+      for (size_t k = 0; k < o.crossing_levels.size(); ++k) {
+        if (run.crossing_times[k]) continue;
+        const double level = std::log(o.crossing_levels[k]);
+        if (lnx > level) continue;
+        double lo = st.t_old(), hi = st.t();
+        for (int it = 0; it < 60 && hi - lo > 1e-15 * std::max(1.0, hi); ++it) {
+          const double mid = 0.5 * (lo + hi);
+          st.DenseAt(mid, &xs);
+          (LogNorm(xs) > level ? lo : hi) = mid;
+        }
+        run.crossing_times[k] = hi;
+      }
+      const double change = (st.x() - st.x_old()).template lpNorm<Eigen::Infinity>();
+      stall = change <= std::max(0x1p-46, 10 * rtol) * st.x().template lpNorm<Eigen::Infinity>() ? stall + 1 : 0;
+      delta = st.x();
+      if (leaderless && inv.Project(&delta, 1e-12, false)) st.Reset(delta);
+      F = st.dxdt() / run.gain;
+      lnd = LogNorm(delta);
+      const double lnF = LogNorm(F);
+      const double lnu = std::log(run.gain) + lnF;
+      log_peak = std::max(log_peak, lnu);
+      run.min_distance = std::min(run.min_distance, MinDistance(d, f.target + delta).distance);
+      if (lnd <= ln_tail && lnF > kNegInf) {
+        const VecX Fhat = F / std::exp(lnF);
+        K.EvalWithDerivative(delta, Fhat, &Fs, &JF);
+        const double lndu = 2.0 * std::log(run.gain) + lnF + LogNorm(JF);
+        fit_u.Add(lnd, lnu);
+        fit_du.Add(lnd, lndu);
+      }
+      if (stall >= 50) {
+        run.status = "stalled";
+        break;
+      }
     }
-    const double change = (st.x() - st.x_old()).lpNorm<Eigen::Infinity>();
-    stall = change <= std::max(0x1p-46, 10 * o.rtol) * st.x().lpNorm<Eigen::Infinity>() ? stall + 1 : 0;
-    delta = st.x();
-    if (leaderless && inv.Project(&delta, 1e-12, false)) st.Reset(delta);
-    F = st.dxdt() / run.gain;
-    lnd = LogNorm(delta);
-    const double lnF = LogNorm(F);
-    const double lnu = std::log(run.gain) + lnF;
-    log_peak = std::max(log_peak, lnu);
-    run.min_distance = std::min(run.min_distance, MinDistance(d, f.target + delta).distance);
-    if (lnd <= ln_tail && lnF > kNegInf) {
-      const VecX Fhat = F / std::exp(lnF);
-      K.EvalWithDerivative(delta, Fhat, &Fs, &JF);
-      const double lndu = 2.0 * std::log(run.gain) + lnF + LogNorm(JF);
-      fit_u.Add(lnd, lnu);
-      fit_du.Add(lnd, lndu);
-    }
-    if (stall >= 50) {
-      run.status = "stalled";
-      break;
-    }
+  };
+  double t_end = 0;
+  if (law == Law::kFiniteTime) {
+    integrate(st5);
+    t_end = st5.t();
+  } else {
+    integrate(st78);
+    t_end = st78.t();
   }
-  run.t_end = st.t();
+  run.t_end = t_end;
   run.delta_end = std::exp(lnd);
   run.peak_input = internal::SafeExp(log_peak);
   if (fit_u.ok()) run.nu_u = fit_u.slope();

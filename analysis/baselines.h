@@ -33,6 +33,10 @@ struct BaselineOptions {
   /// Exponent α of the finite-time law.
   double alpha = 0.5;
   double rtol = 1e-9;
+  /// The finite-time law's right-hand side is only Hölder where an edge term
+  /// vanishes, so steps cost ~rtol^{-1/2}: it gets its own, looser tolerance
+  /// (its settling time agrees to 5 digits with rtol = 1e-9).
+  double rtol_finite_time = 1e-6;
   /// The run ends when ‖δ‖ ≤ end_level (absolute) or at t − t0 = t_max_factor·T.
   double end_level = 1e-14;
   double t_max_factor = 50;

@@ -100,7 +100,7 @@ std::string InlineMd(const std::string& s) {
   for (std::size_t k = 0; k < s.size(); ++k) {
     const char c = s[k];
     if (c == '\\' && k + 1 < s.size()) {
-      out += c;
+      if (!code) out += c;  // inside a code span a backslash would show
       out += s[++k];
     } else if (!code && c == '[' && ParseLink(s, k, &text, &url, &end)) {
       out += "[" + InlineMd(text) + "](" + url + ")";

@@ -38,6 +38,8 @@ std::string ConditionVerdict(const CertifyResult& c, const std::string& name) {
   return k ? ToString(k->verdict) : "not part of this theorem";
 }
 
+std::string YesNo(const std::optional<bool>& b) { return !b ? "undecided" : (*b ? "yes" : "no"); }
+
 std::string Agreement(bool agrees) { return agrees ? "agrees" : "**differs**"; }
 
 struct Example {
@@ -76,7 +78,9 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
     out.push_back({kCube.label, "the control inputs u_i are bounded and smooth", "§V, Fig. 4(b)",
                    "peak ‖u‖ = " + (peak ? Short(*peak) : std::string("unbounded")) + "; tail slopes d ln‖u‖/ds = " +
                        (s.tail_u_slope ? Short(*s.tail_u_slope) : std::string("n/a")) + ", d ln‖du/dt‖/ds = " +
-                       (s.tail_du_slope ? Short(*s.tail_du_slope) : std::string("n/a")) + " (both < 0: bounded, C¹)",
+                       (s.tail_du_slope ? Short(*s.tail_du_slope) : std::string("n/a")) +
+                       (bounded && c1 ? " (both < 0: bounded, C¹)" : " (judged: bounded " + YesNo(s.Holds("input_bounded")) +
+                                                                         ", C¹ " + YesNo(s.Holds("input_c1")) + ")"),
                    Agreement(bounded && c1),
                    thm + (c.scalars.peak_input_bound
                               ? ", certified ‖u‖ ≤ " + FormatBound(c.scalars.peak_input_bound->upper(), true)
@@ -96,7 +100,11 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
     out.push_back({kSix.label, "the target configuration is achieved at 35 s", "§VI, Fig. 7(b)",
                    "‖δ(t0 + T)‖ = " + Short(s.delta_final) + " at T = " + Short(s.gains.T) + " s, " +
                        Short(100 * ratio) + " % of ‖δ(t0)‖ = " + Short(s.delta0) +
-                       (s.schedule23 ? " (schedule (23), T̄ = " + Short(*s.gains.T_bar) + " s)" : ""),
+                       (s.schedule23 ? " (schedule (23), T̄ = " + Short(*s.gains.T_bar) + " s)" : "") +
+                       (s.predicted_tail_exponent < 2 / s.gains.h
+                            ? "; the tail rate bλ = " + Short(s.predicted_tail_exponent) + " is below 2/h = " +
+                                  Short(2 / s.gains.h) + ", so ‖δ‖ ~ μ^{−bλ} decays slowly"
+                            : std::string()),
                    Agreement(s.Holds("converged_at_T").value_or(false)),
                    thm + ": (20) is " + ConditionVerdict(c, "gain_20") + ", so convergence is not guaranteed",
                    "[six_robots/report.html#fig-error_t](six_robots/report.html#fig-error_t)"});

@@ -4,11 +4,13 @@
 #include <random>
 
 #include <catch2/catch.hpp>
-#include <unsupported/Eigen/AutoDiff>
 
 #include "analysis/internal/feedback_kernel.h"
 #include "lib/control_law.h"
 #include "lib/formation_io.h"
+
+// After Eigen/Core (pulled in above): the unsupported module needs it first.
+#include <unsupported/Eigen/AutoDiff>
 
 namespace bc = bearing_cert;
 namespace ai = bearing_cert::analysis::internal;

@@ -74,12 +74,12 @@ TEST_CASE("every enclosure contains the 50-digit eigenvalue", "[properties][veri
     });
   }
   rc::prop("a perturbed estimate still gives sound enclosures", [] {
-    Formation f = *GenFormation(Shape(*rc::gen::inRange(2, 4), true));
+    Formation f = *GenFormation(Shape(*bc_test::Uni(2, 4), true));
     SpectrumResult est = ComputeSpectrum(f);
     const double factor = *rc::gen::element(0.0, 0.5, 0.999, 1.001, 2.0, -1.0);
     for (EigenEstimate* x : {&est.lambda_d2, &est.lambda_w, &est.lambda_ff, &est.lambda_w_ff, &est.B_norm, &est.H_norm2}) {
       x->value *= factor;
-      for (Eigen::Index i = 0; i < x->vector.size(); ++i) x->vector[i] += *rc::gen::inRange(-10, 11) / 100.0;
+      for (Eigen::Index i = 0; i < x->vector.size(); ++i) x->vector[i] += *bc_test::Uni(-10, 11) / 100.0;
     }
     AssertEnclosures(f, EncloseSpectrum(f, est), bc_test::ComputeHpSpectrum(f));
   });
@@ -89,7 +89,7 @@ TEST_CASE("exact rigidity verdicts agree with exact rational elimination", "[pro
   for (int d : {2, 3}) {
     rc::prop("CertifyRigidity vs GMP rank (d = " + std::to_string(d) + ")", [d] {
       FormationShape sh = Shape(d, false);
-      const int kind = *rc::gen::inRange(0, 4);
+      const int kind = *bc_test::Uni(0, 4);
       sh.tree_only = kind == 0;
       sh.dense = kind == 1;
       sh.max_shift = 3;
@@ -114,7 +114,7 @@ TEST_CASE("exact rigidity verdicts agree with exact rational elimination", "[pro
     });
   }
   rc::prop("collinear formations are refuted, never verified", [] {
-    const Formation f = *bc_test::GenCollinearFormation(*rc::gen::inRange(2, 4));
+    const Formation f = *bc_test::GenCollinearFormation(*bc_test::Uni(2, 4));
     const RigidityCertificate c = CertifyRigidity(f);
     RC_ASSERT(c.verdict == Verdict::kRefuted);
     RC_ASSERT(bc_test::ExactlyInKernel(f, c.flex));
@@ -124,11 +124,11 @@ TEST_CASE("exact rigidity verdicts agree with exact rational elimination", "[pro
 
 TEST_CASE("verified Cholesky never proves a false bound", "[properties][verify][cholesky]") {
   rc::prop("ProveMinEigenvalueAbove(A, σ) ⇒ λ_min(X) > σ for the extreme X", [] {
-    const int N = *rc::gen::inRange(1, 9);
+    const int N = *bc_test::Uni(1, 9);
     MatX A(N, N);
     for (int i = 0; i < N; ++i)
-      for (int j = 0; j <= i; ++j) A(i, j) = A(j, i) = *rc::gen::inRange(-100, 101) / 16.0;
-    A += *rc::gen::inRange(0, 40) / 4.0 * MatX::Identity(N, N);
+      for (int j = 0; j <= i; ++j) A(i, j) = A(j, i) = *bc_test::Uni(-100, 101) / 16.0;
+    A += *bc_test::Uni(0, 40) / 4.0 * MatX::Identity(N, N);
     const double rad = *rc::gen::element(0.0, 0.0, 1e-10, 1e-3);
     IMat IA(N, N);
     for (int i = 0; i < N; ++i)
@@ -160,13 +160,24 @@ TEST_CASE("certificates of Theorems 2 and 4 agree with 50 digits", "[properties]
                  sh.dense = *rc::gen::arbitrary<bool>();
                  Formation f = *GenFormation(sh);
                  if (leaders) {
-                   const int nl = *rc::gen::inRange(2, f.n());
+                   const int nl = *bc_test::Uni(2, f.n());
                    for (int l = 0; l < nl; ++l) f.leaders.push_back(l);
                  }
                  bc_test::AddProblem(&f);
+                 const SpectrumResult s = ComputeSpectrum(f);
+                 // Put b and γ near the floating-point thresholds half of the
+                 // time: verdicts next to the boundary are where unsound
+                 // rounding would show.
+                 if (*rc::gen::arbitrary<bool>()) {
+                   const DesignResult est = ComputeDesign(f, s);
+                   const double fb = *rc::gen::element(0.5, 1 - 1e-6, 1 + 1e-6, 2.0, 10.0);
+                   const double fg = *rc::gen::element(0.5, 1 - 1e-6, 1 + 1e-6, 0.1);
+                   if (std::isfinite(est.b_min) && est.b_min > 0) f.gains.b = est.b_min * fb;
+                   if (std::isfinite(est.gamma_max) && est.gamma_max > 0) f.gamma = est.gamma_max * fg;
+                 }
                  CertifyOptions o;
-                 o.normalize = *rc::gen::arbitrary<bool>();
-                 const CertifyResult r = Certify(f, ComputeSpectrum(f), o);
+                 o.normalize = *rc::gen::weightedElement<bool>({{3, true}, {1, false}});
+                 const CertifyResult r = Certify(f, s, o);
                  RC_TAG(ToString(r.conclusion));
                  const bc_test::HpSpectrum hp = bc_test::ComputeHpSpectrum(f);
                  const std::vector<std::string> bad = bc_test::CertifyViolations(f, r, hp);
@@ -194,7 +205,7 @@ TEST_CASE("design scalars agree with a 50-digit recomputation to 1e-9", "[proper
                  sh.dense = true;
                  Formation f = *GenFormation(sh);
                  if (leaders) {
-                   const int nl = *rc::gen::inRange(2, f.n());
+                   const int nl = *bc_test::Uni(2, f.n());
                    for (int l = 0; l < nl; ++l) f.leaders.push_back(l);
                  }
                  bc_test::AddProblem(&f);

@@ -41,7 +41,7 @@ MatX RandomRotation(int d) {
   MatX R = MatX::Identity(d, d);
   for (int a = 0; a < d; ++a)
     for (int b = a + 1; b < d; ++b) {
-      const double t = *rc::gen::inRange(0, 6283) / 1000.0;
+      const double t = *bc_test::Uni(0, 6283) / 1000.0;
       MatX G = MatX::Identity(d, d);
       G(a, a) = G(b, b) = std::cos(t);
       G(a, b) = -std::sin(t);
@@ -115,7 +115,7 @@ TEST_CASE("rank and λ are invariant under translation and rotation, λ under sc
       f.leaders.clear();
       const MatX R = RandomRotation(d);
       VecX t(d);
-      for (int k = 0; k < d; ++k) t[k] = *rc::gen::inRange(-1000, 1001) / 8.0;
+      for (int k = 0; k < d; ++k) t[k] = *bc_test::Uni(-1000, 1001) / 8.0;
       const double s = *rc::gen::element(1e-3, 0.37, 3.0, 1e3);
       RC_TAG(s);
       Formation g = f;
@@ -221,7 +221,7 @@ TEST_CASE("cancellation-free F equals the textbook F where both are accurate", "
       const double dmin = MinDistance(d, f.target).distance;
       // ‖δ_i‖ ≤ d_min/4: no edge collapses, both forms are accurate.
       VecX delta(d * n);
-      for (int i = 0; i < d * n; ++i) delta[i] = dmin / 4 / std::sqrt(d) * *rc::gen::inRange(-100, 101) / 100.0;
+      for (int i = 0; i < d * n; ++i) delta[i] = dmin / 4 / std::sqrt(d) * *bc_test::Uni(-100, 101) / 100.0;
       const std::vector<bool> leader = f.leader_mask();
       const auto inv = InverseEdgeLengths(d, f.target, f.edges);
       const VecX F = BearingFeedback<double>(d, f.target, delta, f.edges, inv, leader);
@@ -243,7 +243,7 @@ TEST_CASE("cancellation-free F equals the textbook F where both are accurate", "
 
 TEST_CASE("MinDistance is the minimum over all pairs", "[properties][lib][geometry]") {
   rc::prop("MinDistance = brute force", [] {
-    const int d = *rc::gen::inRange(2, 4);
+    const int d = *bc_test::Uni(2, 4);
     FormationShape sh = Shape(d, 30);
     sh.range = 50;
     const Formation f = *GenFormation(sh);

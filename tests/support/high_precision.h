@@ -174,6 +174,12 @@ struct HpSpectrum {
   bool has_ff = false;
 };
 
+/// B, B_w and their follower blocks are positive semidefinite, so a computed
+/// eigenvalue below 0 (by the recomputation's ~1e-46·‖A‖ error) is replaced by
+/// 0, which is then at least as accurate; a tiny negative value multiplied by a
+/// huge gain would otherwise be mistaken for an enclosure failure.
+inline Big NonNegative(const Big& x) { return x < 0 ? Big(0) : x; }
+
 inline HpSpectrum ComputeHpSpectrum(const bearing_cert::Formation& f) {
   HpSpectrum s;
   const int d = f.d, dn = d * f.n();
@@ -181,20 +187,20 @@ inline HpSpectrum ComputeHpSpectrum(const bearing_cert::Formation& f) {
   const BigMatrix Bw = HpBearingLaplacian(d, f.target, f.edges, HpWeight::kInverseLength);
   {
     HpSymmetricEigen eb(B);
-    s.lambda_d2 = eb.Eigenvalue(d + 1);
+    s.lambda_d2 = NonNegative(eb.Eigenvalue(d + 1));
     s.B_norm = eb.Eigenvalue(dn - 1);
   }
   {
     HpSymmetricEigen ew(Bw);
-    s.lambda_w = ew.Eigenvalue(d + 1);
+    s.lambda_w = NonNegative(ew.Eigenvalue(d + 1));
     s.Bw_norm = ew.Eigenvalue(dn - 1);
   }
   s.H_norm2 = HpSymmetricEigen(HpGraphLaplacian(f.n(), f.edges)).Eigenvalue(f.n() - 1);
   if (f.leader_follower()) {
     s.has_ff = true;
     const std::vector<int> ff = f.follower_coordinates();
-    s.lambda_ff = HpSymmetricEigen(HpPrincipal(B, ff)).Eigenvalue(0);
-    s.lambda_w_ff = HpSymmetricEigen(HpPrincipal(Bw, ff)).Eigenvalue(0);
+    s.lambda_ff = NonNegative(HpSymmetricEigen(HpPrincipal(B, ff)).Eigenvalue(0));
+    s.lambda_w_ff = NonNegative(HpSymmetricEigen(HpPrincipal(Bw, ff)).Eigenvalue(0));
   }
   return s;
 }
@@ -288,7 +294,7 @@ inline HpConditions ComputeHpConditions(const bearing_cert::Formation& f, const 
   } else {
     // sin²θ = 1 − cos²θ, θ the angle between δ and −r*: cos²θ = (δ·r)²/(‖δ‖²‖r‖²).
     const Big dr = HpDot(delta, rs);
-    c.sin2 = 1 - dr * dr / (HpDot(delta, delta) * HpDot(rs, rs));
+    c.sin2 = NonNegative(1 - dr * dr / (HpDot(delta, delta) * HpDot(rs, rs)));
   }
   c.H2 = sp.H_norm2;
   c.B_norm = sp.B_norm;

@@ -1,0 +1,247 @@
+// Tests of reports/report.h and reports/reproduce.h on the bundled formations:
+// the order of the sections, the verdict in the first line, every figure
+// present as PNG and SVG, certificate.json equal to `certify --json`, and the
+// refusals (existing directory, missing gnuplot) that leave nothing behind.
+#include "reports/report.h"
+
+#include <stdlib.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <catch2/catch.hpp>
+
+#include "lib/errors.h"
+#include "lib/formation_io.h"
+#include "reports/render.h"
+#include "reports/reproduce.h"
+
+#ifndef BC_SOURCE_DIR
+#define BC_SOURCE_DIR "."
+#endif
+
+namespace fs = std::filesystem;
+using namespace bearing_cert;
+using Catch::Matchers::Contains;
+using Catch::Matchers::StartsWith;
+using nlohmann::json;
+
+namespace {
+
+std::string Example(const std::string& name) { return std::string(BC_SOURCE_DIR) + "/examples/" + name + ".json"; }
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream o;
+  o << in.rdbuf();
+  return o.str();
+}
+
+// A fresh directory under the system temporary directory, removed at scope exit.
+struct TempDir {
+  std::string path;
+  TempDir() {
+    std::string templ = (fs::temp_directory_path() / "bc_report_test.XXXXXX").string();
+    REQUIRE(mkdtemp(templ.data()) != nullptr);
+    path = templ;
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+ReportOptions Options(const std::string& name) {
+  ReportOptions o;
+  o.input_path = Example(name);
+  return o;
+}
+
+// What the `certify --json` subcommand computes for the file (apps/bearing_cert.cc).
+json CertifyObject(const std::string& path) {
+  const Formation f = LoadFormation(path);
+  const SpectrumResult s = ComputeSpectrum(f);
+  const DesignResult d = ComputeDesign(f, s);
+  const CertifyResult c = Certify(f, s);
+  return CertifyJson(f, s, d, c);
+}
+
+// rigidity.seconds is a wall-clock time: the one key two runs may differ in.
+json WithoutTimes(json j) {
+  j["rigidity"].erase("seconds");
+  return j;
+}
+
+bool IsPng(const std::string& bytes, int* width, int* height) {
+  static const std::string sig("\x89PNG\r\n\x1a\n", 8);
+  if (bytes.size() < 33 || bytes.compare(0, 8, sig) != 0 || bytes.compare(12, 4, "IHDR") != 0) return false;
+  auto be32 = [&](std::size_t at) {
+    return (static_cast<unsigned char>(bytes[at]) << 24) | (static_cast<unsigned char>(bytes[at + 1]) << 16) |
+           (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);
+  };
+  *width = be32(16);
+  *height = be32(20);
+  return true;
+}
+
+const std::map<std::string, std::string> kFirstWord = {
+    {"cube", "VERIFIED"}, {"six_robots", "FAILS"}, {"box_not_rigid", "FAILS"}};
+
+}  // namespace
+
+TEST_CASE("Report document: verdict first, sections in order, every figure listed", "[reports][report]") {
+  for (const auto& [name, first] : kFirstWord) {
+    SECTION(name) {
+      const Formation f = LoadFormation(Example(name));
+      const ReportData r = ComputeReport(f, Options(name));
+      const FigureContext ctx{r.formation, r.design, r.certificate, r.simulation, r.simulated_start};
+      const std::vector<FigureSpec> figures = BuildFigures(ctx);
+      const Document doc = BuildReportDocument(r, figures, "gnuplot (test)");
+      CHECK_THAT(doc.verdict, StartsWith(first + ":"));
+      CHECK(doc.verdict.find('\n') == std::string::npos);
+      std::vector<std::string> ids;
+      for (const auto& s : doc.sections) ids.push_back(s.id);
+      CHECK(ids == ReportSectionIds());
+      // Every figure, once, in the order of FigureStems().
+      std::vector<std::string> shown;
+      for (const auto& s : doc.sections)
+        for (const auto& b : s.blocks)
+          if (b.kind == Block::Kind::kFigure) shown.push_back(b.figure.stem);
+      CHECK(shown == FigureStems());
+      // The hypotheses table has a row for rigidity and for every condition of the theorem.
+      const Section& hyp = doc.sections[2];
+      const Table* table = nullptr;
+      for (const auto& b : hyp.blocks)
+        if (b.kind == Block::Kind::kTable) table = &b.table;
+      REQUIRE(table != nullptr);
+      CHECK(table->rows.size() == r.certificate.conditions.size() + (r.certificate.theorem == "4" ? 2 : 1));
+      // A failing formation names a refuted hypothesis in its first line.
+      if (first == "FAILS") CHECK_THAT(doc.verdict, Contains("refuted"));
+      // The paper's figure numbers are stated beside the figures.
+      const std::string md = ToMarkdown(doc);
+      for (const char* fig : {"Fig. 3(a)", "Fig. 3(b), 7(a)", "Fig. 4(a), 7(b)", "Fig. 4(b), 7(c)", "Fig. 3(c)"})
+        CHECK_THAT(md, Contains(fig));
+      CHECK_THAT(md, Contains("tail exponent"));
+    }
+  }
+}
+
+TEST_CASE("Report directory: files, figures, certificate.json = certify --json", "[reports][report][gnuplot]") {
+  for (const auto& [name, first] : kFirstWord) {
+    SECTION(name) {
+      TempDir tmp;
+      const std::string out = tmp.path + "/report";
+      const Formation f = LoadFormation(Example(name));
+      const ReportOutcome r = MakeReport(f, Options(name), out, false);
+      CHECK(r.exit_code == (first == "VERIFIED" ? 0 : 1));
+      CHECK_THAT(r.verdict, StartsWith(first + ":"));
+      for (const char* file : {"report.html", "report.md", "certificate.json", "simulation.json", "trajectory.csv"})
+        CHECK(fs::is_regular_file(out + "/" + file));
+      for (const std::string& stem : FigureStems()) {
+        INFO(stem);
+        int w = 0, h = 0;
+        CHECK(IsPng(Slurp(out + "/" + stem + ".png"), &w, &h));
+        CHECK(w == GnuplotOptions{}.width);
+        CHECK(h == GnuplotOptions{}.height);
+        const std::string svg = Slurp(out + "/" + stem + ".svg");
+        CHECK_THAT(svg, Contains("<svg"));
+        CHECK_THAT(svg, Contains("</svg>"));
+        CHECK(fs::is_regular_file(out + "/gnuplot/" + stem + ".gp"));
+      }
+      // report.md: the verdict is its first line.
+      const std::string md = Slurp(out + "/report.md");
+      CHECK(md.substr(0, md.find('\n')).rfind("# " + first + ":", 0) == 0);
+      // report.html: the verdict first, the sections in order, every <img> beside it.
+      const std::string html = Slurp(out + "/report.html");
+      const auto body = html.find("<body>");
+      REQUIRE(body != std::string::npos);
+      CHECK(html.compare(html.find('<', body + 6), 17, "<p class=\"verdict") == 0);
+      std::size_t at = 0;
+      for (const std::string& id : ReportSectionIds()) {
+        const auto pos = html.find("<section id=\"" + id + "\">");
+        CHECK(pos != std::string::npos);
+        CHECK(pos > at);
+        at = pos;
+      }
+      int images = 0;
+      for (std::size_t p = html.find("<img src=\""); p != std::string::npos; p = html.find("<img src=\"", p + 1)) {
+        const std::string src = html.substr(p + 10, html.find('"', p + 10) - p - 10);
+        CHECK(fs::is_regular_file(out + "/" + src));
+        ++images;
+      }
+      CHECK(images == static_cast<int>(FigureStems().size()));
+      // certificate.json is the certify --json object.
+      const json cert = json::parse(Slurp(out + "/certificate.json"));
+      CHECK(WithoutTimes(cert) == WithoutTimes(CertifyObject(Example(name))));
+      CHECK(json::parse(Slurp(out + "/simulation.json")).at("command") == "simulate");
+    }
+  }
+}
+
+TEST_CASE("Report refusals leave nothing behind", "[reports][report][gnuplot]") {
+  TempDir tmp;
+  const std::string out = tmp.path + "/r";
+  const Formation f = LoadFormation(Example("cube"));
+  SECTION("a missing gnuplot fails before any work, with a clear error") {
+    ReportOptions o = Options("cube");
+    o.gnuplot.executable = tmp.path + "/no-such-gnuplot";
+    CHECK_THROWS_AS(MakeReport(f, o, out, false), ToolMissing);
+    CHECK_THROWS_WITH(MakeReport(f, o, out, false), Contains("gnuplot not found") && Contains("gnuplot-nox"));
+    CHECK_FALSE(fs::exists(out));
+    CHECK(fs::is_empty(tmp.path));
+  }
+  SECTION("an existing directory needs --force") {
+    fs::create_directory(out);
+    std::ofstream(out + "/keep.txt") << "keep";
+    CHECK_THROWS_WITH(MakeReport(f, Options("cube"), out, false), Contains("--force"));
+    CHECK(fs::exists(out + "/keep.txt"));
+    MakeReport(f, Options("cube"), out, true);
+    CHECK_FALSE(fs::exists(out + "/keep.txt"));
+    CHECK(fs::exists(out + "/report.html"));
+  }
+  SECTION("missing gains or initial positions are input errors") {
+    Formation g = f;
+    g.initial.reset();
+    CHECK_THROWS_AS(MakeReport(g, Options("cube"), out, false), InputError);
+    CHECK_FALSE(fs::exists(out));
+  }
+}
+
+TEST_CASE("Reproduce: both examples, the comparison page states each claim", "[reports][reproduce][gnuplot]") {
+  TempDir tmp;
+  const std::string out = tmp.path + "/repro";
+  ReproduceOptions o;
+  o.examples_dir = std::string(BC_SOURCE_DIR) + "/examples";
+  const ReproduceOutcome r = Reproduce(o, out, false);
+  CHECK(r.seconds < 60);
+  for (const char* f : {"reproduce.html", "reproduce.md", "reproduce.json", "cube/report.html", "cube/certificate.json",
+                        "six_robots/report.html", "six_robots/certificate.json"})
+    CHECK(fs::is_regular_file(out + "/" + f));
+  const std::string md = Slurp(out + "/reproduce.md");
+  CHECK_THAT(md, StartsWith("# Reproduction of the paper"));
+  // The paper's claims (convergence at 4 s and at 35 s, distance above 0.5,
+  // bounded smooth input), each with a measured figure beside it.
+  for (const char* claim : {"achieved at 4 s", "achieved at 35 s", "larger than 0.5", "bounded and smooth",
+                            "inputs are bounded"})
+    CHECK_THAT(md, Contains(claim));
+  REQUIRE(r.claims.size() >= 6);
+  for (const auto& c : r.claims) {
+    INFO(c.claim);
+    CHECK_FALSE(c.measured.empty());
+    CHECK((c.agreement == "agrees" || c.agreement == "**differs**"));
+  }
+  // §V: the toolkit reproduces the paper; §VI with the paper's gains: (20) fails.
+  CHECK(r.claims[0].agreement == "agrees");
+  CHECK_THAT(md, Contains("`gain_9` | met (verified)"));
+  CHECK_THAT(md, Contains("`gain_20` | **not met** (refuted)"));
+  // The reports' certificates are the certify objects.
+  CHECK(WithoutTimes(json::parse(Slurp(out + "/cube/certificate.json"))) ==
+        WithoutTimes(CertifyObject(Example("cube"))));
+  CHECK_THROWS_WITH(Reproduce(o, out, false), Contains("--force"));
+  ReproduceOptions bad = o;
+  bad.examples_dir = tmp.path + "/nowhere";
+  CHECK_THROWS_WITH(Reproduce(bad, tmp.path + "/other", false), Contains("--examples"));
+}
