@@ -145,7 +145,7 @@ LawRun SimulateBaseline(const Formation& f, Law law, const BaselineOptions& o) {
         double lo = st.t_old(), hi = st.t();
         for (int it = 0; it < 60 && hi - lo > 1e-15 * std::max(1.0, hi); ++it) {
           const double mid = 0.5 * (lo + hi);
-          st.DenseAt(mid, &xs);
+          st.AccurateAt(mid, &xs);
           (LogNorm(xs) > level ? lo : hi) = mid;
         }
         run.crossing_times[k] = hi;

@@ -137,15 +137,47 @@ void Falsify(const Formation& f, const SpectrumResult& spectrum, const CampaignO
   for (const SampleOutcome& s : res->outcomes)
     if (s.hypotheses_hold && s.peak_ratio && (best_i < 0 || *s.peak_ratio > *res->outcomes[best_i].peak_ratio))
       best_i = s.index;
-  if (best_i < 0) {
-    fr.message = "not run: no sample met the theorem's hypotheses with a finite certified bound, so no bound is "
-                 "claimed to falsify";
+  // ... or from the file's own start when it does better and is admissible.
+  std::optional<VecX> p_init;
+  std::string from;
+  double init_ratio = -1;
+  if (best_i >= 0) {
+    p_init = DrawStart(f, o.radius_fraction, res->outcomes[best_i].seed);
+    init_ratio = *res->outcomes[best_i].peak_ratio;
+    from = "sample " + std::to_string(best_i);
+  }
+  if (f.initial) {
+    Formation fs = f;
+    std::vector<double> xf(moving.size());
+    for (size_t k = 0; k < moving.size(); ++k) xf[k] = (*f.initial)[moving[k]] - f.target[moving[k]];
+    fs.initial = StartFrom(f, moving, xf.data());
+    if (Admissible(f, *fs.initial, limit)) {
+      const DesignResult design = ComputeDesign(fs, spectrum);
+      bool hyp = true;
+      for (const auto& c : design.conditions)
+        if (c.name != "centroid" && c.name != "scale") hyp = hyp && c.holds;
+      if (hyp && design.peak_input_bound) {
+        const SimulationResult r = SimulateWithDesign(fs, spectrum, design, o.simulate);
+        const std::optional<double> peak = r.PeakInput();
+        const double ratio = peak ? *peak / *design.peak_input_bound : 1e300;
+        if (ratio > init_ratio) {
+          init_ratio = ratio;
+          p_init = *fs.initial;
+          from = "the file's start" + std::string(f.leader_follower() ? "" : " (normalised)");
+        }
+      }
+    }
+  }
+  if (!p_init) {
+    fr.message = "not run: no sample (nor the file's start) met the theorem's hypotheses with a finite certified "
+                 "bound, so no bound is claimed to falsify";
     return;
   }
   fr.ran = true;
-  const VecX p_init = DrawStart(f, o.radius_fraction, res->outcomes[best_i].seed);
+  fr.best_ratio = init_ratio;
+  fr.best_start = *p_init;
   std::vector<double> x(moving.size());
-  for (size_t k = 0; k < moving.size(); ++k) x[k] = p_init[moving[k]] - f.target[moving[k]];
+  for (size_t k = 0; k < moving.size(); ++k) x[k] = (*p_init)[moving[k]] - f.target[moving[k]];
 
   struct Cache {
     std::vector<double> x;
@@ -206,8 +238,8 @@ void Falsify(const Formation& f, const SpectrumResult& spectrum, const CampaignO
     opt.set_initial_step(0.05 * limit);
     double val = 0;
     opt.optimize(x, val);
-    fr.message = "COBYLA, " + std::to_string(o.falsify_maxeval) + " evaluations at most, from sample " +
-                 std::to_string(best_i) + "; " + std::to_string(fr.evaluations) + " simulations";
+    fr.message = "COBYLA, " + std::to_string(o.falsify_maxeval) + " evaluations at most, from " + from + "; " +
+                 std::to_string(fr.evaluations) + " simulations";
   } catch (const std::exception& e) {
     fr.message = std::string("COBYLA stopped: ") + e.what() + "; " + std::to_string(fr.evaluations) + " simulations";
   }

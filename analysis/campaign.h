@@ -40,7 +40,7 @@ struct CampaignOptions {
 
   static SimulateOptions DefaultSimulate() {
     SimulateOptions o;
-    o.rtol = 1e-8;
+    o.rtol = 1e-9;
     o.record = false;
     o.post_time = 0;
     o.stop_ratio = 1e-100;

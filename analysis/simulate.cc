@@ -106,6 +106,11 @@ class Run {
     r_.predicted_u_slope = 1.0 / h_ - b_ * r_.lambda_w;
     r_.predicted_du_slope = 2.0 / h_ - b_ * r_.lambda_w;
     r_.peak_input_bound = design.peak_input_bound;
+    if (!spectrum.rigid_estimate())
+      r_.notes.push_back("the target is not infinitesimally bearing rigid (floating-point rank " +
+                         std::to_string(spectrum.rank) + " < " + std::to_string(spectrum.expected_rank) +
+                         "): the law may settle on another formation with the same bearings, and the "
+                         "predicted tail exponent b lambda_w is meaningless");
     // Centroid and scale are exact equalities that a floating-point start meets
     // only to rounding: they are judged by SetupInvariants (normalised within
     // normalized_tolerance) instead of by design's == comparison.
@@ -283,7 +288,8 @@ class Run {
     return row;
   }
 
-  /// First t inside the last step with ln‖δ‖ ≤ level (bisection on the dense output).
+  /// First t inside the last step with ln‖δ‖ ≤ level: bisection on the dense
+  /// output, then secant steps on the method-accurate state (AccurateAt).
   template <class St>
   double Crossing(St& st, double level) {
     double lo = st.t_old(), hi = st.t();
@@ -296,7 +302,22 @@ class Run {
       else
         hi = mid;
     }
-    return hi;
+    // Secant refinement; g is monotone decreasing and smooth on the step.
+    auto g = [&](double t) {
+      st.AccurateAt(t, &x);
+      return LnDelta(x) - level;
+    };
+    const double a = st.t_old(), b = st.t();
+    double t1 = hi, g1 = g(t1);
+    double t0 = std::clamp(hi - 1e-6 * (b - a) * (g1 > 0 ? -1 : 1), a, b), g0 = g(t0);
+    for (int it = 0; it < 6 && g1 != g0 && std::abs(t1 - t0) > 1e-15 * std::max(1.0, std::abs(t1)); ++it) {
+      const double t2 = std::clamp(t1 - g1 * (t1 - t0) / (g1 - g0), a, b);
+      t0 = t1;
+      g0 = g1;
+      t1 = t2;
+      g1 = g(t1);
+    }
+    return std::isfinite(t1) ? t1 : hi;
   }
 
   /// The tolerance and the absolute crossing levels reached in the last step.

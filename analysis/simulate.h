@@ -28,9 +28,10 @@ struct SimulateOptions {
   /// the leaders (if any) start exactly on their targets; else kDeviation.
   enum class Coordinates { kPolar, kDeviation };
   Coordinates coordinates = Coordinates::kPolar;
-  /// Norm-wise relative tolerance of the controlled Dormand–Prince 5(4) step:
-  /// ‖err‖∞ ≤ rtol·‖δ‖∞ (+ 1e-310 so δ = 0 is handled).
-  double rtol = 1e-9;
+  /// Norm-wise relative tolerance of each controlled step: ‖err‖∞ ≤ rtol·‖δ‖∞
+  /// (+ 1e-310 so δ = 0 is handled); in polar coordinates ‖err_y‖∞ ≤ rtol‖y‖∞
+  /// and |err_z| ≤ rtol (an absolute error in ln‖δ‖).
+  double rtol = 1e-10;
   /// Schedule (3): the s = ln μ integration ends when ‖δ‖∞ falls below this
   /// (the state underflows: 1e-300 is 8 decades above DBL_MIN).
   double delta_floor = 1e-300;

@@ -22,6 +22,7 @@ struct SimulateArgs {
   Common c;
   std::string out;
   std::string method = "fehlberg78";
+  std::string coordinates = "polar";
   double rtol = an::SimulateOptions{}.rtol;
   double tolerance = an::SimulateOptions{}.tolerance;
   double post_time = -1;
@@ -35,7 +36,10 @@ void AddSimulateOptions(CLI::App* cmd, SimulateArgs& a, bool with_out) {
     cmd->add_option("--out", a.out, "Directory for trajectory.csv (written to a temporary file, then renamed)");
   cmd->add_option("--method", a.method, "Embedded Runge-Kutta pair: fehlberg78 (default) or dopri5")
       ->check(CLI::IsMember({"fehlberg78", "dopri5"}));
-  cmd->add_option("--rtol", a.rtol, "Norm-wise relative error per step (default 1e-9)");
+  cmd->add_option("--coordinates", a.coordinates,
+                  "s-phase state: polar (delta = e^z y, default) or deviation (delta itself, math.md 5.2)")
+      ->check(CLI::IsMember({"polar", "deviation"}));
+  cmd->add_option("--rtol", a.rtol, "Norm-wise relative error per step (default 1e-10)");
   cmd->add_option("--tolerance", a.tolerance, "time_to_tolerance: first t with ||delta|| <= tolerance ||delta(t0)||");
   cmd->add_option("--post-time", a.post_time, "Time simulated after t0+T (default T/4 for (3), T for (23))");
   cmd->add_option("--s-max", a.s_max, "Stated end of the s = ln(mu) integration (0 = none; default 1e5)");
@@ -47,6 +51,8 @@ void AddSimulateOptions(CLI::App* cmd, SimulateArgs& a, bool with_out) {
 an::SimulateOptions SimOptions(const SimulateArgs& a) {
   an::SimulateOptions o;
   o.method = a.method == "dopri5" ? an::SimulateOptions::Method::kDopri5 : an::SimulateOptions::Method::kFehlberg78;
+  o.coordinates = a.coordinates == "deviation" ? an::SimulateOptions::Coordinates::kDeviation
+                                              : an::SimulateOptions::Coordinates::kPolar;
   o.rtol = a.rtol;
   o.tolerance = a.tolerance;
   o.post_time = a.post_time;
@@ -122,6 +128,7 @@ struct CampaignArgs {
 int RunCampaign(const CampaignArgs& a) {
   const Formation f = Load(a.c);
   ResolveGains(f);
+  RequireInitial(f);  // the falsifier may start from it, as design/simulate use it
   RequireGamma(f);
   an::CampaignOptions o;
   o.samples = a.samples;
@@ -216,7 +223,7 @@ std::vector<Command> RegisterAnalysisCommands(CLI::App& app) {
       "Simulate only the sample with this seed (as listed among the worst cases) and report it in full");
   campaign->add_flag("--no-falsify", cam->no_falsify, "Skip the NLopt falsifier");
   campaign->add_option("--falsify-evals", cam->falsify_evals, "Evaluations of the falsifier (default 200)");
-  campaign->add_option("--rtol", cam->rtol, "Relative error per step of each sample (default 1e-8)");
+  campaign->add_option("--rtol", cam->rtol, "Relative error per step of each sample (default 1e-9)");
   out.push_back({campaign, [cam]() { return RunCampaign(*cam); }});
   return out;
 }

@@ -110,8 +110,6 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   Common check_c, design_c, certify_c;
-  std::vector<bc::apps::Command> analysis = bc::apps::RegisterAnalysisCommands(app);
-  for (auto& c : bc::apps::RegisterReportCommands(app)) analysis.push_back(c);
   CLI::App* check = app.add_subcommand("check", "Bearing rigidity (exact), rank and the spectral quantities");
   AddFile(check, check_c);
   CLI::App* design = app.add_subcommand(
@@ -125,6 +123,9 @@ int main(int argc, char** argv) {
   AddOverrides(certify, certify_c);
   certify->add_flag("--normalize", certify_c.normalize,
                     "Certify the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
+
+  std::vector<bc::apps::Command> analysis = bc::apps::RegisterAnalysisCommands(app);
+  for (auto& c : bc::apps::RegisterReportCommands(app)) analysis.push_back(c);
 
   try {
     app.parse(argc, argv);

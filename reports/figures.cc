@@ -88,6 +88,15 @@ std::vector<int> CurveAgents(const Formation& f, bool followers_only) {
   return pick;
 }
 
+// Without a legend per agent, the first curve carries one entry for all of them.
+void OneTitle(std::vector<std::string>* curves, const std::string& title) {
+  const std::string tail = " notitle";
+  if (curves->empty()) return;
+  std::string& first = curves->front();
+  if (first.size() >= tail.size() && first.compare(first.size() - tail.size(), tail.size(), tail) == 0)
+    first = first.substr(0, first.size() - tail.size()) + " title " + GnuplotQuote(title);
+}
+
 std::string SubsetNote(const Formation& f, const std::vector<int>& agents, bool followers_only) {
   const int total = followers_only && f.leader_follower() ? static_cast<int>(f.followers().size()) : f.n();
   if (static_cast<int>(agents.size()) >= total) return "";
@@ -247,8 +256,8 @@ FigureSpec TrajectoryFigure(const FigureContext& c) {
                      (legend ? "title " + GnuplotQuote("agent " + std::to_string(i)) : std::string("notitle")));
   }
   pic.data.emplace_back("trajectories.dat", traj.str());
+  if (!legend) OneTitle(&curves, "trajectories (" + std::to_string(agents.size()) + " agents)");
   pic.clauses = curves;
-  if (!legend) pic.clauses.front() += " title 'trajectories'";
   AddEdges(f, end, "trajectories_end_edges.dat", "lc rgb '#7f7f7f' dt 2 lw 1", "edges at the end", &pic);
   {
     std::ostringstream so;
@@ -397,6 +406,7 @@ FigureSpec InputFigure(const FigureContext& c) {
     fig.caption = "No finite input was recorded.";
     return fig;
   }
+  if (!legend) OneTitle(&clauses, "‖u_i‖ (" + std::to_string(agents.size()) + " agents)");
   fig.plot.data.emplace_back("inputs.dat", o.str());
   fig.plot.commands = s + MarkT(sim.gains.T) + "plot " + Join(clauses) + "\n";
   const auto peak = sim.PeakInput();
@@ -415,7 +425,7 @@ FigureSpec InputTailFigure(const FigureContext& c) {
   FigureSpec fig;
   fig.plot.stem = "inputs_s";
   fig.paper = "Fig. 4(b), 7(c) against s";
-  fig.title = "Control input ‖u_i‖ against s = ln μ(t) (log scale): bounded and smooth in the tail?";
+  fig.title = "Control input ‖u_i‖ against s = ln μ(t) (log scale): bounded and smooth in the tail";
   const std::vector<int> agents = CurveAgents(f, true);
   const bool legend = agents.size() <= 12;
   std::string s = "set title 'control inputs against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
@@ -445,6 +455,7 @@ FigureSpec InputTailFigure(const FigureContext& c) {
     fig.caption = "No positive finite input was recorded before t0 + T.";
     return fig;
   }
+  if (!legend) OneTitle(&clauses, "‖u_i‖ (" + std::to_string(agents.size()) + " agents)");
   fig.plot.data.emplace_back("inputs_s.dat", o.str());
   s += LogY();
   const double slope = sim.predicted_u_slope;

@@ -28,6 +28,8 @@ std::string LastLines(const std::string& s, int k) {
     if (end == std::string::npos) end = s.size();
     std::string line = s.substr(start, end - start);
     while (!line.empty() && (line.back() == '\r' || line.back() == ' ')) line.pop_back();
+    // gnuplot echoes the whole offending command: keep its end, where the caret points.
+    if (line.size() > 240) line = "..." + line.substr(line.size() - 240);
     if (!line.empty()) lines.push_back(line);
     start = end + 1;
   }

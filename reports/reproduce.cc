@@ -65,14 +65,14 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
                        Short(s.delta0) + "); ‖δ‖ ≤ " + Short(s.tolerance) + " ‖δ(t0)‖ after " +
                        (s.time_to_tolerance ? Short(*s.time_to_tolerance) + " s" : std::string("never")),
                    Agreement(converged), thm + ": convergence at t0 + T is " + ToString(c.conclusion),
-                   "[cube/report.html#fig-error_t](cube/report.html#fig-error_t)"});
+                   "[cube report: error_t](cube/report.html#fig-error_t)"});
     out.push_back({kCube.label, "the minimum distance between agents is larger than 0.5", "§V, Fig. 3(c)",
                    "minimum over every step " + Short(s.min_distance) + " (at t − t0 = " + Short(s.min_distance_t) +
                        " s)",
                    Agreement(s.min_distance > 0.5),
                    "(7) with γ = " + Short(s.gamma) + ": " + ConditionVerdict(c, "collision_7") +
                        " (Theorem 1: every distance stays above γ)",
-                   "[cube/report.html#fig-min_distance](cube/report.html#fig-min_distance)"});
+                   "[cube report: min_distance](cube/report.html#fig-min_distance)"});
     const bool bounded = s.Holds("input_bounded").value_or(false), c1 = s.Holds("input_c1").value_or(false);
     const auto peak = s.PeakInput();
     out.push_back({kCube.label, "the control inputs u_i are bounded and smooth", "§V, Fig. 4(b)",
@@ -85,12 +85,12 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
                    thm + (c.scalars.peak_input_bound
                               ? ", certified ‖u‖ ≤ " + FormatBound(c.scalars.peak_input_bound->upper(), true)
                               : std::string(", no certified bound")),
-                   "[cube/report.html#fig-inputs](cube/report.html#fig-inputs)"});
+                   "[cube report: inputs](cube/report.html#fig-inputs)"});
     out.push_back({kCube.label, "the centroid is invariant", "§V, Fig. 3(b)",
                    "centroid defect removed by the projection, summed: " + Short(s.centroid_drift),
                    Agreement(s.Holds("invariants_conserved").value_or(false)),
                    "exact: Σ_i u_i = 0 for the law (2)",
-                   "[cube/report.html#fig-trajectories](cube/report.html#fig-trajectories)"});
+                   "[cube report: trajectories](cube/report.html#fig-trajectories)"});
   }
   {
     const SimulationResult& s = six.simulation;
@@ -107,13 +107,13 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
                             : std::string()),
                    Agreement(s.Holds("converged_at_T").value_or(false)),
                    thm + ": (20) is " + ConditionVerdict(c, "gain_20") + ", so convergence is not guaranteed",
-                   "[six_robots/report.html#fig-error_t](six_robots/report.html#fig-error_t)"});
+                   "[six_robots report: error_t](six_robots/report.html#fig-error_t)"});
     out.push_back({kSix.label, "there is no collision between robots", "§VI, Fig. 7(a)",
                    "minimum distance " + Short(s.min_distance) + " against γ = " + Short(s.gamma),
                    Agreement(s.min_distance > s.gamma),
                    "(7) with γ = " + Short(s.gamma) + ": " + ConditionVerdict(c, "collision_7") +
                        " (Theorem 3: every distance stays above γ)",
-                   "[six_robots/report.html#fig-min_distance](six_robots/report.html#fig-min_distance)"});
+                   "[six_robots report: min_distance](six_robots/report.html#fig-min_distance)"});
     const auto peak = s.PeakInput();
     out.push_back({kSix.label, "the followers' control inputs are bounded", "§VI, Fig. 7(c)",
                    "peak ‖u‖ = " + (peak ? Short(*peak) : std::string("unbounded")) +
@@ -123,7 +123,7 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
                               ? "; the bound (12)–(14) would give ‖u‖ ≤ " +
                                     FormatBound(c.scalars.peak_input_bound->upper(), true) + " if the hypotheses held"
                               : std::string()),
-                   "[six_robots/report.html#fig-inputs](six_robots/report.html#fig-inputs)"});
+                   "[six_robots report: inputs](six_robots/report.html#fig-inputs)"});
   }
   return out;
 }

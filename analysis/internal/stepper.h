@@ -43,6 +43,33 @@ struct NormwiseErrorChecker {
   }
 };
 
+/// Step-size control: odeint's rules, but growth capped at ×2 and no growth
+/// on the step after a rejection. In the stability-limited tail the default
+/// (×5) overshoots the stability boundary and about a third of all F
+/// evaluations went into rejected steps.
+struct GentleStepAdjuster {
+  using time_type = double;
+  using value_type = double;
+  mutable bool after_reject = false;
+  double decrease_step(double dt, double error, int error_order) const {
+    after_reject = true;
+    return dt * std::max(0.9 * std::pow(error, -1.0 / (error_order - 1)), 0.2);
+  }
+  double increase_step(double dt, double error, int stepper_order) const {
+    if (after_reject) {
+      after_reject = false;
+      return dt;
+    }
+    if (error < 0.5) {
+      error = std::max(std::pow(2.0, -stepper_order), error);
+      dt *= 0.9 * std::pow(error, -1.0 / stepper_order);
+    }
+    return dt;
+  }
+  bool check_step_size_limit(double /*dt*/) { return true; }
+  double get_max_dt() { return 0; }
+};
+
 using Dopri5 = boost::numeric::odeint::runge_kutta_dopri5<State, double, State, double,
                                                           boost::numeric::odeint::vector_space_algebra>;
 using Fehlberg78 = boost::numeric::odeint::runge_kutta_fehlberg78<State, double, State, double,
@@ -59,7 +86,8 @@ enum class Method { kDopri5, kFehlberg78 };
 template <class Sys, Method M = Method::kDopri5>
 class Stepper {
   using ErrorStepper = std::conditional_t<M == Method::kDopri5, Dopri5, Fehlberg78>;
-  using Controlled = boost::numeric::odeint::controlled_runge_kutta<ErrorStepper, NormwiseErrorChecker>;
+  using Controlled =
+      boost::numeric::odeint::controlled_runge_kutta<ErrorStepper, NormwiseErrorChecker, GentleStepAdjuster>;
 
  public:
   Stepper(Sys sys, double rtol, Eigen::Index polar_index = -1)
@@ -135,6 +163,23 @@ class Stepper {
       const double th2 = th * th, th3 = th2 * th;
       *out = (2 * th3 - 3 * th2 + 1) * x_old_ + ((th3 - 2 * th2 + th) * hh) * dxdt_old_ +
              (-2 * th3 + 3 * th2) * x_ + ((th3 - th2) * hh) * dxdt_;
+    }
+  }
+
+  /// The state at t in [t_old, t] of the last step to the method's own
+  /// accuracy: Dormand–Prince's dense output, or (Fehlberg) one
+  /// uncontrolled Fehlberg step of length t − t_old from the step's start
+  /// (13 F evaluations; the Hermite interpolant is only 3rd order).
+  void AccurateAt(double t, State* out) {
+    if constexpr (M == Method::kDopri5) {
+      DenseAt(t, out);
+    } else {
+      out->resize(x_.size());
+      if (t == t_old_) {
+        *out = x_old_;
+        return;
+      }
+      ctrl_.stepper().do_step(Counted(), x_old_, dxdt_old_, t_old_, *out, t - t_old_);
     }
   }
 

@@ -199,3 +199,28 @@ TEST_CASE("kAuto switches to the sparse path above dense_max_dim", "[lib][spectr
   o.dense_max_dim = 80;
   CHECK(ComputeSpectrum(f, o).path == "dense");
 }
+
+TEST_CASE("ComputeLambdaD2 equals ComputeSpectrum's λ_{d+2} on both paths", "[lib][spectrum][sparse]") {
+  for (unsigned seed : {21u, 22u}) {
+    const Formation f = RandomFormation(2 + seed % 2, 30, 0.3, seed);
+    for (auto path : {SpectrumOptions::Path::kDense, SpectrumOptions::Path::kSparse}) {
+      SpectrumOptions o;
+      o.path = path;
+      const EigenEstimate e = ComputeLambdaD2(f, o);
+      const SpectrumResult s = ComputeSpectrum(f, o);
+      INFO("seed " << seed << (path == SpectrumOptions::Path::kDense ? " dense" : " sparse"));
+      REQUIRE(e.ok);
+      CHECK(std::abs(e.value - s.lambda_d2.value) <= 1e-10 * s.B_norm.value);
+      const MatX B = BearingLaplacianDense<double>(f.d, f.target, f.edges);
+      CHECK(Residual(B, e) <= 1e-8 * s.B_norm.value);
+      const bc_test::HpSpectrum hp = bc_test::ComputeHpSpectrum(f);
+      CHECK(std::abs(e.value - bc_test::ToDouble(hp.lambda_d2)) <= 1e-10 * s.B_norm.value);
+    }
+  }
+  // A non-rigid target: λ_{d+2} = 0 on both paths.
+  const Formation box = bc_test::Example("box_not_rigid.json");
+  SpectrumOptions o;
+  o.path = SpectrumOptions::Path::kSparse;
+  CHECK(std::abs(ComputeLambdaD2(box, o).value) <= 1e-9);
+  CHECK(std::abs(ComputeLambdaD2(box).value) <= 1e-12);
+}

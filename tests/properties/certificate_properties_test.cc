@@ -62,7 +62,7 @@ TEST_CASE("every enclosure contains the 50-digit eigenvalue", "[properties][veri
       f.target *= s;
       const SpectrumResult est = ComputeSpectrum(f);
       const SpectralEnclosures e = EncloseSpectrum(f, est);
-      const bc_test::HpSpectrum hp = bc_test::ComputeHpSpectrum(f);
+      const bc_test::HpSpectrum hp = bc_test::ComputeHpSpectrumExact(f);
       RC_TAG(e.lambda_d2.tight ? "lambda_d2 tight" : "lambda_d2 trivial lower");
       AssertEnclosures(f, e, hp);
       // Where it is tight and well conditioned, it is narrow (issue 3: ≤ 1e-8).
@@ -81,7 +81,7 @@ TEST_CASE("every enclosure contains the 50-digit eigenvalue", "[properties][veri
       x->value *= factor;
       for (Eigen::Index i = 0; i < x->vector.size(); ++i) x->vector[i] += *bc_test::Uni(-10, 11) / 100.0;
     }
-    AssertEnclosures(f, EncloseSpectrum(f, est), bc_test::ComputeHpSpectrum(f));
+    AssertEnclosures(f, EncloseSpectrum(f, est), bc_test::ComputeHpSpectrumExact(f));
   });
 }
 
@@ -179,7 +179,7 @@ TEST_CASE("certificates of Theorems 2 and 4 agree with 50 digits", "[properties]
                  o.normalize = *rc::gen::weightedElement<bool>({{3, true}, {1, false}});
                  const CertifyResult r = Certify(f, s, o);
                  RC_TAG(ToString(r.conclusion));
-                 const bc_test::HpSpectrum hp = bc_test::ComputeHpSpectrum(f);
+                 const bc_test::HpSpectrum hp = bc_test::ComputeHpSpectrumExact(f);
                  const std::vector<std::string> bad = bc_test::CertifyViolations(f, r, hp);
                  for (const auto& b : bad) RC_LOG() << b << "\n";
                  RC_ASSERT(bad.empty());

@@ -31,8 +31,13 @@ chromium() {
     2>/dev/null
 }
 
-# The first 8 bytes of a PNG, and its width and height from the IHDR chunk.
-is_png() { [[ $(od -An -tx1 -N8 "$1" | tr -d ' \n') == 89504e470d0a1a0a ]]; }
+# A whole PNG: its signature first and its IEND chunk (with its fixed CRC) last;
+# Chromium shows a truncated PNG partly, so the end is checked here.
+is_png() {
+  [[ $(od -An -tx1 -N8 "$1" | tr -d ' \n') == 89504e470d0a1a0a ]] &&
+    [[ $(tail -c 8 "$1" | od -An -tx1 | tr -d ' \n') == 49454e44ae426082 ]]
+}
+# Width and height from the IHDR chunk.
 png_dims() { od -An -tu1 -j16 -N8 "$1" | awk '{print $1*16777216+$2*65536+$3*256+$4 "x" $5*16777216+$6*65536+$7*256+$8}'; }
 size_of() { stat -c %s "$1"; }
 
@@ -121,7 +126,7 @@ set -e
 [[ $(wc -l <"$work/nognuplot.stderr") == 1 ]] || fail "missing gnuplot: expected one line on stderr: $(cat "$work/nognuplot.stderr")"
 grep -q "gnuplot not found" "$work/nognuplot.stderr" || fail "missing gnuplot: unclear message: $(cat "$work/nognuplot.stderr")"
 [[ ! -e $work/nognuplot ]] || fail "missing gnuplot: a directory was left behind"
-ls "$work" | grep -q '^nognuplot' && fail "missing gnuplot: a staging directory was left behind"
+ls "$work" | grep -q '^nognuplot\.tmp' && fail "missing gnuplot: a staging directory was left behind"
 
 if ((failures)); then
   echo "render_in_chromium: $failures failure(s)" >&2

@@ -77,7 +77,10 @@ json WithoutTimes(json j) {
 
 bool IsPng(const std::string& bytes, int* width, int* height) {
   static const std::string sig("\x89PNG\r\n\x1a\n", 8);
-  if (bytes.size() < 33 || bytes.compare(0, 8, sig) != 0 || bytes.compare(12, 4, "IHDR") != 0) return false;
+  static const std::string iend("IEND\xae\x42\x60\x82", 8);  // the last chunk: a whole file
+  if (bytes.size() < 45 || bytes.compare(0, 8, sig) != 0 || bytes.compare(12, 4, "IHDR") != 0 ||
+      bytes.compare(bytes.size() - 8, 8, iend) != 0)
+    return false;
   auto be32 = [&](std::size_t at) {
     return (static_cast<unsigned char>(bytes[at]) << 24) | (static_cast<unsigned char>(bytes[at + 1]) << 16) |
            (static_cast<unsigned char>(bytes[at + 2]) << 8) | static_cast<unsigned char>(bytes[at + 3]);

@@ -7,6 +7,7 @@
 #include <gmpxx.h>
 
 #include "lib/formation.h"
+#include "tests/support/high_precision.h"
 
 namespace bc_test {
 
@@ -98,6 +99,31 @@ inline bool OutsideTrivialSpan(const bearing_cert::Formation& f, const std::vect
   }
   rows.push_back(v);
   return ExactRank(rows) == base + 1;
+}
+
+/// rank of the follower block of B* over Q (same null space as the follower
+/// block of the edge-scaled matrix: xᵀB_ff x = Σ_k ‖P_k(x_j − x_i)‖² with x = 0
+/// at the leaders, and each term is scaled by a positive ‖e_k‖²).
+inline int ExactFollowerRank(const bearing_cert::Formation& f) {
+  const QMatrix K = ExactScaledLaplacian(f);
+  const std::vector<int> ff = f.follower_coordinates();
+  QMatrix sub(ff.size(), std::vector<mpq_class>(ff.size(), 0));
+  for (size_t r = 0; r < ff.size(); ++r)
+    for (size_t c = 0; c < ff.size(); ++c) sub[r][c] = K[ff[r]][ff[c]];
+  return ExactRank(sub);
+}
+
+/// The 50-digit spectrum with exact zeros: where exact elimination proves
+/// λ_{d+2} = 0 (rank deficient) or λ_min(B_ff) = 0 (singular follower block),
+/// the value is set to exactly 0 instead of the recomputation's ±1e-46·‖B‖,
+/// which a huge gain would otherwise amplify past the certificate's (correct)
+/// enclosure.
+inline HpSpectrum ComputeHpSpectrumExact(const bearing_cert::Formation& f) {
+  HpSpectrum s = ComputeHpSpectrum(f);
+  if (ExactBearingRank(f) < f.d * f.n() - f.d - 1) s.lambda_d2 = s.lambda_w = 0;
+  if (f.leader_follower() && ExactFollowerRank(f) < static_cast<int>(f.follower_coordinates().size()))
+    s.lambda_ff = s.lambda_w_ff = 0;
+  return s;
 }
 
 }  // namespace bc_test

@@ -9,6 +9,7 @@
 
 #include "lib/errors.h"
 #include "tests/support/certify_check.h"
+#include "tests/support/exact.h"
 #include "tests/support/fixtures.h"
 
 using namespace bearing_cert;
@@ -29,7 +30,7 @@ CertifyResult Run(const Formation& f, const CertifyOptions& o = {}) { return Cer
 // Certifies and checks soundness against 50 digits; returns the result.
 CertifyResult RunChecked(const Formation& f, const CertifyOptions& o = {}) {
   const CertifyResult r = Run(f, o);
-  bc_test::CheckCertifyAgainstHp(f, r, bc_test::ComputeHpSpectrum(f));
+  bc_test::CheckCertifyAgainstHp(f, r, bc_test::ComputeHpSpectrumExact(f));
   return r;
 }
 
@@ -242,4 +243,22 @@ TEST_CASE("ExitCode maps verdicts to 0, 1, 3", "[verify][certify]") {
   CHECK(r.ExitCode() == 1);
   r.conclusion = Verdict::kInconclusive;
   CHECK(r.ExitCode() == 3);
+}
+
+TEST_CASE("a non-rigid target with an astronomically large gain", "[verify][certify]") {
+  // Found by the property test: the float λ_{d+2} of this non-rigid target is
+  // 9e-33, so the float b_min is ~5e34; with b = 2.4e34 the lhs of (9) is
+  // b·h·λ·sin²·d with λ = 0 exactly. The certificate must enclose 0 there
+  // (its enclosure [0, 1e-47] of λ does), and (9) must not be verified.
+  Formation f = bc_test::MakeFormation(2, Stack({{6, -5}, {-6, -1}, {-4, 1}, {-6, 3}, {-4, -8}, {-4, -5}}),
+                                       bc_test::Edges({{0, 1}, {1, 2}, {2, 3}, {2, 4}, {3, 5}, {2, 5}, {0, 3}}));
+  const double unit = std::sqrt(5.0) / 48;  // d*_min = √5 (agents 1 and 2)
+  VecX p0 = f.target;
+  p0.array() -= unit;  // a pure translation: sin²θ = 1
+  bc_test::SetProblem(&f, p0, 0.1, 2.4e34, 1, 1, 1.1);
+  REQUIRE(bc_test::ExactBearingRank(f) < 9);
+  const CertifyResult r = RunChecked(f);
+  CHECK(r.check.rigidity.verdict == Verdict::kRefuted);
+  CHECK(Find(r, "gain_9").verdict != Verdict::kVerified);
+  CHECK(Find(r, "gain_9").lhs.lower() <= 0.0);
 }
