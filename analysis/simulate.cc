@@ -255,7 +255,6 @@ class Run {
     for (int q : leader_coords_)
       r_.leader_max_motion = std::max(r_.leader_max_motion, std::abs(delta[q] - delta0_vec_[q]));
     const bool tail = pt.s_phase && lnd <= lnd0_ + std::log(o_.tail_start);
-    ++observed_;
     double lndu = std::numeric_limits<double>::quiet_NaN();
     // du/dt costs about three F evaluations: every point before the tail, every
     // 4th in the tail (enough for the slope fit).
@@ -772,7 +771,6 @@ class Run {
   double lnd0_ = 0, prev_lnd_ = 0, last_lnd_ = 0;
   bool have_prev_ = false, project_ = false, polar_ = false;
   VecX scratch_delta_;
-  long observed_ = 0;
   int tail_count_ = 0;
   std::vector<int> leader_coords_;
   internal::Invariants inv_;

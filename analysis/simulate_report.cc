@@ -55,8 +55,8 @@ std::string SimulationResult::FullReport() const {
   os << "\n  Measured (floating-point simulation, not a certificate):\n";
   os << "    ||delta(t0)||            " << Fmt(delta0, 8) << "\n";
   os << "    ||delta(t0+T)||          " << Fmt(delta_final, 6) << "\n";
-  if (post_time > 0) os << "    ||delta(t0+T+" << Fmt(post_time) << ")||  " << Fmt(delta_after, 6) << "\n";
-  os << "    time to " << Fmt(tolerance) << "||delta0|| "
+  if (post_time > 0) os << "    ||delta(t0+T+" << Fmt(post_time) << ")||" << std::string(post_time >= 10 ? 4 : 5, ' ') << Fmt(delta_after, 6) << "\n";
+  os << "    first ||delta|| <= " << Fmt(tolerance) << " ||delta0||: "
      << (time_to_tolerance ? Fmt(*time_to_tolerance, 8) + " (t - t0)" : std::string("not reached")) << "\n";
   os << "    min distance             " << Fmt(min_distance, 8) << " at t - t0 = " << Fmt(min_distance_t, 6) << "\n";
   os << "    peak ||u||               " << FmtLog(log_peak_input, 6) << " at t - t0 = " << Fmt(peak_input_t, 6)

@@ -51,3 +51,8 @@ if(BEARING_CERT_SANITIZE)
 endif()
 add_test(NAME package_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/package "${BC_CONSUMER_FLAGS}")
+
+# Every bundled formation's report renders in headless Chromium without missing images.
+add_test(NAME report_render_chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reports/render_in_chromium.sh
+  $<TARGET_FILE:bearing-cert> ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(report_render_chromium PROPERTIES TIMEOUT 180)

@@ -282,8 +282,8 @@ TEST_CASE("an edge whose agents coincide has no bearing", "[lib][formation_io][b
     j["target"][3] = {2, 0};  // agent 3 on top of agent 1, edge [1, 3]
     CHECK_THAT(ErrorOfJson(j), Contains("edges[2]") && Contains("coincide") && Contains("agents 1 and 3"));
   }
-  SECTION("coincident agents without an edge are allowed in the target file") {
-    j["target"][3] = {0, 2};  // on top of agent 2; edge [2, 3] exists: refused
+  SECTION("agent 3 on top of agent 2, joined by edge [2, 3]") {
+    j["target"][3] = {0, 2};
     CHECK_THAT(ErrorOfJson(j), Contains("edges[3]") && Contains("coincide"));
   }
   SECTION("in the initial condition") {

@@ -143,7 +143,7 @@ TEST_CASE("the six-robot leader-follower formation against 50 digits", "[lib][sp
   CHECK(RelClose(s.lambda_w_ff.value, hp.lambda_w_ff, 1e-12));
   CHECK(RelClose(s.lambda_w.value, hp.lambda_w, 1e-12));
   CHECK(RelClose(s.H_norm2.value, hp.H_norm2, 1e-12));
-  // Cauchy interlacing: λ_min(B_ff) ≤ λ_{d+2}(B)? Not in general; but B_ff ≻ 0 for a rigid target.
+  // B_ff ≻ 0 for a rigid target with at least two leaders.
   CHECK(s.lambda_ff.value > 0);
 }
 

@@ -43,56 +43,70 @@ size_of() { stat -c %s "$1"; }
 
 # A blank page rendered the same way: the reference a real report must differ from.
 printf '<!DOCTYPE html><html><body></body></html>\n' >"$work/blank.html"
-chromium --screenshot="$work/blank.png" --window-size=1200,3000 "file://$work/blank.html" >/dev/null
-is_png "$work/blank.png" || fail "blank reference screenshot is not a PNG"
-blank_size=$(size_of "$work/blank.png")
 
 probe_imgs=""
-for example in cube six_robots box_not_rigid; do
+rendered=()
+examples=()
+for f in "$EXAMPLES"/*.json; do examples+=("$(basename "$f" .json)"); done
+((${#examples[@]} >= 3)) || fail "expected the bundled formations in $EXAMPLES"
+for example in "${examples[@]}"; do
   out="$work/$example"
   set +e
   "$BIN" report "$EXAMPLES/$example.json" --out "$out" >"$work/$example.stdout" 2>"$work/$example.stderr"
   rc=$?
   set -e
-  # Exit status as certify: the cube is verified, the other two fail a hypothesis.
-  want=1
-  [[ $example == cube ]] && want=0
-  if [[ $rc != "$want" ]]; then
-    fail "$example: report exited $rc, expected $want: $(cat "$work/$example.stderr")"
+  # Exit status as certify (0 verified, 1 refuted, 3 inconclusive); the paper's
+  # cube is verified, the six robots and the box fail a hypothesis.
+  case $example in
+    cube) want=0 ;;
+    six_robots | box_not_rigid) want=1 ;;
+    *) want=$rc ;;
+  esac
+  if [[ $rc != "$want" ]] || ! [[ $rc =~ ^[013]$ ]]; then
+    fail "$example: report exited $rc, expected ${want/#$rc/0, 1 or 3}: $(cat "$work/$example.stderr")"
     continue
   fi
+  # The verdict is the first line; a failing formation says so there.
   first=$(head -n 1 "$out/report.md")
-  case $example in
-    cube) [[ $first == "# VERIFIED:"* ]] || fail "$example: first line of report.md is not the verdict: $first" ;;
-    *) [[ $first == "# FAILS:"* ]] || fail "$example: a failing formation must say so in its first line: $first" ;;
+  case $rc in
+    0) [[ $first == "# VERIFIED:"* ]] || fail "$example: first line of report.md is not the verdict: $first" ;;
+    1) [[ $first == "# FAILS:"* ]] || fail "$example: a failing formation must say so in its first line: $first" ;;
+    3) [[ $first == "# NOT CERTIFIED:"* ]] || fail "$example: first line of report.md is not the verdict: $first" ;;
   esac
   # Every <img src> exists and is a PNG; every linked .svg is an SVG document.
-  n=0
+  pngs=()
   while read -r src; do
-    n=$((n + 1))
     [[ -f $out/$src ]] || { fail "$example: missing image $src"; continue; }
-    is_png "$out/$src" || fail "$example: $src is not a PNG"
+    pngs+=("$out/$src")
     probe_imgs+="<img src=\"$example/$src\">"
   done < <(grep -o '<img src="[^"]*"' "$out/report.html" | sed 's/<img src="//; s/"$//')
+  n=${#pngs[@]}
   [[ $n -ge 8 ]] || fail "$example: report.html shows $n images, expected the 8 figures"
+  # All heads and all tails in one read each (processes are slow to start here).
+  if ((n > 0)); then
+    heads=$(head -q -c 8 "${pngs[@]}" | od -An -v -tx1 | tr -d ' \n')
+    tails=$(tail -q -c 8 "${pngs[@]}" | od -An -v -tx1 | tr -d ' \n')
+    want_heads=$(printf '89504e470d0a1a0a%.0s' $(seq "$n"))
+    want_tails=$(printf '49454e44ae426082%.0s' $(seq "$n"))
+    if [[ $heads != "$want_heads" || $tails != "$want_tails" ]]; then
+      for f in "${pngs[@]}"; do is_png "$f" || fail "$example: ${f#"$out"/} is not a whole PNG"; done
+    fi
+  fi
+  svgs=()
   while read -r svg; do
     [[ -f $out/$svg ]] || { fail "$example: missing SVG $svg"; continue; }
-    grep -q '<svg' "$out/$svg" && grep -q '</svg>' "$out/$svg" || fail "$example: $svg is not an SVG document"
+    svgs+=("$out/$svg")
     probe_imgs+="<img src=\"$example/$svg\">"
   done < <(grep -o 'href="[^"#]*\.svg"' "$out/report.html" | sed 's/href="//; s/"$//' | sort -u)
-  # The screenshot: the right size, and not blank.
-  chromium --screenshot="$work/$example.png" --window-size=1200,3000 "file://$out/report.html" >/dev/null
-  if ! is_png "$work/$example.png"; then
-    fail "$example: no screenshot"
-    continue
+  ((${#svgs[@]} >= 8)) || fail "$example: report.html links ${#svgs[@]} SVGs, expected the 8 figures"
+  if ((${#svgs[@]})); then
+    for tag in '<svg' '</svg>'; do
+      while read -r bad; do fail "$example: ${bad#"$out"/} is not an SVG document (no $tag)"; done \
+        < <(grep -L -e "$tag" "${svgs[@]}" || true)
+    done
   fi
-  dims=$(png_dims "$work/$example.png")
-  [[ $dims == 1200x3000 ]] || fail "$example: screenshot is $dims, expected 1200x3000"
-  size=$(size_of "$work/$example.png")
-  if ((size < 4 * blank_size)) || cmp -s "$work/$example.png" "$work/blank.png"; then
-    fail "$example: the screenshot looks blank ($size bytes; a blank page gives $blank_size)"
-  fi
-  echo "$example: $n figures, screenshot $dims, $size bytes (blank page: $blank_size)"
+  echo "$example: $n figures as PNG and SVG"
+  rendered+=("$example")
 done
 
 # Chromium itself must decode every image: a probe page records naturalWidth.
@@ -110,7 +124,30 @@ window.addEventListener('load', function () {
 });
 </script></body></html>
 EOF
+# Chromium mostly waits while it starts, so the renders run side by side.
+chromium --screenshot="$work/blank.png" --window-size=1200,3000 "file://$work/blank.html" >/dev/null &
+for example in "${rendered[@]}"; do
+  chromium --screenshot="$work/$example.png" --window-size=1200,3000 "file://$work/$example/report.html" >/dev/null &
+done
 result=$(chromium --dump-dom --virtual-time-budget=10000 "file://$work/probe.html" | grep -o '<p id="result">[^<]*' || true)
+wait
+
+# The screenshots: the right size, and not blank.
+is_png "$work/blank.png" || fail "blank reference screenshot is not a PNG"
+blank_size=$(size_of "$work/blank.png")
+for example in "${rendered[@]}"; do
+  if ! is_png "$work/$example.png"; then
+    fail "$example: no screenshot"
+    continue
+  fi
+  dims=$(png_dims "$work/$example.png")
+  [[ $dims == 1200x3000 ]] || fail "$example: screenshot is $dims, expected 1200x3000"
+  size=$(size_of "$work/$example.png")
+  if ((size < 4 * blank_size)) || cmp -s "$work/$example.png" "$work/blank.png"; then
+    fail "$example: the screenshot looks blank ($size bytes; a blank page gives $blank_size)"
+  fi
+  echo "$example: screenshot $dims, $size bytes (blank page: $blank_size)"
+done
 case $result in
   *DECODED*) echo "chromium decoded every image: ${result#*>}" ;;
   *) fail "chromium could not decode every image: ${result:-no result from --dump-dom}" ;;

@@ -90,16 +90,32 @@ bool IsPng(const std::string& bytes, int* width, int* height) {
   return true;
 }
 
-const std::map<std::string, std::string> kFirstWord = {
-    {"cube", "VERIFIED"}, {"six_robots", "FAILS"}, {"box_not_rigid", "FAILS"}};
+// Every bundled formation, with the verdict its report must open with: the
+// paper's cube is verified, the six robots and the box fail a hypothesis;
+// formations bundled later are checked for consistency with their exit status.
+std::map<std::string, std::string> BundledFormations() {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::directory_iterator(std::string(BC_SOURCE_DIR) + "/examples"))
+    if (e.path().extension() == ".json") out[e.path().stem().string()] = "";
+  out["cube"] = "VERIFIED";
+  out["six_robots"] = "FAILS";
+  out["box_not_rigid"] = "FAILS";
+  return out;
+}
+
+std::string FirstWordFor(int exit_code) {
+  return exit_code == 0 ? "VERIFIED" : (exit_code == 1 ? "FAILS" : "NOT CERTIFIED");
+}
 
 }  // namespace
 
 TEST_CASE("Report document: verdict first, sections in order, every figure listed", "[reports][report]") {
-  for (const auto& [name, first] : kFirstWord) {
+  for (const auto& [name, expected] : BundledFormations()) {
     SECTION(name) {
       const Formation f = LoadFormation(Example(name));
       const ReportData r = ComputeReport(f, Options(name));
+      const std::string first = expected.empty() ? FirstWordFor(r.certificate.ExitCode()) : expected;
+      CHECK(first == FirstWordFor(r.certificate.ExitCode()));
       const FigureContext ctx{r.formation, r.design, r.certificate, r.simulation, r.simulated_start};
       const std::vector<FigureSpec> figures = BuildFigures(ctx);
       const Document doc = BuildReportDocument(r, figures, "gnuplot (test)");
@@ -123,6 +139,7 @@ TEST_CASE("Report document: verdict first, sections in order, every figure liste
       CHECK(table->rows.size() == r.certificate.conditions.size() + (r.certificate.theorem == "4" ? 2 : 1));
       // A failing formation names a refuted hypothesis in its first line.
       if (first == "FAILS") CHECK_THAT(doc.verdict, Contains("refuted"));
+      if (first == "NOT CERTIFIED") CHECK_THAT(doc.verdict, Contains("inconclusive"));
       // The paper's figure numbers are stated beside the figures.
       const std::string md = ToMarkdown(doc);
       for (const char* fig : {"Fig. 3(a)", "Fig. 3(b), 7(a)", "Fig. 4(a), 7(b)", "Fig. 4(b), 7(c)", "Fig. 3(c)"})
@@ -133,13 +150,14 @@ TEST_CASE("Report document: verdict first, sections in order, every figure liste
 }
 
 TEST_CASE("Report directory: files, figures, certificate.json = certify --json", "[reports][report][gnuplot]") {
-  for (const auto& [name, first] : kFirstWord) {
+  for (const auto& [name, expected] : BundledFormations()) {
     SECTION(name) {
       TempDir tmp;
       const std::string out = tmp.path + "/report";
       const Formation f = LoadFormation(Example(name));
       const ReportOutcome r = MakeReport(f, Options(name), out, false);
-      CHECK(r.exit_code == (first == "VERIFIED" ? 0 : 1));
+      const std::string first = expected.empty() ? FirstWordFor(r.exit_code) : expected;
+      CHECK(FirstWordFor(r.exit_code) == first);
       CHECK_THAT(r.verdict, StartsWith(first + ":"));
       for (const char* file : {"report.html", "report.md", "certificate.json", "simulation.json", "trajectory.csv"})
         CHECK(fs::is_regular_file(out + "/" + file));
