@@ -76,6 +76,7 @@ std::optional<bool> SimulationResult::Holds(const std::string& name) const {
 
 std::optional<double> SimulationResult::PeakInput() const {
   if (Holds("input_bounded") == std::optional<bool>(false)) return std::nullopt;
+  if (log_peak_input == -std::numeric_limits<double>::infinity()) return 0.0;  // u ≡ 0: started at the target
   if (!std::isfinite(log_peak_input) || log_peak_input > 709) return std::nullopt;
   return std::exp(log_peak_input);
 }
@@ -521,6 +522,12 @@ class Run {
         r_.stop = StopReason::kStatedEnd;
         break;
       }
+      if (!std::isfinite(xinf)) {  // a non-finite state is a failed step, never a figure
+        r_.stop = StopReason::kStepFailure;
+        r_.status = SimulationStatus::kFailed;
+        r_.message = "the state became non-finite at s = " + Fmt(s, 8);
+        break;
+      }
       if (!r_.schedule23 && xinf <= o_.delta_floor) {
         r_.stop = StopReason::kUnderflow;
         break;
@@ -788,7 +795,19 @@ SimulationResult SimulateWithDesign(const Formation& f, const SpectrumResult& sp
                                     const SimulateOptions& options) {
   options.Validate();
   Run run(f, spectrum, design, options);
-  return run.Execute();
+  SimulationResult r = run.Execute();
+  if (r.stop == StopReason::kStepFailure && options.coordinates == SimulateOptions::Coordinates::kPolar) {
+    // Polar coordinates can break down on extremely stiff formations (e.g.
+    // scale 1e-6, where bλ_w ~ 1e7): fall back to plain deviation coordinates.
+    SimulateOptions o = options;
+    o.coordinates = SimulateOptions::Coordinates::kDeviation;
+    Run again(f, spectrum, design, o);
+    SimulationResult d = again.Execute();
+    d.notes.push_back("polar coordinates failed (" + r.message +
+                      "); this run integrated the deviation delta directly (--coordinates deviation)");
+    return d;
+  }
+  return r;
 }
 
 SimulationResult Simulate(const Formation& f, const SpectrumResult& spectrum, const SimulateOptions& options) {

@@ -10,7 +10,7 @@ namespace bearing_cert {
 /// Limits on what a formation file may declare, so that hostile input fails
 /// fast with a clear message instead of exhausting memory.
 struct FormationLimits {
-  long long max_file_bytes = 512LL << 20;
+  long long max_file_bytes = 64LL << 20;  ///< 64 MiB: 200,000 agents in R³ with their edges fit easily
   int max_agents = 200000;
   int max_dimension = 64;
   long long max_edges = 3000000;

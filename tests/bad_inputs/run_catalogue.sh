@@ -81,5 +81,55 @@ fi
 } >"$tmp/too_many_agents.json"
 for sub in "${FILE_COMMANDS[@]}"; do run_case "$sub" "at most 200000 agents are supported" "$tmp/too_many_agents.json"; done
 
+# A file whose read fails (EIO), which even root cannot read.
+for sub in "${FILE_COMMANDS[@]}"; do run_case "$sub" "error while reading the formation file" /proc/self/mem; done
+
+# 10^7 edges: refused by the file size limit before any parsing.
+awk 'BEGIN { printf("{\"dimension\": 2, \"target\": [[0, 0], [1, 0]], \"edges\": [");
+             for (i = 0; i < 10000000; ++i) printf("%s[0, 1]", i ? "," : ""); printf("]}") }' >"$tmp/huge_edges.json"
+for sub in "${FILE_COMMANDS[@]}"; do run_case "$sub" "formation files are limited to" "$tmp/huge_edges.json"; done
+rm -f "$tmp/huge_edges.json"
+
+# Numerical hostility: nearly degenerate formations must give sound verdicts
+# (inconclusive is fine, wrong is not), exit 0/1/3, and never NaN.
+hostile_case() {  # file, expected rigidity verdict
+  local file="$DIR/hostile/$1" want="$2" sub rc
+  for sub in "${FILE_COMMANDS[@]}"; do
+    # report renders figures (covered by its own test); compare's baselines are
+    # slow at tiny scales (known limitation, see the closing note of issue 6).
+    [[ "$sub" == report || "$sub" == compare ]] && continue
+    count=$((count + 1))
+    local args=("$sub" "$file" --json)
+    [[ "$sub" == campaign ]] && args+=(--samples 4 --seed 1 --no-falsify)
+    timeout "$TIME_LIMIT" "$BIN" "${args[@]}" >"$tmp/out" 2>"$tmp/err"
+    rc=$?
+    if [[ $rc -ne 0 && $rc -ne 1 && $rc -ne 3 ]]; then
+      echo "FAIL [hostile $sub $1]: exit status $rc"; cat "$tmp/err"; fail=$((fail + 1)); continue
+    fi
+    if grep -qiwE "nan|-?inf" "$tmp/out"; then
+      echo "FAIL [hostile $sub $1]: NaN or inf in the output"; fail=$((fail + 1)); continue
+    fi
+    if [[ "$sub" == check || "$sub" == certify ]] && ! grep -q "\"rigid\": \"$want\"" "$tmp/out"; then
+      echo "FAIL [hostile $sub $1]: rigidity verdict is not $want"; grep '"rigid"' "$tmp/out"; fail=$((fail + 1)); continue
+    fi
+    # The text output must not show NaN either.
+    timeout "$TIME_LIMIT" "$BIN" "${args[@]/--json}" >"$tmp/out" 2>/dev/null
+    if grep -qiw "nan" "$tmp/out"; then
+      echo "FAIL [hostile $sub $1]: NaN in the text output"; fail=$((fail + 1))
+    fi
+  done
+}
+hostile_case close.json verified          # agents 1e-12 apart (a thin but rigid triangle)
+hostile_case parallel.json verified       # bearings parallel to 1e-15 (exactly, not collinear)
+hostile_case height1e-7.json verified     # rigid with lambda_d2 ~ 8e-14: a float rank with tol 1e-9 says no
+hostile_case collinear.json refuted       # exactly collinear integer coordinates
+hostile_case tiny.json verified           # scale 1e-6
+hostile_case huge.json verified           # scale 1e6
+hostile_case cube_1e-6.json verified
+hostile_case cube_1e6.json verified
+hostile_case decimal.json verified        # 0.1, 0.3, ... as their exact binary values
+hostile_case reflected.json verified      # start near the point reflection of p*
+hostile_case negative_zero.json verified  # -0.0 coordinates are ordinary zeros
+
 echo "bad-input catalogue: $count cases over subcommands: ${FILE_COMMANDS[*]}; $fail failed"
 [[ $fail -eq 0 ]]
