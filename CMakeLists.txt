@@ -39,8 +39,15 @@ if(BEARING_CERT_WERROR)
   target_compile_options(bearing_cert_warnings INTERFACE -Werror)
 endif()
 # Interval arithmetic and Rump's bound need honest IEEE rounding everywhere the
-# kernels are instantiated (libraries.md): no contraction, no fast-math.
-add_compile_options(-frounding-math -ffp-contract=off -fno-fast-math)
+# kernels are instantiated (libraries.md): no contraction, no fast-math. The
+# kernels are header templates (verify/interval.h, lib/bearing_laplacian.h), so
+# they are instantiated in every translation unit that uses them, a consumer's
+# included: the flags are PUBLIC compile options of bc_lib and bc_verify (and so
+# reach the exported bearing_cert:: targets), not only of the project's own code.
+# Without them GCC folds Interval(1) / Interval(3) to [0.33333333333333331,
+# 0.33333333333333331], which misses 1/3 (tests/package/main.cc checks this).
+set(BC_FP_SOUNDNESS_FLAGS -frounding-math -ffp-contract=off -fno-fast-math)
+add_compile_options(${BC_FP_SOUNDNESS_FLAGS})
 if(BEARING_CERT_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

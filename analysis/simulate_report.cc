@@ -12,6 +12,7 @@
 #include "analysis/internal/numeric.h"
 #include "analysis/simulate.h"
 #include "lib/errors.h"
+#include "lib/safe_output.h"
 
 namespace bearing_cert::analysis {
 
@@ -212,6 +213,19 @@ std::string WriteTrajectoryCsv(const SimulationResult& r, int d, const std::stri
   const std::string rp_refuse = RealPathOrEmpty(refuse);
   if (!rp_target.empty() && rp_target == rp_refuse)
     throw InputError("--out " + dir + ": " + path + " is the input file; refusing to overwrite it");
+  // Only a trajectory.csv bearing-cert wrote is replaced: one in a stamped
+  // directory, or one that starts with this function's own header.
+  struct stat ft {};
+  if (::lstat(path.c_str(), &ft) == 0) {
+    if (!S_ISREG(ft.st_mode))
+      throw InputError("--out " + dir + ": " + path + " exists and is not a regular file; refusing to replace it");
+    std::string first;
+    std::getline(std::ifstream(path), first);
+    if (!IsStampedOutput(dir) && first.rfind("phase,t,t_remaining,s,", 0) != 0)
+      throw InputError("--out " + dir + ": " + path +
+                       " exists and was not written by bearing-cert; refusing to replace it (remove it or choose "
+                       "another --out)");
+  }
   const std::string tmp = dir + "/.trajectory.csv.tmp." + std::to_string(::getpid());
   {
     std::ofstream out(tmp);

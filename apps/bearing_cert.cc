@@ -80,14 +80,14 @@ int RunCheck(const Common& c) {
 
 int RunDesignOrCertify(const Common& c, bool certify) {
   const bc::Formation f = Load(c);
-  // Input errors first, before any long computation.
-  bc::ResolveGains(f);
-  bc::RequireGamma(f);
-  bc::RequireInitial(f);
-  const bc::SpectrumResult s = bc::ComputeSpectrum(f, SpectrumOpts(c));
-  const bc::DesignResult d = bc::ComputeDesign(f, s);
   bc::CertifyOptions o;
   o.normalize = c.normalize;
+  // Input errors first, before any long computation.
+  bc::ValidateCertifyInput(f, o);
+  const bc::SpectrumResult s = bc::ComputeSpectrum(f, SpectrumOpts(c));
+  bc::DesignOptions dopt;
+  dopt.normalize = c.normalize;
+  const bc::DesignResult d = bc::ComputeDesign(f, s, dopt);
   const bc::CertifyResult r = bc::Certify(f, s, o);
   if (certify) {
     Print(c, bc::CertifyJson(f, s, d, r), bc::CertifyText(f, s, d, r));

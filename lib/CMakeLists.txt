@@ -12,6 +12,9 @@ target_include_directories(bc_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}
   $<INSTALL_INTERFACE:include/bearing_cert> ${CHOLMOD_INCLUDE_DIR})
 set_target_properties(bc_lib PROPERTIES EXPORT_NAME lib)
 target_compile_features(bc_lib PUBLIC cxx_std_17)
+# lib/ templates (bearing_laplacian.h, conditions.h) are instantiated on
+# Interval, and bc_lib's include directory exposes verify/interval.h too.
+target_compile_options(bc_lib PUBLIC ${BC_FP_SOUNDNESS_FLAGS})
 target_link_libraries(bc_lib
   PUBLIC Eigen3::Eigen Spectra::Spectra
   PRIVATE nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY} bearing_cert_warnings)

@@ -46,7 +46,12 @@ double PeakProfileSup(const GainScalars<double>& g, double alpha, double beta) {
   return at_one;  // increasing on (0, 1], limit at 0 is finite and smaller
 }
 
-DesignResult ComputeDesign(const Formation& f, const SpectrumResult& s) {
+DesignResult ComputeDesign(const Formation& f, const SpectrumResult& s, const DesignOptions& o) {
+  if (o.normalize && !f.leader_follower() && Scale<double>(f.d, RequireInitial(f)) > 0) {
+    Formation g = f;
+    g.initial = NormalizedStart<double>(f.d, RequireInitial(f), f.target);
+    return ComputeDesign(g, s);
+  }
   DesignResult r;
   r.leader_follower = f.leader_follower();
   r.gains = ResolveGains(f);

@@ -51,8 +51,16 @@ GainScalars<double> GainScalarsOf(const Gains& g);
 /// +inf when y_min = 0 and hβ̄ < 1.
 double PeakProfileSup(const GainScalars<double>& g, double alpha, double beta);
 
+/// Options of the design stage.
+struct DesignOptions {
+  /// Evaluate at the normalised start p0' = p̄* + (s*/s0)(p0 − p̄0) (leaderless,
+  /// s0 > 0), as `certify --normalize` does, so estimates and enclosures are
+  /// about the same start.
+  bool normalize = false;
+};
+
 /// Evaluates every condition and threshold.
 /// @throws InputError when gains, gamma or the initial condition are missing.
-DesignResult ComputeDesign(const Formation& f, const SpectrumResult& s);
+DesignResult ComputeDesign(const Formation& f, const SpectrumResult& s, const DesignOptions& options = {});
 
 }  // namespace bearing_cert

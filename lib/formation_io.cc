@@ -9,6 +9,8 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +21,20 @@ namespace bearing_cert {
 namespace {
 
 using nlohmann::json;
+
+// A key as it may appear in a one-line message: as is when it is printable
+// ASCII, else JSON-quoted with \u escapes (never raw control or non-ASCII bytes).
+std::string PrintableKey(const std::string& key) {
+  const bool plain = !key.empty() && std::all_of(key.begin(), key.end(), [](char c) {
+    return static_cast<unsigned char>(c) >= 0x20 && static_cast<unsigned char>(c) < 0x7f;
+  });
+  if (plain) return key;
+  try {
+    return json(key).dump(-1, ' ', true, json::error_handler_t::replace);
+  } catch (...) {
+    return "<unprintable key>";
+  }
+}
 
 class Parser {
  public:
@@ -107,7 +123,7 @@ class Parser {
                                                 "leaders", "initial",   "gains",  "gamma"};
     for (auto it = root.begin(); it != root.end(); ++it)
       if (!kKeys.count(it.key()))
-        Fail(it.key(), "unknown key: allowed keys are name, dimension, target, edges, leaders, "
+        Fail(PrintableKey(it.key()), "unknown key: allowed keys are name, dimension, target, edges, leaders, "
                        "initial, gains, gamma");
     Formation f;
     if (root.contains("name")) {
@@ -199,7 +215,7 @@ class Parser {
       for (auto it = g.begin(); it != g.end(); ++it) {
         static const std::set<std::string> kGainKeys = {"a", "b", "h", "T", "T_bar"};
         if (!kGainKeys.count(it.key()))
-          Fail("gains." + it.key(), "unknown key: allowed keys are a, b, h, T, T_bar");
+          Fail("gains." + PrintableKey(it.key()), "unknown key: allowed keys are a, b, h, T, T_bar");
       }
       f.gains.a = Gain(g, "a");
       f.gains.b = Gain(g, "b");
@@ -241,6 +257,87 @@ int MaxDepth(const std::string& text) {
   return best;
 }
 
+// Thrown by the parser callback when an object repeats a key.
+struct DuplicateKey {
+  std::string path;   // e.g. "edges" or "gains.a"
+  size_t key_number;  // 1-based count of keys read so far, to find the position
+};
+
+// Parser callback that rejects a key repeated in the same object, at any depth:
+// JSON (RFC 8259) leaves such a file's meaning open, and nlohmann would keep the
+// last value silently. Tracks the path of the value being read for the message.
+class DuplicateKeyGuard {
+ public:
+  bool operator()(int /*depth*/, json::parse_event_t event, const json& parsed) {
+    switch (event) {
+      case json::parse_event_t::object_start:
+      case json::parse_event_t::array_start:
+        NewElement();
+        stack_.push_back(Frame{event == json::parse_event_t::object_start, {}, {}, 0});
+        break;
+      case json::parse_event_t::key: {
+        ++keys_;
+        Frame& top = stack_.back();
+        top.key = parsed.get<std::string>();
+        if (!top.keys.insert(top.key).second) throw DuplicateKey{Path(), keys_};
+        break;
+      }
+      case json::parse_event_t::value: NewElement(); break;
+      case json::parse_event_t::object_end:
+      case json::parse_event_t::array_end: stack_.pop_back(); break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool object;
+    std::set<std::string> keys;  // objects: the keys read so far
+    std::string key;             // objects: the current key
+    size_t count;                // arrays: elements started so far
+  };
+  void NewElement() {
+    if (!stack_.empty() && !stack_.back().object) ++stack_.back().count;
+  }
+  std::string Path() const {
+    std::string p;
+    for (const Frame& f : stack_) {
+      if (f.object) p += (p.empty() ? "" : ".") + PrintableKey(f.key);
+      else p += "[" + std::to_string(f.count - 1) + "]";
+    }
+    return p;
+  }
+  std::vector<Frame> stack_;
+  size_t keys_ = 0;
+};
+
+// 1-based line and column (in bytes) of the opening quote of the key_number-th
+// object key of text. text is valid JSON up to that key (the parser read it), so
+// a string is a key exactly when it follows '{' or ',' inside an object.
+std::pair<size_t, size_t> KeyPosition(const std::string& text, size_t key_number) {
+  std::vector<char> open;
+  bool expect_key = false;
+  size_t line = 1, col = 1, keys = 0;
+  for (size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (c == '"') {
+      if (!open.empty() && open.back() == '{' && expect_key && ++keys == key_number) return {line, col};
+      expect_key = false;
+      for (++k, ++col; k < text.size() && text[k] != '"'; ++k, ++col)
+        if (text[k] == '\\') ++k, ++col;  // strings hold no raw newline
+    } else if (c == '{' || c == '[') {
+      open.push_back(c);
+      expect_key = c == '{';
+    } else if (c == '}' || c == ']') {
+      if (!open.empty()) open.pop_back();
+    } else if (c == ',') {
+      expect_key = !open.empty() && open.back() == '{';
+    }
+    if (c == '\n') { ++line; col = 1; } else { ++col; }
+  }
+  return {0, 0};
+}
+
 }  // namespace
 
 Formation ParseFormation(const std::string& text, const std::string& source,
@@ -251,8 +348,17 @@ Formation ParseFormation(const std::string& text, const std::string& source,
     throw InputError(source + ": JSON nested deeper than " + std::to_string(limits.max_json_depth) +
                      " levels: not a formation file");
   json root;
+  DuplicateKeyGuard guard;
   try {
-    root = json::parse(text);
+    root = json::parse(text, [&guard](int depth, json::parse_event_t event, json& parsed) {
+      return guard(depth, event, parsed);
+    });
+  } catch (const DuplicateKey& dup) {
+    const auto [line, col] = KeyPosition(text, dup.key_number);
+    const std::string where = line == 0 ? "" : ":" + std::to_string(line) + ":" + std::to_string(col);
+    throw InputError(source + where + ": " + dup.path +
+                     ": duplicate key: each key may appear only once in an object (which value would "
+                     "count is ambiguous)");
   } catch (const json::parse_error& e) {
     // e.byte is the 1-based byte offset; turn it into line:column.
     size_t byte = e.byte == 0 ? 0 : e.byte - 1;

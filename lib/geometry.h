@@ -40,6 +40,18 @@ S Scale(int d, const Vec<S>& p) {
   return sqrt(ScaleSquared<S>(d, p));
 }
 
+/// The normalised start p0' = p̄* + (s*/s0)(p0 − p̄0) (math.md §6.4): the
+/// point with the target's centroid and scale nearest in shape to p0.
+/// Precondition s0 = s(p0) > 0 (not every agent at one point).
+template <typename S>
+Vec<S> NormalizedStart(int d, const Vec<S>& p0, const Vec<S>& p_star) {
+  const Vec<S> c0 = Centroid<S>(d, p0), cs = Centroid<S>(d, p_star);
+  const S ratio = Scale<S>(d, p_star) / Scale<S>(d, p0);
+  Vec<S> out(p0.size());
+  for (Eigen::Index i = 0; i < p0.size(); ++i) out[i] = cs[i % d] + ratio * (p0[i] - c0[i % d]);
+  return out;
+}
+
 /// sin²θ where θ is the angle between δ and −r (Theorem 2, (9)), computed from
 /// the rejection of δ from r so a small angle keeps its relative precision.
 /// Returns 1 for δ = 0 (no direction).
@@ -52,14 +64,28 @@ S SinSquaredTheta(const Vec<S>& delta, const Vec<S>& r) {
 }
 
 /// The closest pair over ALL pairs i ≠ j (not only edges): d_min and (i, j).
-/// A sort-and-sweep along the first coordinate; O(n log n) for spread-out points.
+/// A sort-and-sweep along the coordinate axis of largest spread; O(n log n)
+/// for spread-out points. Distances are evaluated scaled by a power of two
+/// (ScaledDistance), so two agents 1e-300 apart are not taken for coincident.
 struct ClosestPair {
   double distance = 0;
   int i = 0, j = 0;
 };
 ClosestPair MinDistance(int d, const VecX& p);
 
-/// All pairs whose distance is at most `radius` (same sweep); for certificates.
+/// All pairs whose distance is at most `radius` (same sweep); a floating-point
+/// filter, not a certificate (verify/min_distance.h encloses d_min).
 std::vector<std::pair<int, int>> PairsWithin(int d, const VecX& p, double radius);
+
+/// ‖b − a‖ for points a, b ∈ R^d, computed on the differences scaled by a
+/// power of two so that neither underflow nor overflow can occur in between:
+/// relative error a few ulps for every pair of finite doubles.
+double ScaledDistance(int d, const double* a, const double* b);
+
+/// The coordinate axis along which the points spread most (the sweep axis).
+int SweepAxis(int d, const VecX& p);
+
+/// Agent indices sorted by their coordinate `axis` (ties by index).
+std::vector<int> OrderAlong(int d, const VecX& p, int axis);
 
 }  // namespace bearing_cert

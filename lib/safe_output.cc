@@ -30,18 +30,65 @@ bool SameFile(const std::string& a, const std::string& b) {
   return stat(a.c_str(), &sa) == 0 && stat(b.c_str(), &sb) == 0 && sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
 }
 
+// Canonical form of `p` (symbolic links resolved); `p` made absolute and
+// normalised when it cannot be resolved.
+fs::path Resolved(const fs::path& p) {
+  std::error_code ec;
+  fs::path r = fs::weakly_canonical(p, ec);
+  if (ec || r.empty()) r = fs::absolute(p, ec).lexically_normal();
+  if (r.has_relative_path() && !r.has_filename()) r = r.parent_path();  // "a/b/" -> "a/b"
+  return r;
+}
+
+// True when resolved path `inner` is `outer` or lies below it (at any depth).
+bool Within(const fs::path& inner, const fs::path& outer) {
+  auto ii = inner.begin();
+  for (auto oi = outer.begin(); oi != outer.end(); ++oi, ++ii) {
+    if (oi->empty()) continue;  // a trailing separator
+    if (ii == inner.end() || *ii != *oi) return false;
+  }
+  return true;
+}
+
 // True when `file` exists and lies inside directory `dir` (or is it).
 bool Inside(const std::string& file, const std::string& dir) {
   std::error_code ec;
   if (!fs::exists(file, ec) || !fs::exists(dir, ec)) return false;
-  const fs::path f = fs::weakly_canonical(file, ec), d = fs::weakly_canonical(dir, ec);
-  auto fi = f.begin();
-  for (auto di = d.begin(); di != d.end(); ++di, ++fi)
-    if (fi == f.end() || *fi != *di) return false;
-  return true;
+  return Within(Resolved(file), Resolved(dir));
+}
+
+// Why --force may not replace the existing directory `target` (resolved to
+// `real`), or "" when it may: only a stamped directory that is not the root,
+// $HOME, the current directory or an ancestor of either.
+std::string WhyNotReplaceable(const std::string& target, const fs::path& real) {
+  const std::string never = ": --force never replaces it";
+  if (real == real.root_path()) return "is the filesystem root" + never;
+  const char* home = std::getenv("HOME");
+  if (home != nullptr && *home != '\0') {
+    const fs::path h = Resolved(home);
+    if (h == real) return "is the home directory" + never;
+    if (Within(h, real)) return "is an ancestor of the home directory " + h.string() + never;
+  }
+  std::error_code ec;
+  const fs::path cwd = fs::current_path(ec);
+  if (!ec) {
+    const fs::path c = Resolved(cwd);
+    if (c == real) return "is the current directory" + never;
+    if (Within(c, real)) return "is an ancestor of the current directory " + c.string() + never;
+  }
+  if (!IsStampedOutput(target))
+    return std::string("was not written by bearing-cert (it has no ") + kOutputStamp +
+           " stamp): --force replaces only a directory bearing-cert wrote; remove it yourself or choose another --out";
+  return "";
 }
 
 }  // namespace
+
+bool IsStampedOutput(const std::string& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(dir, ec))) return false;
+  return fs::is_regular_file(fs::symlink_status(fs::path(dir) / kOutputStamp, ec));
+}
 
 void WriteFileAtomic(const std::string& path, const std::string& content, const std::vector<std::string>& inputs) {
   for (const auto& in : inputs)
@@ -66,7 +113,8 @@ void WriteFileAtomic(const std::string& path, const std::string& content, const 
   }
 }
 
-StagedDirectory::StagedDirectory(const std::string& target, bool force, const std::vector<std::string>& inputs)
+StagedDirectory::StagedDirectory(const std::string& target, bool force, const std::vector<std::string>& inputs,
+                                 const std::string& subcommand)
     : target_(target) {
   std::error_code ec;
   while (target_.size() > 1 && target_.back() == '/') target_.pop_back();
@@ -74,9 +122,16 @@ StagedDirectory::StagedDirectory(const std::string& target, bool force, const st
   for (const auto& in : inputs)
     if (Inside(in, target_) || SameFile(in, target_))
       throw InputError(target_ + ": refusing to write over the input file " + in);
-  if (fs::exists(target_, ec)) {
-    if (!fs::is_directory(target_, ec)) throw InputError(target_ + ": exists and is not a directory");
+  const fs::file_status st = fs::symlink_status(target_, ec);
+  if (fs::is_symlink(st))
+    throw InputError(target_ + ": is a symbolic link: refusing to replace it or what it points to");
+  if (fs::exists(st)) {
+    if (!fs::is_directory(st)) throw InputError(target_ + ": exists and is not a directory");
     if (!force) throw InputError(target_ + ": already exists: pass --force to replace it");
+    const fs::path real = fs::canonical(target_, ec);
+    if (ec) throw InputError(target_ + ": cannot resolve the existing directory: " + ec.message());
+    const std::string why = WhyNotReplaceable(target_, real);
+    if (!why.empty()) throw InputError(target_ + ": " + why);
   }
   const fs::path parent = fs::path(target_).parent_path();
   if (!parent.empty() && !fs::is_directory(parent, ec))
@@ -84,6 +139,15 @@ StagedDirectory::StagedDirectory(const std::string& target, bool force, const st
   staging_ = target_ + Suffix();
   if (!fs::create_directory(staging_, ec))
     throw InputError(target_ + ": cannot create the output directory: " + ec.message());
+  // The stamp goes in first, so whatever Commit() renames into place carries it.
+  std::ofstream stamp(File(kOutputStamp), std::ios::binary | std::ios::trunc);
+  stamp << "bearing-cert" << (subcommand.empty() ? "" : " " + subcommand) << "\n";
+  stamp.close();
+  if (!stamp) {
+    const std::string why = std::strerror(errno);
+    fs::remove_all(staging_, ec);
+    throw InputError(target_ + ": cannot write the " + std::string(kOutputStamp) + " stamp: " + why);
+  }
 }
 
 StagedDirectory::~StagedDirectory() {

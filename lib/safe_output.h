@@ -13,16 +13,33 @@ namespace bearing_cert {
 void WriteFileAtomic(const std::string& path, const std::string& content,
                      const std::vector<std::string>& inputs = {});
 
+/// Name of the stamp file bearing-cert puts in every directory it writes
+/// (one line: "bearing-cert SUBCOMMAND"). Only a directory holding it as a
+/// regular file may be replaced by --force.
+inline constexpr const char* kOutputStamp = ".bearing-cert-output";
+
+/// True when `dir` is a directory (not a symbolic link) holding kOutputStamp
+/// as a regular file (not a symbolic link): a directory bearing-cert wrote.
+bool IsStampedOutput(const std::string& dir);
+
 /// A directory built under a temporary name beside `target` and renamed into
 /// place by Commit(). Destroyed without Commit() (error, exception), the
-/// staging directory is removed and `target` is untouched.
+/// staging directory is removed and `target` is untouched. The staging
+/// directory carries kOutputStamp from the start.
 class StagedDirectory {
  public:
-  /// @param force replace an existing `target` (otherwise that is an error)
-  /// @param inputs files that must not be inside or equal to `target`
-  /// @throws InputError when `target` exists without force, would hold or
-  ///   replace an input file, or cannot be created.
-  StagedDirectory(const std::string& target, bool force, const std::vector<std::string>& inputs = {});
+  /// @param force replace an existing `target` (otherwise that is an error),
+  ///   but only one bearing-cert wrote (stamped), never a symbolic link, the
+  ///   filesystem root, $HOME or an ancestor of it, the current directory or
+  ///   an ancestor of it. Everything is checked here, before anything is
+  ///   created or moved.
+  /// @param inputs files that must not be inside (at any depth) or equal to `target`
+  /// @param subcommand named in the stamp ("report", "reproduce", ...)
+  /// @throws InputError ("PATH: reason") when `target` exists without force,
+  ///   may not be replaced, would hold or replace an input file, or cannot be
+  ///   created.
+  StagedDirectory(const std::string& target, bool force, const std::vector<std::string>& inputs = {},
+                  const std::string& subcommand = "");
   ~StagedDirectory();
   StagedDirectory(const StagedDirectory&) = delete;
   StagedDirectory& operator=(const StagedDirectory&) = delete;

@@ -23,27 +23,16 @@ std::string Fmt(double x) {
   return buf;
 }
 
-// 10 significant digits, rounded outward so a printed enclosure still encloses.
-std::string FmtDirected(double x, bool up) {
-  if (!std::isfinite(x) || x == 0) return Fmt(x);
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.9e", x);
-  const double printed = std::strtod(buf, nullptr);
-  if ((up && printed < x) || (!up && printed > x)) {
-    int e10 = 0;
-    std::sscanf(std::strchr(buf, 'e') + 1, "%d", &e10);
-    const double step = std::pow(10.0, e10 - 9);
-    std::snprintf(buf, sizeof buf, "%.9e", up ? printed + step : printed - step);
-  }
-  std::snprintf(buf, sizeof buf, "%.10g", std::strtod(buf, nullptr));
-  // %.10g of the adjusted decimal may round back; keep the %.9e text then.
-  const double again = std::strtod(buf, nullptr);
-  if ((up && again < x) || (!up && again > x)) std::snprintf(buf, sizeof buf, "%.9e", up ? std::nextafter(again, INFINITY) : std::nextafter(again, -INFINITY));
-  return buf;
-}
+std::string FmtDirected(double x, bool up) { return FormatDirected(x, up); }
 
-std::string Range(const Interval& x) {
-  return "[" + FmtDirected(x.lower(), false) + ", " + FmtDirected(x.upper(), true) + "]";
+std::string Range(const Interval& x) { return FormatInterval(x); }
+
+// A floating-point estimate shown beside its enclosure: the exact value lies in
+// the enclosure, so an estimate outside it (rounding, an inaccurate
+// eigensolver) is moved to the nearest end, which is closer to the truth.
+double Inside(double value, const Interval& enc) {
+  if (!std::isfinite(value)) return value;
+  return std::min(std::max(value, enc.lower()), enc.upper());
 }
 
 json EigenJson(const EigenEstimate& e, const Enclosure& enc) {
@@ -79,7 +68,7 @@ std::string Line(const std::string& key, const std::string& value) {
 }
 
 std::string EigenLine(const char* name, const EigenEstimate& e, const Enclosure& enc) {
-  return Line(name, Fmt(e.value) + "   certified " + Range(enc.range) + (enc.tight ? "" : "  (lower bound trivial)"));
+  return Line(name, Fmt(Inside(e.value, enc.range)) + "   certified " + Range(enc.range) + (enc.tight ? "" : "  (lower bound trivial)"));
 }
 
 }  // namespace
@@ -92,7 +81,7 @@ json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 json Quantity(double value, const Interval* enc) {
   json j;
-  j["value"] = Number(value);
+  j["value"] = Number(enc ? Inside(value, *enc) : value);
   if (enc) {
     j["lower"] = Number(enc->lower());
     j["upper"] = Number(enc->upper());
@@ -110,7 +99,13 @@ json CheckJson(const Formation& f, const SpectrumResult& s, const CheckCertifica
   if (f.leader_follower()) j["leaders"] = f.leaders;
   j["expected_rank"] = s.expected_rank;
   json rank;
-  rank["value"] = s.rank;
+  // The printed rank lies within the certified bounds when there are any;
+  // the floating-point count beside it is an estimate.
+  int rank_value = s.rank;
+  if (c.rigidity.rank_lower >= 0) rank_value = std::max(rank_value, c.rigidity.rank_lower);
+  if (c.rigidity.rank_upper >= 0) rank_value = std::min(rank_value, c.rigidity.rank_upper);
+  rank["value"] = rank_value;
+  rank["floating_point_count"] = s.rank;
   rank["estimate"] = s.rank_is_count ? "count of floating-point eigenvalues above the tolerance"
                                      : "from lambda_d2 against the tolerance (sparse path)";
   rank["tolerance"] = Number(s.rank_tolerance);
@@ -184,9 +179,15 @@ json DesignJson(const Formation& f, const SpectrumResult& s, const DesignResult&
     ConditionEstimate fallback;
     conds[k.name] = ConditionJson(est ? *est : fallback, k);
   }
+  for (auto& cond : conds) cond["for"] = c.start();
   j["conditions"] = conds;
   if (!c.normalization_note.empty()) j["normalization"] = c.normalization_note;
   j["normalized"] = c.normalized;
+  if (c.normalized) {
+    j["normalization_distance"] = Quantity(boost::numeric::median(c.normalization_distance), &c.normalization_distance);
+    j["normalization_distance"]["meaning"] = "max_i ||p0_i - p0'_i||: the certificate is for p0', not the file's p0";
+  }
+
   return j;
 }
 
@@ -194,12 +195,19 @@ json CertifyJson(const Formation& f, const SpectrumResult& s, const DesignResult
   json j = DesignJson(f, s, d, c);
   j["theorem"] = c.theorem;
   j["conclusion"] = ToString(c.conclusion);
-  json claims;
-  const std::string v = ToString(c.conclusion);
-  claims["convergence_at_t0_plus_T"] = v;
-  claims["distance_above_gamma"] = v;
-  claims["input_bounded_and_C1"] = v;
-  if (c.scalars.peak_input_bound) claims["certified_peak_input"] = Number(c.scalars.peak_input_bound->upper());
+  j["conclusion_meaning"] = "verified: rigidity and every hypothesis of the theorem are verified, so every claim "
+                            "holds; refuted: some hypothesis is proven false (the theorem does not apply, which by "
+                            "itself refutes no claim); inconclusive: otherwise";
+  j["start"] = c.normalized ? "p0' (normalised start, --normalize)" : "p0 (as written in the file)";
+  json claims = json::object();
+  for (const auto& k : c.claims) {
+    json x;
+    x["verdict"] = ToString(k.verdict);
+    x["claim"] = k.claim;
+    x["reason"] = k.reason;
+    x["for"] = c.start();
+    claims[k.name] = x;
+  }
   j["claims"] = claims;
   return j;
 }
@@ -236,13 +244,14 @@ std::string DesignText(const Formation& f, const SpectrumResult& s, const Design
   if (d.gains.T_bar) o << ", T_bar = " << Fmt(*d.gains.T_bar);
   o << ", gamma = " << Fmt(d.gamma) << "\n";
   const bool rigid_est = s.rigid_estimate();
-  auto est = [&](double x) { return rigid_est ? Fmt(x) : std::string("n/a"); };
+  auto est = [&](double x, const Interval& e) { return rigid_est ? Fmt(Inside(x, e)) : std::string("n/a"); };
   o << "thresholds on b (estimate, certified enclosure):\n";
-  o << Line(std::string("b_min ") + (d.leader_follower ? "(20)" : "(9)"), est(d.b_min) + "   " + Range(sc.b_min));
-  o << Line("b_sharp bounded 1/(h lam_w)", est(d.b_sharp_bounded) + "   " + Range(sc.b_sharp_bounded));
-  o << Line("b_sharp C1 2/(h lam_w)", est(d.b_sharp_c1) + "   " + Range(sc.b_sharp_c1));
-  o << Line("gamma_max of (7)", Fmt(d.gamma_max) + "   " + Range(sc.gamma_max));
-  o << Line("alpha, beta", est(d.alpha) + ", " + est(d.beta) + "   certified " + Range(sc.alpha) + ", " + Range(sc.beta));
+  o << Line(std::string("b_min ") + (d.leader_follower ? "(20)" : "(9)"), est(d.b_min, sc.b_min) + "   " + Range(sc.b_min));
+  o << Line("b_sharp bounded 1/(h lam_w)", est(d.b_sharp_bounded, sc.b_sharp_bounded) + "   " + Range(sc.b_sharp_bounded));
+  o << Line("b_sharp C1 2/(h lam_w)", est(d.b_sharp_c1, sc.b_sharp_c1) + "   " + Range(sc.b_sharp_c1));
+  o << Line("gamma_max of (7)", Fmt(Inside(d.gamma_max, sc.gamma_max)) + "   " + Range(sc.gamma_max));
+  o << Line("alpha, beta", est(d.alpha, sc.alpha) + ", " + est(d.beta, sc.beta) + "   certified " + Range(sc.alpha) + ", " +
+                               Range(sc.beta));
   o << Line("peak input bound", d.peak_input_bound ? Fmt(*d.peak_input_bound) +
                                                         (sc.peak_input_bound ? "   certified <= " + FmtDirected(sc.peak_input_bound->upper(), true) : "")
                                                   : std::string("none (h*beta < 1)"));
@@ -251,7 +260,7 @@ std::string DesignText(const Formation& f, const SpectrumResult& s, const Design
     std::string v = ToString(k.verdict);
     v.resize(13, ' ');
     o << "  " << v << k.name << ": " << k.lhs_label << " = " << Range(k.lhs) << "  " << k.relation << "  "
-      << k.rhs_label << " = " << Range(k.rhs) << "\n";
+      << k.rhs_label << " = " << Range(k.rhs) << (c.normalized ? "  [for p0']" : "") << "\n";
     if (!k.note.empty()) o << "               " << k.note << "\n";
   }
   if (!c.normalization_note.empty()) o << "note: " << c.normalization_note << "\n";
@@ -260,12 +269,21 @@ std::string DesignText(const Formation& f, const SpectrumResult& s, const Design
 
 std::string CertifyText(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c) {
   std::ostringstream o;
-  o << "Theorem " << c.theorem << ": " << ToString(c.conclusion) << "\n";
+  const std::string for_start = c.normalized ? " for the normalised start p0' (--normalize), not the file's p0" : "";
+  o << "Theorem " << c.theorem << " hypotheses: " << ToString(c.conclusion) << for_start << "\n";
   o << DesignText(f, s, d, c);
-  o << "conclusion (Theorem " << c.theorem << "): " << ToString(c.conclusion);
+  o << "claims (each decided on its own evidence" << (c.normalized ? ", for p0'" : "") << "):\n";
+  for (const auto& k : c.claims) {
+    std::string v = ToString(k.verdict);
+    v.resize(13, ' ');
+    o << "  " << v << k.claim << "\n               " << k.reason << "\n";
+  }
+  o << "conclusion (Theorem " << c.theorem << "): " << ToString(c.conclusion) << for_start;
   if (c.conclusion == Verdict::kVerified) {
     o << ": p(t) reaches p* at t0 + T, every inter-agent distance stays above gamma, u is bounded and C1";
     if (c.scalars.peak_input_bound) o << ", ||u|| <= " << FmtDirected(c.scalars.peak_input_bound->upper(), true);
+  } else if (c.conclusion == Verdict::kRefuted) {
+    o << ": a hypothesis is proven false, so the theorem does not apply (see the claims for what that implies)";
   }
   o << "\n";
   return o.str();

@@ -1,5 +1,7 @@
 #include "reports/report.h"
 
+#include "lib/geometry.h"
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -25,6 +27,8 @@ std::string Short(double x) {
 }
 std::string Val(double x) { return FormatValue(x); }
 std::string Enc(const Interval& x) { return FormatEnclosure(x); }
+// An estimate printed beside its enclosure lies inside it (the exact value does).
+double In(double x, const Interval& e) { return std::isfinite(x) ? std::min(std::max(x, e.lower()), e.upper()) : x; }
 std::string Opt(const std::optional<double>& x, const std::string& none) { return x ? Val(*x) : none; }
 
 std::string ShortName(const ReportData& r) {
@@ -75,27 +79,6 @@ std::string Join(const std::vector<std::string>& parts, const std::string& sep) 
   std::string s;
   for (std::size_t k = 0; k < parts.size(); ++k) s += (k ? sep : "") + parts[k];
   return s;
-}
-
-VecX NormalisedStart(const Formation& f, const VecX& p0) {
-  // p0' = p̄* + (s*/s0)(p0 − p̄0) (math.md §6.4), the start the certificate is for.
-  const int n = f.n(), d = f.d;
-  VecX c0 = VecX::Zero(d), cs = VecX::Zero(d);
-  for (int i = 0; i < n; ++i) {
-    c0 += p0.segment(d * i, d);
-    cs += f.target.segment(d * i, d);
-  }
-  c0 /= n;
-  cs /= n;
-  double s0 = 0, ss = 0;
-  for (int i = 0; i < n; ++i) {
-    s0 += (p0.segment(d * i, d) - c0).squaredNorm();
-    ss += (f.target.segment(d * i, d) - cs).squaredNorm();
-  }
-  const double ratio = s0 > 0 ? std::sqrt(ss / s0) : 1.0;
-  VecX p(p0.size());
-  for (int i = 0; i < n; ++i) p.segment(d * i, d) = cs + ratio * (p0.segment(d * i, d) - c0);
-  return p;
 }
 
 std::string DefaultCommand(const ReportData& r) {
@@ -176,7 +159,7 @@ Section RigiditySection(const ReportData& r) {
   }
   Table t{{"quantity", "estimate", "certified enclosure", "how"}, {}};
   auto eig = [&](const std::string& name, const EigenEstimate& e, const Enclosure& en) {
-    t.rows.push_back({name, Val(e.value), Enc(en.range) + (en.tight ? "" : " (lower bound trivial)"), Literal(en.method)});
+    t.rows.push_back({name, Val(In(e.value, en.range)), Enc(en.range) + (en.tight ? "" : " (lower bound trivial)"), Literal(en.method)});
   };
   eig("λ_{d+2}(B*)", sp.lambda_d2, c.spectrum.lambda_d2);
   eig("λ_{d+2}(B*_w) (1/‖e*‖-weighted)", sp.lambda_w, c.spectrum.lambda_w);
@@ -229,6 +212,14 @@ Section HypothesesSection(const ReportData& r) {
   }
   s.blocks.push_back(Block::Paragraph(concl + "."));
   if (!c.normalization_note.empty()) s.blocks.push_back(Block::Paragraph("Note: " + Literal(c.normalization_note)));
+  s.blocks.push_back(Block::Paragraph(
+      "Each claim is decided on its own evidence" + std::string(c.normalized ? " (for the normalised start p0')" : "") +
+      ": **verified** when a theorem whose hypotheses are all verified gives it, **refuted** only by a proof against "
+      "it, **inconclusive** otherwise. The simulation below is evidence for this one start, reported as measured; it "
+      "never verifies or refutes a claim."));
+  Table ct{{"claim", "certificate", "why"}, {}};
+  for (const CertifiedClaim& k : c.claims) ct.rows.push_back({Literal(k.claim), Verdicts(k.verdict), Literal(k.reason)});
+  s.blocks.push_back(Block::Tab(ct));
   return s;
 }
 
@@ -253,18 +244,18 @@ Section GainsSection(const ReportData& r) {
   s.blocks.push_back(Block::Paragraph("Gains: " + gains));
   const std::string eq = d.leader_follower ? "(20)" : "(9)";
   Table t{{"threshold", "estimate", "certified enclosure", "meaning", "the chosen gain"}, {}};
-  t.rows.push_back({"b_min " + eq, est(d.b_min), Enc(sc.b_min),
+  t.rows.push_back({"b_min " + eq, est(In(d.b_min, sc.b_min)), Enc(sc.b_min),
                     "the paper's sufficient condition " + eq + " ⇔ b > b_min", Meets(g.b, sc.b_min)});
-  t.rows.push_back({"b > 1/(h λ_w)", est(d.b_sharp_bounded), Enc(sc.b_sharp_bounded),
+  t.rows.push_back({"b > 1/(h λ_w)", est(In(d.b_sharp_bounded, sc.b_sharp_bounded)), Enc(sc.b_sharp_bounded),
                     "sharp asymptotic threshold for a bounded u (math.md §4, local)", Meets(g.b, sc.b_sharp_bounded)});
-  t.rows.push_back({"b > 2/(h λ_w)", est(d.b_sharp_c1), Enc(sc.b_sharp_c1),
+  t.rows.push_back({"b > 2/(h λ_w)", est(In(d.b_sharp_c1, sc.b_sharp_c1)), Enc(sc.b_sharp_c1),
                     "sharp asymptotic threshold for a C¹ u (math.md §4, local)", Meets(g.b, sc.b_sharp_c1)});
   const bool gamma_ok = d.gamma < sc.gamma_max.lower();
-  t.rows.push_back({"γ_max of (7)", Val(d.gamma_max), Enc(sc.gamma_max), "largest collision radius (7) allows",
+  t.rows.push_back({"γ_max of (7)", Val(In(d.gamma_max, sc.gamma_max)), Enc(sc.gamma_max), "largest collision radius (7) allows",
                     gamma_ok ? "met: γ = " + Short(d.gamma) + " < " + FormatBound(sc.gamma_max.lower(), false)
                              : (d.gamma >= sc.gamma_max.upper() ? "**not met**: γ = " + Short(d.gamma)
                                                                 : "undecided for γ = " + Short(d.gamma))});
-  t.rows.push_back({"ᾱ, β̄ (rates of (11))", est(d.alpha) + ", " + est(d.beta), Enc(sc.alpha) + ", " + Enc(sc.beta),
+  t.rows.push_back({"ᾱ, β̄ (rates of (11))", est(In(d.alpha, sc.alpha)) + ", " + est(In(d.beta, sc.beta)), Enc(sc.alpha) + ", " + Enc(sc.beta),
                     "‖δ(t)‖ ≤ μ^{−β̄} e^{−ᾱ(t−t0)} ‖δ(t0)‖ when the hypotheses hold", "h β̄ = " + est(g.h * d.beta)});
   t.rows.push_back({"peak input bound (12)–(14)", d.peak_input_bound ? Val(*d.peak_input_bound) : "none",
                     sc.peak_input_bound ? "≤ " + FormatBound(sc.peak_input_bound->upper(), true) : "no finite bound",
@@ -409,9 +400,7 @@ Section ReproduceSection(const ReportData& r, const std::string& gnuplot_version
 }  // namespace
 
 ReportData ComputeReport(const Formation& f, const ReportOptions& o) {
-  ResolveGains(f);
-  RequireGamma(f);
-  RequireInitial(f);
+  ValidateCertifyInput(f, o.certify);
   o.simulate.Validate();
   auto progress = [&](const std::string& what) {
     if (o.progress) o.progress(what);
@@ -424,7 +413,9 @@ ReportData ComputeReport(const Formation& f, const ReportOptions& o) {
   if (!o.input_path.empty()) r.input_sha256 = Sha256File(o.input_path);
   progress("spectrum of B*");
   r.spectrum = ComputeSpectrum(f, o.spectrum);
-  r.design = ComputeDesign(f, r.spectrum);
+  DesignOptions dopt;
+  dopt.normalize = o.certify.normalize;
+  r.design = ComputeDesign(f, r.spectrum, dopt);
   progress("certificate (exact rigidity, interval enclosures)");
   r.certificate = Certify(f, r.spectrum, o.certify);
   r.certificate_json = CertifyJson(f, r.spectrum, r.design, r.certificate);
@@ -432,11 +423,11 @@ ReportData ComputeReport(const Formation& f, const ReportOptions& o) {
   r.simulated_start = RequireInitial(f);
   Formation sim_f = f;
   if (r.certificate.normalized) {
-    r.simulated_start = NormalisedStart(f, r.simulated_start);
+    r.simulated_start = NormalizedStart<double>(f.d, r.simulated_start, f.target);
     sim_f.initial = r.simulated_start;
     r.simulated_normalized = true;
   }
-  const DesignResult sim_design = r.simulated_normalized ? ComputeDesign(sim_f, r.spectrum) : r.design;
+  const DesignResult& sim_design = r.design;
   r.simulation = analysis::SimulateWithDesign(sim_f, r.spectrum, sim_design, o.simulate);
   return r;
 }
@@ -520,14 +511,12 @@ std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g,
 
 ReportOutcome MakeReport(const Formation& f, const ReportOptions& o, const std::string& out, bool force) {
   // Input errors and a missing gnuplot first, before any long computation.
-  ResolveGains(f);
-  RequireGamma(f);
-  RequireInitial(f);
+  ValidateCertifyInput(f, o.certify);
   o.simulate.Validate();
   const Gnuplot g = FindGnuplot(o.gnuplot);
   const std::vector<std::string> inputs = o.input_path.empty() ? std::vector<std::string>{}
                                                                 : std::vector<std::string>{o.input_path};
-  StagedDirectory staged(out, force, inputs);
+  StagedDirectory staged(out, force, inputs, "report");
   const ReportData r = ComputeReport(f, o);
   ReportOutcome outcome;
   outcome.files = WriteReportFiles(r, g, staged.path(), o.progress);

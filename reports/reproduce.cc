@@ -252,7 +252,7 @@ ReproduceOutcome Reproduce(const ReproduceOptions& o, const std::string& out, bo
     formations.push_back(LoadFormation(path));
   }
   const Gnuplot g = FindGnuplot(o.gnuplot);
-  StagedDirectory staged(out, force, inputs);
+  StagedDirectory staged(out, force, inputs, "reproduce");
   std::vector<ReportData> data;
   ReproduceOutcome outcome;
   int k = 0;

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
-# Builds the libFuzzer target for the formation-file parser with clang
-# (AddressSanitizer + UBSan) and fuzzes it for a bounded time, seeded with the
-# bundled formations and the bad-input catalogue.
+# Builds the libFuzzer target (tests/fuzz/formation_fuzz.cc: the formation-file
+# parser and, on small valid formations, the check/design/certify path and its
+# JSON/text renderers) with clang (AddressSanitizer + UBSan) and fuzzes it for a
+# bounded time, seeded with the bundled formations and the bad-input catalogue
+# (bad and hostile inputs).
 # Usage: scripts/fuzz.sh [seconds=60] [extra libFuzzer args...]
 # A longer campaign: scripts/fuzz.sh 3600 -jobs=2 -workers=2
 set -euo pipefail
@@ -16,21 +18,46 @@ for p in clang libclang-rt-14-dev; do
   fi
 done
 OUT=build-fuzz
-mkdir -p "$OUT/corpus"
+mkdir -p "$OUT/corpus" "$OUT/obj"
 BIN="$OUT/formation_fuzz"
-SRC=(tests/fuzz/formation_fuzz.cc lib/formation_io.cc lib/formation.cc)
-if [[ ! -x "$BIN" ]] || [[ -n "$(find "${SRC[@]}" lib/*.h -newer "$BIN" 2>/dev/null)" ]]; then
-  clang++ -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
-    -I. -isystem /usr/include/eigen3 "${SRC[@]}" -o "$BIN"
+# The certify path needs what bc_lib and bc_verify compile, and the renderers;
+# it links what they link (CHOLMOD, GMP).
+SRC=(tests/fuzz/formation_fuzz.cc lib/*.cc verify/*.cc reports/render.cc)
+HEADERS=(lib/*.h lib/internal/* verify/*.h reports/render.h scripts/fuzz.sh)
+# The flags soundness needs, as in CMakeLists.txt (clang 14 accepts all three).
+CXXFLAGS=(-std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+  -frounding-math -ffp-contract=off -fno-fast-math
+  -I. -isystem /usr/include/eigen3 -isystem /usr/include/suitesparse)
+LDFLAGS=(-fsanitize=fuzzer,address,undefined)
+LIBS=(-lcholmod -lgmpxx -lgmp)
+object() { local s="${1%.cc}"; echo "$OUT/obj/${s//\//_}.o"; }
+if [[ ! -x "$BIN" ]] || [[ -n "$(find "${SRC[@]}" "${HEADERS[@]}" -newer "$BIN" 2>/dev/null)" ]]; then
+  # One object per source, two compilers at a time; a changed header rebuilds every object.
+  newest_header="$(ls -t "${HEADERS[@]}" | head -1)"
+  objects=()
+  for s in "${SRC[@]}"; do
+    o="$(object "$s")"
+    objects+=("$o")
+    [[ -f "$o" && "$o" -nt "$s" && "$o" -nt "$newest_header" ]] && continue
+    rm -f "$o"
+    while (($(jobs -rp | wc -l) >= 2)); do wait -n || true; done
+    { clang++ "${CXXFLAGS[@]}" -c "$s" -o "$o.tmp" && mv "$o.tmp" "$o"; } &
+  done
+  wait
+  for o in "${objects[@]}"; do
+    [[ -f "$o" ]] || { echo "fuzz: compiling ${o##*/} failed" >&2; exit 1; }
+  done
+  clang++ "${LDFLAGS[@]}" "${objects[@]}" "${LIBS[@]}" -o "$BIN"
 fi
 cp -n examples/*.json tests/bad_inputs/*.json "$OUT/corpus/" 2>/dev/null || true
+for h in tests/bad_inputs/hostile/*.json; do cp -n "$h" "$OUT/corpus/hostile_${h##*/}"; done
 # Crashes land in $OUT/artifacts; -max_len bounds the input size.
 mkdir -p "$OUT/artifacts"
 "$BIN" "$OUT/corpus" -artifact_prefix="$OUT/artifacts/" -max_total_time="$SECONDS_TO_RUN" -max_len=65536 \
   -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 "$@" 2>"$OUT/fuzz.log" || {
-  tail -40 "$OUT/fuzz.log" >&2
+  tail -60 "$OUT/fuzz.log" >&2
   echo "fuzz: FAILED; the crashing input is in $OUT/artifacts/" >&2
   exit 1
 }
-grep -E "stat::number_of_executed_units|stat::peak_rss_mb" "$OUT/fuzz.log" >&2 || true
+grep -E "stat::number_of_executed_units|stat::average_exec_per_sec|stat::peak_rss_mb" "$OUT/fuzz.log" >&2 || true
 echo "fuzz: no crash in ${SECONDS_TO_RUN}s" >&2

@@ -34,6 +34,12 @@ if(BC_PROPERTY_TESTS)
   add_test(NAME property_tests COMMAND bc_property_tests)
 endif()
 
+# The long soundness sweep (issue 9): the property test's checker for as many
+# minutes as asked (`soundness_sweep 60`); a short smoke run in CI.
+add_executable(soundness_sweep soundness_sweep.cc)
+target_link_libraries(soundness_sweep PRIVATE rapidcheck bc_reports ${GMPXX_LIBRARY} ${GMP_LIBRARY} bearing_cert_warnings)
+add_test(NAME soundness_sweep_smoke COMMAND soundness_sweep 0.1)
+
 # CLI tests: the bundled examples and the bad-input catalogue.
 add_executable(bc_cli_tests cli/cli_test.cc)
 target_link_libraries(bc_cli_tests PRIVATE bc_catch_main nlohmann_json::nlohmann_json bearing_cert_warnings)

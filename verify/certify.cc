@@ -6,37 +6,16 @@
 #include <boost/multiprecision/cpp_bin_float.hpp>
 #include <gmpxx.h>
 
+#include "lib/errors.h"
 #include "lib/geometry.h"
 #include "lib/internal/format.h"
+#include "verify/min_distance.h"
 
 namespace bearing_cert {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 using internal::Num;
-
-// d*_min over all pairs, enclosed: the float sweep finds every pair within a
-// relative margin of the float minimum, far above the float rounding error,
-// so the exact minimum is attained among the candidates, which are then
-// evaluated in intervals.
-Interval EncloseMinDistance(int d, const VecX& p) {
-  const ClosestPair best = MinDistance(d, p);
-  const double radius = best.distance * (1 + 1e-9) + 1e-300;
-  Interval out(kInf);
-  bool first = true;
-  for (auto [i, j] : PairsWithin(d, p, radius)) {
-    Interval s(0.0);
-    for (int c = 0; c < d; ++c) s += boost::numeric::square(Interval(p[j * d + c]) - Interval(p[i * d + c]));
-    const Interval dist = sqrt(s);
-    if (first) {
-      out = dist;
-      first = false;
-    } else {
-      out = Interval(std::min(out.lower(), dist.lower()), std::min(out.upper(), dist.upper()));
-    }
-  }
-  return out;
-}
 
 // Upward/downward enclosures of exp and log via 50-digit arithmetic, widened
 // by two ulps (the 50-digit result is far more accurate than one ulp).
@@ -95,11 +74,6 @@ std::string ShortfallNote(double b, const Interval& b_min, const char* eq) {
          g6(b_min.upper()) + "]: b is too small by a factor of at least " + g6(factor.lower());
 }
 
-double Ulp(double x) {
-  x = std::abs(x);
-  return std::nextafter(x, kInf) - x;
-}
-
 }  // namespace
 
 int CertifyResult::ExitCode() const {
@@ -121,11 +95,39 @@ CheckCertificate CertifyCheck(const Formation& f, const SpectrumResult& estimate
   return c;
 }
 
+void ValidateCertifyInput(const Formation& f, const CertifyOptions& o) {
+  ResolveGains(f);
+  RequireGamma(f);
+  const VecX& p0 = RequireInitial(f);
+  if (o.normalize && !f.leader_follower()) {
+    bool one_point = true;
+    for (Eigen::Index i = f.d; i < p0.size() && one_point; ++i) one_point = p0[i] == p0[i % f.d];
+    if (one_point)
+      throw InputError("--normalize: every agent of 'initial' is at one point (s(t0) = 0), so there is no "
+                       "normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
+  }
+}
+
 CertifyResult Certify(const Formation& f, const SpectrumResult& estimate, const CertifyOptions& o) {
+  ValidateCertifyInput(f, o);
   return CertifyWith(f, CertifyCheck(f, estimate, o), o);
 }
 
+namespace {
+
+// The reason a claim is not verified: the hypotheses that are not.
+std::string Missing(const std::vector<std::pair<std::string, Verdict>>& hyp) {
+  std::string s;
+  for (const auto& [name, v] : hyp)
+    if (v != Verdict::kVerified) s += (s.empty() ? "" : ", ") + name + " " + ToString(v);
+  return s;
+}
+
+
+}  // namespace
+
 CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const CertifyOptions& o) {
+  ValidateCertifyInput(f, o);
   CertifyResult r;
   r.check = std::move(check);
   const Gains gains = ResolveGains(f);
@@ -142,46 +144,49 @@ CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const Cert
   const IVec rstar = Centered<Interval>(d, Pstar);
   IVec P0 = ToInterval(p0);
 
-  // Preconditions of Theorem 2, decided exactly, and the normalised start.
+  // Preconditions of Theorem 2 for the start as written, decided exactly.
+  // Only --normalize replaces p0 by p0' (math.md §6.4), and then says so.
   std::vector<CertifiedCondition> pre;
+  bool centroid_exact = true, scale_exact = true;
   if (!lf) {
-    const bool centroid_exact = ExactCentroidTimesN(d, p0) == ExactCentroidTimesN(d, f.target);
-    const bool scale_exact = ExactScaleSquaredTimesN(d, p0) == ExactScaleSquaredTimesN(d, f.target);
+    centroid_exact = ExactCentroidTimesN(d, p0) == ExactCentroidTimesN(d, f.target);
+    scale_exact = ExactScaleSquaredTimesN(d, p0) == ExactScaleSquaredTimesN(d, f.target);
+    r.centroid_offset = sqrt((Centroid<Interval>(d, P0) - Centroid<Interval>(d, Pstar)).squaredNorm());
+    r.scale_offset = Scale<Interval>(d, P0) - sc.s_star;
     Verdict vc = centroid_exact ? Verdict::kVerified : Verdict::kRefuted;
     Verdict vs = scale_exact ? Verdict::kVerified : Verdict::kRefuted;
     std::string note_c = centroid_exact ? "holds exactly" : "", note_s = scale_exact ? "holds exactly" : "";
-    if (!centroid_exact || !scale_exact) {
-      // p0' = p̄* + (s*/s0)(p0 − p̄0), enclosed.
-      const IVec c0 = Centroid<Interval>(d, P0), cs = Centroid<Interval>(d, Pstar);
-      const Interval s0 = Scale<Interval>(d, P0);
-      const Interval ratio = sc.s_star / s0;
-      IVec P0n(P0.size());
-      double maxabs = 0, dist = 0;
-      for (Eigen::Index i = 0; i < P0.size(); ++i) {
-        P0n[i] = cs[i % d] + ratio * (P0[i] - c0[i % d]);
-        maxabs = std::max(maxabs, std::abs(p0[i]));
-        dist = std::max(dist, boost::numeric::norm(P0n[i] - Interval(p0[i])));
+    if (o.normalize) {
+      // ValidateCertifyInput excluded s0 = 0; s0 > 0 exactly, but its
+      // enclosure may still reach 0 (an underflowing spread): then p0' is
+      // enclosed by [-inf, inf] and nothing about it is verified.
+      const IVec P0n = NormalizedStart<Interval>(d, P0, Pstar);
+      Interval dist(0.0);
+      for (int i = 0; i < n; ++i) {
+        Interval s(0.0);
+        for (int c = 0; c < d; ++c) s += boost::numeric::square(P0n[i * d + c] - P0[i * d + c]);
+        const Interval di = sqrt(s);
+        dist = Interval(std::max(dist.lower(), di.lower()), std::max(dist.upper(), di.upper()));
       }
+      r.normalized = true;
       r.normalization_distance = dist;
-      const double tol = o.normalize_ulps * Ulp(maxabs);
-      if (dist <= tol || o.normalize) {
-        r.normalized = true;
-        P0 = P0n;
-        r.normalization_note =
-            std::string(dist <= tol ? "p(t0) meets the centroid and scale preconditions up to rounding"
-                                    : "--normalize: p(t0) is replaced") +
-            ": the certificate is for the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0)), "
-            "with max_i |p0_i - p0'_i| <= " + Num(dist) + (dist <= tol ? " (within " + Num(o.normalize_ulps) +
-            " ulps of the largest coordinate)" : "");
-        vc = vs = Verdict::kVerified;
-        note_c = note_s = "holds for the normalised start p0' (exactly, by construction)";
-      } else {
-        r.normalization_note = "p(t0) misses the centroid/scale preconditions by " + Num(dist) +
-                               " (max coordinate distance to the normalised start p0'); run with --normalize to "
-                               "certify p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0)) instead";
-        if (!centroid_exact) note_c = "centroid(p(t0)) != centroid(p*) exactly; " + r.normalization_note;
-        if (!scale_exact) note_s = "s(t0) != s* exactly; " + r.normalization_note;
-      }
+      P0 = P0n;
+      r.normalization_note = std::string("--normalize: this certificate is for the normalised start p0' = "
+                                         "centroid(p*) + (s*/s0)(p0 - centroid(p0)), not for the file's p0; "
+                                         "max_i ||p0_i - p0'_i|| in ") +
+                             FormatInterval(dist) +
+                             (centroid_exact && scale_exact ? " (p0 already meets both preconditions)" : "");
+      vc = vs = Verdict::kVerified;
+      note_c = note_s = "holds for p0' by construction";
+    } else if (!centroid_exact || !scale_exact) {
+      std::string off;
+      if (!centroid_exact) off += "||centroid(p0) - centroid(p*)|| in " + FormatInterval(r.centroid_offset);
+      if (!scale_exact) off += std::string(off.empty() ? "" : ", ") + "s(p0) - s* in " + FormatInterval(r.scale_offset);
+      r.normalization_note = "p0 as written misses the preconditions of Theorem 2 exactly (" + off +
+                             "); --normalize certifies the normalised start p0' = centroid(p*) + (s*/s0)(p0 - "
+                             "centroid(p0)) instead";
+      if (!centroid_exact) note_c = "centroid(p0) != centroid(p*) exactly (rational arithmetic); " + r.normalization_note;
+      if (!scale_exact) note_s = "s(p0) != s* exactly (rational arithmetic); " + r.normalization_note;
     }
     const Interval cerr = sqrt((Centroid<Interval>(d, P0) - Centroid<Interval>(d, Pstar)).squaredNorm());
     pre.push_back({"centroid", "||centroid(p(t0)) - centroid(p*)||", "0", "=", cerr, Interval(0.0), vc, note_c});
@@ -191,14 +196,15 @@ CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const Cert
   const IVec delta = P0 - Pstar;
   sc.delta0 = sqrt(delta.squaredNorm());
   const bool at_target = p0 == f.target && !r.normalized;
+  const Interval rr = rstar.squaredNorm();
   if (at_target) {
-    sc.sin2 = Interval(1.0);
-  } else if (!(delta.squaredNorm().lower() > 0)) {
+    sc.sin2 = Interval(1.0);  // δ(t0) = 0: no angle, and nothing left to do
+  } else if (!(delta.squaredNorm().lower() > 0) || !(rr.lower() > 0)) {
     sc.sin2 = Interval(0.0, 1.0);
   } else {
-    const IVec rej = delta - rstar * (delta.dot(rstar) / rstar.squaredNorm());
+    const IVec rej = delta - rstar * (delta.dot(rstar) / rr);
     sc.sin2 = rej.squaredNorm() / delta.squaredNorm();
-    sc.sin2 = Interval(std::max(0.0, sc.sin2.lower()), std::min(1.0, sc.sin2.upper()));
+    sc.sin2 = Interval(std::max(0.0, std::min(1.0, sc.sin2.lower())), std::min(1.0, std::max(0.0, sc.sin2.upper())));
   }
   ConditionScalars<Interval> c{};
   c.n = Interval(static_cast<double>(n));
@@ -228,39 +234,54 @@ CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const Cert
     r.conditions.push_back(k);
   }
   sc.gamma_max = GammaMax(c);
+  // Every divisor below is certainly positive, or the quantity is left as
+  // [0, +inf] ("no bound proven").
   const bool lambda_pos = c.lambda.lower() > 0;
   const bool sin_pos = c.sin2.lower() > 0;
+  const bool dmin_pos = c.dmin.lower() > 0;
+  const bool s_pos = c.s_star.lower() > 0;
   if (lf) {
     CertifiedCondition k{"gain_20", "b h lambda_min(B*_ff) d*_min", "2 ||H||^2 (||delta(t0)|| + sqrt(n) s*)^2", ">",
                          Gain20Lhs(c, g), Gain20Rhs(c), Verdict::kInconclusive, ""};
     k.verdict = Less(k.rhs, k.lhs);
-    if (lambda_pos) {
+    const Interval q = c.delta0 + sqrt(c.n) * c.s_star;
+    const bool denom_pos = c.H2.lower() > 0 && q.lower() > 0;
+    if (lambda_pos && dmin_pos) {
       sc.b_min = BMin20(c, g.h);
+    } else {
+      sc.b_min = Interval(0.0, kInf);
+      k.note = lambda_pos ? "d*_min is not certainly positive" : "no positive lower bound on lambda_min(B*_ff) was proven";
+    }
+    if (denom_pos) {
       const Interval K = RateK2(c);
       sc.alpha = g.a * K;
       sc.beta = g.b * K;
     } else {
-      sc.b_min = Interval(0.0, kInf);
       sc.alpha = sc.beta = Interval(0.0, kInf);
-      k.note = "no positive lower bound on lambda_min(B*_ff) was proven";
     }
-    if (k.verdict == Verdict::kRefuted && lambda_pos) k.note = ShortfallNote(gains.b, sc.b_min, "(20)");
+    if (k.verdict == Verdict::kRefuted && lambda_pos && dmin_pos) k.note = ShortfallNote(gains.b, sc.b_min, "(20)");
     r.conditions.push_back(k);
   } else {
     CertifiedCondition k{"gain_9", "b h lambda_d2(B*) sin^2(theta0) d*_min", "8 (n-1) s*^2", ">", Gain9Lhs(c, g),
                          Gain9Rhs(c), Verdict::kInconclusive, ""};
     k.verdict = Less(k.rhs, k.lhs);
-    if (lambda_pos && sin_pos) {
+    if (lambda_pos && sin_pos && dmin_pos) {
       sc.b_min = BMin9(c, g.h);
+    } else {
+      sc.b_min = Interval(0.0, kInf);
+      k.note = !lambda_pos ? "no positive lower bound on lambda_d2(B*) was proven"
+               : !sin_pos  ? "sin^2(theta0) is not certainly positive"
+                           : "d*_min is not certainly positive";
+    }
+    if (s_pos && c.n.lower() > 1) {
       const Interval K = RateK1(c);
       sc.alpha = g.a * K;
       sc.beta = g.b * K;
     } else {
-      sc.b_min = Interval(0.0, kInf);
       sc.alpha = sc.beta = Interval(0.0, kInf);
-      k.note = lambda_pos ? "sin^2(theta0) is not certainly positive" : "no positive lower bound on lambda_d2(B*) was proven";
     }
-    if (k.verdict == Verdict::kRefuted && lambda_pos && sin_pos) k.note = ShortfallNote(gains.b, sc.b_min, "(9)");
+    if (k.verdict == Verdict::kRefuted && lambda_pos && sin_pos && dmin_pos)
+      k.note = ShortfallNote(gains.b, sc.b_min, "(9)");
     r.conditions.push_back(k);
     for (auto& p : pre) r.conditions.push_back(p);
     // δ(t0) ≠ −2r*: decided exactly on the doubles unless p0 was normalised.
@@ -285,24 +306,99 @@ CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const Cert
     sc.b_sharp_bounded = sc.b_sharp_c1 = Interval(0.0, kInf);
   }
   // Peak input (12)–(14): factor × max(f(1), f(y_min)); f(1) = a + bh/H.
-  if (std::isfinite(sc.beta.upper()) && sc.alpha.lower() >= 0) {
+  if (std::isfinite(sc.beta.upper()) && std::isfinite(sc.alpha.upper()) && sc.alpha.lower() >= 0 &&
+      c.H2.lower() >= 0 && c.B_norm.lower() >= 0 && std::isfinite(c.H2.upper()) && std::isfinite(c.B_norm.upper())) {
     const Interval factor = PeakFactor(c, G);
     const Interval f1 = g.a + g.b * g.h / g.horizon;
     const Interval q = g.h * sc.beta;
     if (gains.T_bar) {
-      // f(y_min) = (a + bh/(H y_min)) · exp(q ln y_min − αH(1 − y_min)).
-      const Interval expo = q * Log(g.y_min) - sc.alpha * g.horizon * (Interval(1.0) - g.y_min);
-      const Interval fy = (g.a + g.b * g.h / (g.horizon * g.y_min)) * Exp(expo);
-      sc.peak_input_bound = factor * Interval(std::max(f1.lower(), fy.lower()), std::max(f1.upper(), fy.upper()));
+      if (g.y_min.lower() > 0) {
+        // f(y_min) = (a + bh/(H y_min)) · exp(q ln y_min − αH(1 − y_min)).
+        const Interval expo = q * Log(g.y_min) - sc.alpha * g.horizon * (Interval(1.0) - g.y_min);
+        const Interval fy = (g.a + g.b * g.h / (g.horizon * g.y_min)) * Exp(expo);
+        sc.peak_input_bound = factor * Interval(std::max(f1.lower(), fy.lower()), std::max(f1.upper(), fy.upper()));
+      }
     } else if (q.lower() >= 1) {
       sc.peak_input_bound = factor * f1;
     }
+    if (sc.peak_input_bound && !std::isfinite(sc.peak_input_bound->upper())) sc.peak_input_bound.reset();
   }
   // Assumption 1 and the conclusion.
   Verdict all = r.check.rigidity.verdict;
   for (const auto& k : r.conditions) all = And(all, k.verdict);
   if (!r.check.selftest.ok) all = And(all, Verdict::kInconclusive);
   r.conclusion = all;
+
+  // Each claim on its own evidence (math.md §6.5 in docs/).
+  auto verdict_of = [&](const std::string& name) {
+    for (const auto& k : r.conditions)
+      if (k.name == name) return k.verdict;
+    return Verdict::kInconclusive;
+  };
+  const std::string th = "Theorem " + r.theorem;
+  const std::string for_start = r.normalized ? " (for p0')" : "";
+  std::vector<std::pair<std::string, Verdict>> hyp{{"rigidity", r.check.rigidity.verdict}};
+  for (const auto& k : r.conditions) hyp.push_back({k.name, k.verdict});
+  if (!r.check.selftest.ok) hyp.push_back({"interval self-test", Verdict::kInconclusive});
+  {
+    CertifiedClaim k{"convergence_at_t0_plus_T", "p(t) reaches p* at t0 + T", Verdict::kInconclusive, ""};
+    if (all == Verdict::kVerified) {
+      k.verdict = Verdict::kVerified;
+      k.reason = th + ": every hypothesis verified" + for_start;
+    } else if (at_target) {
+      k.verdict = Verdict::kVerified;
+      k.reason = "p0 = p* exactly: every g_ij = g*_ij, so u = 0 and p(t) = p* for all t";
+    } else if (!lf && !r.normalized && !centroid_exact) {
+      k.verdict = Verdict::kRefuted;
+      k.reason = "the centroid is invariant under (2) and centroid(p0) != centroid(p*) exactly, so p(t) != p* for all t";
+    } else if (!lf && !r.normalized && !scale_exact) {
+      k.verdict = Verdict::kRefuted;
+      k.reason = "the scale is invariant under (2) and s(p0) != s* exactly, so p(t) != p* for all t";
+    } else if (!lf && verdict_of("not_reflected") == Verdict::kRefuted && !r.normalized) {
+      // Exactly p0 = 2p̄* − p*, and p0 ≠ p* (at_target was handled above).
+      k.verdict = Verdict::kRefuted;
+      k.reason = "p0 = 2 centroid(p*) - p* is an equilibrium of (2) (every g_ij = -g*_ij, so u = 0) other than p*";
+    } else {
+      k.reason = "not proven: " + th + " needs " + Missing(hyp);
+    }
+    r.claims.push_back(k);
+  }
+  {
+    CertifiedClaim k{"distance_above_gamma", "every inter-agent distance stays above gamma for t > t0",
+                     Verdict::kInconclusive, ""};
+    const Verdict v7 = verdict_of("collision_7");
+    const Interval d0 = r.normalized ? Interval(0.0, kInf) : EncloseMinDistance(d, p0);
+    if (r.check.rigidity.verdict == Verdict::kVerified && v7 == Verdict::kVerified && r.check.selftest.ok) {
+      k.verdict = Verdict::kVerified;
+      k.reason = std::string(lf ? "Theorem 3" : "Theorem 1") + ": rigidity and (7) verified" + for_start;
+    } else if (at_target && d0.lower() > gamma) {
+      k.verdict = Verdict::kVerified;
+      k.reason = "p0 = p* exactly is an equilibrium (u = 0), and min_{i!=j} ||p*_i - p*_j|| in " + FormatInterval(d0) +
+                 " > gamma";
+    } else if (d0.upper() < gamma) {
+      k.verdict = Verdict::kRefuted;
+      k.reason = "two agents start closer than gamma: min_{i!=j} ||p_i(t0) - p_j(t0)|| in " + FormatInterval(d0) +
+                 " < gamma, and distances are continuous in t";
+    } else {
+      k.reason = std::string("not proven: ") + (lf ? "Theorem 3" : "Theorem 1") + " needs " +
+                 Missing({{"rigidity", r.check.rigidity.verdict}, {"collision_7", v7}});
+    }
+    r.claims.push_back(k);
+  }
+  {
+    CertifiedClaim k{"input_bounded_and_C1", "u is bounded and C1 on [t0, t0 + T]", Verdict::kInconclusive, ""};
+    if (all == Verdict::kVerified) {
+      k.verdict = Verdict::kVerified;
+      k.reason = th + " (Remark 7): every hypothesis verified" + for_start;
+    } else if (at_target) {
+      k.verdict = Verdict::kVerified;
+      k.reason = "p0 = p* exactly: u = 0 for all t";
+    } else {
+      k.reason = "not proven: " + th + " needs " + Missing(hyp) +
+                 "; (9)/(20) are sufficient, not necessary, so their failure refutes nothing";
+    }
+    r.claims.push_back(k);
+  }
   return r;
 }
 

@@ -18,12 +18,11 @@ namespace bearing_cert {
 
 /// Options of the certification stage.
 struct CertifyOptions {
-  /// Certify the normalised start p0' = p̄* + (s*/s0)(p0 − p̄0) even when it is
-  /// far from p0 (math.md §6.4).
+  /// Certify the normalised start p0' = p̄* + (s*/s0)(p0 − p̄0) instead of the
+  /// file's p0 (math.md §6.4). Off by default: a certificate is about the
+  /// input as written, so a p0 whose centroid or scale differs from the
+  /// target's (however slightly) gets those preconditions refuted.
   bool normalize = false;
-  /// p0 and p0' count as equal when every coordinate differs by at most this
-  /// many ulps of the largest |coordinate| of p0.
-  double normalize_ulps = 16;
   RigidityOptions rigidity;
   EnclosureOptions enclosures;
 };
@@ -54,16 +53,34 @@ struct CheckCertificate {
   IntervalSelfTestResult selftest;
 };
 
+/// One claim of the theorem with its own verdict from its own evidence:
+/// verified when a theorem whose hypotheses are all verified gives it, refuted
+/// only by a proof against it, inconclusive otherwise (a failed sufficient
+/// condition refutes nothing).
+struct CertifiedClaim {
+  std::string name;   ///< convergence_at_t0_plus_T, distance_above_gamma, input_bounded_and_C1
+  std::string claim;  ///< the statement, in words
+  Verdict verdict = Verdict::kInconclusive;
+  std::string reason; ///< the theorem that gives it, the proof against it, or the missing hypotheses
+};
+
 /// The full certificate.
 struct CertifyResult {
   CheckCertificate check;
   std::string theorem;     ///< "2" or "4"
   CertifiedScalars scalars;
   std::vector<CertifiedCondition> conditions;  ///< hypotheses of the theorem
-  bool normalized = false;        ///< the certificate is for p0', not p0
-  double normalization_distance = 0;  ///< upper bound of ‖p0 − p0'‖∞
+  std::vector<CertifiedClaim> claims;          ///< each claim, decided on its own
+  bool normalized = false;        ///< the certificate is for p0', not p0 (--normalize)
+  /// Enclosure of max_i ‖p0_i − p0'_i‖ (only when normalized).
+  Interval normalization_distance{0.0};
+  /// Leaderless, not normalised: enclosures of ‖p̄(t0) − p̄*‖ and s(t0) − s*.
+  Interval centroid_offset{0.0}, scale_offset{0.0};
   std::string normalization_note;
+  /// All hypotheses of the theorem (and rigidity) verified / one refuted / else.
   Verdict conclusion = Verdict::kInconclusive;
+  /// "p0" or "p0'": the start every line of this certificate is about.
+  const char* start() const { return normalized ? "p0'" : "p0"; }
   /// Exit status of `certify`: 0 verified, 1 refuted, 3 inconclusive.
   int ExitCode() const;
 };
@@ -71,8 +88,14 @@ struct CertifyResult {
 /// Exact rigidity plus enclosures.
 CheckCertificate CertifyCheck(const Formation& f, const SpectrumResult& estimate, const CertifyOptions& options = {});
 
-/// Every hypothesis of Theorem 2 or 4 and the conclusion.
-/// @throws InputError when gains, gamma or the initial condition are missing.
+/// The input checks of Certify, cheap, so that a caller can fail fast before
+/// computing the spectrum.
+/// @throws InputError when gains, gamma or the initial condition are missing,
+///   or when `normalize` is asked for a start with every agent at one point.
+void ValidateCertifyInput(const Formation& f, const CertifyOptions& options = {});
+
+/// Every hypothesis of Theorem 2 or 4, each claim and the conclusion.
+/// @throws InputError as ValidateCertifyInput.
 CertifyResult Certify(const Formation& f, const SpectrumResult& estimate, const CertifyOptions& options = {});
 
 /// Certify given an already computed CheckCertificate.

@@ -12,6 +12,10 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Estimates only steer the proofs; a non-finite one (a failed eigensolver on
+// a degenerate input) is replaced by 0, which leads to the trivial bounds.
+double Finite(double x) { return std::isfinite(x) ? x : 0.0; }
+
 // xᵀ B x = Σ_k w_k (x_j − x_i)ᵀ P_k (x_j − x_i), in intervals, for any size.
 Interval QuadraticForm(int d, const IVec& p, const std::vector<Edge>& edges, Weighting w, const VecX& x) {
   Interval sum(0.0);
@@ -42,7 +46,11 @@ Interval DeflatedSquaredNorm(int d, const IVec& r, const VecX& x) {
   }
   Interval rx(0.0);
   for (Eigen::Index i = 0; i < x.size(); ++i) rx += r[i] * Interval(x[i]);
-  out -= boost::numeric::square(rx) / r.squaredNorm();
+  const Interval rr = r.squaredNorm();
+  // Precondition ‖r‖² > 0 (the target is not a single point); otherwise no
+  // deflation and no bound: [−inf, 0] makes every caller fall back.
+  if (!(rr.lower() > 0)) return Interval(-kInf, 0.0);
+  out -= boost::numeric::square(rx) / rr;
   return out;
 }
 
@@ -135,7 +143,12 @@ double GershgorinEdges(int d, const IVec& p, const std::vector<Edge>& edges, Wei
   return best;
 }
 
-Interval Hull(double lo, double hi) { return Interval(std::min(lo, hi), std::max(lo, hi)); }
+// [lo, hi] for bounds proven separately; NaN (never expected) widens to the trivial end.
+Interval Hull(double lo, double hi) {
+  if (std::isnan(lo)) lo = 0;
+  if (std::isnan(hi)) hi = kInf;
+  return Interval(std::min(lo, hi), std::max(lo, hi));
+}
 
 // λ_{d+2} of the (weighted) bearing Laplacian.
 Enclosure EncloseLambdaD2(const Formation& f, const IVec& P, const IVec& r, Weighting w, const EigenEstimate& est,
@@ -146,7 +159,7 @@ Enclosure EncloseLambdaD2(const Formation& f, const IVec& P, const IVec& r, Weig
   // Upper: Rayleigh quotient of x's component orthogonal to span Z.
   double upper = kInf;
   std::string up_method = "none";
-  if (est.vector.size() == dn) {
+  if (est.vector.size() == dn && est.vector.allFinite()) {
     const Interval den = DeflatedSquaredNorm(d, r, est.vector);
     if (den.lower() > 0) {
       upper = (QuadraticForm(d, P, f.edges, w, est.vector) / den).upper();
@@ -159,19 +172,21 @@ Enclosure EncloseLambdaD2(const Formation& f, const IVec& P, const IVec& r, Weig
   }
   double lower = 0;
   std::string lo_method = "trivial lower bound 0 (dn above the verified Cholesky limit)";
-  if (dn <= o.max_dense_dim) {
+  const Interval rr = r.squaredNorm();
+  if (!(rr.lower() > 0)) {
+    lo_method = "trivial lower bound 0 (the target is a single point: no deflation)";
+  } else if (dn <= o.max_dense_dim) {
     IMat B = BearingLaplacianDense<Interval>(d, P, f.edges, w);
     // B + cN with N = (1/n)(11ᵀ⊗I) + r rᵀ/‖r‖², c ≈ ‖B‖ > σ.
-    const Interval c(std::max(norm_est, est.value) * 1.5 + 1e-300);
+    const Interval c(std::max(Finite(norm_est), Finite(est.value)) * 1.5 + 1e-300);
     const Interval invn = Interval(1.0) / Interval(static_cast<double>(f.n()));
-    const Interval rr = r.squaredNorm();
     for (Eigen::Index i = 0; i < dn; ++i)
       for (Eigen::Index j = 0; j < dn; ++j) {
         Interval nij = r[i] * r[j] / rr;
         if (i % d == j % d) nij += invn;
         B(i, j) += c * nij;
       }
-    lower = ProveLowerBound(B, std::min(est.value, upper), &lo_method);
+    lower = ProveLowerBound(B, std::min(Finite(est.value), upper), &lo_method);
   }
   e.range = Hull(lower, upper);
   e.tight = lower > 0;
@@ -188,7 +203,7 @@ Enclosure EncloseLambdaFF(const Formation& f, const IVec& P, Weighting w, const 
   const std::vector<int> ff = f.follower_coordinates();
   double upper = kInf;
   std::string up_method = "Gershgorin";
-  if (est.vector.size() == static_cast<Eigen::Index>(ff.size())) {
+  if (est.vector.size() == static_cast<Eigen::Index>(ff.size()) && est.vector.allFinite()) {
     const VecX x = Embed(est.vector, ff, dn);
     const Interval den = SquaredNorm(x);
     if (den.lower() > 0) {
@@ -201,7 +216,7 @@ Enclosure EncloseLambdaFF(const Formation& f, const IVec& P, Weighting w, const 
   std::string lo_method = "trivial lower bound 0 (size above the verified Cholesky limit)";
   if (static_cast<int>(ff.size()) <= o.max_dense_dim) {
     const IMat B = BearingLaplacianDense<Interval>(d, P, f.edges, w);
-    lower = ProveLowerBound(PrincipalSubmatrix<Interval>(B, ff), std::min(est.value, upper), &lo_method);
+    lower = ProveLowerBound(PrincipalSubmatrix<Interval>(B, ff), std::min(Finite(est.value), upper), &lo_method);
   }
   e.range = Hull(lower, upper);
   e.tight = lower > 0;
@@ -215,7 +230,7 @@ Enclosure EncloseLargest(const IMat& A, const EigenEstimate& est, const Enclosur
   const Eigen::Index N = A.rows();
   double lower = 0;
   std::string lo_method = "trivial lower bound 0";
-  if (est.vector.size() == N) {
+  if (est.vector.size() == N && est.vector.allFinite()) {
     const VecX& x = est.vector;
     Interval num(0.0);
     for (Eigen::Index i = 0; i < N; ++i) {
@@ -232,7 +247,7 @@ Enclosure EncloseLargest(const IMat& A, const EigenEstimate& est, const Enclosur
   const double gers = Gershgorin(A);
   double upper = gers;
   std::string up_method = "Gershgorin bound";
-  if (N <= o.max_dense_dim) upper = ProveUpperBound(A, est.value, gers, &up_method);
+  if (N <= o.max_dense_dim && std::isfinite(est.value)) upper = ProveUpperBound(A, est.value, gers, &up_method);
   e.range = Hull(lower, upper);
   e.tight = lower > 0;
   e.method = "lower: " + lo_method + "; upper: " + up_method;
@@ -260,8 +275,10 @@ SpectralEnclosures EncloseSpectrum(const Formation& f, const SpectrumResult& s, 
     out.B_norm = EncloseLargest(BearingLaplacianDense<Interval>(d, P, f.edges), s.B_norm, o);
   } else {
     out.B_norm.range = Hull(0.0, GershgorinEdges(d, P, f.edges, Weighting::kUnit, n));
-    if (s.B_norm.vector.size() == dn) {
-      const Interval q = QuadraticForm(d, P, f.edges, Weighting::kUnit, s.B_norm.vector) / SquaredNorm(s.B_norm.vector);
+    const Interval den = s.B_norm.vector.size() == dn && s.B_norm.vector.allFinite() ? SquaredNorm(s.B_norm.vector)
+                                                                                          : Interval(0.0);
+    if (den.lower() > 0) {
+      const Interval q = QuadraticForm(d, P, f.edges, Weighting::kUnit, s.B_norm.vector) / den;
       out.B_norm.range = Hull(std::max(0.0, q.lower()), out.B_norm.upper());
       out.B_norm.tight = q.lower() > 0;
     }

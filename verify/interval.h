@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include <boost/numeric/interval.hpp>
 #include <boost/numeric/interval/compare/explicit.hpp>
@@ -95,6 +96,15 @@ inline VecX Mid(const IVec& x) {
   for (Eigen::Index i = 0; i < x.size(); ++i) out[i] = boost::numeric::median(x[i]);
   return out;
 }
+
+/// x printed with 10 significant digits, rounded down (up = false) or up, so
+/// that the printed decimal is itself a bound: printed ≤ x (≥ x when up).
+/// Infinite bounds print as "-inf"/"+inf"; NaN (never a valid bound) as "n/a".
+std::string FormatDirected(double x, bool up);
+
+/// "[lower, upper]" with each end printed outward (FormatDirected): the printed
+/// interval contains the interval, hence the exact value it encloses.
+std::string FormatInterval(const Interval& x);
 
 /// Relative width (hi − lo)/|mid|, +inf for an interval containing 0 and wider than 0.
 double RelativeWidth(const Interval& x);

@@ -1,6 +1,9 @@
 #include "verify/interval_selftest.h"
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <random>
 
 #include <gmpxx.h>
@@ -8,6 +11,36 @@
 #include "verify/interval.h"
 
 namespace bearing_cert {
+
+std::string FormatDirected(double x, bool up) {
+  if (std::isnan(x)) return "n/a";
+  if (std::isinf(x)) return x > 0 ? "+inf" : "-inf";
+  if (x == 0) return "0";
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.10g", x);
+  double printed = std::strtod(buf, nullptr);
+  if ((up && printed >= x) || (!up && printed <= x)) return buf;
+  // Step the 10th significant digit outward, then check again.
+  std::snprintf(buf, sizeof buf, "%.9e", x);
+  int e10 = 0;
+  std::sscanf(std::strchr(buf, 'e') + 1, "%d", &e10);
+  const double step = std::pow(10.0, e10 - 9);
+  for (int k = 1; k <= 2; ++k) {
+    std::snprintf(buf, sizeof buf, "%.10g", std::strtod(buf, nullptr) + (up ? step : -step));
+    printed = std::strtod(buf, nullptr);
+    if ((up && printed >= x) || (!up && printed <= x)) return buf;
+  }
+  // Fallback: the shortest round-trip decimal of x itself, exact.
+  for (int prec = 11; prec <= 17; ++prec) {
+    std::snprintf(buf, sizeof buf, "%.*g", prec, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
+std::string FormatInterval(const Interval& x) {
+  return "[" + FormatDirected(x.lower(), false) + ", " + FormatDirected(x.upper(), true) + "]";
+}
 
 double RelativeWidth(const Interval& x) {
   const double w = x.upper() - x.lower();

@@ -37,7 +37,10 @@ run_case() {  # subcommand, expected, args...
   local lines
   lines=$(wc -l <"$err")
   if [[ $rc -ne 2 ]]; then
-    echo "FAIL [$sub $*]: exit status $rc, expected 2"; cat "$err"; fail=$((fail + 1)); return
+    local why=""
+    [[ $rc -eq 4 ]] && why=" (internal error: exit 4 is a defect for every input)"
+    [[ $rc -ge 128 ]] && why=" (killed by signal $((rc - 128)))"
+    echo "FAIL [$sub $*]: exit status $rc, expected 2$why"; cat "$err"; fail=$((fail + 1)); return
   fi
   if [[ -s "$out" ]]; then
     echo "FAIL [$sub $*]: stdout is not empty"; fail=$((fail + 1)); return
@@ -130,6 +133,43 @@ hostile_case cube_1e6.json verified
 hostile_case decimal.json verified        # 0.1, 0.3, ... as their exact binary values
 hostile_case reflected.json verified      # start near the point reflection of p*
 hostile_case negative_zero.json verified  # -0.0 coordinates are ordinary zeros
+
+# Exit 4 (internal error) is a defect whatever the input: every hostile file,
+# listed above or not, goes through check, design, certify and a fast simulate,
+# as JSON and as text. The status must be 0-3 (never 4, never a signal or a
+# timeout) and stdout must not show NaN.
+HOSTILE_SUBS=()
+for c in check design certify simulate; do
+  grep -qE "^  $c( |$)" <<<"$HELP" && HOSTILE_SUBS+=("$c")
+done
+hostile_start=$SECONDS
+hostile_count=0
+for file in "$DIR"/hostile/*.json; do
+  for sub in "${HOSTILE_SUBS[@]}"; do
+    for fmt in json text; do
+      count=$((count + 1)); hostile_count=$((hostile_count + 1))
+      args=("$sub" "$file")
+      [[ $fmt == json ]] && args+=(--json)
+      [[ $sub == simulate ]] && args+=(--method dopri5 --rtol 1e-6)
+      timeout "$TIME_LIMIT" "$BIN" "${args[@]}" >"$tmp/out" 2>"$tmp/err"
+      rc=$?
+      name="[hostile $sub ${file##*/} ($fmt)]"
+      if [[ $rc -eq 4 ]]; then
+        echo "FAIL $name: exit status 4 (internal error)"; cat "$tmp/err"; fail=$((fail + 1)); continue
+      elif [[ $rc -eq 124 ]]; then
+        echo "FAIL $name: timed out after ${TIME_LIMIT}s"; fail=$((fail + 1)); continue
+      elif [[ $rc -ge 128 ]]; then
+        echo "FAIL $name: killed by signal $((rc - 128))"; cat "$tmp/err"; fail=$((fail + 1)); continue
+      elif [[ $rc -gt 3 ]]; then
+        echo "FAIL $name: exit status $rc"; cat "$tmp/err"; fail=$((fail + 1)); continue
+      fi
+      if grep -qiw "nan" "$tmp/out"; then
+        echo "FAIL $name: NaN on stdout"; grep -iwm3 "nan" "$tmp/out"; fail=$((fail + 1))
+      fi
+    done
+  done
+done
+echo "hostile formations: $hostile_count runs (${HOSTILE_SUBS[*]}) in $((SECONDS - hostile_start))s"
 
 echo "bad-input catalogue: $count cases over subcommands: ${FILE_COMMANDS[*]}; $fail failed"
 [[ $fail -eq 0 ]]

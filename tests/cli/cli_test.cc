@@ -1,8 +1,14 @@
 // End-to-end tests of the bearing-cert CLI on the bundled formations.
+#include <stdlib.h>
+#include <sys/wait.h>
+
+#include <algorithm>
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <string>
-#include <sys/wait.h>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -43,6 +49,68 @@ void RequireEnclosed(const nlohmann::json& q) {
   CHECK(q["lower"].get<double>() <= q["value"].get<double>());
   CHECK(q["value"].get<double>() <= q["upper"].get<double>());
 }
+
+namespace fs = std::filesystem;
+
+std::string Slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream o;
+  o << in.rdbuf();
+  return o.str();
+}
+
+// A fresh scratch directory under the system temporary directory, removed at scope exit.
+struct Scratch {
+  std::string dir;
+  Scratch() {
+    std::string tmpl = (fs::temp_directory_path() / "bc_cli_test_XXXXXX").string();
+    REQUIRE(mkdtemp(tmpl.data()) != nullptr);
+    dir = fs::canonical(tmpl).string();
+  }
+  ~Scratch() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+  std::string operator/(const std::string& name) const { return dir + "/" + name; }
+};
+
+struct RunErr : Run {
+  std::string err;
+};
+
+// Runs bearing-cert ARGS in directory `cwd`, keeping stderr (in the scratch directory).
+RunErr ExecIn(const Scratch& s, const std::string& cwd, const std::string& args) {
+  const std::string err = s / "stderr.txt";
+  const std::string cmd = "cd '" + cwd + "' && " + std::string(BEARING_CERT_BIN) + " " + args + " 2>'" + err + "'";
+  RunErr r;
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::array<char, 4096> buf;
+  size_t k;
+  while ((k = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), k);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  r.err = Slurp(err);
+  std::remove(err.c_str());
+  return r;
+}
+
+// Exit status 2 and exactly one line on stderr that names `path` and says `why`.
+void RequireRefused(const RunErr& r, const std::string& path, const std::string& why) {
+  INFO(r.err);
+  CHECK(r.status == 2);
+  CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+  CHECK(r.err.find(path) != std::string::npos);
+  CHECK(r.err.find(why) != std::string::npos);
+}
+
+// A directory the user wrote: docs/thesis.tex in it.
+void Thesis(const std::string& dir) {
+  fs::create_directories(dir + "/docs");
+  std::ofstream(dir + "/docs/thesis.tex") << "\\documentclass{book}\n";
+}
+
+bool ThesisIntact(const std::string& dir) { return Slurp(dir + "/docs/thesis.tex") == "\\documentclass{book}\n"; }
 
 }  // namespace
 
@@ -122,7 +190,7 @@ TEST_CASE("design and certify on the cube verify Theorem 2", "[cli]") {
   CHECK(k["theorem"] == "2");
   CHECK(k["conclusion"] == "verified");
   Run t = Exec("certify " + Ex("cube.json"));
-  CHECK(t.out.rfind("Theorem 2: verified", 0) == 0);
+  CHECK(t.out.rfind("Theorem 2 hypotheses: verified", 0) == 0);
 }
 
 TEST_CASE("overrides: b below b_min refutes (9)", "[cli]") {
@@ -149,4 +217,73 @@ TEST_CASE("certify on the box: Assumption 1 refuted", "[cli]") {
   Run c = Exec("certify " + Ex("box_not_rigid.json") + " --json");
   CHECK(c.status == 1);
   CHECK(Json(c)["rigid"] == "refuted");
+}
+
+TEST_CASE("report --force replaces only a directory bearing-cert wrote", "[cli][force]") {
+  Scratch s;
+  SECTION("a directory holding docs/thesis.tex is refused and untouched") {
+    Thesis(s / "mine");
+    const RunErr r = ExecIn(s, s.dir, "report " + Ex("cube.json") + " --out mine --force");
+    RequireRefused(r, "mine", "mine: was not written by bearing-cert");
+    CHECK(ThesisIntact(s / "mine"));
+  }
+  SECTION("the current directory, named by its full path, is refused and its folders kept") {
+    const std::string work = s / "work";
+    fs::create_directory(work);
+    std::ofstream(work + "/.bearing-cert-output") << "bearing-cert report\n";  // even stamped
+    Thesis(work + "/alpha");
+    Thesis(work + "/beta");
+    const RunErr r = ExecIn(s, work, "report " + Ex("cube.json") + " --out " + work + " --force");
+    RequireRefused(r, work, work + ": is the current directory");
+    CHECK(ThesisIntact(work + "/alpha"));
+    CHECK(ThesisIntact(work + "/beta"));
+  }
+  SECTION("run twice with --force: the stamp makes its own output replaceable") {
+    const RunErr first = ExecIn(s, s.dir, "report " + Ex("cube.json") + " --out rep --force");
+    INFO(first.err);
+    REQUIRE(first.status == 0);
+    CHECK(Slurp(s / "rep/.bearing-cert-output") == "bearing-cert report\n");
+    std::ofstream(s / "rep/marker") << "from the first run";
+    const RunErr second = ExecIn(s, s.dir, "report " + Ex("cube.json") + " --out rep --force");
+    INFO(second.err);
+    CHECK(second.status == 0);
+    CHECK(second.err.empty());
+    CHECK(fs::is_regular_file(s / "rep/report.html"));
+    CHECK(!fs::exists(s / "rep/marker"));
+    CHECK(Slurp(s / "rep/.bearing-cert-output") == "bearing-cert report\n");
+  }
+}
+
+TEST_CASE("reproduce --force replaces only a directory bearing-cert wrote", "[cli][force]") {
+  Scratch s;
+  const std::string examples = " --examples " + std::string(BC_SOURCE_DIR) + "/examples";
+  Thesis(s / "mine");
+  RequireRefused(ExecIn(s, s.dir, "reproduce --out mine --force" + examples), "mine", "mine: was not written by bearing-cert");
+  CHECK(ThesisIntact(s / "mine"));
+  const RunErr first = ExecIn(s, s.dir, "reproduce --out repro --force" + examples);
+  INFO(first.err);
+  REQUIRE(first.status == 0);
+  CHECK(Slurp(s / "repro/.bearing-cert-output") == "bearing-cert reproduce\n");
+  const RunErr second = ExecIn(s, s.dir, "reproduce --out repro --force" + examples);
+  INFO(second.err);
+  CHECK(second.status == 0);
+  CHECK(fs::is_regular_file(s / "repro/reproduce.html"));
+}
+
+TEST_CASE("simulate --out replaces only a trajectory.csv bearing-cert wrote", "[cli][force]") {
+  Scratch s;
+  const std::string mine = s / "mine";
+  fs::create_directory(mine);
+  std::ofstream(mine + "/trajectory.csv") << "my,own,data\n";
+  const std::string sim = "simulate " + Ex("cube.json") + " --grid 10 --out ";
+  RequireRefused(ExecIn(s, s.dir, sim + "mine"), "mine/trajectory.csv", "was not written by bearing-cert");
+  CHECK(Slurp(mine + "/trajectory.csv") == "my,own,data\n");
+  // Into an existing directory, twice: the second run replaces its own file.
+  fs::create_directory(s / "runs");
+  for (int k = 0; k < 2; ++k) {
+    const RunErr r = ExecIn(s, s.dir, sim + "runs");
+    INFO(r.err);
+    CHECK(r.status == 0);
+    CHECK(Slurp(s / "runs/trajectory.csv").rfind("phase,t,t_remaining,s,", 0) == 0);
+  }
 }

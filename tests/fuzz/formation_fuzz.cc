@@ -1,29 +1,120 @@
-// libFuzzer target for the formation-file parser. Any input must either parse
-// or throw InputError; a parsed formation must round-trip through
-// FormationToJson. Anything else (crash, other exception, sanitizer report)
-// is a bug: keep the input as a test in tests/bad_inputs/.
+// libFuzzer target for the formation-file parser and, on small valid
+// formations, for the check/design/certify path behind it.
+//
+// Any input must either parse or throw InputError; a parsed formation must
+// round-trip through FormationToJson. A parsed formation with n <= 12 agents,
+// m <= 66 edges and dn <= 48 then goes through what `check`, `design` and
+// `certify` run (ComputeSpectrum, CertifyCheck, ComputeDesign, Certify and the
+// JSON/text renderers), with the spectrum path and --normalize chosen by the
+// input's size. Only InputError (missing gains, gamma or initial) may
+// escape them: any other exception, a crash, a sanitizer report or a failed
+// consistency check below is a bug (the CLI's exit 4 or worse). Keep the input
+// as a test in tests/bad_inputs/ (or tests/bad_inputs/hostile/ when valid).
+#include <cctype>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "lib/design.h"
 #include "lib/errors.h"
 #include "lib/formation_io.h"
+#include "lib/spectrum.h"
+#include "reports/render.h"
+#include "verify/certify.h"
+
+namespace bc = bearing_cert;
+
+namespace {
+
+[[noreturn]] void Defect(const char* what) {
+  std::fprintf(stderr, "formation_fuzz: %s\n", what);
+  std::abort();
+}
+
+// "nan" as a word, any case: a NaN leaking into the text output.
+bool HasNanWord(const std::string& s) {
+  for (size_t k = 0; k + 3 <= s.size(); ++k) {
+    if (std::tolower(static_cast<unsigned char>(s[k])) != 'n' ||
+        std::tolower(static_cast<unsigned char>(s[k + 1])) != 'a' ||
+        std::tolower(static_cast<unsigned char>(s[k + 2])) != 'n')
+      continue;
+    const bool left = k == 0 || !std::isalnum(static_cast<unsigned char>(s[k - 1]));
+    const bool right = k + 3 == s.size() || !std::isalnum(static_cast<unsigned char>(s[k + 3]));
+    if (left && right) return true;
+  }
+  return false;
+}
+
+void CheckRender(const nlohmann::json& j, const std::string& text) {
+  (void)j.dump(2);  // throws on a string that is not UTF-8
+  if (HasNanWord(text)) Defect("NaN in the text output");
+}
+
+// The certify path, as apps/bearing_cert.cc runs it for check, design and
+// certify. `variant` picks the CLI's options: --spectrum-path auto/dense/sparse
+// and --normalize.
+void RunStages(bc::Formation f, size_t variant) {
+  f.name.clear();  // the text renders are searched for "nan"
+  bc::SpectrumOptions so;
+  so.path = variant % 3 == 0   ? bc::SpectrumOptions::Path::kAuto
+            : variant % 3 == 1 ? bc::SpectrumOptions::Path::kDense
+                               : bc::SpectrumOptions::Path::kSparse;
+  bc::CertifyOptions co;
+  co.normalize = (variant / 3) % 2 == 1;
+  const bc::SpectrumResult s = bc::ComputeSpectrum(f, so);
+  const bc::CheckCertificate check = bc::CertifyCheck(f, s);
+  CheckRender(bc::CheckJson(f, s, check), bc::CheckText(f, s, check));
+
+  // Soundness cross-check of two independent proofs: an exact flex (rank
+  // deficiency) means λ_{d+2}(B*) = 0, so its certified lower bound must be <= 0;
+  // a verified rank means λ_{d+2}(B*) > 0, so the upper bound must be > 0.
+  const bc::Interval& l = check.spectrum.lambda_d2.range;
+  if (check.rigidity.verdict == bc::Verdict::kRefuted && l.lower() > 0)
+    Defect("rigidity refuted but lambda_d2 certified > 0");
+  if (check.rigidity.verdict == bc::Verdict::kVerified && !(l.upper() > 0))
+    Defect("rigidity verified but lambda_d2 certified <= 0");
+
+  bc::DesignResult d;
+  try {
+    bc::ResolveGains(f);
+    bc::RequireGamma(f);
+    bc::RequireInitial(f);
+    d = bc::ComputeDesign(f, s);
+  } catch (const bc::InputError&) {
+    return;  // design/certify refuse the file with exit 2
+  }
+  const bc::CertifyResult r = bc::Certify(f, s, co);
+  const int code = r.ExitCode();
+  if (code != 0 && code != 1 && code != 3) Defect("certify exit status not 0, 1 or 3");
+  CheckRender(bc::DesignJson(f, s, d, r), bc::DesignText(f, s, d, r));
+  CheckRender(bc::CertifyJson(f, s, d, r), bc::CertifyText(f, s, d, r));
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  bearing_cert::Formation f;
+  bc::Formation f;
   try {
-    f = bearing_cert::ParseFormation(text, "fuzz");
-  } catch (const bearing_cert::InputError&) {
+    f = bc::ParseFormation(text, "fuzz");
+  } catch (const bc::InputError&) {
     return 0;
   }
-  const std::string again = bearing_cert::FormationToJson(f);
-  bearing_cert::Formation g;
+  const std::string again = bc::FormationToJson(f);
+  bc::Formation g;
   try {
-    g = bearing_cert::ParseFormation(again, "roundtrip");
-  } catch (const bearing_cert::InputError&) {
-    std::abort();  // what we write we must be able to read
+    g = bc::ParseFormation(again, "roundtrip");
+  } catch (const bc::InputError&) {
+    Defect("FormationToJson wrote what ParseFormation refuses");
   }
-  if (g.target != f.target || g.m() != f.m() || g.leaders != f.leaders || g.d != f.d) std::abort();
+  if (g.target != f.target || g.m() != f.m() || g.leaders != f.leaders || g.d != f.d) Defect("round trip changed the formation");
+
+  // Small formations only, so that an execution stays in milliseconds.
+  // The options derive from the input's size, so that a crash reproduces from the file alone.
+  if (f.n() <= 12 && f.m() <= 66 && f.n() * f.d <= 48) RunStages(f, size);  // other exceptions escape: a crash
   return 0;
 }

@@ -380,3 +380,46 @@ TEST_CASE("coordinates are bounded so squared distances stay finite", "[lib][for
     CHECK_THAT(ErrorOfJson(j), Contains("edges[2]") && Contains("1e-140"));
   }
 }
+
+TEST_CASE("a key repeated in an object is refused at every depth, with its position", "[lib][formation_io][bad_input]") {
+  const std::string head = "{\n  \"dimension\": 2,\n  \"target\": [[0, 0], [1, 0], [0, 1]],\n";
+  SECTION("two edges at the top level: the second one is named, line and column") {
+    const std::string m = ErrorOf(head + "  \"edges\": [[0, 1], [1, 2], [0, 2]],\n  \"edges\": [[0, 1]]\n}");
+    CHECK_THAT(m, Contains("in.json:5:3: edges: duplicate key"));
+    CHECK(m.find('\n') == std::string::npos);
+  }
+  SECTION("a repeated gain") {
+    const std::string m =
+        ErrorOf(head + "  \"edges\": [[0, 1], [1, 2], [0, 2]],\n  \"gains\": {\"a\": 1, \"b\": 2, \"a\": 3}\n}");
+    CHECK_THAT(m, Contains("in.json:5:29: gains.a: duplicate key"));
+  }
+  SECTION("the same value twice is still a duplicate") {
+    CHECK_THAT(ErrorOf(R"({"dimension": 2, "dimension": 2, "target": [[0, 0], [1, 0]], "edges": [[0, 1]]})"),
+               Contains("in.json:1:18: dimension: duplicate key"));
+  }
+  SECTION("escapes are decoded before comparing") {
+    CHECK_THAT(ErrorOf(R"({"gamma": 1, "g\u0061mma": 2})"), Contains(":1:14: gamma: duplicate key"));
+  }
+  SECTION("duplicates are refused before the keys are checked") {
+    // Inside a value no formation key allows, and under an unknown key.
+    CHECK_THAT(ErrorOf(R"({"target": [[0, 0], {"x": 1, "x": 2}]})"), Contains("target[1].x: duplicate key"));
+    CHECK_THAT(ErrorOf(R"({"extra": {"a": {"b": 1, "c": [], "b": 2}}})"), Contains("extra.a.b: duplicate key"));
+  }
+  SECTION("a key containing a newline is shown escaped, on one line") {
+    const std::string m = ErrorOf("{\"a\\nb\": 1, \"a\\nb\": 2}");
+    CHECK_THAT(m, Contains("\"a\\nb\": duplicate key"));
+    CHECK(m.find('\n') == std::string::npos);
+    const std::string u = ErrorOf("{\"dimension\": 2, \"x\\ny\": 1}");
+    CHECK_THAT(u, Contains("\"x\\ny\": unknown key"));
+    CHECK(u.find('\n') == std::string::npos);
+  }
+  SECTION("equal keys in different objects are fine") {
+    CHECK_NOTHROW(ParseFormation(R"({"dimension": 2, "target": [[0, 0], [1, 0]], "edges": [[0, 1]],
+                                    "gains": {"a": 1, "b": 2, "h": 3, "T": 4}, "gamma": 0.5})",
+                                 "in.json"));
+    // Keys are strings in arrays, not duplicates.
+    CHECK_THAT(ErrorOf(R"({"dimension": 2, "target": [[0, 0], [1, 0]], "edges": [[0, 1]], "name": "edges",
+                           "leaders": ["edges", "edges"]})"),
+               Contains("leaders[0]") && Contains("integer"));
+  }
+}

@@ -134,9 +134,17 @@ TEST_CASE("Report document: verdict first, sections in order, every figure liste
       const Section& hyp = doc.sections[2];
       const Table* table = nullptr;
       for (const auto& b : hyp.blocks)
-        if (b.kind == Block::Kind::kTable) table = &b.table;
+        if (b.kind == Block::Kind::kTable && !table) table = &b.table;  // the first: hypotheses; then the claims
       REQUIRE(table != nullptr);
       CHECK(table->rows.size() == r.certificate.conditions.size() + (r.certificate.theorem == "4" ? 2 : 1));
+      // Then the claims, one row each, with the certificate's own verdict.
+      const Table* claims = nullptr;
+      for (const auto& b : hyp.blocks)
+        if (b.kind == Block::Kind::kTable && &b.table != table) claims = &b.table;
+      REQUIRE(claims != nullptr);
+      REQUIRE(claims->rows.size() == r.certificate.claims.size());
+      for (size_t k = 0; k < claims->rows.size(); ++k)
+        CHECK_THAT(claims->rows[k][1], Contains(ToString(r.certificate.claims[k].verdict)));
       // A failing formation names a refuted hypothesis in its first line.
       if (first == "FAILS") CHECK_THAT(doc.verdict, Contains("refuted"));
       if (first == "NOT CERTIFIED") CHECK_THAT(doc.verdict, Contains("inconclusive"));
@@ -218,7 +226,9 @@ TEST_CASE("Report refusals leave nothing behind", "[reports][report][gnuplot]") 
     fs::create_directory(out);
     std::ofstream(out + "/keep.txt") << "keep";
     CHECK_THROWS_WITH(MakeReport(f, Options("cube"), out, false), Contains("--force"));
+    CHECK_THROWS_WITH(MakeReport(f, Options("cube"), out, true), Contains("not written by bearing-cert"));
     CHECK(fs::exists(out + "/keep.txt"));
+    std::ofstream(out + "/.bearing-cert-output") << "bearing-cert report\n";
     MakeReport(f, Options("cube"), out, true);
     CHECK_FALSE(fs::exists(out + "/keep.txt"));
     CHECK(fs::exists(out + "/report.html"));

@@ -141,7 +141,7 @@ class HpSymmetricEigen {
   int CountBelow(const Big& x) const {
     int count = 0;
     Big q = 1;
-    const Big tiny = norm_ * Big("1e-90") + Big("1e-300");
+    const Big tiny = norm_ > 0 ? norm_ * Big("1e-90") : Big("1e-300");
     for (int i = 0; i < size(); ++i) {
       q = diag_[i] - x - (i > 0 ? off2_[i - 1] / q : Big(0));
       if (q == 0) q = -tiny;
@@ -152,8 +152,10 @@ class HpSymmetricEigen {
 
   /// The k-th eigenvalue (0-based, ascending), to about 1e-45·‖A‖.
   Big Eigenvalue(int k) const {
-    Big lo = lo_ - 1, hi = hi_ + 1;
-    const Big tol = (norm_ + 1) * Big("1e-46");
+    // Relative to ‖A‖, which may be 1e-140 or 1e140 (hostile scales).
+    const Big pad = norm_ > 0 ? norm_ * Big("1e-3") : Big(1);
+    Big lo = lo_ - pad, hi = hi_ + pad;
+    const Big tol = norm_ * Big("1e-46");
     for (int it = 0; it < 400 && hi - lo > tol; ++it) {
       const Big mid = (lo + hi) / 2;
       if (CountBelow(mid) > k) hi = mid;

@@ -121,21 +121,28 @@ TEST_CASE("trap: a formation that is its own point reflection", "[verify][certif
   }
 }
 
-TEST_CASE("normalised start: within a few ulps it is accepted, beyond it refuted", "[verify][certify]") {
+TEST_CASE("normalised start: only with --normalize, even one ulp off", "[verify][certify]") {
   const Formation base = bc_test::Example("cube.json");
-  SECTION("one ulp off in one coordinate") {
+  SECTION("one ulp off in one coordinate: refuted as written, certified for p0' on request") {
     Formation f = base;
     VecX p0 = *f.initial;
     p0[4] = std::nextafter(p0[4], 10.0);
     f.initial = p0;
     const CertifyResult r = RunChecked(f);
-    CHECK(r.normalized);
-    CHECK(r.normalization_distance > 0);
-    CHECK(r.normalization_distance <= 16 * std::ldexp(1.0, -52) * 2);
-    CHECK_THAT(r.normalization_note, Contains("normalised start"));
-    CHECK(Find(r, "centroid").verdict == Verdict::kVerified);
-    CHECK(Find(r, "scale").verdict == Verdict::kVerified);
-    CHECK(r.conclusion == Verdict::kVerified);
+    CHECK_FALSE(r.normalized);
+    CHECK(Find(r, "centroid").verdict == Verdict::kRefuted);
+    CHECK_THAT(r.normalization_note, Contains("--normalize"));
+    CHECK(r.conclusion == Verdict::kRefuted);
+    CertifyOptions o;
+    o.normalize = true;
+    const CertifyResult n = RunChecked(f, o);
+    CHECK(n.normalized);
+    CHECK(n.normalization_distance.upper() > 0);
+    CHECK(n.normalization_distance.upper() <= 16 * std::ldexp(1.0, -52) * 2);
+    CHECK_THAT(n.normalization_note, Contains("normalised start"));
+    CHECK(Find(n, "centroid").verdict == Verdict::kVerified);
+    CHECK(Find(n, "scale").verdict == Verdict::kVerified);
+    CHECK(n.conclusion == Verdict::kVerified);
   }
   SECTION("decimal offsets that cancel in decimal but not in binary") {
     Formation f = base;
@@ -157,7 +164,7 @@ TEST_CASE("normalised start: within a few ulps it is accepted, beyond it refuted
       CHECK_THAT(n.normalization_note, Contains("--normalize"));
       CHECK(Find(n, "centroid").verdict == Verdict::kVerified);
       CHECK(Find(n, "scale").verdict == Verdict::kVerified);
-      CHECK(n.normalization_distance > 1e-6);  // far beyond 16 ulps (~4e-15)
+      CHECK(n.normalization_distance.lower() > 1e-6);
     }
   }
 }

@@ -1,0 +1,21 @@
+// The soundness harness in CI (issue 9): hostile but valid formations through
+// check, design, certify and the JSON renderer; every verdict and enclosure
+// against exact-rational and 50-digit references (tests/support/soundness.h).
+// The same checker runs for an hour in tests/soundness_sweep.cc.
+#include <rapidcheck/catch.h>
+
+#include "tests/support/soundness.h"
+
+TEST_CASE("no wrong verdict and no missed enclosure on hostile formations", "[properties][soundness]") {
+  // Three properties of 100 cases each (RapidCheck's default count).
+  for (const char* name : {"hostile formations (1)", "hostile formations (2)", "hostile formations (3)"}) {
+    rc::prop(name, [] {
+      const bc_test::HostileCase hc = *bc_test::GenHostileCase();
+      RC_TAG(hc.kind);
+      RC_TAG(hc.f.leader_follower() ? "leaders" : "leaderless");
+      const std::vector<std::string> bad = bc_test::HostileViolations(hc);
+      for (const auto& b : bad) RC_LOG() << b << "\n";
+      RC_ASSERT(bad.empty());
+    });
+  }
+}

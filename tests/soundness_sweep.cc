@@ -1,0 +1,63 @@
+// soundness_sweep: the soundness harness of tests/properties/soundness_test.cc
+// for as long as you like. Draws hostile formations from consecutive seeds,
+// checks each against the exact and 50-digit references, prints every
+// violation with the formation file that shows it, and a summary line.
+// Usage: soundness_sweep [minutes=60] [first-seed=1]
+// Exit 0: no violation; 1: some violation (each printed); 2: bad arguments.
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "tests/support/soundness.h"
+
+int main(int argc, char** argv) {
+  double minutes = 60;
+  unsigned long long seed = 1;
+  if (argc > 1) minutes = std::atof(argv[1]);
+  if (argc > 2) seed = std::strtoull(argv[2], nullptr, 10);
+  if (argc > 3 || !(minutes > 0)) {
+    std::cerr << "usage: soundness_sweep [minutes=60] [first-seed=1]\n";
+    return 2;
+  }
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  long cases = 0, discarded = 0, failures = 0;
+  std::map<std::string, long> kinds;
+  const rc::Gen<bc_test::HostileCase> gen = bc_test::GenHostileCase();
+  double last_report = 0;
+  for (; elapsed() < minutes * 60; ++seed) {
+    bc_test::HostileCase hc;
+    try {
+      hc = gen(rc::Random(seed), static_cast<int>(seed % 101)).value();
+    } catch (const rc::GenerationFailure&) {
+      ++discarded;
+      continue;
+    } catch (const rc::detail::CaseResult&) {  // RC_DISCARD: the draw was not a valid file
+      ++discarded;
+      continue;
+    }
+    ++cases;
+    ++kinds[hc.kind + (hc.f.leader_follower() ? ", leaders" : "") + (hc.normalize ? ", --normalize" : "")];
+    const std::vector<std::string> bad = bc_test::HostileViolations(hc);
+    if (!bad.empty()) {
+      ++failures;
+      std::cout << "VIOLATION at seed " << seed << ":\n";
+      for (const auto& b : bad) std::cout << "  " << b << "\n";
+      bc_test::showValue(hc, std::cout);
+      std::cout << "\n";
+    }
+    if (elapsed() - last_report > 60) {
+      last_report = elapsed();
+      std::cerr << "soundness_sweep: " << cases << " cases, " << failures << " with violations, "
+                << static_cast<long>(elapsed()) << " s\n";
+    }
+  }
+  std::cout << "soundness_sweep: " << cases << " cases (" << discarded << " draws discarded as invalid files), "
+            << failures << " with violations, in " << static_cast<long>(elapsed()) << " s, seeds up to " << seed - 1
+            << "\n";
+  for (const auto& [k, c] : kinds) std::cout << "  " << c << "  " << k << "\n";
+  return failures ? 1 : 0;
+}

@@ -1,0 +1,197 @@
+// Regression cases of issue 9 (soundness), each failing on the code before
+// the fix: d*_min missed when non-adjacent agents are closer than 1e-154;
+// a start off the target's centroid by 12 ulps silently normalised; claims
+// copied from the conclusion; an internal error on all agents at one point;
+// and the siblings found on the way.
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "lib/design.h"
+#include "lib/errors.h"
+#include "lib/formation_io.h"
+#include "lib/geometry.h"
+#include "tests/support/certify_check.h"
+#include "tests/support/high_precision.h"
+#include "verify/certify.h"
+#include "verify/min_distance.h"
+
+using namespace bearing_cert;
+using bc_test::Big;
+
+namespace {
+
+Formation Parse(const std::string& text) { return ParseFormation(text, "test"); }
+
+CertifyResult Run(const Formation& f, bool normalize = false) {
+  CertifyOptions o;
+  o.normalize = normalize;
+  return Certify(f, ComputeSpectrum(f), o);
+}
+
+const CertifiedCondition& Cond(const CertifyResult& r, const std::string& name) {
+  for (const auto& c : r.conditions)
+    if (c.name == name) return c;
+  FAIL("no condition " << name);
+  return r.conditions.front();
+}
+
+const CertifiedClaim& Claim(const CertifyResult& r, const std::string& name) {
+  for (const auto& c : r.claims)
+    if (c.name == name) return c;
+  FAIL("no claim " << name);
+  return r.claims.front();
+}
+
+bool Contains(const Interval& iv, const Big& x) { return Big(iv.lower()) <= x && x <= Big(iv.upper()); }
+
+// A triangle plus agent 3 at 1e-170·(1, 1), joined to 1 and 2 only: the
+// float squared distance of agents 0 and 3 underflows to 0.
+const char* kUnderflowPair = R"({"dimension": 2, "target": [[0,0],[1,0],[0,1],[1e-170,1e-170]],
+  "edges": [[0,1],[1,2],[0,2],[1,3],[2,3]], "initial": [[0,0],[1,0],[0,1],[1e-170,1e-170]],
+  "gains": {"a": 1, "b": 1e300, "h": 2, "T": 1}, "gamma": 0.1})";
+
+}  // namespace
+
+TEST_CASE("d*_min is enclosed when non-adjacent agents are closer than 1e-154", "[verify][soundness][min_distance]") {
+  const Formation f = Parse(kUnderflowPair);
+  const Big exact = sqrt(Big(2)) * Big(1e-170);
+  const Interval dmin = EncloseMinDistance(f.d, f.target);
+  CHECK(std::isfinite(dmin.upper()));
+  CHECK(Contains(dmin, exact));
+  CHECK(MinDistance(f.d, f.target).distance == Approx(1.4142135623730951e-170));
+  const CertifyResult r = Run(f);
+  CHECK(Contains(r.scalars.dmin, exact));
+  // γ = 0.1 > d*_min: (7) cannot hold, and with it falls Theorem 2.
+  CHECK(Cond(r, "collision_7").verdict == Verdict::kRefuted);
+  CHECK(r.conclusion != Verdict::kVerified);
+  SECTION("every pair at every tiny distance, including subnormal ones") {
+    for (double eps : {5e-324, 1e-310, 1e-300, std::ldexp(1.0, -1000), 1e-200, 1e-160, 1e-154, 1e-150}) {
+      for (int d : {2, 3, 4}) {
+        VecX p = VecX::Zero(3 * d);
+        p[d] = 1;          // agent 1 at e_1
+        p[2 * d] = eps;    // agent 2 at eps·e_1, next to agent 0 at the origin
+        p[2 * d + d - 1] = -eps;
+        const Big ex = sqrt(Big(2)) * Big(eps);
+        const Interval iv = EncloseMinDistance(d, p);
+        INFO("eps = " << eps << ", d = " << d << ", enclosure " << iv.lower() << " " << iv.upper());
+        CHECK(Contains(iv, ex));
+        CHECK(iv.lower() > 0);
+      }
+    }
+  }
+  SECTION("exactly coincident non-adjacent agents give [0, 0]") {
+    VecX p(6);
+    p << 0, 0, 1, 0, 0, 0;
+    CHECK(EncloseMinDistance(2, p).upper() == 0);
+  }
+}
+
+TEST_CASE("a rigid target with two coincident non-adjacent agents certifies without an internal error",
+          "[verify][soundness]") {
+  // Agents 0 and 4 at the origin, each joined to 1, 2, 3: d*_min = 0 exactly,
+  // so b_min of (9) has a zero divisor (boost::interval threw before).
+  const Formation f = Parse(R"({"dimension": 2, "target": [[0,0],[1,0],[0,1],[1,1],[0,0]],
+    "edges": [[0,1],[0,2],[0,3],[1,3],[2,3],[4,1],[4,2],[4,3]],
+    "initial": [[0,0],[1,0],[0,1],[1,1],[0,0]], "gains": {"a": 1, "b": 5, "h": 2, "T": 1}, "gamma": 0.1})");
+  CertifyResult r;
+  REQUIRE_NOTHROW(r = Run(f));
+  CHECK(r.scalars.dmin.upper() == 0);
+  CHECK(Cond(r, "collision_7").verdict == Verdict::kRefuted);
+  CHECK(Claim(r, "distance_above_gamma").verdict == Verdict::kRefuted);  // agents 0 and 4 start at distance 0
+  CHECK(r.ExitCode() == 1);
+}
+
+TEST_CASE("a start 12 ulps off the target's centroid is refuted, not silently normalised", "[verify][soundness]") {
+  // The cube scaled to 1e15, every agent shifted by 12 ulps of 1e15 along x.
+  Formation f = Parse(R"({"dimension": 3,
+    "target": [[-1,-1,-1],[-1,-1,1],[-1,1,-1],[-1,1,1],[1,-1,-1],[1,-1,1],[1,1,-1],[1,1,1]],
+    "edges": [[0,1],[0,2],[0,4],[1,3],[1,5],[2,3],[2,6],[3,7],[4,5],[4,6],[5,7],[6,7],[0,7],[1,6],[2,5],[3,4]],
+    "initial": [[-1,-1,-1],[-1,-1,1],[-1,1,-1],[-1,1,1],[1,-1,-1],[1,-1,1],[1,1,-1],[1,1,1]],
+    "gains": {"a": 0.2, "b": 5, "h": 5, "T": 4}, "gamma": 0.5})");
+  f.target *= 1e15;
+  VecX p0 = f.target;
+  const double ulp = std::nextafter(1e15, 2e15) - 1e15;  // 0.125
+  for (int i = 0; i < f.n(); ++i) p0[i * 3] += 12 * ulp;
+  f.initial = p0;
+  f.gamma = 0.5e15;
+  const CertifyResult r = Run(f);
+  CHECK_FALSE(r.normalized);
+  CHECK(Cond(r, "centroid").verdict == Verdict::kRefuted);
+  CHECK(Contains(r.centroid_offset, Big(12) * Big(ulp)));
+  CHECK_THAT(r.normalization_note, Catch::Contains("--normalize"));
+  CHECK(r.conclusion == Verdict::kRefuted);
+  // The centroid is invariant under (2): convergence is refuted by proof.
+  CHECK(Claim(r, "convergence_at_t0_plus_T").verdict == Verdict::kRefuted);
+  const CertifyResult n = Run(f, true);
+  CHECK(n.normalized);
+  CHECK(Cond(n, "centroid").verdict == Verdict::kVerified);
+  CHECK(Contains(n.normalization_distance, Big(12) * Big(ulp)));
+  CHECK_THAT(n.normalization_note, Catch::Contains("p0'"));
+  for (const auto& k : n.claims) CHECK((k.verdict != Verdict::kVerified || k.reason.find("p0'") != std::string::npos));
+  // The design's estimates are for p0' too: every printed value in its enclosure.
+  DesignOptions dopt;
+  dopt.normalize = true;
+  const DesignResult d = ComputeDesign(f, ComputeSpectrum(f), dopt);
+  CHECK(d.scalars.delta0 >= n.scalars.delta0.lower() * (1 - 1e-12));
+  CHECK(d.scalars.delta0 <= n.scalars.delta0.upper() * (1 + 1e-12));
+}
+
+TEST_CASE("--normalize with every agent of the start at one point is an input error", "[verify][soundness]") {
+  // With edges the parser refuses a start where joined agents coincide, so
+  // s(t0) = 0 needs a graph without edges.
+  const Formation f = Parse(R"({"dimension": 2, "target": [[0,0],[1,0],[0,1]], "edges": [],
+    "initial": [[0.25,0.25],[0.25,0.25],[0.25,0.25]], "gains": {"a": 1, "b": 5, "h": 2, "T": 1}, "gamma": 0.1})");
+  CertifyOptions o;
+  o.normalize = true;
+  CHECK_THROWS_AS(ValidateCertifyInput(f, o), InputError);
+  CHECK_THROWS_WITH(Certify(f, ComputeSpectrum(f), o), Catch::Contains("one point"));
+  // Without --normalize it is a valid question with a refuted answer (scale 0 ≠ s*).
+  const CertifyResult r = Run(f);
+  CHECK(Cond(r, "scale").verdict == Verdict::kRefuted);
+  CHECK(Claim(r, "convergence_at_t0_plus_T").verdict == Verdict::kRefuted);
+}
+
+TEST_CASE("each claim has its own verdict; a failed sufficient condition refutes nothing", "[verify][soundness]") {
+  // Rigid triangle; the start is the target mirrored in the line y = x
+  // (exact in doubles, so centroid and scale are exactly the target's), a
+  // small error within (7); but b is far below (9).
+  const Formation f = Parse(R"({"dimension": 2, "target": [[0,0.25],[4,3.5],[1.75,2]], "edges": [[0,1],[1,2],[0,2]],
+    "initial": [[0.25,0],[3.5,4],[2,1.75]], "gains": {"a": 1, "b": 1e-3, "h": 2, "T": 1}, "gamma": 0.5})");
+  const CertifyResult r = Run(f);
+  REQUIRE(r.check.rigidity.verdict == Verdict::kVerified);
+  REQUIRE(Cond(r, "collision_7").verdict == Verdict::kVerified);
+  REQUIRE(Cond(r, "gain_9").verdict == Verdict::kRefuted);
+  CHECK(r.conclusion == Verdict::kRefuted);
+  // Theorem 1 needs only rigidity and (7).
+  CHECK(Claim(r, "distance_above_gamma").verdict == Verdict::kVerified);
+  CHECK_THAT(Claim(r, "distance_above_gamma").reason, Catch::Contains("Theorem 1"));
+  // (9) failing proves nothing about convergence or the input.
+  CHECK(Claim(r, "input_bounded_and_C1").verdict == Verdict::kInconclusive);
+  CHECK_THAT(Claim(r, "input_bounded_and_C1").reason, Catch::Contains("gain_9"));
+  // The start meets centroid and scale exactly, so convergence is not refuted either.
+  CHECK(Cond(r, "centroid").verdict == Verdict::kVerified);
+  CHECK(Claim(r, "convergence_at_t0_plus_T").verdict == Verdict::kInconclusive);
+}
+
+TEST_CASE("all agents at one point with no edges: a valid file, refuted, no internal error", "[verify][soundness]") {
+  const Formation f = Parse(R"({"dimension": 2, "target": [[1,1],[1,1],[1,1]], "edges": [],
+    "initial": [[1,1],[1,1],[1,1]], "gains": {"a": 1, "b": 1, "h": 2, "T": 1}, "gamma": 0.1})");
+  CheckCertificate c;
+  REQUIRE_NOTHROW(c = CertifyCheck(f, ComputeSpectrum(f)));
+  CHECK(c.rigidity.verdict == Verdict::kRefuted);
+  CertifyResult r;
+  REQUIRE_NOTHROW(r = Run(f));
+  CHECK(r.ExitCode() == 1);
+  // p0 = p*: nothing moves. The start is also the "reflection" (r* = 0), which
+  // must not be mistaken for an equilibrium other than p*.
+  CHECK(Claim(r, "convergence_at_t0_plus_T").verdict == Verdict::kVerified);
+  CHECK(Claim(r, "distance_above_gamma").verdict == Verdict::kRefuted);  // distance 0 < γ at t0
+}
+
+TEST_CASE("FormatDirected prints bounds that are bounds", "[verify][soundness][interval]") {
+  for (double x : {1.0 / 3, -1.0 / 3, 2.0 / 3, 1e-300 / 3, 5e-324, 1.7976931348623157e308, 0.1, 123456789.987654321}) {
+    CHECK(std::strtod(FormatDirected(x, false).c_str(), nullptr) <= x);
+    CHECK(std::strtod(FormatDirected(x, true).c_str(), nullptr) >= x);
+  }
+}
