@@ -47,6 +47,12 @@ target_compile_definitions(bc_cli_tests PRIVATE BC_SOURCE_DIR="${PROJECT_SOURCE_
   BEARING_CERT_BIN="$<TARGET_FILE:bearing-cert>")
 add_dependencies(bc_cli_tests bearing-cert)
 add_test(NAME cli_tests COMMAND bc_cli_tests)
+add_executable(bc_cli_soundness_tests cli/soundness_cli_test.cc)
+target_link_libraries(bc_cli_soundness_tests PRIVATE bc_catch_main nlohmann_json::nlohmann_json bearing_cert_warnings)
+target_compile_definitions(bc_cli_soundness_tests PRIVATE BC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  BEARING_CERT_BIN="$<TARGET_FILE:bearing-cert>")
+add_dependencies(bc_cli_soundness_tests bearing-cert)
+add_test(NAME cli_soundness_tests COMMAND bc_cli_soundness_tests)
 add_test(NAME bad_input_catalogue COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_catalogue.sh
   $<TARGET_FILE:bearing-cert> ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs)
 

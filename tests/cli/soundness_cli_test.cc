@@ -1,0 +1,214 @@
+// Issue 9 at the command line: on every bundled and hostile formation, every
+// subcommand's printed values lie inside their printed enclosures (JSON and
+// text), nothing prints NaN, nothing exits 4; and the regression cases of the
+// defects, as a user meets them.
+#include <stdlib.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct Run {
+  int status = -1;
+  std::string out, err;
+};
+
+Run Exec(const std::string& args) {
+  const std::string errfile = (fs::temp_directory_path() / ("bc_soundness_cli_err_" + std::to_string(getpid()))).string();
+  const std::string cmd = std::string(BEARING_CERT_BIN) + " " + args + " 2>" + errfile;
+  Run r;
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::array<char, 4096> buf;
+  size_t k;
+  while ((k = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), k);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  std::ifstream in(errfile);
+  std::ostringstream o;
+  o << in.rdbuf();
+  r.err = o.str();
+  fs::remove(errfile);
+  return r;
+}
+
+std::string Src(const std::string& rel) { return std::string(BC_SOURCE_DIR) + "/" + rel; }
+
+std::vector<std::string> Formations() {
+  std::vector<std::string> files;
+  for (const char* dir : {"examples", "tests/bad_inputs/hostile"})
+    for (const auto& e : fs::directory_iterator(Src(dir)))
+      if (e.path().extension() == ".json") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Every {"value", "lower", "upper"} object: lower ≤ value ≤ upper.
+void CheckJsonValuesEnclosed(const json& x, const std::string& at, std::vector<std::string>* bad) {
+  if (x.is_object()) {
+    if (x.contains("value") && x.contains("lower") && x.contains("upper") && x["value"].is_number() &&
+        x["lower"].is_number() && x["upper"].is_number()) {
+      const double v = x["value"], lo = x["lower"], hi = x["upper"];
+      if (!(lo <= v && v <= hi)) bad->push_back(at + ": value " + std::to_string(v) + " outside its enclosure");
+    }
+    for (auto it = x.begin(); it != x.end(); ++it) CheckJsonValuesEnclosed(it.value(), at + "/" + it.key(), bad);
+  } else if (x.is_array()) {
+    for (size_t i = 0; i < x.size(); ++i) CheckJsonValuesEnclosed(x[i], at + "/" + std::to_string(i), bad);
+  }
+}
+
+// Text lines "name   VALUE   [certified] [LO, HI]" with one enclosure: LO ≤ VALUE ≤ HI.
+int CheckTextValuesEnclosed(const std::string& text, std::vector<std::string>* bad) {
+  int checked = 0;
+  static const std::regex pair(R"((\S+)\s+(?:certified\s+)?\[([^,\]]+), ([^\]]+)\])");
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (std::count(line.begin(), line.end(), '[') != 1) continue;
+    std::smatch m;
+    if (!std::regex_search(line, m, pair)) continue;
+    char* end = nullptr;
+    const double v = std::strtod(m[1].str().c_str(), &end);
+    if (end == m[1].str().c_str() || *end != '\0') continue;  // "=", "n/a", a label: not a value
+    const double lo = std::strtod(m[2].str().c_str(), nullptr), hi = std::strtod(m[3].str().c_str(), nullptr);
+    ++checked;
+    if (!(lo <= v && v <= hi)) bad->push_back("text: " + line);
+  }
+  return checked;
+}
+
+bool PrintsNan(const std::string& s) {
+  static const std::regex nan(R"((^|[^A-Za-z])-?nan([^A-Za-z]|$))", std::regex::icase);
+  return std::regex_search(s, nan);
+}
+
+}  // namespace
+
+TEST_CASE("printed values lie in their enclosures, for every subcommand and formation", "[cli][soundness]") {
+  for (const std::string& file : Formations()) {
+    const json f = json::parse(std::ifstream(file));
+    const bool leaderless = !f.contains("leaders");
+    std::vector<std::string> runs = {"check", "design", "certify"};
+    if (leaderless) runs.push_back("certify --normalize");
+    for (const std::string& sub : runs) {
+      for (bool as_json : {true, false}) {
+        const Run r = Exec(sub + " " + file + (as_json ? " --json" : ""));
+        INFO(sub << " " << file << (as_json ? " --json" : "") << "\n" << r.err);
+        CHECK(r.status != 4);
+        CHECK(r.status < 128);
+        if (r.status == 2) {  // only --normalize of a start at one point is refused
+          CHECK(sub == "certify --normalize");
+          CHECK_THAT(r.err, Catch::Contains("one point"));
+          continue;
+        }
+        CHECK_FALSE(PrintsNan(r.out));
+        std::vector<std::string> bad;
+        if (as_json) CheckJsonValuesEnclosed(json::parse(r.out), "", &bad);
+        else CHECK(CheckTextValuesEnclosed(r.out, &bad) >= 4);  // at least the spectral lines
+        for (const auto& b : bad) FAIL_CHECK(b);
+      }
+    }
+  }
+}
+
+TEST_CASE("simulate and report print values inside their enclosures", "[cli][soundness]") {
+  const std::string dir = (fs::temp_directory_path() / ("bc_soundness_cli_" + std::to_string(getpid()))).string();
+  fs::remove_all(dir);
+  fs::create_directory(dir);
+  for (const char* ex : {"examples/cube.json", "examples/six_robots.json"}) {
+    INFO(ex);
+    const Run s = Exec(std::string("simulate ") + Src(ex) + " --json --method dopri5 --rtol 1e-8");
+    REQUIRE(s.status == 0);
+    std::vector<std::string> bad;
+    CheckJsonValuesEnclosed(json::parse(s.out), "simulate", &bad);
+    const std::string out = dir + "/" + fs::path(ex).stem().string();
+    const Run r = Exec(std::string("report ") + Src(ex) + " --out " + out);
+    REQUIRE((r.status == 0 || r.status == 1 || r.status == 3));  // the certificate's verdict
+    CheckJsonValuesEnclosed(json::parse(std::ifstream(out + "/certificate.json")), "certificate.json", &bad);
+    for (const auto& b : bad) FAIL_CHECK(b);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("issue 9 regressions at the command line", "[cli][soundness]") {
+  const std::string H = Src("tests/bad_inputs/hostile/");
+  SECTION("d*_min of agents 1.4e-170 apart is enclosed, so (7) with gamma = 0.1 is refuted") {
+    const Run r = Exec("certify --json " + H + "underflow_pair.json");
+    REQUIRE(r.status == 1);
+    const json j = json::parse(r.out);
+    CHECK(j["min_distance"]["upper"].get<double>() < 1e-169);
+    CHECK(j["min_distance"]["lower"].get<double>() > 1e-171);
+    CHECK(j["conditions"]["collision_7"]["verdict"] == "refuted");
+    CHECK(j["conclusion"] == "refuted");
+  }
+  SECTION("a centroid 12 ulps off is refuted as written; --normalize says p0' everywhere") {
+    const Run r = Exec("certify --json " + H + "centroid_12ulps_1e15.json");
+    REQUIRE(r.status == 1);
+    const json j = json::parse(r.out);
+    CHECK(j["conditions"]["centroid"]["verdict"] == "refuted");
+    CHECK(j["claims"]["convergence_at_t0_plus_T"]["verdict"] == "refuted");
+    CHECK_THAT(j["normalization"].get<std::string>(), Catch::Contains("--normalize"));
+    CHECK(j["normalized"] == false);
+    const Run t = Exec("certify " + H + "centroid_12ulps_1e15.json");
+    CHECK(t.out.find("reaches p* at t0 + T, every") == std::string::npos);  // never concluded
+    const Run n = Exec("certify --normalize --json " + H + "centroid_12ulps_1e15.json");
+    REQUIRE(n.status != 4);
+    const json k = json::parse(n.out);
+    CHECK(k["normalized"] == true);
+    CHECK_THAT(k["start"].get<std::string>(), Catch::Contains("p0'"));
+    CHECK(k["normalization_distance"]["upper"].get<double>() >= 1.5);
+    for (const auto& c : k["conditions"]) CHECK(c["for"] == "p0'");
+    for (const auto& c : k["claims"]) CHECK(c["for"] == "p0'");
+    const Run nt = Exec("certify --normalize " + H + "centroid_12ulps_1e15.json");
+    std::istringstream lines(nt.out);
+    std::string line;
+    int condition_lines = 0;
+    while (std::getline(lines, line))
+      if (line.find("collision_7:") != std::string::npos || line.find("gain_9:") != std::string::npos) {
+        ++condition_lines;
+        CHECK_THAT(line, Catch::Contains("[for p0']"));
+      }
+    CHECK(condition_lines == 2);
+  }
+  SECTION("--normalize of a start with every agent at one point: exit 2, one line") {
+    const Run r = Exec("certify --normalize " + H + "start_one_point.json");
+    CHECK(r.status == 2);
+    CHECK(r.out.empty());
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    CHECK_THAT(r.err, Catch::Contains("s(t0) = 0"));
+  }
+  SECTION("claims are not copied from the conclusion") {
+    // six_robots: the paper's gains miss (20) by far, but (7) and rigidity hold.
+    const Run r = Exec("certify --json " + Src("examples/six_robots.json"));
+    REQUIRE(r.status == 1);
+    const json j = json::parse(r.out);
+    REQUIRE(j["conditions"]["gain_20"]["verdict"] == "refuted");
+    CHECK(j["claims"]["input_bounded_and_C1"]["verdict"] == "inconclusive");
+    CHECK(j["claims"]["convergence_at_t0_plus_T"]["verdict"] == "inconclusive");
+    if (j["conditions"]["collision_7"]["verdict"] == "verified" && j["rigidity"]["verdict"] == "verified")
+      CHECK(j["claims"]["distance_above_gamma"]["verdict"] == "verified");
+  }
+  SECTION("all agents at one point, no edges: check 0, certify 1, never 4") {
+    CHECK(Exec("check " + H + "one_point_no_edges.json").status == 0);
+    const Run r = Exec("certify --json " + H + "one_point_no_edges.json");
+    CHECK(r.status == 1);
+    CHECK(json::parse(r.out)["rigidity"]["verdict"] == "refuted");
+  }
+}
