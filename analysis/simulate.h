@@ -200,8 +200,9 @@ SimulationResult SimulateWithDesign(const Formation& f, const SpectrumResult& sp
 /// Writes rows as CSV (header: phase,t,t_remaining,s,p{i}_{x|y|z|c},delta_norm,
 /// u{i},u_norm,min_distance) to a temporary file in `dir`, then renames it to
 /// dir/trajectory.csv. Returns the path written.
-/// @throws InputError when dir is not a writable directory or the target path
-///   is `refuse` (the input file).
+/// @throws InputError when dir is not a writable directory, the target path
+///   is `refuse` (the input file), or an existing trajectory.csv there was not
+///   written by bearing-cert (neither a stamped directory nor its CSV header).
 std::string WriteTrajectoryCsv(const SimulationResult& r, int d, const std::string& dir, const std::string& refuse);
 
 }  // namespace bearing_cert::analysis

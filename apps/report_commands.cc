@@ -139,7 +139,7 @@ std::vector<Command> RegisterReportCommands(CLI::App& app) {
   report->add_flag("--normalize", ra->common.normalize,
                    "Certify (and simulate) the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
   report->add_option("--out", ra->out, "Output directory DIR (built beside it, then renamed into place)")->required();
-  report->add_flag("--force", ra->force, "Replace DIR when it exists");
+  report->add_flag("--force", ra->force, "Replace DIR when it exists and bearing-cert wrote it (its .bearing-cert-output stamp); never the current directory, an ancestor of it, $HOME, / or a directory holding the input");
 
   auto pa = std::make_shared<ReproduceArgs>();
   CLI::App* reproduce = app.add_subcommand(
@@ -147,7 +147,7 @@ std::vector<Command> RegisterReportCommands(CLI::App& app) {
       "Regenerate the paper's section V (cube) and section VI (six robots) examples as reports in DIR, with a page "
       "comparing the paper's claims with the toolkit's figures (needs gnuplot)");
   reproduce->add_option("--out", pa->out, "Output directory DIR")->required();
-  reproduce->add_flag("--force", pa->force, "Replace DIR when it exists");
+  reproduce->add_flag("--force", pa->force, "Replace DIR when it exists and bearing-cert wrote it (its .bearing-cert-output stamp); never the current directory, an ancestor of it, $HOME, / or a directory holding the input");
   reproduce->add_option("--examples", pa->examples,
                         "Directory holding cube.json and six_robots.json (default: " + DefaultExamplesDir() + ")");
   reproduce->add_flag("--json", pa->json, "Print exactly one JSON object on stdout");

@@ -145,7 +145,7 @@ CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const Cert
   IVec P0 = ToInterval(p0);
 
   // Preconditions of Theorem 2 for the start as written, decided exactly.
-  // Only --normalize replaces p0 by p0' (math.md §6.4), and then says so.
+  // Only --normalize replaces p0 by p0' (docs/soundness.md §3), and then says so.
   std::vector<CertifiedCondition> pre;
   bool centroid_exact = true, scale_exact = true;
   if (!lf) {
@@ -329,7 +329,7 @@ CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const Cert
   if (!r.check.selftest.ok) all = And(all, Verdict::kInconclusive);
   r.conclusion = all;
 
-  // Each claim on its own evidence (math.md §6.5 in docs/).
+  // Each claim on its own evidence (docs/soundness.md §2).
   auto verdict_of = [&](const std::string& name) {
     for (const auto& k : r.conditions)
       if (k.name == name) return k.verdict;
