@@ -187,7 +187,7 @@ nlohmann::json SimulationResult::ToJson() const {
 namespace {
 
 std::string CsvNum(double x) {
-  if (std::isnan(x)) return "nan";
+  if (std::isnan(x)) return "";  // an undefined value is an empty field, never "nan"
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", x);

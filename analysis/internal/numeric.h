@@ -80,9 +80,9 @@ inline std::uint64_t SplitMix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-/// Short decimal for reports ("inf"/"nan" spelled out).
+/// Short decimal for reports ("inf" spelled out; NaN, an undefined quantity, as "n/a").
 inline std::string Fmt(double x, int prec = 4) {
-  if (std::isnan(x)) return "nan";
+  if (std::isnan(x)) return "n/a";  // never NaN in output
   if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.*g", prec, x);
