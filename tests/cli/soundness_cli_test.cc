@@ -12,7 +12,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <cctype>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -75,28 +75,41 @@ void CheckJsonValuesEnclosed(const json& x, const std::string& at, std::vector<s
 }
 
 // Text lines "name   VALUE   [certified] [LO, HI]" with one enclosure: LO ≤ VALUE ≤ HI.
+// (Plain string scanning: <regex> trips GCC 12's -Wmaybe-uninitialized under ASan.)
 int CheckTextValuesEnclosed(const std::string& text, std::vector<std::string>* bad) {
   int checked = 0;
-  static const std::regex pair(R"((\S+)\s+(?:certified\s+)?\[([^,\]]+), ([^\]]+)\])");
   std::istringstream in(text);
   std::string line;
   while (std::getline(in, line)) {
     if (std::count(line.begin(), line.end(), '[') != 1) continue;
-    std::smatch m;
-    if (!std::regex_search(line, m, pair)) continue;
+    const size_t open = line.find('['), comma = line.find(", ", open), close = line.find(']', open);
+    if (comma == std::string::npos || close == std::string::npos || comma > close) continue;
+    std::istringstream before(line.substr(0, open));
+    std::vector<std::string> words;
+    for (std::string w; before >> w;) words.push_back(w);
+    if (!words.empty() && words.back() == "certified") words.pop_back();
+    if (words.empty()) continue;
     char* end = nullptr;
-    const double v = std::strtod(m[1].str().c_str(), &end);
-    if (end == m[1].str().c_str() || *end != '\0') continue;  // "=", "n/a", a label: not a value
-    const double lo = std::strtod(m[2].str().c_str(), nullptr), hi = std::strtod(m[3].str().c_str(), nullptr);
+    const double v = std::strtod(words.back().c_str(), &end);
+    if (end == words.back().c_str() || *end != '\0') continue;  // "=", "n/a", a label: not a value
+    const double lo = std::strtod(line.substr(open + 1, comma - open - 1).c_str(), nullptr);
+    const double hi = std::strtod(line.substr(comma + 2, close - comma - 2).c_str(), nullptr);
     ++checked;
     if (!(lo <= v && v <= hi)) bad->push_back("text: " + line);
   }
   return checked;
 }
 
+// "nan" as a word, any case.
 bool PrintsNan(const std::string& s) {
-  static const std::regex nan(R"((^|[^A-Za-z])-?nan([^A-Za-z]|$))", std::regex::icase);
-  return std::regex_search(s, nan);
+  auto letter = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0; };
+  for (size_t i = 0; i + 3 <= s.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(s[i])) != 'n' || std::tolower(static_cast<unsigned char>(s[i + 1])) != 'a' ||
+        std::tolower(static_cast<unsigned char>(s[i + 2])) != 'n')
+      continue;
+    if ((i == 0 || !letter(s[i - 1])) && (i + 3 == s.size() || !letter(s[i + 3]))) return true;
+  }
+  return false;
 }
 
 }  // namespace
