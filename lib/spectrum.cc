@@ -94,9 +94,13 @@ EigenEstimate LargestSparse(const SpMat& A, const SpectrumOptions& o) {
   Spectra::SparseSymMatProd<double> op(A);
   const int ncv = static_cast<int>(std::min<Eigen::Index>(n, 20));
   Spectra::SymEigsSolver<Spectra::SparseSymMatProd<double>> eigs(op, 1, ncv);
-  eigs.init();
-  eigs.compute(Spectra::SortRule::LargestAlge, o.max_iterations, o.lanczos_tol);
   EigenEstimate e;
+  try {  // a breakdown is a numerical outcome (see SmallestDeflatedSparse)
+    eigs.init();
+    eigs.compute(Spectra::SortRule::LargestAlge, o.max_iterations, o.lanczos_tol);
+  } catch (const std::exception&) {
+    return e;
+  }
   if (eigs.info() != Spectra::CompInfo::Successful) return e;
   VecX v = eigs.eigenvectors().col(0);
   e = CheckedSparse(A, v, std::abs(eigs.eigenvalues()(0)), o.residual_tol, nullptr);
@@ -133,8 +137,15 @@ EigenEstimate SmallestDeflatedSparse(const SpMat& A, const MatX& Q, double norm,
   // Start away from the deflated space so Lanczos works inside its complement.
   VecX start = VecX::LinSpaced(n, 1.0, 2.0).array().sin() + 1.3;
   if (Q.cols() > 0) start -= Q * (Q.transpose() * start);
-  eigs.init(start.data());
-  eigs.compute(Spectra::SortRule::LargestAlge, o.max_iterations, o.lanczos_tol);
+  // Spectra throws on a breakdown (e.g. a zero operator); that is a numerical
+  // outcome, returned like non-convergence, never an exception to the caller.
+  try {
+    eigs.init(start.data());
+    eigs.compute(Spectra::SortRule::LargestAlge, o.max_iterations, o.lanczos_tol);
+  } catch (const std::exception& ex) {
+    *why = std::string("Lanczos on the deflated shift-invert operator failed: ") + ex.what();
+    return e;
+  }
   if (eigs.info() != Spectra::CompInfo::Successful) {
     *why = "Lanczos on the deflated shift-invert operator did not converge";
     return e;
@@ -163,7 +174,10 @@ MatX TrivialNullSpace(int d, const VecX& p) {
   for (Eigen::Index i = 0; i < n; ++i)
     for (int k = 0; k < d; ++k) Q(i * d + k, k) = 1.0 / std::sqrt(static_cast<double>(n));
   const VecX r = Centered<double>(d, p);
-  Q.col(d) = r / r.norm();
+  // A target at a single point has no rotation-scaling direction: the last
+  // column stays 0 (projecting on it removes nothing) rather than NaN.
+  const double rn = r.norm();
+  if (rn > 0 && std::isfinite(rn)) Q.col(d) = r / rn;
   return Q;
 }
 

@@ -40,7 +40,8 @@ int main(int argc, char** argv) {
       continue;
     }
     ++cases;
-    ++kinds[hc.kind + (hc.f.leader_follower() ? ", leaders" : "") + (hc.normalize ? ", --normalize" : "")];
+    ++kinds[hc.kind + (hc.f.leader_follower() ? ", leaders" : "") + (hc.normalize ? ", --normalize" : "") +
+            (hc.sparse ? ", sparse path" : "")];
     const std::vector<std::string> bad = bc_test::HostileViolations(hc);
     if (!bad.empty()) {
       ++failures;

@@ -118,7 +118,7 @@ TEST_CASE("printed values lie in their enclosures, for every subcommand and form
   for (const std::string& file : Formations()) {
     const json f = json::parse(std::ifstream(file));
     const bool leaderless = !f.contains("leaders");
-    std::vector<std::string> runs = {"check", "design", "certify"};
+    std::vector<std::string> runs = {"check", "design", "certify", "certify --spectrum-path sparse"};
     if (leaderless) runs.push_back("certify --normalize");
     for (const std::string& sub : runs) {
       for (bool as_json : {true, false}) {

@@ -35,11 +35,13 @@ namespace bc_test {
 struct HostileCase {
   Formation f;
   bool normalize = false;
+  bool sparse = false;  ///< --spectrum-path sparse (CHOLMOD + Lanczos) instead of auto (dense here)
   std::string kind;
 };
 
 inline void showValue(const HostileCase& c, std::ostream& os) {
-  os << "kind " << c.kind << (c.normalize ? ", --normalize" : "") << "\n" << bearing_cert::FormationToJson(c.f);
+  os << "kind " << c.kind << (c.normalize ? ", --normalize" : "") << (c.sparse ? ", --spectrum-path sparse" : "")
+     << "\n" << bearing_cert::FormationToJson(c.f);
 }
 
 namespace hostile_internal {
@@ -162,6 +164,7 @@ inline rc::Gen<HostileCase> GenHostileCase() {
     if (*Uni(0, 3) == 0) f.gains.T_bar = *f.gains.T * *rc::gen::element(1.01, 1.5, 1.0000001);
     f.gamma = std::max(dmin * *rc::gen::element(1e-3, 0.25, 0.9, 2.0), 1e-300);
     hc.normalize = !f.leader_follower() && *Uni(0, 4) == 0;
+    hc.sparse = *Uni(0, 4) == 0;
     // Through the parser: the case is a valid input file, as written.
     try {
       hc.f = bearing_cert::ParseFormation(bearing_cert::FormationToJson(f), "hostile");
@@ -250,7 +253,9 @@ inline std::vector<std::string> HostileViolations(const HostileCase& hc) {
   nlohmann::json j;
   std::string text;
   try {
-    s = bc::ComputeSpectrum(f);
+    bc::SpectrumOptions so;
+    if (hc.sparse) so.path = bc::SpectrumOptions::Path::kSparse;
+    s = bc::ComputeSpectrum(f, so);
     bc::DesignOptions dopt;
     dopt.normalize = hc.normalize;
     des = bc::ComputeDesign(f, s, dopt);

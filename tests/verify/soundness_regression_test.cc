@@ -183,6 +183,13 @@ TEST_CASE("all agents at one point with no edges: a valid file, refuted, no inte
   CertifyResult r;
   REQUIRE_NOTHROW(r = Run(f));
   CHECK(r.ExitCode() == 1);
+  // The sparse path (CHOLMOD + Lanczos) met a zero operator: Spectra threw
+  // "TridiagEigen: eigen decomposition failed" (found by the fuzzer).
+  SpectrumOptions sparse;
+  sparse.path = SpectrumOptions::Path::kSparse;
+  SpectrumResult s;
+  REQUIRE_NOTHROW(s = ComputeSpectrum(f, sparse));
+  CHECK_NOTHROW(Certify(f, s));
   // p0 = p*: nothing moves. The start is also the "reflection" (r* = 0), which
   // must not be mistaken for an equilibrium other than p*.
   CHECK(Claim(r, "convergence_at_t0_plus_T").verdict == Verdict::kVerified);
