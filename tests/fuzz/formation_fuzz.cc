@@ -80,10 +80,11 @@ void RunStages(bc::Formation f, size_t variant) {
 
   bc::DesignResult d;
   try {
-    bc::ResolveGains(f);
-    bc::RequireGamma(f);
-    bc::RequireInitial(f);
-    d = bc::ComputeDesign(f, s);
+    // Gains, gamma, the start, and --normalize with s(t0) = 0: input errors (exit 2).
+    bc::ValidateCertifyInput(f, co);
+    bc::DesignOptions dopt;
+    dopt.normalize = co.normalize;
+    d = bc::ComputeDesign(f, s, dopt);
   } catch (const bc::InputError&) {
     return;  // design/certify refuse the file with exit 2
   }
