@@ -23,18 +23,6 @@ std::string Fmt(double x) {
   return buf;
 }
 
-std::string FmtDirected(double x, bool up) { return FormatDirected(x, up); }
-
-std::string Range(const Interval& x) { return FormatInterval(x); }
-
-// A floating-point estimate shown beside its enclosure: the exact value lies in
-// the enclosure, so an estimate outside it (rounding, an inaccurate
-// eigensolver) is moved to the nearest end, which is closer to the truth.
-double Inside(double value, const Interval& enc) {
-  if (!std::isfinite(value)) return value;
-  return std::min(std::max(value, enc.lower()), enc.upper());
-}
-
 json EigenJson(const EigenEstimate& e, const Enclosure& enc) {
   json j = Quantity(e.value, &enc.range);
   j["residual"] = Number(e.residual);
@@ -68,20 +56,20 @@ std::string Line(const std::string& key, const std::string& value) {
 }
 
 std::string EigenLine(const char* name, const EigenEstimate& e, const Enclosure& enc) {
-  return Line(name, Fmt(Inside(e.value, enc.range)) + "   certified " + Range(enc.range) + (enc.tight ? "" : "  (lower bound trivial)"));
+  return Line(name, Fmt(ClampToEnclosure(e.value, enc.range)) + "   certified " + FormatInterval(enc.range) + (enc.tight ? "" : "  (lower bound trivial)"));
 }
 
 }  // namespace
 
 std::string FormatValue(double x) { return Fmt(x); }
-std::string FormatEnclosure(const Interval& x) { return Range(x); }
-std::string FormatBound(double x, bool up) { return FmtDirected(x, up); }
+std::string FormatEnclosure(const Interval& x) { return FormatInterval(x); }
+std::string FormatBound(double x, bool up) { return FormatDirected(x, up); }
 
 json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
 json Quantity(double value, const Interval* enc) {
   json j;
-  j["value"] = Number(enc ? Inside(value, *enc) : value);
+  j["value"] = Number(enc ? ClampToEnclosure(value, *enc) : value);
   if (enc) {
     j["lower"] = Number(enc->lower());
     j["upper"] = Number(enc->upper());
@@ -229,8 +217,8 @@ std::string CheckText(const Formation& f, const SpectrumResult& s, const CheckCe
   }
   o << EigenLine("||H||^2", s.H_norm2, c.spectrum.H_norm2);
   o << EigenLine("||B*||", s.B_norm, c.spectrum.B_norm);
-  o << Line("d*_min (all pairs)", Range(c.dmin));
-  o << Line("scale s*", Range(c.s_star));
+  o << Line("d*_min (all pairs)", FormatInterval(c.dmin));
+  o << Line("scale s*", FormatInterval(c.s_star));
   if (!s.ok) o << "warning: " << s.message << "\n";
   return o.str();
 }
@@ -244,23 +232,23 @@ std::string DesignText(const Formation& f, const SpectrumResult& s, const Design
   if (d.gains.T_bar) o << ", T_bar = " << Fmt(*d.gains.T_bar);
   o << ", gamma = " << Fmt(d.gamma) << "\n";
   const bool rigid_est = s.rigid_estimate();
-  auto est = [&](double x, const Interval& e) { return rigid_est ? Fmt(Inside(x, e)) : std::string("n/a"); };
+  auto est = [&](double x, const Interval& e) { return rigid_est ? Fmt(ClampToEnclosure(x, e)) : std::string("n/a"); };
   o << "thresholds on b (estimate, certified enclosure):\n";
-  o << Line(std::string("b_min ") + (d.leader_follower ? "(20)" : "(9)"), est(d.b_min, sc.b_min) + "   " + Range(sc.b_min));
-  o << Line("b_sharp bounded 1/(h lam_w)", est(d.b_sharp_bounded, sc.b_sharp_bounded) + "   " + Range(sc.b_sharp_bounded));
-  o << Line("b_sharp C1 2/(h lam_w)", est(d.b_sharp_c1, sc.b_sharp_c1) + "   " + Range(sc.b_sharp_c1));
-  o << Line("gamma_max of (7)", Fmt(Inside(d.gamma_max, sc.gamma_max)) + "   " + Range(sc.gamma_max));
-  o << Line("alpha, beta", est(d.alpha, sc.alpha) + ", " + est(d.beta, sc.beta) + "   certified " + Range(sc.alpha) + ", " +
-                               Range(sc.beta));
+  o << Line(std::string("b_min ") + (d.leader_follower ? "(20)" : "(9)"), est(d.b_min, sc.b_min) + "   " + FormatInterval(sc.b_min));
+  o << Line("b_sharp bounded 1/(h lam_w)", est(d.b_sharp_bounded, sc.b_sharp_bounded) + "   " + FormatInterval(sc.b_sharp_bounded));
+  o << Line("b_sharp C1 2/(h lam_w)", est(d.b_sharp_c1, sc.b_sharp_c1) + "   " + FormatInterval(sc.b_sharp_c1));
+  o << Line("gamma_max of (7)", Fmt(ClampToEnclosure(d.gamma_max, sc.gamma_max)) + "   " + FormatInterval(sc.gamma_max));
+  o << Line("alpha, beta", est(d.alpha, sc.alpha) + ", " + est(d.beta, sc.beta) + "   certified " + FormatInterval(sc.alpha) + ", " +
+                               FormatInterval(sc.beta));
   o << Line("peak input bound", d.peak_input_bound ? Fmt(*d.peak_input_bound) +
-                                                        (sc.peak_input_bound ? "   certified <= " + FmtDirected(sc.peak_input_bound->upper(), true) : "")
+                                                        (sc.peak_input_bound ? "   certified <= " + FormatDirected(sc.peak_input_bound->upper(), true) : "")
                                                   : std::string("none (h*beta < 1)"));
   o << "conditions:\n";
   for (const auto& k : c.conditions) {
     std::string v = ToString(k.verdict);
     v.resize(13, ' ');
-    o << "  " << v << k.name << ": " << k.lhs_label << " = " << Range(k.lhs) << "  " << k.relation << "  "
-      << k.rhs_label << " = " << Range(k.rhs) << (c.normalized ? "  [for p0']" : "") << "\n";
+    o << "  " << v << k.name << ": " << k.lhs_label << " = " << FormatInterval(k.lhs) << "  " << k.relation << "  "
+      << k.rhs_label << " = " << FormatInterval(k.rhs) << (c.normalized ? "  [for p0']" : "") << "\n";
     if (!k.note.empty()) o << "               " << k.note << "\n";
   }
   if (!c.normalization_note.empty()) o << "note: " << c.normalization_note << "\n";
@@ -281,7 +269,7 @@ std::string CertifyText(const Formation& f, const SpectrumResult& s, const Desig
   o << "conclusion (Theorem " << c.theorem << "): " << ToString(c.conclusion) << for_start;
   if (c.conclusion == Verdict::kVerified) {
     o << ": p(t) reaches p* at t0 + T, every inter-agent distance stays above gamma, u is bounded and C1";
-    if (c.scalars.peak_input_bound) o << ", ||u|| <= " << FmtDirected(c.scalars.peak_input_bound->upper(), true);
+    if (c.scalars.peak_input_bound) o << ", ||u|| <= " << FormatDirected(c.scalars.peak_input_bound->upper(), true);
   } else if (c.conclusion == Verdict::kRefuted) {
     o << ": a hypothesis is proven false, so the theorem does not apply (see the claims for what that implies)";
   }

@@ -27,8 +27,6 @@ std::string Short(double x) {
 }
 std::string Val(double x) { return FormatValue(x); }
 std::string Enc(const Interval& x) { return FormatEnclosure(x); }
-// An estimate printed beside its enclosure lies inside it (the exact value does).
-double In(double x, const Interval& e) { return std::isfinite(x) ? std::min(std::max(x, e.lower()), e.upper()) : x; }
 std::string Opt(const std::optional<double>& x, const std::string& none) { return x ? Val(*x) : none; }
 
 std::string ShortName(const ReportData& r) {
@@ -159,7 +157,7 @@ Section RigiditySection(const ReportData& r) {
   }
   Table t{{"quantity", "estimate", "certified enclosure", "how"}, {}};
   auto eig = [&](const std::string& name, const EigenEstimate& e, const Enclosure& en) {
-    t.rows.push_back({name, Val(In(e.value, en.range)), Enc(en.range) + (en.tight ? "" : " (lower bound trivial)"), Literal(en.method)});
+    t.rows.push_back({name, Val(ClampToEnclosure(e.value, en.range)), Enc(en.range) + (en.tight ? "" : " (lower bound trivial)"), Literal(en.method)});
   };
   eig("λ_{d+2}(B*)", sp.lambda_d2, c.spectrum.lambda_d2);
   eig("λ_{d+2}(B*_w) (1/‖e*‖-weighted)", sp.lambda_w, c.spectrum.lambda_w);
@@ -244,18 +242,18 @@ Section GainsSection(const ReportData& r) {
   s.blocks.push_back(Block::Paragraph("Gains: " + gains));
   const std::string eq = d.leader_follower ? "(20)" : "(9)";
   Table t{{"threshold", "estimate", "certified enclosure", "meaning", "the chosen gain"}, {}};
-  t.rows.push_back({"b_min " + eq, est(In(d.b_min, sc.b_min)), Enc(sc.b_min),
+  t.rows.push_back({"b_min " + eq, est(ClampToEnclosure(d.b_min, sc.b_min)), Enc(sc.b_min),
                     "the paper's sufficient condition " + eq + " ⇔ b > b_min", Meets(g.b, sc.b_min)});
-  t.rows.push_back({"b > 1/(h λ_w)", est(In(d.b_sharp_bounded, sc.b_sharp_bounded)), Enc(sc.b_sharp_bounded),
+  t.rows.push_back({"b > 1/(h λ_w)", est(ClampToEnclosure(d.b_sharp_bounded, sc.b_sharp_bounded)), Enc(sc.b_sharp_bounded),
                     "sharp asymptotic threshold for a bounded u (math.md §4, local)", Meets(g.b, sc.b_sharp_bounded)});
-  t.rows.push_back({"b > 2/(h λ_w)", est(In(d.b_sharp_c1, sc.b_sharp_c1)), Enc(sc.b_sharp_c1),
+  t.rows.push_back({"b > 2/(h λ_w)", est(ClampToEnclosure(d.b_sharp_c1, sc.b_sharp_c1)), Enc(sc.b_sharp_c1),
                     "sharp asymptotic threshold for a C¹ u (math.md §4, local)", Meets(g.b, sc.b_sharp_c1)});
   const bool gamma_ok = d.gamma < sc.gamma_max.lower();
-  t.rows.push_back({"γ_max of (7)", Val(In(d.gamma_max, sc.gamma_max)), Enc(sc.gamma_max), "largest collision radius (7) allows",
+  t.rows.push_back({"γ_max of (7)", Val(ClampToEnclosure(d.gamma_max, sc.gamma_max)), Enc(sc.gamma_max), "largest collision radius (7) allows",
                     gamma_ok ? "met: γ = " + Short(d.gamma) + " < " + FormatBound(sc.gamma_max.lower(), false)
                              : (d.gamma >= sc.gamma_max.upper() ? "**not met**: γ = " + Short(d.gamma)
                                                                 : "undecided for γ = " + Short(d.gamma))});
-  t.rows.push_back({"ᾱ, β̄ (rates of (11))", est(In(d.alpha, sc.alpha)) + ", " + est(In(d.beta, sc.beta)), Enc(sc.alpha) + ", " + Enc(sc.beta),
+  t.rows.push_back({"ᾱ, β̄ (rates of (11))", est(ClampToEnclosure(d.alpha, sc.alpha)) + ", " + est(ClampToEnclosure(d.beta, sc.beta)), Enc(sc.alpha) + ", " + Enc(sc.beta),
                     "‖δ(t)‖ ≤ μ^{−β̄} e^{−ᾱ(t−t0)} ‖δ(t0)‖ when the hypotheses hold", "h β̄ = " + est(g.h * d.beta)});
   t.rows.push_back({"peak input bound (12)–(14)", d.peak_input_bound ? Val(*d.peak_input_bound) : "none",
                     sc.peak_input_bound ? "≤ " + FormatBound(sc.peak_input_bound->upper(), true) : "no finite bound",

@@ -8,14 +8,12 @@
 
 #include "lib/errors.h"
 #include "lib/geometry.h"
-#include "lib/internal/format.h"
 #include "verify/min_distance.h"
 
 namespace bearing_cert {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-using internal::Num;
 
 // Upward/downward enclosures of exp and log via 50-digit arithmetic, widened
 // by two ulps (the 50-digit result is far more accurate than one ulp).
@@ -74,6 +72,18 @@ std::string ShortfallNote(double b, const Interval& b_min, const char* eq) {
          g6(b_min.upper()) + "]: b is too small by a factor of at least " + g6(factor.lower());
 }
 
+// The reason a claim is not verified: the hypotheses that are not.
+std::string Missing(const std::vector<std::pair<std::string, Verdict>>& hyp) {
+  std::string s;
+  for (const auto& [name, v] : hyp)
+    if (v != Verdict::kVerified) s += (s.empty() ? "" : ", ") + name + " " + ToString(v);
+  return s;
+}
+
+// CertifyWith after ValidateCertifyInput (Certify validates before the costly
+// CertifyCheck; this does not repeat it).
+CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const CertifyOptions& o);
+
 }  // namespace
 
 int CertifyResult::ExitCode() const {
@@ -110,24 +120,17 @@ void ValidateCertifyInput(const Formation& f, const CertifyOptions& o) {
 
 CertifyResult Certify(const Formation& f, const SpectrumResult& estimate, const CertifyOptions& o) {
   ValidateCertifyInput(f, o);
-  return CertifyWith(f, CertifyCheck(f, estimate, o), o);
+  return CertifyValidated(f, CertifyCheck(f, estimate, o), o);
+}
+
+CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const CertifyOptions& o) {
+  ValidateCertifyInput(f, o);
+  return CertifyValidated(f, std::move(check), o);
 }
 
 namespace {
 
-// The reason a claim is not verified: the hypotheses that are not.
-std::string Missing(const std::vector<std::pair<std::string, Verdict>>& hyp) {
-  std::string s;
-  for (const auto& [name, v] : hyp)
-    if (v != Verdict::kVerified) s += (s.empty() ? "" : ", ") + name + " " + ToString(v);
-  return s;
-}
-
-
-}  // namespace
-
-CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const CertifyOptions& o) {
-  ValidateCertifyInput(f, o);
+CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const CertifyOptions& o) {
   CertifyResult r;
   r.check = std::move(check);
   const Gains gains = ResolveGains(f);
@@ -152,7 +155,8 @@ CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const Cert
     centroid_exact = ExactCentroidTimesN(d, p0) == ExactCentroidTimesN(d, f.target);
     scale_exact = ExactScaleSquaredTimesN(d, p0) == ExactScaleSquaredTimesN(d, f.target);
     r.centroid_offset = sqrt((Centroid<Interval>(d, P0) - Centroid<Interval>(d, Pstar)).squaredNorm());
-    r.scale_offset = Scale<Interval>(d, P0) - sc.s_star;
+    const Interval s0_written = Scale<Interval>(d, P0);
+    r.scale_offset = s0_written - sc.s_star;
     Verdict vc = centroid_exact ? Verdict::kVerified : Verdict::kRefuted;
     Verdict vs = scale_exact ? Verdict::kVerified : Verdict::kRefuted;
     std::string note_c = centroid_exact ? "holds exactly" : "", note_s = scale_exact ? "holds exactly" : "";
@@ -188,9 +192,12 @@ CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const Cert
       if (!centroid_exact) note_c = "centroid(p0) != centroid(p*) exactly (rational arithmetic); " + r.normalization_note;
       if (!scale_exact) note_s = "s(p0) != s* exactly (rational arithmetic); " + r.normalization_note;
     }
-    const Interval cerr = sqrt((Centroid<Interval>(d, P0) - Centroid<Interval>(d, Pstar)).squaredNorm());
+    // The sides for the certified start: p0's own offsets, or recomputed for p0'.
+    const Interval cerr =
+        r.normalized ? sqrt((Centroid<Interval>(d, P0) - Centroid<Interval>(d, Pstar)).squaredNorm()) : r.centroid_offset;
+    const Interval s0 = r.normalized ? Scale<Interval>(d, P0) : s0_written;
     pre.push_back({"centroid", "||centroid(p(t0)) - centroid(p*)||", "0", "=", cerr, Interval(0.0), vc, note_c});
-    pre.push_back({"scale", "s(t0)", "s*", "=", Scale<Interval>(d, P0), sc.s_star, vs, note_s});
+    pre.push_back({"scale", "s(t0)", "s*", "=", s0, sc.s_star, vs, note_s});
   }
 
   const IVec delta = P0 - Pstar;
@@ -401,5 +408,7 @@ CertifyResult CertifyWith(const Formation& f, CheckCertificate check, const Cert
   }
   return r;
 }
+
+}  // namespace
 
 }  // namespace bearing_cert

@@ -2,6 +2,7 @@
 // (save_state<rounded_arith_opp<double>>) rounding, sqrt hardened, usable as an Eigen scalar.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -105,6 +106,13 @@ std::string FormatDirected(double x, bool up);
 /// "[lower, upper]" with each end printed outward (FormatDirected): the printed
 /// interval contains the interval, hence the exact value it encloses.
 std::string FormatInterval(const Interval& x);
+
+/// A floating-point estimate moved into the enclosure of the value it
+/// estimates (the exact value lies inside, so this only removes rounding
+/// noise); non-finite estimates are returned unchanged.
+inline double ClampToEnclosure(double estimate, const Interval& enc) {
+  return std::isfinite(estimate) ? std::min(std::max(estimate, enc.lower()), enc.upper()) : estimate;
+}
 
 /// Relative width (hi − lo)/|mid|, +inf for an interval containing 0 and wider than 0.
 double RelativeWidth(const Interval& x);
