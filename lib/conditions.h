@@ -90,6 +90,19 @@ S RateK2(const ConditionScalars<S>& c) {
   return c.lambda * c.dmin / (c.H2 * q * q);
 }
 
+/// The envelope (11): ‖δ(t)‖ ≤ μ(t)^{−β̄} e^{−ᾱ(t−t0)} ‖δ(t0)‖ on [t0, t0+T),
+/// written in s = ln μ and τ = t − t0 (docs/theory.md §3).
+template <typename S>
+S Envelope11(const S& delta0, const S& alpha, const S& beta, const S& s, const S& tau) {
+  using std::exp;
+  return delta0 * exp(-beta * s - alpha * tau);
+}
+/// ln of Envelope11, for states far below the smallest double.
+template <typename S>
+S LogEnvelope11(const S& log_delta0, const S& alpha, const S& beta, const S& s, const S& tau) {
+  return log_delta0 - beta * s - alpha * tau;
+}
+
 /// The time profile of the input bound (12)–(14) in y = (t0+H−t)/H:
 /// f(y) = (a + bh/(H y)) y^{hβ̄} e^{−ᾱH(1−y)}, H the horizon (T or T̄).
 template <typename S>
@@ -106,15 +119,28 @@ S PeakFactor(const ConditionScalars<S>& c, const S& gamma) {
   return sqrt(c.H2) * sqrt(c.B_norm) * c.delta0 / gamma;
 }
 
+/// In the tail (s → ∞ under (3)) ‖δ‖ ~ μ^{−bλ_w}, ‖u‖ ~ μ^{1/h − bλ_w} and
+/// ‖du/dt‖ ~ μ^{2/h − bλ_w} (math.md §4): the exponent of ‖u‖ (order 0) or of
+/// ‖du/dt‖ (order 1) per unit s = ln μ.
+template <typename S>
+S TailSlope(int order, const S& b, const S& h, const S& lambda_w) {
+  return S(order + 1) / h - b * lambda_w;
+}
+/// The b where TailSlope(order) changes sign: bounded u needs b > 1/(hλ_w),
+/// C¹ u needs b > 2/(hλ_w) (math.md §4).
+template <typename S>
+S BSharp(int order, const S& h, const S& lambda_w) {
+  return S(order + 1) / (h * lambda_w);
+}
 /// Sharp asymptotic threshold for a bounded input: b > 1/(hλ_w) (math.md §4).
 template <typename S>
 S BSharpBounded(const ConditionScalars<S>& c, const S& h) {
-  return S(1) / (h * c.lambda_w);
+  return BSharp(0, h, c.lambda_w);
 }
 /// Sharp asymptotic threshold for a C¹ input: b > 2/(hλ_w) (math.md §4).
 template <typename S>
 S BSharpC1(const ConditionScalars<S>& c, const S& h) {
-  return S(2) / (h * c.lambda_w);
+  return BSharp(1, h, c.lambda_w);
 }
 
 }  // namespace bearing_cert
