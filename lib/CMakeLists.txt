@@ -1,3 +1,5 @@
+# SHA-256 of the inputs through OpenSSL's EVP API (lib/sha256.h).
+find_package(OpenSSL REQUIRED)
 add_library(bc_lib
   bearing_laplacian.cc
   control_law.cc
@@ -6,6 +8,7 @@ add_library(bc_lib
   formation_io.cc
   geometry.cc
   safe_output.cc
+  sha256.cc
   spectrum.cc)
 add_library(bearing_cert::lib ALIAS bc_lib)
 target_include_directories(bc_lib PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
@@ -17,4 +20,4 @@ target_compile_features(bc_lib PUBLIC cxx_std_17)
 target_compile_options(bc_lib PUBLIC ${BC_FP_SOUNDNESS_FLAGS})
 target_link_libraries(bc_lib
   PUBLIC Eigen3::Eigen Spectra::Spectra
-  PRIVATE nlohmann_json::nlohmann_json ${CHOLMOD_LIBRARY} bearing_cert_warnings)
+  PRIVATE nlohmann_json::nlohmann_json OpenSSL::Crypto ${CHOLMOD_LIBRARY} bearing_cert_warnings)

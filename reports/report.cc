@@ -9,8 +9,8 @@
 
 #include "lib/errors.h"
 #include "lib/safe_output.h"
+#include "lib/sha256.h"
 #include "reports/render.h"
-#include "reports/sha256.h"
 #include "reports/versions.h"
 
 namespace bearing_cert {

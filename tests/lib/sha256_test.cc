@@ -1,5 +1,5 @@
-// Tests of reports/sha256.h against the FIPS 180-4 / NIST example digests.
-#include "reports/sha256.h"
+// Tests of lib/sha256.h (OpenSSL EVP) against the FIPS 180-4 / NIST example digests.
+#include "lib/sha256.h"
 
 #include <cstdio>
 #include <fstream>
@@ -12,7 +12,7 @@
 using bearing_cert::Sha256File;
 using bearing_cert::Sha256Hex;
 
-TEST_CASE("SHA-256 of the NIST example messages", "[reports][sha256]") {
+TEST_CASE("SHA-256 of the NIST example messages", "[lib][sha256]") {
   // FIPS 180-2 appendix B and the NIST CSRC examples.
   CHECK(Sha256Hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
   CHECK(Sha256Hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
@@ -21,7 +21,7 @@ TEST_CASE("SHA-256 of the NIST example messages", "[reports][sha256]") {
   CHECK(Sha256Hex(std::string(1000000, 'a')) == "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
 }
 
-TEST_CASE("SHA-256 around the 55/56/64-byte padding boundaries agrees for string and file", "[reports][sha256]") {
+TEST_CASE("SHA-256 around the 55/56/64-byte padding boundaries agrees for string and file", "[lib][sha256]") {
   // Messages of 55 and 56 bytes need one and two padding blocks: the file path
   // (buffered reads) and the string path must agree on each length.
   const std::string path = "bc_sha256_test.tmp";
@@ -38,7 +38,7 @@ TEST_CASE("SHA-256 around the 55/56/64-byte padding boundaries agrees for string
   CHECK(Sha256Hex(std::string(56, 'a')) == "b35439a4ac6f0948b6d6f9e3c6af0f5f590ce20f1bde7090ef7970686ec6738a");
 }
 
-TEST_CASE("SHA-256 of a missing file is an input error naming it", "[reports][sha256]") {
+TEST_CASE("SHA-256 of a missing file is an input error naming it", "[lib][sha256]") {
   CHECK_THROWS_AS(Sha256File("/nonexistent/bc.json"), bearing_cert::InputError);
   CHECK_THROWS_WITH(Sha256File("/nonexistent/bc.json"), Catch::Matchers::Contains("/nonexistent/bc.json"));
 }
