@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
+#include <vector>
 
 namespace bearing_cert {
 
@@ -27,6 +29,47 @@ struct GainScalars {
   S a, b, h, T;
   S horizon;  ///< T for (3), T̄ for (23)
   S y_min;    ///< 0 for (3), 1 − T/T̄ for (23)
+};
+
+/// The hypotheses of Theorems 2 and 4 besides rigidity (Assumption 1).
+enum class Hypothesis { kCollision7, kGain9, kGain20, kCentroid, kScale, kNotReflected };
+
+/// A hypothesis as data: `lhs relation rhs`, with the JSON name and labels.
+struct HypothesisSpec {
+  Hypothesis id;
+  const char* name;      ///< JSON name, e.g. "gain_9"
+  const char* lhs;       ///< what the left side is, e.g. "||delta(t0)||"
+  const char* rhs;
+  const char* relation;  ///< "<", ">", "=", "!="
+};
+
+/// The hypotheses of Theorem 2 (leaderless) or 4 (leader-follower), in the
+/// order every stage reports them. The one list design and certify share.
+inline const std::vector<HypothesisSpec>& TheoremHypotheses(bool leader_follower) {
+  static const HypothesisSpec k7{Hypothesis::kCollision7, "collision_7", "||delta(t0)||", "(d*_min - gamma)/sqrt(n)",
+                                 "<"};
+  static const std::vector<HypothesisSpec> theorem2{
+      k7,
+      {Hypothesis::kGain9, "gain_9", "b h lambda_d2(B*) sin^2(theta0) d*_min", "8 (n-1) s*^2", ">"},
+      {Hypothesis::kCentroid, "centroid", "||centroid(p(t0)) - centroid(p*)||", "0", "="},
+      {Hypothesis::kScale, "scale", "s(t0)", "s*", "="},
+      {Hypothesis::kNotReflected, "not_reflected", "||delta(t0) + 2 r*||", "0", "!="}};
+  static const std::vector<HypothesisSpec> theorem4{
+      k7, {Hypothesis::kGain20, "gain_20", "b h lambda_min(B*_ff) d*_min", "2 ||H||^2 (||delta(t0)|| + sqrt(n) s*)^2", ">"}};
+  return leader_follower ? theorem4 : theorem2;
+}
+
+/// The JSON name of a hypothesis.
+inline const char* ToString(Hypothesis h) {
+  for (bool lf : {false, true})
+    for (const HypothesisSpec& s : TheoremHypotheses(lf))
+      if (s.id == h) return s.name;
+  return "unknown";
+}
+
+template <typename S>
+struct Sides {
+  S lhs, rhs;
 };
 
 /// (7) right side: ‖δ(t0)‖ must be below (d*_min − γ)/√n.
@@ -77,6 +120,18 @@ S BMin20(const ConditionScalars<S>& c, const S& h) {
   return Gain20Rhs(c) / (h * c.lambda * c.dmin);
 }
 
+/// Both sides of a hypothesis that is a formula of the scalars: (7), (9) or
+/// (20). The others (centroid, scale, not_reflected) are about p0 itself.
+template <typename S>
+Sides<S> FormulaSides(Hypothesis h, const ConditionScalars<S>& c, const GainScalars<S>& g, const S& gamma) {
+  switch (h) {
+    case Hypothesis::kCollision7: return {c.delta0, CollisionBound7(c, gamma)};
+    case Hypothesis::kGain9: return {Gain9Lhs(c, g), Gain9Rhs(c)};
+    case Hypothesis::kGain20: return {Gain20Lhs(c, g), Gain20Rhs(c)};
+    default: return {S(0), S(0)};
+  }
+}
+
 /// K1 = λ sin²θ d*_min / (4(n−1)s*²) (Theorem 2); ᾱ1 = aK1, β̄1 = bK1.
 template <typename S>
 S RateK1(const ConditionScalars<S>& c) {
@@ -110,6 +165,25 @@ S PeakProfile(const GainScalars<S>& g, const S& alpha, const S& beta, const S& y
   using std::exp;
   using std::pow;
   return (g.a + g.b * g.h / (g.horizon * y)) * pow(y, g.h * beta) * exp(-alpha * g.horizon * (S(1) - y));
+}
+
+/// Predicates and max for double; verify/interval.h gives the same names for
+/// Interval, so the templates below decide "certainly" in either type.
+inline bool CertainlyPositive(double x) { return x > 0; }
+inline bool CertainlyAtLeast(double x, double y) { return x >= y; }
+inline double Larger(double x, double y) { return x < y ? y : x; }
+
+/// sup over y ∈ [y_min, 1] of PeakProfile. f is increasing when hβ̄ ≥ 1 and
+/// decreasing-then-increasing otherwise, so the supremum is at an end point:
+/// max(f(1), f(y_min)) when y_min > 0; f(1) when hβ̄ ≥ 1 (the limit at 0 is
+/// smaller); no finite bound (nullopt) when y_min = 0 and hβ̄ < 1. In Interval
+/// arithmetic each case is taken only when it is certain.
+template <typename S>
+std::optional<S> PeakProfileSup(const GainScalars<S>& g, const S& alpha, const S& beta) {
+  const S at_one = PeakProfile(g, alpha, beta, S(1));
+  if (CertainlyPositive(g.y_min)) return Larger(at_one, PeakProfile(g, alpha, beta, g.y_min));
+  if (!CertainlyAtLeast(g.h * beta, S(1))) return std::nullopt;
+  return at_one;
 }
 
 /// Constant factor of (12)–(14): ‖H‖ ‖B*‖^{1/2} ‖δ(t0)‖ / γ.

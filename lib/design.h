@@ -7,6 +7,7 @@
 
 #include "lib/conditions.h"
 #include "lib/formation.h"
+#include "lib/gain_schedule.h"
 #include "lib/spectrum.h"
 
 namespace bearing_cert {
@@ -42,14 +43,6 @@ struct DesignResult {
 /// The scalars of the conditions from the formation, its initial condition and
 /// its spectrum.
 ConditionScalars<double> ConditionScalarsOf(const Formation& f, const SpectrumResult& s);
-
-/// Gains as scalars, with the horizon and y_min of the schedule.
-GainScalars<double> GainScalarsOf(const Gains& g);
-
-/// sup over y ∈ [y_min, 1] of PeakProfile. f is increasing when hβ̄ ≥ 1 and
-/// decreasing-then-increasing otherwise, so the supremum is at an end point;
-/// +inf when y_min = 0 and hβ̄ < 1.
-double PeakProfileSup(const GainScalars<double>& g, double alpha, double beta);
 
 /// Options of the design stage.
 struct DesignOptions {

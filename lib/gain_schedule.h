@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 
+#include "lib/conditions.h"
 #include "lib/formation.h"
 
 namespace bearing_cert {
@@ -94,5 +95,19 @@ struct Schedule {
   /// s at t0+T: +inf for (3), −h ln(1 − T/T̄) for (23).
   double s_at_T() const { return g.T_bar ? s_of_tau(g.T) : std::numeric_limits<double>::infinity(); }
 };
+
+/// Gains as scalars of type S, with the horizon and y_min of the schedule.
+template <typename S>
+GainScalars<S> GainScalarsOf(const Gains& gains) {
+  const Schedule sch(gains);
+  GainScalars<S> s{};
+  s.a = S(gains.a);
+  s.b = S(gains.b);
+  s.h = S(gains.h);
+  s.T = S(gains.T);
+  s.horizon = sch.horizon_as<S>();
+  s.y_min = sch.y_min<S>();
+  return s;
+}
 
 }  // namespace bearing_cert

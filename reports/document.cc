@@ -141,6 +141,17 @@ figure{margin:1em 0;border:1px solid #ddd;padding:.5em}figure img{max-width:100%
 nav ol{columns:2}
 )";
 
+// Each row as `open`, cell(c) for each cell, `close` (Markdown and HTML tables).
+template <typename Cell>
+void WriteRows(std::ostream& o, const std::vector<std::vector<std::string>>& rows, const char* open, const char* close,
+               Cell cell) {
+  for (const auto& row : rows) {
+    o << open;
+    for (const auto& c : row) o << cell(c);
+    o << close;
+  }
+}
+
 }  // namespace
 
 Block Block::Paragraph(std::string text) {
@@ -200,16 +211,10 @@ std::string ToMarkdown(const Document& doc) {
           o << "\n";
           break;
         case Block::Kind::kTable: {
-          o << "|";
-          for (const auto& h : b.table.header) o << " " << InlineMd(h) << " |";
-          o << "\n|";
-          for (std::size_t c = 0; c < b.table.header.size(); ++c) o << " --- |";
-          o << "\n";
-          for (const auto& row : b.table.rows) {
-            o << "|";
-            for (const auto& cell : row) o << " " << InlineMd(cell) << " |";
-            o << "\n";
-          }
+          auto md = [](const std::string& c) { return " " + InlineMd(c) + " |"; };
+          WriteRows(o, {b.table.header}, "|", "\n", md);
+          WriteRows(o, {std::vector<std::string>(b.table.header.size(), "---")}, "|", "\n", md);
+          WriteRows(o, b.table.rows, "|", "\n", md);
           o << "\n";
           break;
         }
@@ -252,14 +257,9 @@ std::string ToHtml(const Document& doc) {
           o << "</ul>\n";
           break;
         case Block::Kind::kTable:
-          o << "<table>\n<tr>";
-          for (const auto& h : b.table.header) o << "<th>" << InlineHtml(h) << "</th>";
-          o << "</tr>\n";
-          for (const auto& row : b.table.rows) {
-            o << "<tr>";
-            for (const auto& cell : row) o << "<td>" << InlineHtml(cell) << "</td>";
-            o << "</tr>\n";
-          }
+          o << "<table>\n";
+          WriteRows(o, {b.table.header}, "<tr>", "</tr>\n", [](const std::string& c) { return "<th>" + InlineHtml(c) + "</th>"; });
+          WriteRows(o, b.table.rows, "<tr>", "</tr>\n", [](const std::string& c) { return "<td>" + InlineHtml(c) + "</td>"; });
           o << "</table>\n";
           break;
         case Block::Kind::kFigure: {

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "lib/conditions.h"
+
 namespace bearing_cert {
 namespace {
 
@@ -312,14 +314,19 @@ FigureSpec ErrorTimeFigure(const FigureContext& c) {
   s += LogY() + MarkT(sim.gains.T);
   std::string plot = "plot 'gnuplot/error_t.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc rgb '#1f77b4' title "
                      "'‖δ(t)‖ (simulation)'";
-  // The envelope (11) with the design's ᾱ, β̄: μ^{-β̄} e^{-ᾱ t} ‖δ0‖ before t0+T.
+  // The envelope (11) with the design's ᾱ, β̄ at the recorded samples before
+  // t0+T (lib/conditions.h Envelope11), as a second data block.
   const bool envelope = Finite(d.alpha) && Finite(d.beta) && d.alpha > 0 && d.beta > 0 && sim.delta0 > 0;
   if (envelope) {
-    const double H = sim.gains.T_bar ? *sim.gains.T_bar : sim.gains.T;
-    s += "set samples 2000\n";
-    s += "env(t) = (t >= 0 && t < " + Num(sim.gains.T) + ") ? " + Num(sim.delta0) + " * ((" + Num(H) + " - t) / " +
-         Num(H) + ")**(" + Num(sim.gains.h * d.beta) + ") * exp(-" + Num(d.alpha) + " * t) : NaN\n";
-    plot += ", env(x) with lines dt 2 lw 1.5 lc rgb '#d62728' title 'bound (11): μ^{-β̄} e^{-ᾱ(t-t_0)} ‖δ(t_0)‖'";
+    std::ostringstream env;
+    for (const TrajectoryRow& row : sim.rows)
+      if (row.phase == "s" && Finite(row.t) && Finite(row.s)) {
+        const double e = Envelope11(sim.delta0, d.alpha, d.beta, row.s, row.t);
+        if (Positive(e)) env << Num(row.t) << " " << Num(e) << "\n";
+      }
+    fig.plot.data.emplace_back("error_t_envelope.dat", env.str());
+    plot += ", 'gnuplot/error_t_envelope.dat' using 1:2 with lines dt 2 lw 1.5 lc rgb '#d62728' title 'bound (11): "
+            "μ^{-β̄} e^{-ᾱ(t-t_0)} ‖δ(t_0)‖'";
   }
   fig.plot.commands = s + plot + "\n";
   fig.caption = "‖δ‖ at the recorded samples (uniform in t before t0 + T, then one per decade of ‖δ‖, then after t0 + T"
@@ -376,6 +383,31 @@ FigureSpec ErrorSFigure(const FigureContext& c) {
   return fig;
 }
 
+// One data block per agent of ‖u_i‖ against t (all samples with finite
+// values) or against s (samples before t0+T with positive values, for a log
+// axis), and the plot clause of each block. Returns the number of points.
+int AgentInputCurves(const SimulationResult& sim, const std::vector<int>& agents, bool against_s,
+                     const std::string& file, std::ostringstream* o, std::vector<std::string>* clauses) {
+  const bool legend = agents.size() <= 12;
+  int points = 0;
+  for (std::size_t k = 0; k < agents.size(); ++k) {
+    const int i = agents[k];
+    for (const TrajectoryRow& row : sim.rows) {
+      const double x = against_s ? row.s : row.t;
+      if (static_cast<int>(row.u_agent.size()) <= i || !Finite(x)) continue;
+      const double u = row.u_agent[i];
+      if (against_s ? row.phase == "s" && Positive(u) : Finite(u)) {
+        *o << Num(x) << " " << Num(u) << "\n";
+        ++points;
+      }
+    }
+    *o << "\n\n";
+    clauses->push_back("'gnuplot/" + file + "' index " + std::to_string(k) + " using 1:2 with lines lw 2 " + Color(k) +
+                       " " + (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
+  }
+  return points;
+}
+
 FigureSpec InputFigure(const FigureContext& c) {
   const Formation& f = c.formation;
   const SimulationResult& sim = c.simulation;
@@ -389,18 +421,7 @@ FigureSpec InputFigure(const FigureContext& c) {
                   "set key outside right top\nset grid lc rgb '#dddddd'\nset yrange [0:*]\n";
   std::ostringstream o;
   std::vector<std::string> clauses;
-  int points = 0;
-  for (std::size_t k = 0; k < agents.size(); ++k) {
-    const int i = agents[k];
-    for (const TrajectoryRow& row : sim.rows)
-      if (static_cast<int>(row.u_agent.size()) > i && Finite(row.u_agent[i]) && Finite(row.t)) {
-        o << Num(row.t) << " " << Num(row.u_agent[i]) << "\n";
-        ++points;
-      }
-    o << "\n\n";
-    clauses.push_back("'gnuplot/inputs.dat' index " + std::to_string(k) + " using 1:2 with lines lw 2 " + Color(k) + " " +
-                      (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
-  }
+  const int points = AgentInputCurves(sim, agents, false, "inputs.dat", &o, &clauses);
   if (points == 0) {
     fig.plot.commands = s + EmptyPlot("no finite ‖u_i‖ was recorded", false);
     fig.caption = "No finite input was recorded.";
@@ -432,19 +453,8 @@ FigureSpec InputTailFigure(const FigureContext& c) {
                   "set ylabel '‖u_i‖ (length unit / s, log scale)'\nset key top right opaque box\n";
   std::ostringstream o;
   std::vector<std::string> clauses;
-  int points = 0;
+  const int points = AgentInputCurves(sim, agents, true, "inputs_s.dat", &o, &clauses);
   double s_last = 0, u_last = 0;
-  for (std::size_t k = 0; k < agents.size(); ++k) {
-    const int i = agents[k];
-    for (const TrajectoryRow& row : sim.rows)
-      if (row.phase == "s" && static_cast<int>(row.u_agent.size()) > i && Positive(row.u_agent[i]) && Finite(row.s)) {
-        o << Num(row.s) << " " << Num(row.u_agent[i]) << "\n";
-        ++points;
-      }
-    o << "\n\n";
-    clauses.push_back("'gnuplot/inputs_s.dat' index " + std::to_string(k) + " using 1:2 with lines lw 2 " + Color(k) + " " +
-                      (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
-  }
   for (const TrajectoryRow& row : sim.rows)
     if (row.phase == "s" && Positive(row.u_norm) && Finite(row.s)) {
       s_last = row.s;

@@ -4,6 +4,7 @@ add_library(bc_verify
   exact_rigidity.cc
   interval_selftest.cc
   min_distance.cc
+  transcendental.cc
   verified_cholesky.cc)
 add_library(bearing_cert::verify ALIAS bc_verify)
 target_link_libraries(bc_verify PUBLIC bc_lib Boost::headers PRIVATE ${GMPXX_LIBRARY} ${GMP_LIBRARY} bearing_cert_warnings)

@@ -2,8 +2,8 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
-#include <boost/multiprecision/cpp_bin_float.hpp>
 #include <gmpxx.h>
 
 #include "lib/errors.h"
@@ -14,26 +14,6 @@ namespace bearing_cert {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-// Upward/downward enclosures of exp and log via 50-digit arithmetic, widened
-// by two ulps (the 50-digit result is far more accurate than one ulp).
-using Big = boost::multiprecision::cpp_bin_float_50;
-double Down(const Big& x) {
-  double v = static_cast<double>(x);
-  return std::nextafter(std::nextafter(v, -kInf), -kInf);
-}
-double Up(const Big& x) {
-  double v = static_cast<double>(x);
-  return std::nextafter(std::nextafter(v, kInf), kInf);
-}
-// exp is increasing: [exp(lo), exp(hi)].
-Interval Exp(const Interval& x) {
-  return Interval(std::max(0.0, Down(boost::multiprecision::exp(Big(x.lower())))),
-                  Up(boost::multiprecision::exp(Big(x.upper()))));
-}
-Interval Log(const Interval& x) {  // x > 0
-  return Interval(Down(boost::multiprecision::log(Big(x.lower()))), Up(boost::multiprecision::log(Big(x.upper()))));
-}
 
 Verdict Less(const Interval& lhs, const Interval& rhs) {
   if (CertLess(lhs, rhs)) return Verdict::kVerified;
@@ -196,8 +176,8 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
     const Interval cerr =
         r.normalized ? sqrt((Centroid<Interval>(d, P0) - Centroid<Interval>(d, Pstar)).squaredNorm()) : r.centroid_offset;
     const Interval s0 = r.normalized ? Scale<Interval>(d, P0) : s0_written;
-    pre.push_back({"centroid", "||centroid(p(t0)) - centroid(p*)||", "0", "=", cerr, Interval(0.0), vc, note_c});
-    pre.push_back({"scale", "s(t0)", "s*", "=", s0, sc.s_star, vs, note_s});
+    pre.push_back({"", "", "", "", cerr, Interval(0.0), vc, note_c});  // labels from TheoremHypotheses
+    pre.push_back({"", "", "", "", s0, sc.s_star, vs, note_s});
   }
 
   const IVec delta = P0 - Pstar;
@@ -223,88 +203,86 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   c.delta0 = sc.delta0;
   c.H2 = sp.H_norm2.range;
   c.B_norm = sp.B_norm.range;
-  GainScalars<Interval> g{};
-  g.a = Interval(gains.a);
-  g.b = Interval(gains.b);
-  g.h = Interval(gains.h);
-  g.T = Interval(gains.T);
-  g.horizon = Interval(gains.T_bar ? *gains.T_bar : gains.T);
-  g.y_min = gains.T_bar ? Interval(1.0) - g.T / g.horizon : Interval(0.0);
+  const GainScalars<Interval> g = GainScalarsOf<Interval>(gains);
   const Interval G(gamma);
 
-  // (7), with 0 < γ < d*_min.
-  {
-    CertifiedCondition k{"collision_7", "||delta(t0)||", "(d*_min - gamma)/sqrt(n)", "<", sc.delta0,
-                         CollisionBound7(c, G), Verdict::kInconclusive, ""};
-    k.verdict = Less(k.lhs, k.rhs);
-    if (k.verdict == Verdict::kRefuted && CertLessEq(c.dmin, G)) k.note = "gamma must be below d*_min";
-    r.conditions.push_back(k);
-  }
   sc.gamma_max = GammaMax(c);
   // Every divisor below is certainly positive, or the quantity is left as
   // [0, +inf] ("no bound proven").
   const bool lambda_pos = c.lambda.lower() > 0;
-  const bool sin_pos = c.sin2.lower() > 0;
+  const bool sin_pos = lf || c.sin2.lower() > 0;
   const bool dmin_pos = c.dmin.lower() > 0;
-  const bool s_pos = c.s_star.lower() > 0;
-  if (lf) {
-    CertifiedCondition k{"gain_20", "b h lambda_min(B*_ff) d*_min", "2 ||H||^2 (||delta(t0)|| + sqrt(n) s*)^2", ">",
-                         Gain20Lhs(c, g), Gain20Rhs(c), Verdict::kInconclusive, ""};
-    k.verdict = Less(k.rhs, k.lhs);
-    const Interval q = c.delta0 + sqrt(c.n) * c.s_star;
-    const bool denom_pos = c.H2.lower() > 0 && q.lower() > 0;
-    if (lambda_pos && dmin_pos) {
-      sc.b_min = BMin20(c, g.h);
-    } else {
-      sc.b_min = Interval(0.0, kInf);
-      k.note = lambda_pos ? "d*_min is not certainly positive" : "no positive lower bound on lambda_min(B*_ff) was proven";
-    }
-    if (denom_pos) {
-      const Interval K = RateK2(c);
-      sc.alpha = g.a * K;
-      sc.beta = g.b * K;
-    } else {
-      sc.alpha = sc.beta = Interval(0.0, kInf);
-    }
-    if (k.verdict == Verdict::kRefuted && lambda_pos && dmin_pos) k.note = ShortfallNote(gains.b, sc.b_min, "(20)");
-    r.conditions.push_back(k);
+  const std::string lambda_name = lf ? "lambda_min(B*_ff)" : "lambda_d2(B*)";
+  std::string b_min_note;
+  if (lambda_pos && sin_pos && dmin_pos) {
+    sc.b_min = lf ? BMin20(c, g.h) : BMin9(c, g.h);
   } else {
-    CertifiedCondition k{"gain_9", "b h lambda_d2(B*) sin^2(theta0) d*_min", "8 (n-1) s*^2", ">", Gain9Lhs(c, g),
-                         Gain9Rhs(c), Verdict::kInconclusive, ""};
-    k.verdict = Less(k.rhs, k.lhs);
-    if (lambda_pos && sin_pos && dmin_pos) {
-      sc.b_min = BMin9(c, g.h);
-    } else {
-      sc.b_min = Interval(0.0, kInf);
-      k.note = !lambda_pos ? "no positive lower bound on lambda_d2(B*) was proven"
-               : !sin_pos  ? "sin^2(theta0) is not certainly positive"
-                           : "d*_min is not certainly positive";
+    sc.b_min = Interval(0.0, kInf);
+    b_min_note = !lambda_pos ? "no positive lower bound on " + lambda_name + " was proven"
+                 : !sin_pos  ? "sin^2(theta0) is not certainly positive"
+                             : "d*_min is not certainly positive";
+  }
+  const Interval q = c.delta0 + sqrt(c.n) * c.s_star;
+  const bool rate_pos = lf ? c.H2.lower() > 0 && q.lower() > 0 : c.s_star.lower() > 0 && c.n.lower() > 1;
+  if (rate_pos) {
+    const Interval K = lf ? RateK2(c) : RateK1(c);
+    sc.alpha = g.a * K;
+    sc.beta = g.b * K;
+  } else {
+    sc.alpha = sc.beta = Interval(0.0, kInf);
+  }
+  // The hypotheses, in the order of lib/conditions.h's one list.
+  for (const HypothesisSpec& spec : TheoremHypotheses(lf)) {
+    CertifiedCondition k{spec.name, spec.lhs, spec.rhs, spec.relation, Interval(0.0), Interval(0.0),
+                         Verdict::kInconclusive, ""};
+    switch (spec.id) {
+      case Hypothesis::kCollision7: {  // with 0 < γ < d*_min
+        const Sides<Interval> v = FormulaSides(spec.id, c, g, G);
+        k.lhs = v.lhs;
+        k.rhs = v.rhs;
+        k.verdict = Less(k.lhs, k.rhs);
+        if (k.verdict == Verdict::kRefuted && CertLessEq(c.dmin, G)) k.note = "gamma must be below d*_min";
+        break;
+      }
+      case Hypothesis::kGain9:
+      case Hypothesis::kGain20: {
+        const Sides<Interval> v = FormulaSides(spec.id, c, g, G);
+        k.lhs = v.lhs;
+        k.rhs = v.rhs;
+        k.verdict = Less(k.rhs, k.lhs);
+        k.note = b_min_note;
+        if (k.verdict == Verdict::kRefuted && b_min_note.empty())
+          k.note = ShortfallNote(gains.b, sc.b_min, lf ? "(20)" : "(9)");
+        break;
+      }
+      case Hypothesis::kCentroid:
+      case Hypothesis::kScale: {
+        const CertifiedCondition& p = pre[spec.id == Hypothesis::kCentroid ? 0 : 1];
+        k.lhs = p.lhs;
+        k.rhs = p.rhs;
+        k.verdict = p.verdict;
+        k.note = p.note;
+        break;
+      }
+      case Hypothesis::kNotReflected: {
+        // δ(t0) ≠ −2r*: decided exactly on the doubles unless p0 was normalised.
+        k.lhs = sqrt((delta + Interval(2.0) * rstar).squaredNorm());
+        if (k.lhs.lower() > 0) {
+          k.verdict = Verdict::kVerified;
+        } else if (!r.normalized) {
+          // Exact: p0 == 2 p̄* − p*  ⇔  n p0_i == 2 Σp* − n p*_i.
+          const std::vector<mpq_class> sum = ExactCentroidTimesN(d, f.target);
+          bool equal = true;
+          for (Eigen::Index i = 0; i < p0.size() && equal; ++i)
+            equal = mpq_class(p0[i]) * static_cast<long>(n) ==
+                    2 * sum[i % d] - mpq_class(f.target[i]) * static_cast<long>(n);
+          k.verdict = equal ? Verdict::kRefuted : Verdict::kVerified;
+          k.note = equal ? "p(t0) is the point reflection of p* through its centroid" : "decided exactly";
+        }
+        break;
+      }
     }
-    if (s_pos && c.n.lower() > 1) {
-      const Interval K = RateK1(c);
-      sc.alpha = g.a * K;
-      sc.beta = g.b * K;
-    } else {
-      sc.alpha = sc.beta = Interval(0.0, kInf);
-    }
-    if (k.verdict == Verdict::kRefuted && lambda_pos && sin_pos && dmin_pos)
-      k.note = ShortfallNote(gains.b, sc.b_min, "(9)");
     r.conditions.push_back(k);
-    for (auto& p : pre) r.conditions.push_back(p);
-    // δ(t0) ≠ −2r*: decided exactly on the doubles unless p0 was normalised.
-    CertifiedCondition k2{"not_reflected", "||delta(t0) + 2 r*||", "0", "!=",
-                          sqrt((delta + Interval(2.0) * rstar).squaredNorm()), Interval(0.0), Verdict::kInconclusive, ""};
-    if (k2.lhs.lower() > 0) k2.verdict = Verdict::kVerified;
-    else if (!r.normalized) {
-      // Exact: p0 == 2 p̄* − p*  ⇔  n p0_i == 2 Σp* − n p*_i.
-      const std::vector<mpq_class> sum = ExactCentroidTimesN(d, f.target);
-      bool equal = true;
-      for (Eigen::Index i = 0; i < p0.size() && equal; ++i)
-        equal = mpq_class(p0[i]) * static_cast<long>(n) == 2 * sum[i % d] - mpq_class(f.target[i]) * static_cast<long>(n);
-      k2.verdict = equal ? Verdict::kRefuted : Verdict::kVerified;
-      k2.note = equal ? "p(t0) is the point reflection of p* through its centroid" : "decided exactly";
-    }
-    r.conditions.push_back(k2);
   }
   if (c.lambda_w.lower() > 0) {
     sc.b_sharp_bounded = BSharpBounded(c, g.h);
@@ -312,22 +290,11 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   } else {
     sc.b_sharp_bounded = sc.b_sharp_c1 = Interval(0.0, kInf);
   }
-  // Peak input (12)–(14): factor × max(f(1), f(y_min)); f(1) = a + bh/H.
+  // Peak input (12)–(14): factor × sup of the profile (lib/conditions.h).
   if (std::isfinite(sc.beta.upper()) && std::isfinite(sc.alpha.upper()) && sc.alpha.lower() >= 0 &&
       c.H2.lower() >= 0 && c.B_norm.lower() >= 0 && std::isfinite(c.H2.upper()) && std::isfinite(c.B_norm.upper())) {
-    const Interval factor = PeakFactor(c, G);
-    const Interval f1 = g.a + g.b * g.h / g.horizon;
-    const Interval q = g.h * sc.beta;
-    if (gains.T_bar) {
-      if (g.y_min.lower() > 0) {
-        // f(y_min) = (a + bh/(H y_min)) · exp(q ln y_min − αH(1 − y_min)).
-        const Interval expo = q * Log(g.y_min) - sc.alpha * g.horizon * (Interval(1.0) - g.y_min);
-        const Interval fy = (g.a + g.b * g.h / (g.horizon * g.y_min)) * Exp(expo);
-        sc.peak_input_bound = factor * Interval(std::max(f1.lower(), fy.lower()), std::max(f1.upper(), fy.upper()));
-      }
-    } else if (q.lower() >= 1) {
-      sc.peak_input_bound = factor * f1;
-    }
+    const std::optional<Interval> sup = PeakProfileSup(g, sc.alpha, sc.beta);
+    if (sup) sc.peak_input_bound = PeakFactor(c, G) * *sup;
     if (sc.peak_input_bound && !std::isfinite(sc.peak_input_bound->upper())) sc.peak_input_bound.reset();
   }
   // Assumption 1 and the conclusion.
@@ -347,65 +314,65 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   std::vector<std::pair<std::string, Verdict>> hyp{{"rigidity", r.check.rigidity.verdict}};
   for (const auto& k : r.conditions) hyp.push_back({k.name, k.verdict});
   if (!r.check.selftest.ok) hyp.push_back({"interval self-test", Verdict::kInconclusive});
-  {
-    CertifiedClaim k{"convergence_at_t0_plus_T", "p(t) reaches p* at t0 + T", Verdict::kInconclusive, ""};
-    if (all == Verdict::kVerified) {
-      k.verdict = Verdict::kVerified;
-      k.reason = th + ": every hypothesis verified" + for_start;
-    } else if (at_target) {
-      k.verdict = Verdict::kVerified;
-      k.reason = "p0 = p* exactly: every g_ij = g*_ij, so u = 0 and p(t) = p* for all t";
-    } else if (!lf && !r.normalized && !centroid_exact) {
-      k.verdict = Verdict::kRefuted;
-      k.reason = "the centroid is invariant under (2) and centroid(p0) != centroid(p*) exactly, so p(t) != p* for all t";
-    } else if (!lf && !r.normalized && !scale_exact) {
-      k.verdict = Verdict::kRefuted;
-      k.reason = "the scale is invariant under (2) and s(p0) != s* exactly, so p(t) != p* for all t";
-    } else if (!lf && verdict_of("not_reflected") == Verdict::kRefuted && !r.normalized) {
-      // Exactly p0 = 2p̄* − p*, and p0 ≠ p* (at_target was handled above).
-      k.verdict = Verdict::kRefuted;
-      k.reason = "p0 = 2 centroid(p*) - p* is an equilibrium of (2) (every g_ij = -g*_ij, so u = 0) other than p*";
-    } else {
-      k.reason = "not proven: " + th + " needs " + Missing(hyp);
-    }
-    r.claims.push_back(k);
-  }
-  {
-    CertifiedClaim k{"distance_above_gamma", "every inter-agent distance stays above gamma for t > t0",
-                     Verdict::kInconclusive, ""};
-    const Verdict v7 = verdict_of("collision_7");
+  using Decision = std::pair<Verdict, std::string>;
+  const Decision unproven{Verdict::kInconclusive, "not proven: " + th + " needs " + Missing(hyp)};
+  // Schedule (23), whatever the hypotheses: the gain stays finite, F is
+  // Lipschitz near δ = 0 (every target edge has positive length) and δ = 0
+  // is an equilibrium, so by uniqueness of solutions δ(t) = 0 at some t would
+  // force δ ≡ 0, contradicting δ(t0) ≠ 0. For the same reason δ(t0+T) is no
+  // equilibrium, so F(δ(t0+T)) ≠ 0 while μ̇/μ drops from h/(T̄ − T) to 0.
+  const bool finite_gain_start = gains.T_bar && !at_target && sc.delta0.lower() > 0;
+  // The claims Theorem 2/4 gives: refuted by (23) whatever the hypotheses,
+  // verified with every hypothesis or at the target, else `otherwise`.
+  auto from_theorem = [&](const std::string& why23, const std::string& via, const std::string& at_target_why,
+                          const Decision& otherwise) -> Decision {
+    if (finite_gain_start) return {Verdict::kRefuted, why23 + for_start};
+    if (all == Verdict::kVerified) return {Verdict::kVerified, via + ": every hypothesis verified" + for_start};
+    if (at_target) return {Verdict::kVerified, at_target_why};
+    return otherwise;
+  };
+  const Decision not_reached = [&]() -> Decision {
+    if (!lf && !r.normalized && !centroid_exact)
+      return {Verdict::kRefuted, "the centroid is invariant under (2) and centroid(p0) != centroid(p*) exactly, so "
+                                 "p(t) != p* for all t"};
+    if (!lf && !r.normalized && !scale_exact)
+      return {Verdict::kRefuted, "the scale is invariant under (2) and s(p0) != s* exactly, so p(t) != p* for all t"};
+    if (!lf && !r.normalized && verdict_of("not_reflected") == Verdict::kRefuted)  // p0 = 2p̄* − p* ≠ p*
+      return {Verdict::kRefuted,
+              "p0 = 2 centroid(p*) - p* is an equilibrium of (2) (every g_ij = -g*_ij, so u = 0) other than p*"};
+    return unproven;
+  }();
+  const Decision convergence = from_theorem(
+      "schedule (23) keeps the gain finite (at most a + b h/(T_bar - T)), so by uniqueness of solutions a start with "
+      "delta(t0) != 0 never reaches the equilibrium delta = 0 in finite time: ||delta(t0+T)|| is small (envelope "
+      "(11)) but not 0",
+      th, "p0 = p* exactly: every g_ij = g*_ij, so u = 0 and p(t) = p* for all t", not_reached);
+  const Verdict v7 = verdict_of("collision_7");
+  const Decision distance = [&]() -> Decision {
     const Interval d0 = r.normalized ? Interval(0.0, kInf) : EncloseMinDistance(d, p0);
-    if (r.check.rigidity.verdict == Verdict::kVerified && v7 == Verdict::kVerified && r.check.selftest.ok) {
-      k.verdict = Verdict::kVerified;
-      k.reason = std::string(lf ? "Theorem 3" : "Theorem 1") + ": rigidity and (7) verified" + for_start;
-    } else if (at_target && d0.lower() > gamma) {
-      k.verdict = Verdict::kVerified;
-      k.reason = "p0 = p* exactly is an equilibrium (u = 0), and min_{i!=j} ||p*_i - p*_j|| in " + FormatInterval(d0) +
-                 " > gamma";
-    } else if (d0.upper() < gamma) {
-      k.verdict = Verdict::kRefuted;
-      k.reason = "two agents start closer than gamma: min_{i!=j} ||p_i(t0) - p_j(t0)|| in " + FormatInterval(d0) +
-                 " < gamma, and distances are continuous in t";
-    } else {
-      k.reason = std::string("not proven: ") + (lf ? "Theorem 3" : "Theorem 1") + " needs " +
-                 Missing({{"rigidity", r.check.rigidity.verdict}, {"collision_7", v7}});
-    }
-    r.claims.push_back(k);
-  }
-  {
-    CertifiedClaim k{"input_bounded_and_C1", "u is bounded and C1 on [t0, t0 + T]", Verdict::kInconclusive, ""};
-    if (all == Verdict::kVerified) {
-      k.verdict = Verdict::kVerified;
-      k.reason = th + " (Remark 7): every hypothesis verified" + for_start;
-    } else if (at_target) {
-      k.verdict = Verdict::kVerified;
-      k.reason = "p0 = p* exactly: u = 0 for all t";
-    } else {
-      k.reason = "not proven: " + th + " needs " + Missing(hyp) +
-                 "; (9)/(20) are sufficient, not necessary, so their failure refutes nothing";
-    }
-    r.claims.push_back(k);
-  }
+    const std::string th13 = lf ? "Theorem 3" : "Theorem 1";
+    if (r.check.rigidity.verdict == Verdict::kVerified && v7 == Verdict::kVerified && r.check.selftest.ok)
+      return {Verdict::kVerified, th13 + ": rigidity and (7) verified" + for_start};
+    if (at_target && d0.lower() > gamma)
+      return {Verdict::kVerified, "p0 = p* exactly is an equilibrium (u = 0), and min_{i!=j} ||p*_i - p*_j|| in " +
+                                      FormatInterval(d0) + " > gamma"};
+    if (d0.upper() < gamma)
+      return {Verdict::kRefuted, "two agents start closer than gamma: min_{i!=j} ||p_i(t0) - p_j(t0)|| in " +
+                                     FormatInterval(d0) + " < gamma, and distances are continuous in t"};
+    return {Verdict::kInconclusive, "not proven: " + th13 + " needs " +
+                                        Missing({{"rigidity", r.check.rigidity.verdict}, {"collision_7", v7}})};
+  }();
+  const Decision input = from_theorem(
+      "schedule (23): mu-dot/mu drops from h/(T_bar - T) to 0 at t0 + T, so u jumps there by b h/(T_bar - T) "
+      "||F(delta(t0+T))|| > 0 (delta(t0+T) is no equilibrium: none is reached in finite time with a finite gain); u "
+      "is bounded (the gain is at most a + b h/(T_bar - T)) but not C1",
+      th + " (Remark 7)", "p0 = p* exactly: u = 0 for all t",
+      {Verdict::kInconclusive,
+       unproven.second + "; (9)/(20) are sufficient, not necessary, so their failure refutes nothing"});
+  r.claims.push_back({"convergence_at_t0_plus_T", "p(t) reaches p* at t0 + T", convergence.first, convergence.second});
+  r.claims.push_back({"distance_above_gamma", "every inter-agent distance stays above gamma for t > t0",
+                      distance.first, distance.second});
+  r.claims.push_back({"input_bounded_and_C1", "u is bounded and C1 on [t0, t0 + T]", input.first, input.second});
   return r;
 }
 

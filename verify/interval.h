@@ -117,5 +117,34 @@ inline double ClampToEnclosure(double estimate, const Interval& enc) {
 /// Relative width (hi − lo)/|mid|, +inf for an interval containing 0 and wider than 0.
 double RelativeWidth(const Interval& x);
 
+namespace internal {
+
+// Rigorous elementary functions and the predicates that lib/'s templates
+// (lib/conditions.h) call unqualified: declared in the namespace of
+// Interval's rounding policy, so argument-dependent lookup finds them when a
+// template is instantiated with Interval (non-templates, so they win over
+// Boost's own exp/log, which need a transcendental rounding policy).
+
+/// Encloses {e^x : x ∈ X}: each end in 50-digit arithmetic, widened outward
+/// by two ulps (verify/transcendental.cc).
+Interval exp(const Interval& x);
+/// Encloses {ln x : x ∈ X ∩ (0, ∞)}; the lower end is −inf when X reaches 0
+/// (and the whole line when X has no positive point).
+Interval log(const Interval& x);
+/// Encloses {x^p : x ∈ X, p ∈ P} for X ≥ 0 (x^p = e^{p ln x}, 0^p = 0 for p > 0);
+/// [0, +inf] when X has negative points or P is not certainly positive at x = 0.
+Interval pow(const Interval& x, const Interval& p);
+
+/// Certainly x > 0 (every point).
+inline bool CertainlyPositive(const Interval& x) { return x.lower() > 0; }
+/// Certainly x ≥ y.
+inline bool CertainlyAtLeast(const Interval& x, const Interval& y) { return x.lower() >= y.upper(); }
+/// Encloses max(x, y) for x ∈ X, y ∈ Y.
+inline Interval Larger(const Interval& x, const Interval& y) {
+  return Interval(std::max(x.lower(), y.lower()), std::max(x.upper(), y.upper()));
+}
+
+}  // namespace internal
+
 }  // namespace bearing_cert
 

@@ -213,8 +213,13 @@ TEST_CASE("issue 9 regressions at the command line", "[cli][soundness]") {
     REQUIRE(r.status == 1);
     const json j = json::parse(r.out);
     REQUIRE(j["conditions"]["gain_20"]["verdict"] == "refuted");
-    CHECK(j["claims"]["input_bounded_and_C1"]["verdict"] == "inconclusive");
-    CHECK(j["claims"]["convergence_at_t0_plus_T"]["verdict"] == "inconclusive");
+    // Its schedule (23) (T_bar = 35.4) refutes exact convergence and a C1
+    // input whatever the gains: a finite gain reaches no equilibrium in finite
+    // time, and u jumps at t0+T (found by reading the theory, issue 12).
+    CHECK(j["claims"]["input_bounded_and_C1"]["verdict"] == "refuted");
+    CHECK_THAT(j["claims"]["input_bounded_and_C1"]["reason"].get<std::string>(), Catch::Contains("schedule (23)"));
+    CHECK(j["claims"]["convergence_at_t0_plus_T"]["verdict"] == "refuted");
+    CHECK_THAT(j["claims"]["convergence_at_t0_plus_T"]["reason"].get<std::string>(), Catch::Contains("schedule (23)"));
     if (j["conditions"]["collision_7"]["verdict"] == "verified" && j["rigidity"]["verdict"] == "verified")
       CHECK(j["claims"]["distance_above_gamma"]["verdict"] == "verified");
   }

@@ -166,13 +166,15 @@ TEST_CASE("PeakProfileSup is the supremum over [y_min, 1]", "[lib][design]") {
     g.y_min = tbar ? 1 - 35 / 35.4 : 0;
     for (double beta : {0.1, 0.4, 0.5, 0.9, 3.0}) {
       for (double alpha : {0.0, 0.05, 1.0}) {
-        const double sup = PeakProfileSup(g, alpha, beta);
+        const std::optional<double> bound = PeakProfileSup(g, alpha, beta);
         INFO("T_bar " << tbar << " alpha " << alpha << " beta " << beta);
         if (!tbar && g.h * beta < 1) {
-          // f(y) ~ (bh/T) y^{hβ̄−1} → ∞ as y → 0.
-          CHECK(std::isinf(sup));
+          // f(y) ~ (bh/T) y^{hβ̄−1} → ∞ as y → 0: no finite bound.
+          CHECK(!bound);
           continue;
         }
+        REQUIRE(bound);
+        const double sup = *bound;
         // Dense grid: nothing above the reported sup, and the sup is attained.
         double grid_max = 0;
         const double lo = std::max(g.y_min, 1e-9);
@@ -188,7 +190,7 @@ TEST_CASE("PeakProfileSup is the supremum over [y_min, 1]", "[lib][design]") {
   // Hand value: hβ̄ ≥ 1 with schedule (3): sup = f(1) = a + bh/T.
   g.horizon = 35;
   g.y_min = 0;
-  CHECK(PeakProfileSup(g, 0.1, 0.5) == Approx(0.12 + 0.6 / 35).epsilon(1e-15));
+  CHECK(PeakProfileSup(g, 0.1, 0.5).value() == Approx(0.12 + 0.6 / 35).epsilon(1e-15));
 }
 
 TEST_CASE("ConditionScalarsOf and GainScalarsOf", "[lib][design]") {
@@ -199,7 +201,7 @@ TEST_CASE("ConditionScalarsOf and GainScalarsOf", "[lib][design]") {
   CHECK(c.lambda == s.lambda_ff.value);  // leaders: λ_min(B*_ff)
   CHECK(c.lambda_w == s.lambda_w_ff.value);
   CHECK(c.delta0 == (*f.initial - f.target).norm());
-  const GainScalars<double> g = GainScalarsOf(ResolveGains(f));
+  const GainScalars<double> g = GainScalarsOf<double>(ResolveGains(f));
   CHECK(g.horizon == 35.4);
   CHECK(g.y_min == Approx(0.4 / 35.4).epsilon(1e-13));
   Formation nl = bc_test::Example("cube.json");
@@ -207,5 +209,5 @@ TEST_CASE("ConditionScalarsOf and GainScalarsOf", "[lib][design]") {
   CHECK(cn.dmin == 2.0);  // cube edge
   CHECK(cn.s_star == Approx(std::sqrt(3.0)).epsilon(1e-15));
   nl.gains.T_bar.reset();
-  CHECK(GainScalarsOf(ResolveGains(nl)).y_min == 0.0);
+  CHECK(GainScalarsOf<double>(ResolveGains(nl)).y_min == 0.0);
 }

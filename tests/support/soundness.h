@@ -384,6 +384,7 @@ inline std::vector<std::string> HostileViolations(const HostileCase& hc) {
   if (r.conclusion == Verdict::kVerified && !r.check.selftest.ok) bad.push_back("verified without the self-test");
 
   // Claims.
+  const bool schedule23 = f.gains.T_bar.has_value();
   const Big init_dmin = HpMinDistance(d, ToBig(*f.initial));
   for (const auto& k : r.claims) {
     const std::string tag = "claim " + k.name + " (" + ToString(k.verdict) + ": " + k.reason + ")";
@@ -394,12 +395,18 @@ inline std::vector<std::string> HostileViolations(const HostileCase& hc) {
       if (k.verdict == Verdict::kRefuted && !(init_dmin < hp.gamma)) bad.push_back(tag + ": no start pair is closer than gamma");
     } else if (k.name == "convergence_at_t0_plus_T") {
       if (k.verdict == Verdict::kVerified && !all_hold && !ex.at_target) bad.push_back(tag + ": hypotheses fail");
-      const bool proof = !lf && !r.normalized &&
-                         (!ex.centroid_equal || !ex.scale_equal || (ex.reflected && !ex.at_target));
+      // Schedule (23): a finite gain reaches no equilibrium in finite time.
+      if (k.verdict == Verdict::kVerified && schedule23 && !ex.at_target) bad.push_back(tag + ": (23) never converges");
+      const bool proof = (!lf && !r.normalized &&
+                          (!ex.centroid_equal || !ex.scale_equal || (ex.reflected && !ex.at_target))) ||
+                         (schedule23 && hp.delta0 > 0);
       if (k.verdict == Verdict::kRefuted && !proof) bad.push_back(tag + ": refuted without a proof");
     } else if (k.name == "input_bounded_and_C1") {
       if (k.verdict == Verdict::kVerified && !all_hold && !ex.at_target) bad.push_back(tag + ": hypotheses fail");
-      if (k.verdict == Verdict::kRefuted) bad.push_back(tag + ": nothing can refute it here");
+      // Schedule (23): u jumps at t0+T unless δ(t0) = 0.
+      if (k.verdict == Verdict::kVerified && schedule23 && !ex.at_target) bad.push_back(tag + ": (23) makes u jump");
+      if (k.verdict == Verdict::kRefuted && !(schedule23 && hp.delta0 > 0))
+        bad.push_back(tag + ": nothing but the jump of (23) can refute it");
     } else {
       bad.push_back("unexpected " + tag);
     }
