@@ -5,12 +5,13 @@
 #include <limits>
 #include <sstream>
 
-#include "analysis/internal/feedback_kernel.h"
+#include "lib/control_law.h"
 #include "analysis/internal/invariants.h"
 #include "analysis/internal/numeric.h"
 #include "analysis/internal/stepper.h"
 #include "lib/design.h"
 #include "lib/errors.h"
+#include "lib/gain_schedule.h"
 #include "lib/geometry.h"
 
 namespace bearing_cert::analysis {
@@ -43,19 +44,12 @@ void BaselineOptions::Validate() const {
   if (!(tail_start > 0 && tail_start < 1)) throw InputError("baseline tail_start must be in (0, 1)");
 }
 
-VecX NormalizedStart(int d, const VecX& target, const VecX& p0) {
-  const VecX cs = Centroid<double>(d, target), c0 = Centroid<double>(d, p0);
-  const double ss = Scale<double>(d, target), s0 = Scale<double>(d, p0);
-  VecX out = p0;
-  for (Eigen::Index i = 0; i < p0.size() / d; ++i)
-    out.segment(i * d, d) = cs + (ss / s0) * (p0.segment(i * d, d) - c0);
-  return out;
-}
+double BaselineGain(const Gains& g) { return Schedule(g).initial_gain<double>(); }
 
 namespace {
 
 struct BaselineSys {
-  const internal::FeedbackKernel* K;
+  const FeedbackKernel* K;
   double k;
   void operator()(const internal::State& x, internal::State& dxdt, double /*t*/) const {
     dxdt.resize(x.size());
@@ -73,14 +67,14 @@ LawRun SimulateBaseline(const Formation& f, Law law, const BaselineOptions& o) {
   const VecX& p0 = RequireInitial(f);
   LawRun run;
   run.law = law;
-  run.gain = o.gain ? *o.gain : g.a + g.b * g.h / g.T;
+  run.gain = o.gain ? *o.gain : BaselineGain(g);
   const double alpha = law == Law::kFiniteTime ? o.alpha : 1.0;
   run.form = law == Law::kExponential
                  ? "u_i = -k sum_j P(g_ij) g*_ij, k = " + Fmt(run.gain, 6) + " (Zhao-Zelazo [13])"
                  : "u_i = -k sum_j sig_alpha(P(g_ij) g*_ij), sig_alpha(x) = ||x||^(alpha-1) x, alpha = " +
                        Fmt(alpha, 4) + ", k = " + Fmt(run.gain, 6) + " (finite time, after [17])";
   const int d = f.d, n = f.n();
-  internal::FeedbackKernel K(f, alpha);
+  FeedbackKernel K(f, alpha);
   VecX delta = p0 - f.target;
 
   internal::Invariants inv;
@@ -220,7 +214,7 @@ LawRun FromSimulation(const SimulationResult& r, const std::vector<double>& leve
   LawRun run;
   run.law = Law::kPrescribedTime;
   run.form = std::string("u_i = -(a + b mu'/mu) sum_j P(g_ij) g*_ij, schedule ") + (r.schedule23 ? "(23)" : "(3)");
-  run.gain = r.gains.a + r.gains.b * r.gains.h / (r.gains.T_bar ? *r.gains.T_bar : r.gains.T);
+  run.gain = BaselineGain(r.gains);
   run.delta0 = r.delta0;
   run.delta_end = r.delta_final;
   run.t_end = r.t_end_s_phase;
@@ -281,7 +275,7 @@ CompareResult Compare(const Formation& f, const SpectrumResult& spectrum, const 
     for (double q : o.fractions) {
       VecX p = p0;
       for (int c : moving) p[c] = f.target[c] + dir[c] * (q * bound7 / dir_norm);
-      if (!f.leader_follower()) p = NormalizedStart(d, f.target, p);
+      if (!f.leader_follower()) p = NormalizedStart<double>(d, p, f.target);
       const double dn0 = (p - f.target).norm();
       const double refl = ((p - f.target) + 2.0 * Centered<double>(d, f.target)).norm();
       if (!(dn0 < bound7) || !(refl > 0)) {

@@ -27,8 +27,9 @@ const char* ToString(Law law);
 
 /// Options of a baseline run (integrated in t).
 struct BaselineOptions {
-  /// Constant gain k of both baselines; unset = a + b h/T, the prescribed-time
-  /// law's gain at t0, so all three start with the same gain.
+  /// Constant gain k of both baselines; unset = BaselineGain: a + b h/T
+  /// (a + b h/T̄ under (23)), the prescribed-time law's gain at t0, so all
+  /// three start with the same gain.
   std::optional<double> gain;
   /// Exponent α of the finite-time law.
   double alpha = 0.5;
@@ -108,7 +109,9 @@ struct CompareResult {
 /// Runs the three laws from every start. @throws InputError (missing data).
 CompareResult Compare(const Formation& f, const SpectrumResult& spectrum, const CompareOptions& options = {});
 
-/// The normalised start of math.md §6.4: p̄* + (s*/s0)(p0 − p̄0).
-VecX NormalizedStart(int d, const VecX& target, const VecX& p0);
+/// The constant gain of both baselines when BaselineOptions::gain is unset,
+/// and the gain reported for the prescribed-time law: its gain at t0,
+/// a + b μ̇/μ(t0) = a + b h/T for (3), a + b h/T̄ for (23) (Schedule::initial_gain).
+double BaselineGain(const Gains& g);
 
 }  // namespace bearing_cert::analysis

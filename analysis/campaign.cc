@@ -52,7 +52,7 @@ double Bound7(const Formation& f) {
 VecX StartFrom(const Formation& f, const std::vector<int>& moving, const double* x) {
   VecX p = f.target;
   for (size_t k = 0; k < moving.size(); ++k) p[moving[k]] += x[k];
-  if (!f.leader_follower()) p = NormalizedStart(f.d, f.target, p);
+  if (!f.leader_follower()) p = NormalizedStart<double>(f.d, p, f.target);
   return p;
 }
 

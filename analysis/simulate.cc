@@ -6,11 +6,13 @@
 #include <limits>
 #include <sstream>
 
-#include "analysis/internal/feedback_kernel.h"
+#include "lib/control_law.h"
 #include "analysis/internal/invariants.h"
 #include "analysis/internal/numeric.h"
 #include "analysis/internal/stepper.h"
+#include "lib/conditions.h"
 #include "lib/errors.h"
+#include "lib/gain_schedule.h"
 #include "lib/geometry.h"
 
 namespace bearing_cert::analysis {
@@ -87,8 +89,8 @@ namespace {
 class Run {
  public:
   Run(const Formation& f, const SpectrumResult& spectrum, const DesignResult& design, const SimulateOptions& o)
-      : f_(f), o_(o), K_(f), design_(design) {
-    g_ = ResolveGains(f);
+      : f_(f), o_(o), K_(f), design_(design), sched_(ResolveGains(f)) {
+    g_ = sched_.g;
     r_.gains = g_;
     r_.gamma = RequireGamma(f);
     p0_ = RequireInitial(f);
@@ -99,13 +101,12 @@ class Run {
     b_ = g_.b;
     h_ = g_.h;
     T_ = g_.T;
-    H_ = g_.T_bar ? *g_.T_bar : g_.T;
     r_.leader_follower = f.leader_follower();
-    r_.schedule23 = g_.T_bar.has_value();
+    r_.schedule23 = sched_.hardware();
     r_.lambda_w = f.leader_follower() ? spectrum.lambda_w_ff.value : spectrum.lambda_w.value;
     r_.predicted_tail_exponent = b_ * r_.lambda_w;
-    r_.predicted_u_slope = 1.0 / h_ - b_ * r_.lambda_w;
-    r_.predicted_du_slope = 2.0 / h_ - b_ * r_.lambda_w;
+    r_.predicted_u_slope = TailSlope(0, b_, h_, r_.lambda_w);
+    r_.predicted_du_slope = TailSlope(1, b_, h_, r_.lambda_w);
     r_.peak_input_bound = design.peak_input_bound;
     if (!spectrum.rigid_estimate())
       r_.notes.push_back("the target is not infinitesimally bearing rigid (floating-point rank " +
@@ -151,13 +152,6 @@ class Run {
   }
 
  private:
-  // --- schedule in s = ln μ --------------------------------------------------
-  double CofS(double s) const { return a_ * H_ * std::exp(-s / h_) / h_ + b_; }  // a/(μ̇/μ) + b
-  double LnMofS(double s) const { return std::log(h_ / H_) + s / h_; }             // ln(μ̇/μ)
-  double TauOfS(double s) const { return -H_ * std::expm1(-s / h_); }              // t − t0
-  double TremOfS(double s) const { return H_ * std::exp(-s / h_) - (H_ - T_); }    // t0+T − t
-  double SOfTau(double tau) const { return -h_ * std::log1p(-tau / H_); }
-
   void SetupInvariants() {
     if (f_.leader_follower()) {
       r_.invariants = "none";
@@ -213,7 +207,7 @@ class Run {
     double s = 0, tau = 0, trem = 0;
   };
 
-  double LnGain(const Point& pt) const { return pt.s_phase ? LnMofS(pt.s) + std::log(CofS(pt.s)) : std::log(a_); }
+  double LnGain(const Point& pt) const { return pt.s_phase ? sched_.log_gain_of_s(pt.s) : std::log(a_); }
 
   /// ln‖du/dt‖ at δ with feedback F (math.md §5.4): du/dt = k̇F + k J_F(kF).
   double LnDu(const Point& pt, const VecX& delta, const VecX& F) {
@@ -223,9 +217,9 @@ class Run {
     const VecX Fhat = F / nF;
     K_.EvalWithDerivative(delta, Fhat, &scratch_F_, &scratch_JF_);
     if (pt.s_phase) {
-      const double c = CofS(pt.s);
+      const double c = sched_.c_of_s(pt.s);
       scratch_w_ = (b_ / h_) * Fhat + (c * c) * scratch_JF_;
-      return 2.0 * LnMofS(pt.s) + lnF + LogNorm(scratch_w_);
+      return 2.0 * sched_.log_mu_dot_over_mu_of_s(pt.s) + lnF + LogNorm(scratch_w_);
     }
     return 2.0 * std::log(a_) + lnF + LogNorm(scratch_JF_);
   }
@@ -250,7 +244,7 @@ class Run {
       r_.peak_input_t = T_ - pt.trem;
     }
     if (pt.s_phase) {
-      const double lnenv = lnd0_ - design_.beta * pt.s - design_.alpha * pt.tau;
+      const double lnenv = LogEnvelope11(lnd0_, design_.alpha, design_.beta, pt.s, pt.tau);
       r_.envelope_max_log_ratio = std::max(r_.envelope_max_log_ratio, lnd - lnenv);
     }
     for (int q : leader_coords_)
@@ -324,7 +318,7 @@ class Run {
   template <class St>
   void FindTolerance(St& st, bool s_phase) {
     const double lnx = LnDelta(st.x());
-    auto to_time = [&](double x) { return s_phase ? TauOfS(x) : x; };
+    auto to_time = [&](double x) { return s_phase ? sched_.tau_of_s(x) : x; };
     if (!r_.time_to_tolerance) {
       const double target = lnd0_ + std::log(o_.tolerance);
       if (lnx <= target) {
@@ -345,7 +339,7 @@ class Run {
     Run* run;
     void operator()(const internal::State& x, internal::State& dxdt, double s) const {
       dxdt.resize(x.size());
-      const double c = run->CofS(s);
+      const double c = run->sched_.c_of_s(s);
       if (!run->polar_) {
         run->K_.Eval(x.data(), dxdt.data());
         dxdt *= c;
@@ -421,7 +415,7 @@ class Run {
       X = delta_;
     }
     st.Initialize(X, 0.0, 1e-4);
-    const double s_T = r_.schedule23 ? SOfTau(T_) : std::numeric_limits<double>::infinity();
+    const double s_T = sched_.s_at_T();
     double s_limit = s_T;
     if (o_.s_max > 0) s_limit = std::min(s_limit, o_.s_max);
     r_.min_distance = std::numeric_limits<double>::infinity();
@@ -431,14 +425,14 @@ class Run {
     // Output rows: uniform in t on [t0, t0+T), then one per decade of ‖δ‖.
     std::vector<double> grid_s;
     if (o_.record)
-      for (int j = 0; j < o_.grid; ++j) grid_s.push_back(SOfTau(T_ * j / o_.grid));
+      for (int j = 0; j < o_.grid; ++j) grid_s.push_back(sched_.s_of_tau(T_ * j / o_.grid));
     size_t next_grid = 0;
     const double ln10 = std::log(10.0);
     double next_decade = std::floor(lnd0_ / ln10);
 
     VecX F;
-    FeedbackFromDerivative(st.x(), st.dxdt(), CofS(0.0), &F);
-    Point pt{true, 0.0, 0.0, TremOfS(0.0)};
+    FeedbackFromDerivative(st.x(), st.dxdt(), sched_.c_of_s(0.0), &F);
+    Point pt{true, 0.0, 0.0, sched_.t_remaining_of_s(0.0)};
     Observe(pt, delta_, F);
     if (o_.record && next_grid < grid_s.size() && grid_s[0] == 0.0) {
       r_.rows.push_back(MakeRow(pt, delta_));
@@ -469,7 +463,7 @@ class Run {
         st.DenseAt(grid_s[next_grid], &xs);
         ToDelta(xs, &ds);
         const double sg = grid_s[next_grid];
-        r_.rows.push_back(MakeRow(Point{true, sg, TauOfS(sg), TremOfS(sg)}, ds));
+        r_.rows.push_back(MakeRow(Point{true, sg, sched_.tau_of_s(sg), sched_.t_remaining_of_s(sg)}, ds));
         ++next_grid;
       }
       FindTolerance(st, true);
@@ -479,7 +473,7 @@ class Run {
       ToDelta(st.x_old(), &xs);
       const double change = (ds - xs).template lpNorm<Eigen::Infinity>();
       stall = (change <= std::max(0x1p-46, 10 * o_.rtol) * ds.template lpNorm<Eigen::Infinity>()) ? stall + 1 : 0;
-      const double c = CofS(s);
+      const double c = sched_.c_of_s(s);
       if (polar_) {
         X = st.x();
         if (project_ && !f_.leader_follower() && r_.invariants == "target") {
@@ -512,7 +506,7 @@ class Run {
       const double xinf = polar_ ? std::exp(st.x()[dn_]) * st.x().head(dn_).template lpNorm<Eigen::Infinity>()
                                  : st.x().template lpNorm<Eigen::Infinity>();
       FeedbackFromDerivative(st.x(), st.dxdt(), c, &F);
-      pt = Point{true, s, TauOfS(s), TremOfS(s)};
+      pt = Point{true, s, sched_.tau_of_s(s), sched_.t_remaining_of_s(s)};
       Observe(pt, delta_, F);
       if (o_.record && next_grid >= grid_s.size() && last_lnd_ / ln10 < next_decade) {
         r_.rows.push_back(MakeRow(pt, delta_));
@@ -548,7 +542,7 @@ class Run {
     r_.rhs_evaluations += st.rhs_evaluations();
     r_.rejected_steps += st.rejected();
     r_.s_end = st.t();
-    r_.t_end_s_phase = TauOfS(r_.s_end);
+    r_.t_end_s_phase = sched_.tau_of_s(r_.s_end);
     r_.delta_final = std::exp(LogNorm(delta_));
     if (r_.stop == StopReason::kSMax || r_.stop == StopReason::kMaxSteps) {
       r_.status = SimulationStatus::kStoppedEarly;
@@ -556,12 +550,12 @@ class Run {
                    Fmt(r_.s_end, 8) + " before the state underflowed";
     }
     if (r_.schedule23) {
-      const double jump = b_ * h_ / (H_ - T_) * std::exp(LogNorm(F));
+      const double jump = b_ * h_ / (sched_.horizon() - T_) * std::exp(LogNorm(F));
       r_.input_jump_at_T = jump;
     }
     // The final row at t0+T.
     if (o_.record) {
-      Point end{true, r_.s_end, r_.schedule23 ? T_ : TauOfS(r_.s_end), r_.schedule23 ? 0.0 : TremOfS(r_.s_end)};
+      Point end{true, r_.s_end, r_.schedule23 ? T_ : sched_.tau_of_s(r_.s_end), r_.schedule23 ? 0.0 : sched_.t_remaining_of_s(r_.s_end)};
       r_.rows.push_back(MakeRow(end, delta_));
     }
     r_.delta_after = r_.delta_final;
@@ -707,7 +701,7 @@ class Run {
       return std::nullopt;  // marginal
     };
     if (r_.schedule23) {
-      const double kmax = a_ + b_ * h_ / (H_ - T_);
+      const double kmax = sched_.max_gain<double>();
       Add("input_bounded", "u is bounded on [t0, inf)", true, PeakOrNull(),
           "schedule (23): the gain is at most a + b h/(T_bar - T) = " + Fmt(kmax) +
               " and ||F|| is bounded, so u is bounded; measured peak ||u|| = " + FmtLog(r_.log_peak_input));
@@ -767,13 +761,14 @@ class Run {
 
   const Formation& f_;
   SimulateOptions o_;
-  internal::FeedbackKernel K_;
+  FeedbackKernel K_;
   const DesignResult& design_;
+  Schedule sched_;
   SimulationResult r_;
   Gains g_;
   VecX p0_, p_, delta_, delta0_vec_;
   int d_ = 0, n_ = 0, dn_ = 0;
-  double a_ = 0, b_ = 0, h_ = 0, T_ = 0, H_ = 0, post_time_ = 0;
+  double a_ = 0, b_ = 0, h_ = 0, T_ = 0, post_time_ = 0;
   const double f_t0_ = 0.0;
   double lnd0_ = 0, prev_lnd_ = 0, last_lnd_ = 0;
   bool have_prev_ = false, project_ = false, polar_ = false;

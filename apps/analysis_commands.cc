@@ -199,7 +199,9 @@ std::vector<Command> RegisterAnalysisCommands(CLI::App& app) {
   AddOverrides(compare, cmp->sim.c);
   AddSimulateOptions(compare, cmp->sim, false);
   compare->add_option("--alpha", cmp->alpha, "Exponent of the finite-time law, in (0, 1) (default 0.5)");
-  compare->add_option("--gain", cmp->gain, "Constant gain k of both baselines (default a + b h/T)");
+  compare->add_option("--gain", cmp->gain,
+                      "Constant gain k of both baselines (default: the prescribed-time law's gain at t0, "
+                      "a + b h/T, or a + b h/T_bar with T_bar)");
   compare->add_option("--fractions", cmp->fractions,
                       "Starts at ||delta0|| = q (d*_min - gamma)/sqrt(n) for each q in (0, 1)")
       ->delimiter(',');

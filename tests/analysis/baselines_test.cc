@@ -80,3 +80,32 @@ TEST_CASE("Compare: prescribed-time convergence at t0+T from every start, the ot
   CHECK(j["starts"].size() == 3);
   CHECK(j.dump().find("NaN") == std::string::npos);
 }
+
+TEST_CASE("Baselines start with the prescribed-time law's gain at t0, also under schedule (23)",
+          "[analysis][baselines][regression]") {
+  // Regression: SimulateBaseline used a + b h/T while FromSimulation reported
+  // a + b h/T_bar, so with T_bar set the compared laws did not start with the
+  // same gain. Both are Schedule::initial_gain, a + b h/H with H = T or T_bar.
+  bc::Formation f = Example("cube.json");
+  bc::Gains g = bc::ResolveGains(f);
+  for (const std::optional<double> t_bar : {std::optional<double>(), std::optional<double>(1.5 * g.T)}) {
+    g.T_bar = t_bar;
+    f.gains.T_bar = t_bar;
+    REQUIRE(bc::ResolveGains(f).T_bar == t_bar);
+    const double want = g.a + g.b * g.h / (t_bar ? *t_bar : g.T);
+    INFO("T_bar " << (t_bar ? *t_bar : 0.0));
+    CHECK(an::BaselineGain(g) == want);
+    an::BaselineOptions bo;
+    bo.t_max_factor = 2;
+    CHECK(an::SimulateBaseline(f, an::Law::kExponential, bo).gain == want);
+    CHECK(an::SimulateBaseline(f, an::Law::kFiniteTime, bo).gain == want);
+    an::SimulateOptions so;
+    so.record = false;
+    so.post_time = 0;
+    const an::SimulationResult r = an::Simulate(f, bc::ComputeSpectrum(f), so);
+    CHECK(an::FromSimulation(r, {}).gain == want);
+    // An explicit gain is used as given.
+    bo.gain = 3.25;
+    CHECK(an::SimulateBaseline(f, an::Law::kExponential, bo).gain == 3.25);
+  }
+}

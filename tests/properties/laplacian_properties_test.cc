@@ -223,8 +223,7 @@ TEST_CASE("cancellation-free F equals the textbook F where both are accurate", "
       VecX delta(d * n);
       for (int i = 0; i < d * n; ++i) delta[i] = dmin / 4 / std::sqrt(d) * *bc_test::Uni(-100, 101) / 100.0;
       const std::vector<bool> leader = f.leader_mask();
-      const auto inv = InverseEdgeLengths(d, f.target, f.edges);
-      const VecX F = BearingFeedback<double>(d, f.target, delta, f.edges, inv, leader);
+      const VecX F = FeedbackKernel(d, f.target, f.edges, leader)(delta);
       const VecX Ft = BearingFeedbackTextbook(d, f.target, VecX(f.target + delta), f.edges, leader);
       RC_ASSERT((F - Ft).norm() <= 1e-13 * std::sqrt(f.m()));
       // Leaders get exactly zero.
@@ -233,7 +232,7 @@ TEST_CASE("cancellation-free F equals the textbook F where both are accurate", "
       // Tiny δ: F = −B_w δ + O(‖δ‖²) keeps its relative precision.
       const double t = *rc::gen::element(1e-9, 1e-13, 1e-20);
       const VecX tiny = t * delta;
-      const VecX Fs = BearingFeedback<double>(d, f.target, tiny, f.edges, inv, {});
+      const VecX Fs = FeedbackKernel(d, f.target, f.edges, {})(tiny);
       const MatX Bw = BearingLaplacianDense<double>(d, f.target, f.edges, Weighting::kInverseLength);
       const VecX lin = -Bw * tiny;
       RC_ASSERT((Fs - lin).norm() <= (1e-12 + 100 * t) * (Bw.norm() * tiny.norm()));
