@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "lib/formation_io.h"
 #include "reports/report.h"
 #include "reports/reproduce.h"
 
@@ -66,11 +67,15 @@ std::string CommandLine(const ReportArgs& a) {
 }
 
 int RunReport(const ReportArgs& a) {
-  const Formation f = Load(a.common);
+  // The hash is of the bytes parsed (FILE may be a pipe: it is read once).
+  Source src = LoadSource(a.common.file);
+  ApplyOverrides(a.common.overrides, &src.formation);
+  const Formation& f = src.formation;
   ReportOptions o;
   o.spectrum = SpectrumOpts(a.common);
   o.certify.normalize = a.common.normalize;
   o.input_path = a.common.file;
+  o.input_sha256 = src.sha256;
   o.command = CommandLine(a);
   const TerminalProgress progress(a.common.json);
   o.progress = progress.callback();

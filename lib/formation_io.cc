@@ -16,6 +16,7 @@
 
 #include "lib/errors.h"
 #include "lib/internal/format.h"
+#include "lib/sha256.h"
 
 namespace bearing_cert {
 namespace {
@@ -379,7 +380,10 @@ Formation ParseFormation(const std::string& text, const std::string& source,
   return Parser(source, limits).Parse(root);
 }
 
-Formation LoadFormation(const std::string& path, const FormationLimits& limits) {
+namespace {
+
+// The file's bytes, read once, within the size limit.
+std::string ReadFormationBytes(const std::string& path, const FormationLimits& limits) {
   struct stat st;
   if (stat(path.c_str(), &st) != 0)
     throw InputError(path + ": cannot read the formation file: " + std::strerror(errno));
@@ -400,7 +404,22 @@ Formation LoadFormation(const std::string& path, const FormationLimits& limits) 
                        " bytes: not a formation file");
   }
   if (in.bad()) throw InputError(path + ": error while reading the formation file");
-  return ParseFormation(text, path, limits);
+  return text;
+}
+
+}  // namespace
+
+Source LoadSource(const std::string& path, const FormationLimits& limits) {
+  Source s;
+  s.path = path;
+  const std::string bytes = ReadFormationBytes(path, limits);
+  s.sha256 = Sha256Hex(bytes);
+  s.formation = ParseFormation(bytes, path, limits);
+  return s;
+}
+
+Formation LoadFormation(const std::string& path, const FormationLimits& limits) {
+  return LoadSource(path, limits).formation;
 }
 
 std::string FormationToJson(const Formation& f) {

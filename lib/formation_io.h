@@ -22,7 +22,20 @@ struct FormationLimits {
 Formation ParseFormation(const std::string& text, const std::string& source,
                          const FormationLimits& limits = {});
 
-/// Reads and parses a formation file.
+/// A formation together with the identity of the input it came from: the
+/// path it was read from and the SHA-256 of exactly the bytes that were parsed.
+struct Source {
+  std::string path;
+  std::string sha256;  ///< 64 lowercase hexadecimal digits
+  Formation formation;
+};
+
+/// Reads the file's bytes once (a regular file, a pipe, /dev/stdin or a bash
+/// process substitution `<(...)`), hashes them and parses the same bytes.
+/// @throws InputError when the file cannot be read or is invalid.
+Source LoadSource(const std::string& path, const FormationLimits& limits = {});
+
+/// LoadSource(path, limits).formation.
 /// @throws InputError when the file cannot be read or is invalid.
 Formation LoadFormation(const std::string& path, const FormationLimits& limits = {});
 

@@ -9,7 +9,6 @@
 
 #include "lib/errors.h"
 #include "lib/safe_output.h"
-#include "lib/sha256.h"
 #include "reports/render.h"
 #include "reports/versions.h"
 
@@ -408,7 +407,7 @@ ReportData ComputeReport(const Formation& f, const ReportOptions& o) {
   r.input_path = o.input_path;
   r.command = o.command;
   r.simulate_options = o.simulate;
-  if (!o.input_path.empty()) r.input_sha256 = Sha256File(o.input_path);
+  r.input_sha256 = o.input_sha256;
   progress("spectrum of B*");
   r.spectrum = ComputeSpectrum(f, o.spectrum);
   DesignOptions dopt;

@@ -28,9 +28,13 @@ struct ReportOptions {
   CertifyOptions certify;
   analysis::SimulateOptions simulate;
   GnuplotOptions gnuplot;
-  /// The formation file: hashed (SHA-256) and named in "how to reproduce";
-  /// never written over. Empty: the formation did not come from a file.
+  /// The formation file: named in "how to reproduce"; never written over.
+  /// Empty: the formation did not come from a file.
   std::string input_path;
+  /// SHA-256 of the bytes the formation was parsed from (Source::sha256 of
+  /// LoadSource, never a second read of input_path, which may be a pipe).
+  /// Empty: not recorded.
+  std::string input_sha256;
   /// The command line that regenerates the report; empty: built from input_path.
   std::string command;
   Progress progress;

@@ -241,7 +241,7 @@ ReproduceOutcome Reproduce(const ReproduceOptions& o, const std::string& out, bo
   const auto start = std::chrono::steady_clock::now();
   const std::string dir = o.examples_dir.empty() ? DefaultExamplesDir() : o.examples_dir;
   std::vector<std::string> inputs;
-  std::vector<Formation> formations;
+  std::vector<Source> sources;
   for (const Example* e : {&kCube, &kSix}) {
     const std::string path = (fs::path(dir) / e->file).string();
     std::error_code ec;
@@ -249,7 +249,7 @@ ReproduceOutcome Reproduce(const ReproduceOptions& o, const std::string& out, bo
       throw InputError("--examples " + dir + ": " + e->file + " not found there: pass --examples DIR, the directory "
                        "holding the bundled cube.json and six_robots.json");
     inputs.push_back(path);
-    formations.push_back(LoadFormation(path));
+    sources.push_back(LoadSource(path));
   }
   const Gnuplot g = FindGnuplot(o.gnuplot);
   StagedDirectory staged(out, force, inputs, "reproduce");
@@ -260,10 +260,11 @@ ReproduceOutcome Reproduce(const ReproduceOptions& o, const std::string& out, bo
     ReportOptions ro;
     ro.gnuplot = o.gnuplot;
     ro.input_path = inputs[k];
+    ro.input_sha256 = sources[k].sha256;
     ro.command = "bearing-cert report " + inputs[k] + " --out " + out + "/" + e->key;
     const std::string label = e->key;
     if (o.progress) ro.progress = [&o, label](const std::string& what) { o.progress(label + ": " + what); };
-    data.push_back(ComputeReport(formations[k], ro));
+    data.push_back(ComputeReport(sources[k].formation, ro));
     const std::string sub = staged.File(e->key);
     std::error_code ec;
     fs::create_directory(sub, ec);

@@ -42,8 +42,10 @@ nlohmann::json Json(const Run& r) {
   return j;
 }
 
+// A quantity of the output contract with a proven enclosure around its value.
 void RequireEnclosed(const nlohmann::json& q) {
   REQUIRE(q.contains("value"));
+  CHECK(q["certified"] == true);
   REQUIRE(q["lower"].is_number());
   REQUIRE(q["upper"].is_number());
   CHECK(q["lower"].get<double>() <= q["value"].get<double>());
@@ -78,12 +80,11 @@ struct RunErr : Run {
   std::string err;
 };
 
-// Runs bearing-cert ARGS in directory `cwd`, keeping stderr (in the scratch directory).
-RunErr ExecIn(const Scratch& s, const std::string& cwd, const std::string& args) {
+// Runs the shell command `cmd` with stderr redirected to the scratch directory, keeping it.
+RunErr ShellIn(const Scratch& s, const std::string& cmd) {
   const std::string err = s / "stderr.txt";
-  const std::string cmd = "cd '" + cwd + "' && " + std::string(BEARING_CERT_BIN) + " " + args + " 2>'" + err + "'";
   RunErr r;
-  FILE* p = popen(cmd.c_str(), "r");
+  FILE* p = popen(("{ " + cmd + "; } 2>'" + err + "'").c_str(), "r");
   REQUIRE(p != nullptr);
   std::array<char, 4096> buf;
   size_t k;
@@ -93,6 +94,11 @@ RunErr ExecIn(const Scratch& s, const std::string& cwd, const std::string& args)
   r.err = Slurp(err);
   std::remove(err.c_str());
   return r;
+}
+
+// Runs bearing-cert ARGS in directory `cwd`, keeping stderr (in the scratch directory).
+RunErr ExecIn(const Scratch& s, const std::string& cwd, const std::string& args) {
+  return ShellIn(s, "cd '" + cwd + "' && " + std::string(BEARING_CERT_BIN) + " " + args);
 }
 
 // Exit status 2 and exactly one line on stderr that names `path` and says `why`.
@@ -136,8 +142,15 @@ TEST_CASE("check on the bundled cube: rigid, lambda_d2 = 4 for K8 on the cube", 
   CHECK(j["mode"] == "leaderless");
   CHECK(j["rank"]["value"] == 20);
   CHECK(j["expected_rank"] == 20);
-  CHECK(j["rigid"] == "verified");
+  CHECK(j["rigidity"]["verdict"] == "verified");
   CHECK(!j.contains("lambda_min_ff"));
+  // The envelope of the output contract (docs/schema/README.md).
+  CHECK(j["schema"] == "bearing-cert/1");
+  CHECK(j["command"] == "check");
+  CHECK(j["name"].get<std::string>().rfind("paper-V-cube:", 0) == 0);
+  CHECK(j["input_sha256"].get<std::string>().size() == 64);
+  CHECK(!j["rigidity"].contains("seconds"));
+  CHECK(j["timing"]["rigidity_s"].is_number());
   for (const char* k : {"lambda_d2", "lambda_w", "H_norm2", "B_norm", "min_distance", "scale"}) RequireEnclosed(j[k]);
   // K8 on the cube: B* = Σ_{pairs} P = 8 I − (11ᵀ⊗I) − (pair terms); λ_{d+2} = 4 and ‖H‖² = n = 8.
   CHECK(j["lambda_d2"]["value"].get<double>() == Approx(4.0).epsilon(1e-12));
@@ -154,7 +167,7 @@ TEST_CASE("check on the box: not rigid, refuted with an exact flex", "[cli]") {
   Run r = Exec("check " + Ex("box_not_rigid.json") + " --json");
   REQUIRE(r.status == 0);
   auto j = Json(r);
-  CHECK(j["rigid"] == "refuted");
+  CHECK(j["rigidity"]["verdict"] == "refuted");
   CHECK(j["rigidity"]["flex"].size() == 24);
   CHECK(j["rank"]["value"].get<int>() < 20);
   CHECK(j["lambda_d2"]["lower"].get<double>() == 0.0);
@@ -163,7 +176,7 @@ TEST_CASE("check on the box: not rigid, refuted with an exact flex", "[cli]") {
 TEST_CASE("check on the six robots: leader-follower keys", "[cli]") {
   auto j = Json(Exec("check " + Ex("six_robots.json") + " --json"));
   CHECK(j["mode"] == "leader-follower");
-  CHECK(j["rigid"] == "verified");
+  CHECK(j["rigidity"]["verdict"] == "verified");
   RequireEnclosed(j["lambda_min_ff"]);
   RequireEnclosed(j["lambda_w_ff"]);
   CHECK(j["lambda_min_ff"]["lower"].get<double>() > 0);
@@ -216,7 +229,7 @@ TEST_CASE("certify on the six robots: the paper's gains fail (20)", "[cli]") {
 TEST_CASE("certify on the box: Assumption 1 refuted", "[cli]") {
   Run c = Exec("certify " + Ex("box_not_rigid.json") + " --json");
   CHECK(c.status == 1);
-  CHECK(Json(c)["rigid"] == "refuted");
+  CHECK(Json(c)["rigidity"]["verdict"] == "refuted");
 }
 
 TEST_CASE("report --force replaces only a directory bearing-cert wrote", "[cli][force]") {
@@ -286,4 +299,53 @@ TEST_CASE("simulate --out replaces only a trajectory.csv bearing-cert wrote", "[
     CHECK(r.status == 0);
     CHECK(Slurp(s / "runs/trajectory.csv").rfind("phase,t,t_remaining,s,", 0) == 0);
   }
+}
+
+namespace {
+
+// `sha256sum FILE`'s digest: an implementation independent of the program's.
+std::string Sha256Sum(const std::string& path) {
+  FILE* p = popen(("sha256sum '" + path + "'").c_str(), "r");
+  REQUIRE(p != nullptr);
+  char buf[65] = {};
+  const size_t k = fread(buf, 1, 64, p);
+  pclose(p);
+  REQUIRE(k == 64);
+  return std::string(buf, 64);
+}
+
+// Runs `script` with bash in the scratch directory, keeping stderr.
+RunErr Bash(const Scratch& s, const std::string& script) {
+  const std::string file = s / "script.sh";
+  std::ofstream(file) << script << "\n";
+  return ShellIn(s, "cd '" + s.dir + "' && bash '" + file + "'");
+}
+
+const char* const kEmptySha256 = "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855";
+
+}  // namespace
+
+TEST_CASE("report on a pipe records the SHA-256 of the bytes it read, not of a second read", "[cli][identity]") {
+  // Issue 12: the report re-opened the path to hash it, so a process
+  // substitution or a FIFO (readable once) was recorded as the empty string.
+  Scratch s;
+  const std::string cube = Ex("cube.json");
+  const std::string expected = Sha256Sum(cube);
+  REQUIRE(expected != kEmptySha256);
+  const std::string bin = BEARING_CERT_BIN;
+  std::string script;
+  SECTION("bash process substitution <(cat FILE)") {
+    script = "timeout 120 '" + bin + "' report <(cat '" + cube + "') --out r";
+  }
+  SECTION("a named pipe filled by a background writer") {
+    script = "mkfifo in.fifo && { cat '" + cube + "' > in.fifo & } && timeout 120 '" + bin + "' report in.fifo --out r; st=$?; wait; exit $st";
+  }
+  const RunErr r = Bash(s, script);
+  INFO(script << "\n" << r.err);
+  REQUIRE(r.status == 0);
+  const std::string md = Slurp(s / "r/report.md");
+  CHECK(md.find("`" + expected + "`") != std::string::npos);
+  CHECK(md.find(kEmptySha256) == std::string::npos);
+  const nlohmann::json cert = nlohmann::json::parse(Slurp(s / "r/certificate.json"));
+  if (cert.contains("input_sha256")) CHECK(cert["input_sha256"] == expected);
 }

@@ -2,13 +2,22 @@
 // item 3) gives an InputError whose message names the source, the key and the rule.
 #include "lib/formation_io.h"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
 #include <string>
+#include <thread>
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include "lib/errors.h"
+#include "lib/sha256.h"
 
 using bearing_cert::Formation;
 using bearing_cert::FormationToJson;
@@ -356,6 +365,72 @@ TEST_CASE("LoadFormation reports unreadable paths", "[lib][formation_io][bad_inp
   CHECK_THROWS_AS(bearing_cert::LoadFormation("/nonexistent/file.json"), InputError);
   CHECK_THROWS_WITH(bearing_cert::LoadFormation("/"), Contains("directory"));
   CHECK_NOTHROW(bearing_cert::LoadFormation(std::string(BC_SOURCE_DIR) + "/examples/cube.json"));
+}
+
+namespace {
+
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream o;
+  o << in.rdbuf();
+  return o.str();
+}
+
+// A named pipe in the current directory that a thread fills with `bytes`
+// (opening it for writing blocks until the reader opens it). SIGPIPE is
+// ignored meanwhile: a reader that stops early must not kill the test.
+struct Fifo {
+  std::string path;
+  std::thread writer;
+  void (*old_sigpipe)(int) = std::signal(SIGPIPE, SIG_IGN);
+  explicit Fifo(const std::string& bytes) {
+    path = "bc_formation_io_fifo_" + std::to_string(::getpid());
+    std::remove(path.c_str());
+    REQUIRE(::mkfifo(path.c_str(), 0600) == 0);
+    writer = std::thread([p = path, bytes] { std::ofstream(p, std::ios::binary) << bytes; });
+  }
+  ~Fifo() {
+    writer.join();
+    std::remove(path.c_str());
+    std::signal(SIGPIPE, old_sigpipe);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("LoadSource hashes exactly the bytes it parses", "[lib][formation_io]") {
+  const std::string cube = std::string(BC_SOURCE_DIR) + "/examples/cube.json";
+  const std::string bytes = FileBytes(cube);
+  REQUIRE(!bytes.empty());
+  SECTION("a regular file") {
+    const bearing_cert::Source s = bearing_cert::LoadSource(cube);
+    CHECK(s.path == cube);
+    CHECK(s.sha256 == bearing_cert::Sha256Hex(bytes));
+    CHECK(s.sha256.size() == 64);
+    CHECK(s.formation.n() == 8);
+    CHECK(FormationToJson(s.formation) == FormationToJson(bearing_cert::LoadFormation(cube)));
+  }
+  SECTION("a named pipe, which can be read only once") {
+    bearing_cert::Source s;
+    {
+      Fifo fifo(bytes);
+      s = bearing_cert::LoadSource(fifo.path);
+    }
+    CHECK(s.sha256 == bearing_cert::Sha256Hex(bytes));
+    CHECK(s.sha256 != bearing_cert::Sha256Hex(""));
+    CHECK(s.formation.n() == 8);
+    CHECK(s.formation.name == bearing_cert::LoadFormation(cube).name);
+  }
+  SECTION("a pipe longer than the limit is refused while it is read") {
+    bearing_cert::FormationLimits limits;
+    limits.max_file_bytes = 100;
+    Fifo fifo(bytes);
+    CHECK_THROWS_WITH(bearing_cert::LoadSource(fifo.path, limits), Contains("is larger than 100 bytes"));
+  }
+  SECTION("an empty pipe is the empty-file error, not a hash of nothing") {
+    Fifo fifo("");
+    CHECK_THROWS_WITH(bearing_cert::LoadSource(fifo.path), Contains("the file is empty"));
+  }
 }
 
 TEST_CASE("coordinates are bounded so squared distances stay finite", "[lib][formation_io][bad_input]") {
