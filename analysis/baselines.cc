@@ -9,6 +9,7 @@
 #include "analysis/internal/invariants.h"
 #include "analysis/internal/numeric.h"
 #include "analysis/internal/stepper.h"
+#include "analysis/json_contract.h"
 #include "lib/design.h"
 #include "lib/errors.h"
 #include "lib/gain_schedule.h"
@@ -18,9 +19,6 @@ namespace bearing_cert::analysis {
 
 using internal::Fmt;
 using internal::FmtLog;
-using internal::JsonBool;
-using internal::JsonNumber;
-using internal::JsonOptional;
 using internal::kNegInf;
 using internal::LogNorm;
 
@@ -402,17 +400,17 @@ std::string CompareResult::FullReport() const {
 }
 
 nlohmann::json CompareResult::ToJson() const {
+  using contract::Measured;
   nlohmann::json j;
-  j["command"] = "compare";
   j["judgements_from"] = "simulation: floating-point measurements and judgements, not certificates";
-  j["r_star"] = r_star;
+  j["r_star"] = Measured(r_star);
   j["T"] = T;
   j["tolerances"] = {coarse_level, fine_level};
   nlohmann::json js = nlohmann::json::array();
   for (const CompareStart& cs : starts) {
     nlohmann::json s;
     s["label"] = cs.label;
-    s["delta0"] = cs.delta0;
+    s["delta0"] = Measured(cs.delta0);
     nlohmann::json laws = nlohmann::json::array();
     for (const LawRun& r : cs.runs) {
       nlohmann::json l;
@@ -420,19 +418,18 @@ nlohmann::json CompareResult::ToJson() const {
       l["form"] = r.form;
       l["gain"] = r.gain;
       nlohmann::json ct = nlohmann::json::array();
-      for (const auto& t : r.crossing_times) ct.push_back(JsonOptional(t));
+      for (const auto& t : r.crossing_times) ct.push_back(Measured(t, "the tolerance was not reached"));
       l["time_to_tolerance"] = ct;
-      l["convergence_time"] = JsonOptional(r.convergence_time);
+      l["convergence_time"] = Measured(r.convergence_time, r.convergence_note);
       l["convergence_note"] = r.convergence_note;
-      l["peak_input"] = JsonNumber(r.peak_input);
-      if (!std::isfinite(r.peak_input)) l["peak_input_note"] = "grows without bound";
-      l["min_distance"] = JsonNumber(r.min_distance);
-      l["nu_u"] = JsonOptional(r.nu_u);
-      l["nu_du"] = JsonOptional(r.nu_du);
-      l["input_bounded"] = JsonBool(r.bounded);
-      l["input_c1"] = JsonBool(r.c1);
+      l["peak_input"] = Measured(r.peak_input, "grows without bound");
+      l["min_distance_measured"] = Measured(r.min_distance);
+      l["nu_u"] = Measured(r.nu_u, "not measured: " + r.smoothness_evidence);
+      l["nu_du"] = Measured(r.nu_du, "not measured: " + r.smoothness_evidence);
+      l["input_bounded"] = contract::Judged(r.bounded);
+      l["input_c1"] = contract::Judged(r.c1);
       l["smoothness_evidence"] = r.smoothness_evidence;
-      l["delta_end"] = JsonNumber(r.delta_end);
+      l["delta_end"] = Measured(r.delta_end, "||delta|| overflowed");
       l["status"] = r.status;
       laws.push_back(l);
     }
@@ -441,12 +438,7 @@ nlohmann::json CompareResult::ToJson() const {
   }
   j["starts"] = js;
   j["skipped"] = skipped;
-  nlohmann::json jj = nlohmann::json::array();
-  for (const Judgement& x : judgements)
-    jj.push_back({{"name", x.name}, {"claim", x.claim}, {"holds", JsonBool(x.holds)},
-                  {"figure", JsonOptional(x.figure)}, {"evidence", x.evidence}});
-  j["judgements"] = jj;
-  for (const Judgement& x : judgements) j[x.name] = JsonBool(x.holds);
+  j["judgements"] = contract::JudgementsJson(judgements);
   return j;
 }
 

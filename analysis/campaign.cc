@@ -14,6 +14,7 @@
 
 #include "analysis/baselines.h"
 #include "analysis/internal/numeric.h"
+#include "analysis/json_contract.h"
 #include "lib/design.h"
 #include "lib/errors.h"
 #include "lib/geometry.h"
@@ -21,9 +22,6 @@
 namespace bearing_cert::analysis {
 
 using internal::Fmt;
-using internal::JsonBool;
-using internal::JsonNumber;
-using internal::JsonOptional;
 
 void CampaignOptions::Validate() const {
   if (samples < 1 || samples > 100000000)
@@ -393,44 +391,47 @@ std::string CampaignResult::FullReport() const {
 }
 
 nlohmann::json CampaignResult::ToJson() const {
+  using contract::Measured;
   nlohmann::json j;
-  j["command"] = "campaign";
   j["judgements_from"] = "simulation: floating-point measurements and judgements, not certificates";
   j["status"] = status;
   if (!message.empty()) j["message"] = message;
   j["samples"] = samples;
-  j["seed"] = seed;
+  contract::PutSeed(j, "seed", seed);
   j["threads"] = threads;
-  j["elapsed_s"] = elapsed_s;
-  j["sims_per_second"] = sims_per_second;
+  j["timing"]["campaign_s"] = contract::Number(elapsed_s);
+  j["timing"]["simulations_per_s"] = contract::Number(sims_per_second);
   j["hypotheses_count"] = hypotheses_count;
-  j["b"] = b;
-  j["b_sharp_bounded"] = b_sharp_bounded;
-  j["b_sharp_c1"] = b_sharp_c1;
+  j["b_sharp_bounded"] = Measured(b_sharp_bounded);
+  j["b_sharp_c1"] = Measured(b_sharp_c1);
+  // Counts of the measured tri-state, keyed by its spelling: true, false, null.
+  auto counts = [](int yes, int no, int undecided) {
+    const int judged = yes + no;
+    return nlohmann::json{
+        {"true", yes},
+        {"false", no},
+        {"null", undecided},
+        {"success_rate", Measured(judged ? std::optional<double>(static_cast<double>(yes) / judged) : std::nullopt,
+                                  "no sample decided the claim")}};
+  };
   nlohmann::json st = nlohmann::json::object();
-  for (const ClaimStats& s : stats) {
-    const int judged = s.yes + s.no, judged_h = s.yes_h + s.no_h;
-    st[s.name] = {{"yes", s.yes},
-                  {"no", s.no},
-                  {"undecided", s.undecided},
-                  {"success_rate", judged ? nlohmann::json(static_cast<double>(s.yes) / judged) : nlohmann::json(nullptr)},
-                  {"yes_meeting_hypotheses", s.yes_h},
-                  {"no_meeting_hypotheses", s.no_h},
-                  {"undecided_meeting_hypotheses", s.undecided_h},
-                  {"success_rate_meeting_hypotheses",
-                   judged_h ? nlohmann::json(static_cast<double>(s.yes_h) / judged_h) : nlohmann::json(nullptr)}};
-  }
-  j["claims"] = st;
-  j["max_peak_ratio"] = JsonOptional(max_peak_ratio);
-  j["mean_peak_ratio"] = JsonOptional(mean_peak_ratio);
+  for (const ClaimStats& s : stats)
+    st[s.name] = {{"all", counts(s.yes, s.no, s.undecided)},
+                  {"meeting_hypotheses", counts(s.yes_h, s.no_h, s.undecided_h)}};
+  j["judgements"] = st;
+  j["max_peak_ratio"] = Measured(max_peak_ratio, "no sample has a finite measured peak and bound");
+  j["mean_peak_ratio"] = Measured(mean_peak_ratio, "no sample has a finite measured peak and bound");
   nlohmann::json w = nlohmann::json::array();
-  for (const WorstCase& x : worst)
-    w.push_back({{"figure", x.figure}, {"sample", x.index}, {"seed", x.seed}, {"value", JsonNumber(x.value)}});
+  for (const WorstCase& x : worst) {
+    nlohmann::json c = {{"figure", x.figure}, {"sample", x.index}, {"value", Measured(x.value)}};
+    contract::PutSeed(c, "seed", x.seed);
+    w.push_back(c);
+  }
   j["worst_cases"] = w;
   j["falsifier"] = {{"ran", falsifier.ran},
                     {"message", falsifier.message},
                     {"simulations", falsifier.evaluations},
-                    {"best_ratio", JsonNumber(falsifier.best_ratio)},
+                    {"best_ratio", falsifier.ran ? Measured(falsifier.best_ratio) : Measured(std::nullopt, "not run")},
                     {"exceeded", falsifier.exceeded}};
   if (falsifier.exceeded) {
     nlohmann::json p = nlohmann::json::array();

@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include "analysis/internal/numeric.h"
+#include "analysis/json_contract.h"
 #include "analysis/simulate.h"
 #include "lib/errors.h"
 #include "lib/safe_output.h"
@@ -18,9 +19,6 @@ namespace bearing_cert::analysis {
 
 using internal::Fmt;
 using internal::FmtLog;
-using internal::JsonBool;
-using internal::JsonNumber;
-using internal::JsonOptional;
 
 namespace {
 
@@ -85,26 +83,9 @@ std::string SimulationResult::FullReport() const {
 }
 
 nlohmann::json SimulationResult::ToJson() const {
+  using contract::Measured;
   nlohmann::json j;
-  std::vector<std::string> null_notes;
-  auto opt = [&](const char* key, const std::optional<double>& x, const std::string& why) {
-    if (x && std::isfinite(*x)) {
-      j[key] = *x;
-    } else {
-      j[key] = nullptr;
-      null_notes.push_back(std::string(key) + " is null: " + why);
-    }
-  };
-  auto num = [&](const char* key, double x, const std::string& why) {
-    opt(key, std::isfinite(x) ? std::optional<double>(x) : std::nullopt, why);
-  };
-  auto judged = [&](const char* key) {
-    const Judgement* jd = Find(key);
-    if (!jd) return;
-    j[key] = JsonBool(jd->holds);
-    if (!jd->holds) null_notes.push_back(std::string(key) + " is null (undecided): " + jd->evidence);
-  };
-  j["command"] = "simulate";
+  const std::string tail = "the tail was not reached";
   j["judgements_from"] = "simulation: floating-point measurements and judgements, not certificates";
   j["status"] = ToString(status);
   j["method"] = method;
@@ -114,73 +95,50 @@ nlohmann::json SimulationResult::ToJson() const {
   j["stop_reason"] = ToString(stop);
   j["mode"] = leader_follower ? "leader-follower" : "leaderless";
   j["schedule"] = schedule23 ? "23" : "3";
-  j["gains"] = {{"a", gains.a}, {"b", gains.b}, {"h", gains.h}, {"T", gains.T},
-                {"T_bar", gains.T_bar ? nlohmann::json(*gains.T_bar) : nlohmann::json(nullptr)}};
+  j["gains"] = contract::GainsJson(gains);
   j["gamma"] = gamma;
   j["invariants"] = invariants;
   j["hypotheses_hold"] = hypotheses_hold;
-  j["delta0"] = delta0;
-  j["delta_final"] = JsonNumber(delta_final);
-  j["delta_after_post"] = JsonNumber(delta_after);
+  j["delta0"] = Measured(delta0);
+  j["delta_final"] = Measured(delta_final, "||delta(t0+T)|| overflowed or was not reached");
+  j["delta_after_post"] = Measured(delta_after, "||delta|| after t0+T overflowed or was not reached");
   j["post_time"] = post_time;
   j["tolerance"] = tolerance;
-  opt("time_to_tolerance", time_to_tolerance, "||delta|| never fell below tolerance * ||delta(t0)||");
-  num("min_distance", min_distance, "no step was taken");
-  opt("peak_input", PeakInput(),
-      "||u|| grows without bound or overflows a double (measured ln max ||u|| = " + Fmt(log_peak_input, 8) + ")");
-  j["log_peak_input"] = JsonNumber(log_peak_input);
-  opt("peak_input_bound", peak_input_bound, "design gives no finite bound (h beta < 1 with schedule (3))");
+  j["time_to_tolerance"] = Measured(time_to_tolerance, "||delta|| never fell below tolerance * ||delta(t0)||");
+  j["min_distance_measured"] = Measured(min_distance, "no step was taken");
+  j["peak_input"] = Measured(PeakInput(), "||u|| grows without bound or overflows a double (measured ln max ||u|| = " +
+                                              Fmt(log_peak_input, 8) + ")");
+  j["log_peak_input"] = Measured(log_peak_input, "ln max ||u|| is not finite");
+  j["peak_input_bound"] = Measured(peak_input_bound, "design gives no finite bound (h beta < 1 with schedule (3))");
   {
     const Judgement* pj = Find("peak_within_bound");
-    opt("peak_ratio", pj && pj->holds.has_value() ? pj->figure : std::nullopt, "no finite measured peak or bound");
+    j["peak_ratio"] = Measured(pj && pj->holds.has_value() ? pj->figure : std::nullopt, "no finite measured peak or bound");
   }
-  judged("peak_within_bound");
-  judged("envelope_holds");
-  num("envelope_max_ratio", std::exp(envelope_max_log_ratio), "overflow");
+  j["envelope_max_ratio"] = Measured(std::exp(envelope_max_log_ratio), "overflow");
   if (!leader_follower) {
-    j["centroid_drift"] = JsonNumber(centroid_drift);
-    j["scale_drift"] = JsonNumber(scale_drift);
-    judged("invariants_conserved");
+    j["centroid_drift"] = Measured(centroid_drift);
+    j["scale_drift"] = Measured(scale_drift);
   } else {
-    j["centroid_drift"] = nullptr;
-    j["scale_drift"] = nullptr;
-    null_notes.push_back("centroid_drift and scale_drift are null: leader-follower runs have no such invariants");
-    j["leader_max_motion"] = leader_max_motion;
-    judged("leaders_still");
+    j["leader_max_motion"] = Measured(leader_max_motion);
   }
-  judged("v_nonincreasing");
-  j["v_max_log_increase"] = JsonNumber(v_max_log_increase);
-  opt("tail_exponent", tail_exponent, "the tail was not reached");
-  j["predicted_tail_exponent"] = JsonNumber(predicted_tail_exponent);
-  j["lambda_w"] = JsonNumber(lambda_w);
-  judged("tail_exponent_matches");
-  opt("tail_u_slope", tail_u_slope, "the tail was not reached");
-  opt("tail_du_slope", tail_du_slope, "the tail was not reached");
-  j["predicted_u_slope"] = predicted_u_slope;
-  j["predicted_du_slope"] = predicted_du_slope;
-  judged("input_bounded");
-  judged("input_c1");
-  judged("collision_avoided");
-  judged("converged_at_T");
-  if (input_jump_at_T) j["input_jump_at_T"] = JsonNumber(*input_jump_at_T);
-  j["s_end"] = JsonNumber(s_end);
-  j["t_end_s_phase"] = JsonNumber(t_end_s_phase);
+  j["v_max_log_increase"] = Measured(v_max_log_increase);
+  j["tail_exponent"] = Measured(tail_exponent, tail);
+  j["predicted_tail_exponent"] = Measured(predicted_tail_exponent);
+  j["lambda_w"] = Measured(lambda_w);
+  j["tail_u_slope"] = Measured(tail_u_slope, tail);
+  j["tail_du_slope"] = Measured(tail_du_slope, tail);
+  j["predicted_u_slope"] = Measured(predicted_u_slope);
+  j["predicted_du_slope"] = Measured(predicted_du_slope);
+  if (input_jump_at_T) j["input_jump_at_T"] = Measured(*input_jump_at_T);
+  j["s_end"] = Measured(s_end);
+  j["t_end_s_phase"] = Measured(t_end_s_phase);
   j["steps"] = steps;
   j["rejected_steps"] = rejected_steps;
   j["rhs_evaluations"] = rhs_evaluations;
   j["projections"] = projections;
-  j["elapsed_ms"] = elapsed_ms;
-  nlohmann::json js = nlohmann::json::array();
-  for (const Judgement& jd : judgements)
-    js.push_back({{"name", jd.name},
-                  {"claim", jd.claim},
-                  {"holds", JsonBool(jd.holds)},
-                  {"figure", JsonOptional(jd.figure)},
-                  {"evidence", jd.evidence}});
-  j["judgements"] = js;
-  std::vector<std::string> all = notes;
-  all.insert(all.end(), null_notes.begin(), null_notes.end());
-  j["notes"] = all;
+  j["timing"]["simulation_s"] = contract::Number(elapsed_ms / 1000);
+  j["judgements"] = contract::JudgementsJson(judgements);
+  j["notes"] = notes;
   return j;
 }
 

@@ -8,6 +8,7 @@
 
 #include "analysis/baselines.h"
 #include "analysis/campaign.h"
+#include "analysis/json_contract.h"
 #include "analysis/simulate.h"
 #include "apps/commands.h"
 #include "lib/errors.h"
@@ -78,7 +79,7 @@ int RunSimulate(const SimulateArgs& a) {
   const SpectrumResult s = ComputeSpectrum(f, SpectrumOpts(a.c));
   const an::SimulationResult r = an::Simulate(f, s, o);
   nlohmann::json j = r.ToJson();
-  j["formation"] = f.name;
+  j["name"] = f.name;
   std::string text = "Formation: " + f.name + "\n" + r.FullReport();
   if (!a.out.empty()) {
     const std::string path = an::WriteTrajectoryCsv(r, f.d, a.out, a.c.file);
@@ -107,7 +108,7 @@ int RunCompare(const CompareArgs& a) {
   const SpectrumResult s = ComputeSpectrum(f, SpectrumOpts(a.sim.c));
   const an::CompareResult r = an::Compare(f, s, o);
   nlohmann::json j = r.ToJson();
-  j["formation"] = f.name;
+  j["name"] = f.name;
   Print(a.sim.c, j, "Formation: " + f.name + "\n" + r.FullReport());
   return 0;
 }
@@ -146,15 +147,15 @@ int RunCampaign(const CampaignArgs& a) {
     fs.initial = an::DrawStart(f, o.radius_fraction, a.sample_seed);
     const an::SimulationResult r = an::Simulate(fs, s, o.simulate);
     nlohmann::json j = r.ToJson();
-    j["formation"] = f.name;
-    j["sample_seed"] = a.sample_seed;
-    nlohmann::json p = nlohmann::json::array();
+    j["name"] = f.name;
+    contract::PutSeed(j, "sample_seed", a.sample_seed);
+    nlohmann::json initial = nlohmann::json::array();
     for (Eigen::Index i = 0; i < f.n(); ++i) {
       nlohmann::json row = nlohmann::json::array();
       for (int c = 0; c < f.d; ++c) row.push_back((*fs.initial)[i * f.d + c]);
-      p.push_back(row);
+      initial.push_back(row);
     }
-    j["initial"] = p;
+    j["initial"] = initial;
     Print(a.c, j, "Formation: " + f.name + ", campaign sample seed " + std::to_string(a.sample_seed) + "\n" +
                       r.FullReport());
     return r.status == an::SimulationStatus::kFailed ? 1 : 0;
@@ -173,7 +174,9 @@ int RunCampaign(const CampaignArgs& a) {
   const an::CampaignResult r = an::RunCampaign(f, s, o);
   if (bar) std::printf("\r%80s\r", "");
   nlohmann::json j = r.ToJson();
-  j["formation"] = f.name;
+  j["name"] = f.name;
+  j["gains"] = contract::GainsJson(ResolveGains(f));
+  j["gamma"] = RequireGamma(f);
   Print(a.c, j, "Formation: " + f.name + "\n" + r.FullReport());
   return r.falsifier.exceeded ? 1 : 0;
 }

@@ -7,11 +7,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include "analysis/json_contract.h"
 #include "lib/design.h"
 #include "lib/errors.h"
 #include "lib/formation_io.h"
 #include "lib/spectrum.h"
 #include "reports/render.h"
+#include "reports/versions.h"
 #include "verify/certify.h"
 
 #ifndef BEARING_CERT_VERSION
@@ -25,6 +27,7 @@ namespace bc = bearing_cert;
 namespace bearing_cert::apps {
 
 void AddFile(CLI::App* cmd, Common& c) {
+  c.command = cmd->get_name();
   cmd->add_option("FILE", c.file, "Formation file (JSON; see README for the format)")->required();
   cmd->add_flag("--json", c.json, "Print exactly one JSON object on stdout");
   cmd->add_option("--spectrum-path", c.path, "Eigenvalue path: auto (dense up to dn = 600), dense, sparse")
@@ -51,16 +54,20 @@ bc::SpectrumOptions SpectrumOpts(const Common& c) {
 }
 
 bc::Formation Load(const Common& c) {
-  bc::Formation f = bc::LoadFormation(c.file);
-  bc::ApplyOverrides(c.overrides, &f);
-  return f;
+  // One read: the hash is of the bytes parsed (FILE may be a pipe).
+  bc::Source src = bc::LoadSource(c.file);
+  c.input_sha256 = src.sha256;
+  bc::ApplyOverrides(c.overrides, &src.formation);
+  return src.formation;
 }
 
-void Print(const Common& c, const nlohmann::json& j, const std::string& text) {
-  if (c.json)
+void Print(const Common& c, nlohmann::json j, const std::string& text) {
+  if (c.json) {
+    bc::contract::Stamp(j, c.command, bc::ToolVersion(), c.input_sha256);
     std::cout << j.dump(2) << "\n";
-  else
+  } else {
     std::cout << text;
+  }
   std::cout.flush();
 }
 

@@ -20,6 +20,10 @@ struct Common {
   std::string path = "auto";
   Overrides overrides;
   bool normalize = false;
+  /// The subcommand's name (set by AddFile): the `command` key of its JSON.
+  std::string command;
+  /// SHA-256 of the bytes Load() parsed: the `input_sha256` key (set by Load).
+  mutable std::string input_sha256;
 };
 
 /// A registered subcommand: run() is called when app->parsed().
@@ -33,10 +37,13 @@ void AddFile(CLI::App* cmd, Common& c);
 /// --a --b --h --T --T-bar --gamma.
 void AddOverrides(CLI::App* cmd, Common& c);
 SpectrumOptions SpectrumOpts(const Common& c);
-/// Loads the file and applies the overrides. @throws InputError.
+/// Loads the file once (recording its SHA-256 in c.input_sha256) and applies
+/// the overrides. @throws InputError.
 Formation Load(const Common& c);
-/// JSON object or text on stdout.
-void Print(const Common& c, const nlohmann::json& j, const std::string& text);
+/// The JSON object or the text on stdout. The object gets the envelope of
+/// the output contract (docs/schema/README.md): schema, command, version,
+/// input_sha256.
+void Print(const Common& c, nlohmann::json j, const std::string& text);
 
 /// Subcommands of the analysis stage (simulate, compare, campaign), defined
 /// in apps/analysis_commands.cc. Option storage must outlive parsing: keep it

@@ -69,6 +69,7 @@ std::string CommandLine(const ReportArgs& a) {
 int RunReport(const ReportArgs& a) {
   // The hash is of the bytes parsed (FILE may be a pipe: it is read once).
   Source src = LoadSource(a.common.file);
+  a.common.input_sha256 = src.sha256;
   ApplyOverrides(a.common.overrides, &src.formation);
   const Formation& f = src.formation;
   ReportOptions o;
@@ -88,9 +89,9 @@ int RunReport(const ReportArgs& a) {
   }
   progress.Clear();
   nlohmann::json j;
-  j["command"] = "report";
+  j["name"] = f.name;
   j["out"] = r.out_dir;
-  j["verdict"] = r.verdict;
+  j["summary"] = r.verdict;
   j["conclusion"] = ToString(r.conclusion);
   j["files"] = r.files;
   int figures = 0;

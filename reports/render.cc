@@ -6,6 +6,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "analysis/json_contract.h"
 #include "lib/internal/format.h"
 
 namespace bearing_cert {
@@ -24,9 +25,10 @@ std::string Fmt(double x) {
 }
 
 json EigenJson(const EigenEstimate& e, const Enclosure& enc) {
-  json j = Quantity(e.value, &enc.range);
+  json j = Quantity(e.value, &enc.range, "no finite floating-point estimate");
   j["residual"] = Number(e.residual);
-  j["certified"] = enc.tight;
+  // The enclosure is proven either way; a trivial lower bound proves nothing.
+  j["lower_trivial"] = !enc.tight;
   j["method"] = enc.method;
   return j;
 }
@@ -65,21 +67,18 @@ std::string FormatValue(double x) { return Fmt(x); }
 std::string FormatEnclosure(const Interval& x) { return FormatInterval(x); }
 std::string FormatBound(double x, bool up) { return FormatDirected(x, up); }
 
-json Number(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+json Number(double x) { return contract::Number(x); }
 
-json Quantity(double value, const Interval* enc) {
-  json j;
-  j["value"] = Number(enc ? ClampToEnclosure(value, *enc) : value);
-  if (enc) {
-    j["lower"] = Number(enc->lower());
-    j["upper"] = Number(enc->upper());
-  }
-  return j;
+json Quantity(double value, const Interval* enc, const std::string& why_null) {
+  const std::string why = why_null.empty() ? contract::kNotFinite : why_null;
+  if (!enc) return contract::Measured(value, why);
+  return contract::Enclosed(std::isfinite(value) ? ClampToEnclosure(value, *enc) : value, enc->lower(), enc->upper(),
+                            why);
 }
 
 json CheckJson(const Formation& f, const SpectrumResult& s, const CheckCertificate& c) {
   json j;
-  if (!f.name.empty()) j["name"] = f.name;
+  j["name"] = f.name;
   j["n"] = f.n();
   j["d"] = f.d;
   j["m"] = f.m();
@@ -93,6 +92,7 @@ json CheckJson(const Formation& f, const SpectrumResult& s, const CheckCertifica
   if (c.rigidity.rank_lower >= 0) rank_value = std::max(rank_value, c.rigidity.rank_lower);
   if (c.rigidity.rank_upper >= 0) rank_value = std::min(rank_value, c.rigidity.rank_upper);
   rank["value"] = rank_value;
+  rank["certified"] = c.rigidity.rank_lower >= 0 && c.rigidity.rank_upper >= 0;
   rank["floating_point_count"] = s.rank;
   rank["estimate"] = s.rank_is_count ? "count of floating-point eigenvalues above the tolerance"
                                      : "from lambda_d2 against the tolerance (sparse path)";
@@ -100,7 +100,6 @@ json CheckJson(const Formation& f, const SpectrumResult& s, const CheckCertifica
   if (c.rigidity.rank_lower >= 0) rank["lower"] = c.rigidity.rank_lower;
   if (c.rigidity.rank_upper >= 0) rank["upper"] = c.rigidity.rank_upper;
   j["rank"] = rank;
-  j["rigid"] = ToString(c.rigidity.verdict);
   json rig;
   rig["verdict"] = ToString(c.rigidity.verdict);
   rig["method"] = c.rigidity.method;
@@ -110,9 +109,9 @@ json CheckJson(const Formation& f, const SpectrumResult& s, const CheckCertifica
     rig["rank_mod_prime"] = c.rigidity.rank_mod_p;
   }
   if (!c.rigidity.flex.empty()) rig["flex"] = c.rigidity.flex;
-  rig["seconds"] = c.rigidity.seconds;
-  rig["floating_point_estimate"] = s.rigid_estimate() ? "rigid" : "not rigid";
+  rig["rigid_estimate"] = s.rigid_estimate();
   j["rigidity"] = rig;
+  j["timing"]["rigidity_s"] = Number(c.rigidity.seconds);
   j["spectrum_path"] = s.path;
   j["lambda_d2"] = EigenJson(s.lambda_d2, c.spectrum.lambda_d2);
   j["lambda_w"] = EigenJson(s.lambda_w, c.spectrum.lambda_w);
@@ -122,8 +121,8 @@ json CheckJson(const Formation& f, const SpectrumResult& s, const CheckCertifica
   }
   j["H_norm2"] = EigenJson(s.H_norm2, c.spectrum.H_norm2);
   j["B_norm"] = EigenJson(s.B_norm, c.spectrum.B_norm);
-  j["min_distance"] = Quantity(boost::numeric::median(c.dmin), &c.dmin);
-  j["scale"] = Quantity(boost::numeric::median(c.s_star), &c.s_star);
+  j["min_distance"] = Quantity(boost::numeric::median(c.dmin), &c.dmin, "the enclosure of d*_min is not finite");
+  j["scale"] = Quantity(boost::numeric::median(c.s_star), &c.s_star, "the enclosure of s* is not finite");
   j["spectrum_ok"] = s.ok;
   if (!s.ok) j["spectrum_message"] = s.message;
   j["interval_selftest"] = c.selftest.message;
@@ -134,32 +133,30 @@ json CheckJson(const Formation& f, const SpectrumResult& s, const CheckCertifica
 json DesignJson(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c) {
   json j = CheckJson(f, s, c.check);
   const auto& sc = c.scalars;
-  json g;
-  g["a"] = d.gains.a;
-  g["b"] = d.gains.b;
-  g["h"] = d.gains.h;
-  g["T"] = d.gains.T;
-  if (d.gains.T_bar) g["T_bar"] = *d.gains.T_bar;
-  j["gains"] = g;
+  j["gains"] = contract::GainsJson(d.gains);
   j["gamma"] = d.gamma;
   // Floating-point values derived from λ are noise when the estimate says "not rigid".
   const bool rigid_est = s.rigid_estimate();
   auto rigid_value = [&](double x) { return rigid_est ? x : NAN; };
-  j["b_min"] = Quantity(rigid_value(d.b_min), &sc.b_min);
+  const std::string not_rigid = "no estimate: the floating-point spectrum says the target is not rigid";
+  const std::string why = rigid_est ? std::string() : not_rigid;
+  j["b_min"] = Quantity(rigid_value(d.b_min), &sc.b_min, why);
   j["b_min"]["from"] = d.leader_follower ? "(20)" : "(9)";
-  j["b_sharp_bounded"] = Quantity(rigid_value(d.b_sharp_bounded), &sc.b_sharp_bounded);
-  j["b_sharp_c1"] = Quantity(rigid_value(d.b_sharp_c1), &sc.b_sharp_c1);
+  j["b_sharp_bounded"] = Quantity(rigid_value(d.b_sharp_bounded), &sc.b_sharp_bounded, why);
+  j["b_sharp_c1"] = Quantity(rigid_value(d.b_sharp_c1), &sc.b_sharp_c1, why);
   j["gamma_max"] = Quantity(d.gamma_max, &sc.gamma_max);
-  j["alpha"] = Quantity(rigid_value(d.alpha), &sc.alpha);
-  j["beta"] = Quantity(rigid_value(d.beta), &sc.beta);
-  if (!rigid_est) j["b_min"]["note"] = "no estimate: the floating-point spectrum says the target is not rigid";
+  j["alpha"] = Quantity(rigid_value(d.alpha), &sc.alpha, why);
+  j["beta"] = Quantity(rigid_value(d.beta), &sc.beta, why);
   j["delta0"] = Quantity(d.scalars.delta0, &sc.delta0);
   j["sin2_theta0"] = Quantity(d.scalars.sin2, &sc.sin2);
+  const std::string no_bound = "no finite bound: (12)-(14) needs h*beta >= 1 (schedule (3))";
   if (d.peak_input_bound && sc.peak_input_bound) {
-    j["peak_input_bound"] = Quantity(*d.peak_input_bound, &*sc.peak_input_bound);
+    j["peak_input_bound"] = Quantity(*d.peak_input_bound, &*sc.peak_input_bound, no_bound);
   } else {
-    j["peak_input_bound"] = Quantity(d.peak_input_bound ? *d.peak_input_bound : NAN);
-    j["peak_input_bound"]["note"] = "no finite bound: (12)-(14) needs h*beta >= 1 (schedule (3))";
+    // No enclosure: a floating-point figure at most, and no certified bound.
+    const std::string why_none = d.peak_input_bound ? "a floating-point estimate only: no certified enclosure" : no_bound;
+    j["peak_input_bound"] = Quantity(d.peak_input_bound ? *d.peak_input_bound : NAN, nullptr, why_none);
+    j["peak_input_bound"]["note"] = why_none;
   }
   json conds = json::object();
   for (const auto& k : c.conditions) {

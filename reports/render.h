@@ -12,8 +12,11 @@
 
 namespace bearing_cert {
 
-/// {"value": estimate, "lower": l, "upper": u}; non-finite numbers become null.
-nlohmann::json Quantity(double value, const Interval* enclosure = nullptr);
+/// The quantity object of the contract (docs/schema/common.json): with an
+/// enclosure {"value": estimate moved into it, "lower", "upper", "certified": true},
+/// without {"value", "certified": false}. Non-finite numbers become null; a
+/// null value carries "note": `why_null` (or a generic one when empty).
+nlohmann::json Quantity(double value, const Interval* enclosure = nullptr, const std::string& why_null = "");
 
 /// A finite double or null.
 nlohmann::json Number(double x);

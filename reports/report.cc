@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "analysis/json_contract.h"
 #include "lib/errors.h"
 #include "lib/safe_output.h"
 #include "reports/render.h"
@@ -415,7 +416,9 @@ ReportData ComputeReport(const Formation& f, const ReportOptions& o) {
   r.design = ComputeDesign(f, r.spectrum, dopt);
   progress("certificate (exact rigidity, interval enclosures)");
   r.certificate = Certify(f, r.spectrum, o.certify);
-  r.certificate_json = CertifyJson(f, r.spectrum, r.design, r.certificate);
+  // certify --json without its wall-clock `timing`: byte-reproducible.
+  r.certificate_json = contract::WithoutTiming(CertifyJson(f, r.spectrum, r.design, r.certificate));
+  contract::Stamp(r.certificate_json, "certify", ToolVersion(), r.input_sha256);
   progress("simulation");
   r.simulated_start = RequireInitial(f);
   Formation sim_f = f;
@@ -498,7 +501,10 @@ std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g,
   if (progress) progress("writing report.html, report.md, certificate.json");
   const Document doc = BuildReportDocument(r, figures, g.version);
   WriteFileAtomic(dir + "/certificate.json", r.certificate_json.dump(2) + "\n", inputs);
-  WriteFileAtomic(dir + "/simulation.json", r.simulation.ToJson().dump(2) + "\n", inputs);
+  nlohmann::json sim = contract::WithoutTiming(r.simulation.ToJson());
+  sim["name"] = r.formation.name;
+  contract::Stamp(sim, "simulate", ToolVersion(), r.input_sha256);
+  WriteFileAtomic(dir + "/simulation.json", sim.dump(2) + "\n", inputs);
   analysis::WriteTrajectoryCsv(r.simulation, r.formation.d, dir, r.input_path);
   WriteFileAtomic(dir + "/report.md", ToMarkdown(doc), inputs);
   WriteFileAtomic(dir + "/report.html", ToHtml(doc), inputs);

@@ -46,7 +46,8 @@ struct ReportData {
   SpectrumResult spectrum;
   DesignResult design;
   CertifyResult certificate;
-  /// Exactly what `bearing-cert certify FILE --json` prints (same options).
+  /// What `bearing-cert certify FILE --json` prints (same options) without
+  /// its `timing`: the same bytes for the same input and version.
   nlohmann::json certificate_json;
   analysis::SimulationResult simulation;
   VecX simulated_start;             ///< p(t0) the simulation started from

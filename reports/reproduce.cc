@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "analysis/json_contract.h"
 #include "lib/errors.h"
 #include "lib/formation_io.h"
 #include "lib/safe_output.h"
@@ -220,10 +221,13 @@ Document BuildReproduceDocument(const ReportData& cube, const ReportData& six, c
 
 nlohmann::json ReproduceOutcome::ToJson() const {
   nlohmann::json j;
-  j["command"] = "reproduce";
+  // Two inputs: input_sha256 is null and each file's hash is under `inputs`.
+  contract::Stamp(j, "reproduce", ToolVersion(), "");
   j["out"] = out_dir;
-  j["seconds"] = seconds;
+  j["timing"]["total_s"] = contract::Number(seconds);
   j["files"] = files;
+  j["inputs"] = nlohmann::json::array();
+  for (const auto& [path, sha] : inputs) j["inputs"].push_back({{"path", path}, {"sha256", sha}});
   nlohmann::json cs = nlohmann::json::array();
   for (const auto& c : claims)
     cs.push_back({{"example", c.example},
@@ -273,6 +277,7 @@ ReproduceOutcome Reproduce(const ReproduceOptions& o, const std::string& out, bo
     ++k;
   }
   outcome.claims = PaperClaims(data[0], data[1]);
+  for (const ReportData& d : data) outcome.inputs.emplace_back(d.input_path, d.input_sha256);
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.out_dir = out;
   const std::string command = o.command.empty() ? "bearing-cert reproduce --out " + out : o.command;
@@ -281,7 +286,7 @@ ReproduceOutcome Reproduce(const ReproduceOptions& o, const std::string& out, bo
   WriteFileAtomic(staged.File("reproduce.md"), ToMarkdown(doc), inputs);
   WriteFileAtomic(staged.File("reproduce.html"), ToHtml(doc), inputs);
   outcome.files.insert(outcome.files.begin(), {"reproduce.html", "reproduce.md", "reproduce.json"});
-  WriteFileAtomic(staged.File("reproduce.json"), outcome.ToJson().dump(2) + "\n", inputs);
+  WriteFileAtomic(staged.File("reproduce.json"), contract::WithoutTiming(outcome.ToJson()).dump(2) + "\n", inputs);
   staged.Commit();
   return outcome;
 }

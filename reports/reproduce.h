@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -53,6 +54,8 @@ struct ReproduceOutcome {
   std::vector<PaperClaim> claims;
   double seconds = 0;
   std::vector<std::string> files;  ///< relative to out_dir
+  std::vector<std::pair<std::string, std::string>> inputs;  ///< (path, SHA-256) of each example read
+  /// The `reproduce` object of the output contract (docs/schema/reproduce.json).
   nlohmann::json ToJson() const;
 };
 

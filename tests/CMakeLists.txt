@@ -56,6 +56,18 @@ add_test(NAME cli_soundness_tests COMMAND bc_cli_soundness_tests)
 add_test(NAME bad_input_catalogue COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/run_catalogue.sh
   $<TARGET_FILE:bearing-cert> ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs)
 
+# The output contract (docs/schema/): every subcommand's --json object, on the
+# bundled examples and the hostile formations, validates against its schema;
+# two `report` runs write byte-identical certificate.json (python3-jsonschema).
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE python3)
+endif()
+add_test(NAME schema_contract COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/schema/validate.py
+  $<TARGET_FILE:bearing-cert> ${PROJECT_SOURCE_DIR}/docs/schema ${PROJECT_SOURCE_DIR}/examples
+  ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/hostile)
+set_tests_properties(schema_contract PROPERTIES TIMEOUT 900)
+
 # The exported package works for a downstream project.
 set(BC_CONSUMER_FLAGS "")
 if(BEARING_CERT_SANITIZE)

@@ -1,5 +1,5 @@
 // Small numerical helpers of the analysis stage: log-domain norms, a least
-// squares line, JSON numbers that are never NaN/inf, deterministic seeds.
+// squares line, deterministic seeds (JSON output: analysis/json_contract.h).
 #pragma once
 
 #include <algorithm>
@@ -59,18 +59,6 @@ struct LineFit {
     return (sxy - sx * sy / nn) / vx;
   }
 };
-
-/// A JSON number, or null when x is NaN or infinite.
-inline nlohmann::json JsonNumber(double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(nullptr); }
-template <class T>
-nlohmann::json JsonOptional(const T& x) {
-  if (!x) return nullptr;
-  return JsonNumber(*x);
-}
-inline nlohmann::json JsonBool(const std::optional<bool>& b) {
-  if (!b) return nullptr;
-  return *b;
-}
 
 /// SplitMix64: decorrelated per-sample seeds from one campaign seed.
 inline std::uint64_t SplitMix64(std::uint64_t x) {

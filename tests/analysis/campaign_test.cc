@@ -84,7 +84,13 @@ TEST_CASE("Campaign on the cube: every claim holds, results do not depend on the
   const an::SimulationResult alone = an::RunSample(f, s, o.radius_fraction, w.seed, o.simulate);
   CHECK(alone.min_distance == r.outcomes[w.index].min_distance);
   const nlohmann::json j = r.ToJson();
-  CHECK(j["claims"]["collision_avoided"]["success_rate"] == 1.0);
+  const nlohmann::json& collision = j["judgements"]["collision_avoided"]["all"];
+  CHECK(collision["success_rate"]["value"] == 1.0);
+  CHECK(collision["true"].get<int>() + collision["false"].get<int>() + collision["null"].get<int>() == o.samples);
+  // Seeds exact as strings beside the numbers.
+  CHECK(j["seed"] == std::to_string(o.seed));
+  CHECK(j["worst_cases"][0]["seed"] == std::to_string(w.seed));
+  CHECK(j["worst_cases"][0]["seed_number"].get<std::uint64_t>() == w.seed);
   CHECK(j.dump().find("NaN") == std::string::npos);
 }
 

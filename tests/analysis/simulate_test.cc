@@ -124,7 +124,8 @@ TEST_CASE("Varying only b on the cube switches the judgements at 1/(h lambda_w) 
       CHECK(Yes(r, "tail_exponent_matches"));
       if (!c.bounded) {
         CHECK(!r.PeakInput());  // grows without bound: no finite peak is reported
-        CHECK(!r.ToJson()["peak_input"].is_number());
+        CHECK(r.ToJson()["peak_input"]["value"].is_null());
+        CHECK(r.ToJson()["peak_input"].contains("note"));
       }
     }
   }
@@ -238,20 +239,38 @@ TEST_CASE("A start at the target, options and missing data", "[analysis][simulat
   CHECK_THROWS_AS(an::Simulate(g, s), bc::InputError);
 }
 
-TEST_CASE("JSON has the keys of issue 4 and never a NaN or an infinity", "[analysis][simulate][json]") {
+TEST_CASE("JSON keeps the output contract and never has a NaN or an infinity", "[analysis][simulate][json]") {
   bc::Formation f = Example("cube.json");
   const bc::SpectrumResult s = bc::ComputeSpectrum(f);
   for (double b : {5.0, 0.08}) {
     f.gains.b = b;
-    const nlohmann::json j = an::Simulate(f, s, Quiet()).ToJson();
-    for (const char* key : {"delta_final", "time_to_tolerance", "min_distance", "peak_input", "envelope_holds",
-                            "centroid_drift", "scale_drift", "v_nonincreasing", "tail_exponent",
-                            "predicted_tail_exponent", "input_bounded", "input_c1"})
+    const an::SimulationResult r = an::Simulate(f, s, Quiet());
+    const nlohmann::json j = r.ToJson();
+    // Measured quantities: {value, certified: false}, never an enclosure.
+    for (const char* key : {"delta_final", "time_to_tolerance", "min_distance_measured", "peak_input",
+                            "centroid_drift", "scale_drift", "tail_exponent", "predicted_tail_exponent"}) {
       REQUIRE(j.contains(key));
-    for (const char* key : {"envelope_holds", "v_nonincreasing", "input_bounded", "input_c1"})
-      CHECK(j[key].is_boolean());
-    for (const char* key : {"delta_final", "min_distance", "tail_exponent", "predicted_tail_exponent"})
-      CHECK(j[key].is_number());
+      CHECK(j[key]["certified"] == false);
+      CHECK(!j[key].contains("lower"));
+      CHECK((j[key]["value"].is_number() || j[key].contains("note")));
+    }
+    // The trajectory's least distance is not the target's d*_min.
+    CHECK(!j.contains("min_distance"));
+    CHECK(j["min_distance_measured"]["value"].get<double>() == r.min_distance);
+    // Judgements keyed by name, true/false/null, matching the result.
+    for (const an::Claim c : {an::Claim::kEnvelopeHolds, an::Claim::kVNonincreasing, an::Claim::kInputBounded,
+                              an::Claim::kInputC1}) {
+      const char* key = an::ToString(c);
+      REQUIRE(j["judgements"].contains(key));
+      CHECK(j["judgements"][key]["holds"].is_boolean());
+      CHECK(j["judgements"][key]["holds"].get<bool>() == r.Holds(c).value());
+      CHECK(!j.contains(key));  // once, under judgements
+    }
+    for (const char* key : {"delta_final", "min_distance_measured", "tail_exponent", "predicted_tail_exponent"})
+      CHECK(j[key]["value"].is_number());
+    // The wall clock only under timing.
+    CHECK(!j.contains("elapsed_ms"));
+    CHECK(j["timing"]["simulation_s"].get<double>() == Approx(r.elapsed_ms / 1000));
     const std::string text = j.dump();
     CHECK(text.find("NaN") == std::string::npos);
     CHECK(text.find("nan") == std::string::npos);
@@ -259,8 +278,8 @@ TEST_CASE("JSON has the keys of issue 4 and never a NaN or an infinity", "[analy
     // Round trip: what we print parses back.
     CHECK(nlohmann::json::parse(text) == j);
     if (b == 0.08) {
-      CHECK(j["peak_input"].is_null());
-      CHECK(j["input_bounded"] == false);
+      CHECK(j["peak_input"]["value"].is_null());
+      CHECK(j["judgements"]["input_bounded"]["holds"] == false);
     }
   }
 }

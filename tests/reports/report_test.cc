@@ -15,9 +15,12 @@
 #include <catch2/catch.hpp>
 
 #include "lib/errors.h"
+#include "analysis/json_contract.h"
 #include "lib/formation_io.h"
+#include "lib/sha256.h"
 #include "reports/render.h"
 #include "reports/reproduce.h"
+#include "reports/versions.h"
 
 #ifndef BC_SOURCE_DIR
 #define BC_SOURCE_DIR "."
@@ -57,22 +60,26 @@ struct TempDir {
 ReportOptions Options(const std::string& name) {
   ReportOptions o;
   o.input_path = Example(name);
+  o.input_sha256 = Sha256File(o.input_path);
   return o;
 }
 
-// What the `certify --json` subcommand computes for the file (apps/bearing_cert.cc).
+// What the `certify --json` subcommand prints for the file (apps/bearing_cert.cc):
+// the certify object in the envelope of the output contract.
 json CertifyObject(const std::string& path) {
   const Formation f = LoadFormation(path);
   const SpectrumResult s = ComputeSpectrum(f);
   const DesignResult d = ComputeDesign(f, s);
   const CertifyResult c = Certify(f, s);
-  return CertifyJson(f, s, d, c);
+  json j = CertifyJson(f, s, d, c);
+  contract::Stamp(j, "certify", ToolVersion(), Sha256File(path));
+  return j;
 }
 
-// rigidity.seconds is a wall-clock time: the one key two runs may differ in.
+// Wall-clock durations live under timing only: the one key two runs may differ in.
 json WithoutTimes(json j) {
-  j["rigidity"].erase("seconds");
-  return j;
+  CHECK(j.contains("timing"));
+  return contract::WithoutTiming(j);
 }
 
 bool IsPng(const std::string& bytes, int* width, int* height) {
@@ -202,10 +209,14 @@ TEST_CASE("Report directory: files, figures, certificate.json = certify --json",
         ++images;
       }
       CHECK(images == static_cast<int>(FigureStems().size()));
-      // certificate.json is the certify --json object.
+      // certificate.json is the certify --json object without its timing.
       const json cert = json::parse(Slurp(out + "/certificate.json"));
-      CHECK(WithoutTimes(cert) == WithoutTimes(CertifyObject(Example(name))));
-      CHECK(json::parse(Slurp(out + "/simulation.json")).at("command") == "simulate");
+      CHECK(!cert.contains("timing"));
+      CHECK(cert == WithoutTimes(CertifyObject(Example(name))));
+      CHECK(cert.at("input_sha256") == Sha256File(Example(name)));
+      const json sim = json::parse(Slurp(out + "/simulation.json"));
+      CHECK(sim.at("command") == "simulate");
+      CHECK(!sim.contains("timing"));
     }
   }
 }
@@ -269,8 +280,7 @@ TEST_CASE("Reproduce: both examples, the comparison page states each claim", "[r
   CHECK_THAT(md, Contains("`gain_9` | met (verified)"));
   CHECK_THAT(md, Contains("`gain_20` | **not met** (refuted)"));
   // The reports' certificates are the certify objects.
-  CHECK(WithoutTimes(json::parse(Slurp(out + "/cube/certificate.json"))) ==
-        WithoutTimes(CertifyObject(Example("cube"))));
+  CHECK(json::parse(Slurp(out + "/cube/certificate.json")) == WithoutTimes(CertifyObject(Example("cube"))));
   CHECK_THROWS_WITH(Reproduce(o, out, false), Contains("--force"));
   ReproduceOptions bad = o;
   bad.examples_dir = tmp.path + "/nowhere";

@@ -1,0 +1,328 @@
+#!/usr/bin/env python3
+"""Checks the output contract bearing-cert/1 (docs/schema/README.md).
+
+Runs every subcommand with --json on the bundled examples and on hostile
+inputs that still produce JSON, and checks each object:
+  * it parses as strict JSON (no NaN, no Infinity);
+  * it validates against docs/schema/<command>.json (JSON Schema 2020-12);
+  * input_sha256 is the SHA-256 of the file's bytes, version is --version's;
+  * no duration outside `timing` (no key naming seconds, elapsed, ms, clock);
+  * seeds are exact decimal strings equal to their `_number` twins.
+It also checks that the schemas reject objects that break the contract (so
+this test can fail), the files `report` and `reproduce` write, and that two
+`report` runs on the same input write byte-identical certificate.json.
+
+usage: validate.py BEARING_CERT SCHEMA_DIR EXAMPLES_DIR HOSTILE_DIR [--quick]
+"""
+import copy
+import glob
+import hashlib
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+import jsonschema
+
+BIN, SCHEMA_DIR, EXAMPLES, HOSTILE = sys.argv[1:5]
+QUICK = "--quick" in sys.argv[5:]
+FAILURES = []
+CHECKED = {"objects": 0}
+
+
+def fail(what):
+    FAILURES.append(what)
+    print("FAIL: " + what, file=sys.stderr)
+
+
+def load_schemas():
+    schemas = {}
+    for path in sorted(glob.glob(os.path.join(SCHEMA_DIR, "*.json"))):
+        with open(path) as f:
+            s = json.load(f)
+        schemas[os.path.basename(path)[:-5]] = s
+    return schemas
+
+
+SCHEMAS = load_schemas()
+
+
+def make_validator(name):
+    """A Draft 2020-12 validator for SCHEMAS[name] resolving the sibling files."""
+    schema = SCHEMAS[name]
+    cls = jsonschema.Draft202012Validator
+    cls.check_schema(schema)
+    try:  # jsonschema >= 4.18
+        from referencing import Registry, Resource
+
+        registry = Registry().with_resources(
+            [(s["$id"], Resource.from_contents(s)) for s in SCHEMAS.values()])
+        return cls(schema, registry=registry)
+    except ImportError:  # Debian 12's python3-jsonschema 4.10
+        store = {s["$id"]: s for s in SCHEMAS.values()}
+        resolver = jsonschema.RefResolver.from_schema(schema, store=store)
+        return cls(schema, resolver=resolver)
+
+
+VALIDATORS = {name: make_validator(name) for name in SCHEMAS if name != "common"}
+
+
+def strict_parse(text, what):
+    def reject(constant):
+        raise ValueError("non-JSON constant " + constant)
+
+    return json.loads(text, parse_constant=reject)
+
+
+def sha256_of(path):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+VERSION = subprocess.run([BIN, "--version"], capture_output=True, text=True).stdout.split()[-1]
+
+DURATION = re.compile(r"(seconds|elapsed|_ms$|_s$|per_s|clock|wall)")
+
+
+def walk(x, path, visit):
+    visit(path, x)
+    if isinstance(x, dict):
+        for k, v in x.items():
+            walk(v, path + [k], visit)
+    elif isinstance(x, list):
+        for i, v in enumerate(x):
+            walk(v, path + [i], visit)
+
+
+def contract_errors(obj, schema_name):
+    """Every way obj breaks the contract, as strings (empty: it keeps it)."""
+    errors = []
+    for e in sorted(VALIDATORS[schema_name].iter_errors(obj), key=lambda e: list(e.absolute_path)):
+        errors.append("/".join(map(str, e.absolute_path)) + ": " + e.message[:300])
+
+    def visit(path, x):
+        if not isinstance(x, dict):
+            return
+        in_timing = "timing" in path
+        for k, v in x.items():
+            if not in_timing and k != "timing" and DURATION.search(k):
+                errors.append("/".join(map(str, path + [k])) + ": a duration outside timing")
+            if isinstance(k, str) and k.endswith("seed") and k + "_number" in x:
+                if not isinstance(v, str) or int(v) != x[k + "_number"]:
+                    errors.append("/".join(map(str, path + [k])) + ": seed string and number differ")
+
+    walk(obj, [], visit)
+    return errors
+
+
+# The CLI objects that report wall-clock durations (under timing).
+TIMED = {"check", "design", "certify", "simulate", "campaign", "reproduce"}
+
+
+def check_object(obj, schema_name, what, input_path=None, timing=None):
+    CHECKED["objects"] += 1
+    for e in contract_errors(obj, schema_name):
+        fail(what + ": " + e)
+    if input_path is not None and obj.get("input_sha256") != sha256_of(input_path):
+        fail(what + ": input_sha256 is not the SHA-256 of " + input_path)
+    if obj.get("version") != VERSION:
+        fail(what + ": version %r is not --version's %r" % (obj.get("version"), VERSION))
+    if timing is None:
+        timing = obj.get("command") in TIMED
+    if timing != ("timing" in obj):
+        fail(what + (": no timing" if timing else ": has timing (must not)"))
+
+
+def run(args, ok_codes=(0,)):
+    p = subprocess.run([BIN] + args, capture_output=True, text=True, timeout=900)
+    what = "bearing-cert " + " ".join(args)
+    if p.returncode not in ok_codes:
+        fail("%s: exit %d (%s)" % (what, p.returncode, p.stderr.strip()[:300]))
+        return None, what
+    try:
+        return strict_parse(p.stdout, what), what
+    except ValueError as e:
+        fail("%s: stdout is not one strict JSON object: %s" % (what, e))
+        return None, what
+
+
+def cli(command, path, extra=(), ok_codes=(0,), schema=None):
+    obj, what = run([command, path, "--json"] + list(extra), ok_codes)
+    if obj is not None:
+        check_object(obj, schema or command, what, input_path=path)
+        if obj.get("command") != command:
+            fail(what + ": command is %r" % obj.get("command"))
+    return obj
+
+
+def self_test():
+    """The schemas reject objects that break the contract."""
+    cube = os.path.join(EXAMPLES, "cube.json")
+    good, what = run(["certify", cube, "--json"])
+    if good is None:
+        return
+    if contract_errors(good, "certify"):
+        return  # reported by the main run
+
+    def mutant(change):
+        m = copy.deepcopy(good)
+        change(m)
+        return m
+
+    def set_key(k, v):
+        return lambda m: m.__setitem__(k, v)
+
+    bad = {
+        "the old key formation": set_key("formation", "x"),
+        "a tri-state spelled yes": lambda m: m["claims"]["distance_above_gamma"].__setitem__("verdict", "yes"),
+        "a bare number as a quantity": set_key("scale", 1.7),
+        "a null value without a note": lambda m: m["b_min"].__setitem__("value", None),
+        "a certified quantity without bounds": lambda m: m["scale"].pop("lower"),
+        "no schema version": lambda m: m.pop("schema"),
+        "another schema version": set_key("schema", "bearing-cert/2"),
+        "no input_sha256": lambda m: m.pop("input_sha256"),
+        "a short input_sha256": set_key("input_sha256", "abc"),
+        "a duration outside timing": lambda m: m["rigidity"].__setitem__("seconds", 0.1),
+        "a string in timing": lambda m: m["timing"].__setitem__("rigidity_s", "fast"),
+        "an unknown top-level key": set_key("rigid", "verified"),
+        "the wrong command": set_key("command", "design"),
+    }
+    for name, change in bad.items():
+        if not contract_errors(mutant(change), "certify"):
+            fail("self-test: the certify schema accepts " + name)
+    sim, _ = run(["simulate", cube, "--json"])
+    if sim is not None and not contract_errors(sim, "simulate"):
+        for name, change in {
+            "a judgement spelled undecided": lambda m: m["judgements"]["input_c1"].__setitem__("holds", "undecided"),
+            "min_distance for a trajectory": lambda m: m.__setitem__("min_distance", m.pop("min_distance_measured")),
+            "a measured quantity claiming certified": lambda m: m["delta0"].__setitem__("certified", True),
+        }.items():
+            if not contract_errors(mutant_of(sim, change), "simulate"):
+                fail("self-test: the simulate schema accepts " + name)
+    try:
+        strict_parse('{"value": NaN}', "self-test")
+        fail("self-test: NaN parsed")
+    except ValueError:
+        pass
+
+
+def mutant_of(obj, change):
+    m = copy.deepcopy(obj)
+    change(m)
+    return m
+
+
+def check_seeds():
+    """Seeds survive as exact strings, including 2^64 - 1."""
+    cube = os.path.join(EXAMPLES, "cube.json")
+    big = "18446744073709551615"
+    obj = cli("campaign", cube, ["--samples", "2", "--seed", big, "--no-falsify", "--threads", "1"])
+    if obj is None:
+        return
+    if obj.get("seed") != big:
+        fail("campaign --seed %s: seed is %r" % (big, obj.get("seed")))
+    worst = obj.get("worst_cases") or []
+    if not worst:
+        fail("campaign: no worst cases to reproduce")
+        return
+    seed = worst[0]["seed"]
+    one = cli("campaign", cube, ["--sample-seed", seed])
+    if one is not None and one.get("sample_seed") != seed:
+        fail("campaign --sample-seed %s: sample_seed is %r" % (seed, one.get("sample_seed")))
+
+
+def check_report(path, tmp):
+    """report --json, the files it writes, and two runs giving the same certificate.json."""
+    outs = []
+    for k in (1, 2):
+        out = os.path.join(tmp, "report-%s-%d" % (os.path.basename(path)[:-5], k))
+        obj, what = run(["report", path, "--out", out, "--json"], ok_codes=(0, 1, 3))
+        if obj is None:
+            return
+        check_object(obj, "report", what, input_path=path, timing=False)
+        outs.append(out)
+    cert = [open(os.path.join(o, "certificate.json"), "rb").read() for o in outs]
+    if cert[0] != cert[1]:
+        fail("report %s: two runs wrote different certificate.json" % path)
+    sims = [open(os.path.join(o, "simulation.json"), "rb").read() for o in outs]
+    if sims[0] != sims[1]:
+        fail("report %s: two runs wrote different simulation.json" % path)
+    c = strict_parse(cert[0].decode(), "certificate.json")
+    check_object(c, "certify", "report %s: certificate.json" % path, input_path=path, timing=False)
+    sim = strict_parse(open(os.path.join(outs[0], "simulation.json")).read(), "simulation.json")
+    check_object(sim, "simulate", "report %s: simulation.json" % path, input_path=path, timing=False)
+    # certificate.json is certify --json without timing, key for key.
+    direct, _ = run(["certify", path, "--json"], ok_codes=(0, 1, 3))
+    if direct is not None:
+        direct.pop("timing", None)
+        if direct != c:
+            fail("report %s: certificate.json is not certify --json without timing" % path)
+
+
+def check_reproduce(tmp):
+    out = os.path.join(tmp, "reproduce")
+    obj, what = run(["reproduce", "--out", out, "--examples", EXAMPLES, "--json"])
+    if obj is None:
+        return
+    check_object(obj, "reproduce", what, timing=True)
+    for inp in obj.get("inputs", []):
+        if inp["sha256"] != sha256_of(inp["path"]):
+            fail(what + ": inputs: wrong SHA-256 for " + inp["path"])
+    written = strict_parse(open(os.path.join(out, "reproduce.json")).read(), "reproduce.json")
+    check_object(written, "reproduce", "reproduce.json", timing=False)
+
+
+def main():
+    self_test()
+    examples = sorted(glob.glob(os.path.join(EXAMPLES, "*.json")))
+    if not examples:
+        fail("no examples in " + EXAMPLES)
+    with tempfile.TemporaryDirectory(prefix="bc-schema-") as tmp:
+        for path in examples:
+            cli("check", path)
+            cli("design", path)
+            cli("certify", path, ok_codes=(0, 1, 3))
+            cli("simulate", path, ok_codes=(0, 1))
+            cli("campaign", path, ["--samples", "3", "--falsify-evals", "10", "--threads", "1"], ok_codes=(0, 1))
+            if not QUICK:
+                cli("compare", path, ["--fractions", "0.5"])
+        cube = os.path.join(EXAMPLES, "cube.json")
+        six = os.path.join(EXAMPLES, "six_robots.json")
+        # Options that change the shape of the objects.
+        cli("certify", cube, ["--normalize"], ok_codes=(0, 1, 3))
+        cli("certify", cube, ["--spectrum-path", "sparse"], ok_codes=(0, 1, 3))
+        cli("design", cube, ["--T-bar", "5", "--b", "0.01"])
+        cli("certify", six, ["--h", "0.1"], ok_codes=(0, 1, 3))  # no finite peak bound
+        cli("simulate", cube, ["--out", tmp], ok_codes=(0, 1))
+        cli("simulate", cube, ["--no-project", "--coordinates", "deviation", "--method", "dopri5"], ok_codes=(0, 1))
+        cli("simulate", six, ["--b", "0.01"], ok_codes=(0, 1))
+        # Hostile formations: each either fails as an input error with nothing
+        # on stdout, or prints one object that keeps the contract.
+        for path in sorted(glob.glob(os.path.join(HOSTILE, "*.json"))):
+            for command in ("check", "certify"):
+                p = subprocess.run([BIN, command, path, "--json"], capture_output=True, text=True, timeout=600)
+                what = "bearing-cert %s %s --json" % (command, path)
+                if p.returncode == 2:
+                    if p.stdout:
+                        fail(what + ": an input error printed on stdout")
+                    continue
+                if p.returncode not in (0, 1, 3):
+                    fail("%s: exit %d (%s)" % (what, p.returncode, p.stderr.strip()[:300]))
+                    continue
+                try:
+                    check_object(strict_parse(p.stdout, what), command, what, input_path=path)
+                except ValueError as e:
+                    fail("%s: not strict JSON: %s" % (what, e))
+        check_seeds()
+        check_report(cube, tmp)
+        if not QUICK:
+            check_report(os.path.join(EXAMPLES, "box_not_rigid.json"), tmp)
+            check_reproduce(tmp)
+    print("schema: %d objects checked, %d failures" % (CHECKED["objects"], len(FAILURES)))
+    return 1 if FAILURES else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
