@@ -2,6 +2,9 @@
 add_library(bc_analysis
   baselines.cc
   campaign.cc
+  integrate.cc
+  judge.cc
+  measure.cc
   simulate.cc
   simulate_report.cc)
 add_library(bearing_cert::analysis ALIAS bc_analysis)

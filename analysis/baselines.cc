@@ -5,11 +5,11 @@
 #include <limits>
 #include <sstream>
 
-#include "lib/control_law.h"
+#include "analysis/integrate.h"
 #include "analysis/internal/invariants.h"
 #include "analysis/internal/numeric.h"
-#include "analysis/internal/stepper.h"
 #include "analysis/json_contract.h"
+#include "lib/control_law.h"
 #include "lib/design.h"
 #include "lib/errors.h"
 #include "lib/gain_schedule.h"
@@ -23,12 +23,9 @@ using internal::kNegInf;
 using internal::LogNorm;
 
 const char* ToString(Law law) {
-  switch (law) {
-    case Law::kPrescribedTime: return "prescribed_time";
-    case Law::kExponential: return "exponential";
-    case Law::kFiniteTime: return "finite_time";
-  }
-  return "exponential";
+  static const char* const kNames[] = {"prescribed_time", "exponential", "finite_time"};
+  const auto i = static_cast<size_t>(law);
+  return i < sizeof kNames / sizeof kNames[0] ? kNames[i] : "exponential";
 }
 
 void BaselineOptions::Validate() const {
@@ -46,14 +43,63 @@ double BaselineGain(const Gains& g) { return Schedule(g).initial_gain<double>();
 
 namespace {
 
-struct BaselineSys {
-  const FeedbackKernel* K;
-  double k;
-  void operator()(const internal::State& x, internal::State& dxdt, double /*t*/) const {
-    dxdt.resize(x.size());
-    K->Eval(x.data(), dxdt.data());
-    dxdt *= k;
+/// The bookkeeping of a baseline run over the shared integrator
+/// (analysis/integrate.h): level crossings, peak input, minimum distance,
+/// the input exponents on the tail, and its end (settled, t_max, stalled).
+class BaselineObserver : public internal::Observer {
+ public:
+  BaselineObserver(const Formation& f, const FeedbackKernel& K, const BaselineOptions& o, double lnd0, double t_max,
+                   LawRun* run)
+      : f_(f),
+        K_(K),
+        o_(o),
+        run_(run),
+        ln_gain_(std::log(run->gain)),
+        ln_tail_(lnd0 + std::log(o.tail_start)),
+        ln_end_(std::log(o.end_level)),
+        t_max_(t_max) {
+    lnd = lnd0;
   }
+  void Start(double /*t*/, const VecX& /*delta*/, const VecX& F) override { log_peak = ln_gain_ + LogNorm(F); }
+  void Step(internal::StepView& step) override {
+    const double lnx = step.LnDelta();
+    for (size_t k = 0; k < o_.crossing_levels.size(); ++k) {
+      if (run_->crossing_times[k]) continue;
+      const double level = std::log(o_.crossing_levels[k]);
+      if (lnx <= level) run_->crossing_times[k] = step.BisectAccurate(level);
+    }
+  }
+  bool Accepted(const internal::StepEnd& e) override {
+    lnd = e.lnd;
+    const double lnF = LogNorm(e.F);
+    const double lnu = ln_gain_ + lnF;
+    log_peak = std::max(log_peak, lnu);
+    run_->min_distance = std::min(run_->min_distance, MinDistance(f_.d, VecX(f_.target + e.delta)).distance);
+    if (lnd <= ln_tail_ && lnF > kNegInf) {
+      const VecX Fhat = e.F / std::exp(lnF);
+      K_.EvalWithDerivative(e.delta, Fhat, &Fs_, &JF_);
+      const double lndu = 2.0 * ln_gain_ + lnF + LogNorm(JF_);
+      fit_u.Add(lnd, lnu);
+      fit_du.Add(lnd, lndu);
+    }
+    if (e.stall >= 50) {
+      run_->status = "stalled";
+      return true;
+    }
+    return !(e.t < t_max_ && lnd > ln_end_);
+  }
+
+  internal::LineFit fit_u, fit_du;
+  double log_peak = kNegInf;
+  double lnd;
+
+ private:
+  const Formation& f_;
+  const FeedbackKernel& K_;
+  const BaselineOptions& o_;
+  LawRun* run_;
+  double ln_gain_, ln_tail_, ln_end_, t_max_;
+  VecX Fs_, JF_;
 };
 
 }  // namespace
@@ -71,24 +117,15 @@ LawRun SimulateBaseline(const Formation& f, Law law, const BaselineOptions& o) {
                  ? "u_i = -k sum_j P(g_ij) g*_ij, k = " + Fmt(run.gain, 6) + " (Zhao-Zelazo [13])"
                  : "u_i = -k sum_j sig_alpha(P(g_ij) g*_ij), sig_alpha(x) = ||x||^(alpha-1) x, alpha = " +
                        Fmt(alpha, 4) + ", k = " + Fmt(run.gain, 6) + " (finite time, after [17])";
-  const int d = f.d, n = f.n();
-  FeedbackKernel K(f, alpha);
+  const FeedbackKernel K(f, alpha);
   VecX delta = p0 - f.target;
 
   internal::Invariants inv;
   const bool leaderless = !f.leader_follower();
   if (leaderless) {
-    inv.d = d;
-    inv.n = n;
-    inv.rstar = Centered<double>(d, f.target);
-    inv.R2 = inv.rstar.squaredNorm();
-    inv.centroid_acc = VecX::Zero(d);
     VecX m;
     double E;
-    inv.Measure(delta, &m, &E);
-    const bool normalized = m.norm() <= 1e-12 * std::sqrt(inv.R2 / n) && std::abs(E) <= 1e-12 * inv.R2;
-    inv.m_target = normalized ? VecX::Zero(d) : m;
-    inv.E_target = normalized ? 0.0 : E;
+    inv.Setup(f.d, f.target, delta, 1e-12, &m, &E);
     inv.Project(&delta, 0, true);
   }
   const double lnd0 = LogNorm(delta);
@@ -96,83 +133,43 @@ LawRun SimulateBaseline(const Formation& f, Law law, const BaselineOptions& o) {
   run.crossing_times.assign(o.crossing_levels.size(), std::nullopt);
   for (size_t k = 0; k < o.crossing_levels.size(); ++k)
     if (lnd0 <= std::log(o.crossing_levels[k])) run.crossing_times[k] = 0.0;
-  run.min_distance = MinDistance(d, f.target + delta).distance;
+  run.min_distance = MinDistance(f.d, f.target + delta).distance;
   if (!(lnd0 > kNegInf)) {
     run.convergence_time = 0.0;
     run.bounded = run.c1 = true;
     return run;
   }
 
-  const double rtol = law == Law::kFiniteTime ? o.rtol_finite_time : o.rtol;
-  internal::Stepper<BaselineSys, internal::Method::kFehlberg78> st78(BaselineSys{&K, run.gain}, rtol);
-  internal::Stepper<BaselineSys, internal::Method::kDopri5> st5(BaselineSys{&K, run.gain}, rtol);
   // Fehlberg 7(8) for the smooth exponential law; Dormand–Prince 5(4) for the
   // finite-time law, whose right-hand side is only Hölder where an edge term vanishes.
-  const double t_max = o.t_max_factor * g.T;
-  const double ln_tail = lnd0 + std::log(o.tail_start);
+  internal::Phase phase;
+  phase.K = &K;
+  phase.gain = run.gain;
+  phase.method = law == Law::kFiniteTime ? SimulateOptions::Method::kDopri5 : SimulateOptions::Method::kFehlberg78;
+  phase.rtol = law == Law::kFiniteTime ? o.rtol_finite_time : o.rtol;
+  phase.invariants = leaderless ? &inv : nullptr;
+  phase.projection_threshold = 1e-12;
+  phase.t_limit = o.t_max_factor * g.T;
+  phase.max_steps = o.max_steps;
+  const double t_max = phase.t_limit;
   const double ln_end = std::log(o.end_level);
-  internal::LineFit fit_u, fit_du;
-  double log_peak = kNegInf;
-  double lnd = lnd0;
-  auto integrate = [&](auto& st) {
-    st.Initialize(delta, 0.0, 1e-4);
-    VecX F = st.dxdt() / run.gain, Fs, JF, xs;
-    log_peak = std::log(run.gain) + LogNorm(F);
-    int stall = 0;
-    while (st.t() < t_max && lnd > ln_end) {
-      if (run.steps >= o.max_steps) {
-        run.status = "max_steps";
-        break;
-      }
-      if (!st.Step(t_max)) {
-        run.status = "step_failure at t = " + Fmt(st.t(), 10);
-        break;
-      }
-      ++run.steps;
-      const double lnx = LogNorm(st.x());
-      for (size_t k = 0; k < o.crossing_levels.size(); ++k) {
-        if (run.crossing_times[k]) continue;
-        const double level = std::log(o.crossing_levels[k]);
-        if (lnx > level) continue;
-        double lo = st.t_old(), hi = st.t();
-        for (int it = 0; it < 60 && hi - lo > 1e-15 * std::max(1.0, hi); ++it) {
-          const double mid = 0.5 * (lo + hi);
-          st.AccurateAt(mid, &xs);
-          (LogNorm(xs) > level ? lo : hi) = mid;
-        }
-        run.crossing_times[k] = hi;
-      }
-      const double change = (st.x() - st.x_old()).template lpNorm<Eigen::Infinity>();
-      stall = change <= std::max(0x1p-46, 10 * rtol) * st.x().template lpNorm<Eigen::Infinity>() ? stall + 1 : 0;
-      delta = st.x();
-      if (leaderless && inv.Project(&delta, 1e-12, false)) st.Reset(delta);
-      F = st.dxdt() / run.gain;
-      lnd = LogNorm(delta);
-      const double lnF = LogNorm(F);
-      const double lnu = std::log(run.gain) + lnF;
-      log_peak = std::max(log_peak, lnu);
-      run.min_distance = std::min(run.min_distance, MinDistance(d, f.target + delta).distance);
-      if (lnd <= ln_tail && lnF > kNegInf) {
-        const VecX Fhat = F / std::exp(lnF);
-        K.EvalWithDerivative(delta, Fhat, &Fs, &JF);
-        const double lndu = 2.0 * std::log(run.gain) + lnF + LogNorm(JF);
-        fit_u.Add(lnd, lnu);
-        fit_du.Add(lnd, lndu);
-      }
-      if (stall >= 50) {
-        run.status = "stalled";
-        break;
-      }
-    }
-  };
+  BaselineObserver obs(f, K, o, lnd0, t_max, &run);
   double t_end = 0;
-  if (law == Law::kFiniteTime) {
-    integrate(st5);
-    t_end = st5.t();
+  if (lnd0 > ln_end) {
+    const internal::PhaseResult res = internal::Integrate(phase, delta, obs);
+    if (res.max_steps) run.status = "max_steps";
+    if (res.step_failure) run.status = "step_failure at t = " + Fmt(res.t, 10);
+    run.steps = res.steps;
+    t_end = res.t;
   } else {
-    integrate(st78);
-    t_end = st78.t();
+    VecX F0 = K(delta);
+    F0 *= run.gain;
+    obs.Start(0.0, delta, VecX(F0 / run.gain));
   }
+  const double lnd = obs.lnd;
+  const double log_peak = obs.log_peak;
+  const internal::LineFit& fit_u = obs.fit_u;
+  const internal::LineFit& fit_du = obs.fit_du;
   run.t_end = t_end;
   run.delta_end = std::exp(lnd);
   run.peak_input = internal::SafeExp(log_peak);
@@ -232,9 +229,9 @@ LawRun FromSimulation(const SimulationResult& r, const std::vector<double>& leve
     if (r.tail_u_slope) run.nu_u = -*r.tail_u_slope / *r.tail_exponent;
     if (r.tail_du_slope) run.nu_du = -*r.tail_du_slope / *r.tail_exponent;
   }
-  run.bounded = r.Holds("input_bounded");
-  run.c1 = r.Holds("input_c1");
-  if (const Judgement* j = r.Find("input_c1")) run.smoothness_evidence = j->evidence;
+  run.bounded = r.Holds(Claim::kInputBounded);
+  run.c1 = r.Holds(Claim::kInputC1);
+  if (const Judgement* j = r.Find(Claim::kInputC1)) run.smoothness_evidence = j->evidence;
   run.steps = r.steps;
   run.status = ToString(r.status);
   return run;

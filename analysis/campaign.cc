@@ -96,24 +96,23 @@ SimulationResult RunSample(const Formation& f, const SpectrumResult& spectrum, d
 
 namespace {
 
-const std::vector<std::string>& ClaimNames(bool leader_follower) {
-  static const std::vector<std::string> leaderless = {
-      "converged_at_T", "collision_avoided", "envelope_holds", "invariants_conserved", "v_nonincreasing",
-      "tail_exponent_matches", "input_bounded", "input_c1", "peak_within_bound"};
-  static const std::vector<std::string> leaders = {
-      "converged_at_T", "collision_avoided", "envelope_holds", "leaders_still", "v_nonincreasing",
-      "tail_exponent_matches", "input_bounded", "input_c1", "peak_within_bound"};
-  return leader_follower ? leaders : leaderless;
+/// The claims a sample is judged on: every Claim but the leaderless or the leader one.
+std::vector<Claim> Claims(bool leader_follower) {
+  std::vector<Claim> out;
+  for (int c = 0; c <= static_cast<int>(Claim::kPeakWithinBound); ++c)
+    if (static_cast<Claim>(c) != (leader_follower ? Claim::kInvariantsConserved : Claim::kLeadersStill))
+      out.push_back(static_cast<Claim>(c));
+  return out;
 }
 
-SampleOutcome Outcome(const SimulationResult& r, const std::vector<std::string>& claims) {
+SampleOutcome Outcome(const SimulationResult& r, const std::vector<Claim>& claims) {
   SampleOutcome o;
   o.delta0 = r.delta0;
   o.hypotheses_hold = r.hypotheses_hold;
-  for (const std::string& c : claims) o.holds.push_back(r.Holds(c));
+  for (const Claim c : claims) o.holds.push_back(r.Holds(c));
   o.delta_final = r.delta_final;
   o.min_distance = r.min_distance;
-  if (const Judgement* j = r.Find("peak_within_bound"); j && r.peak_input_bound) {
+  if (const Judgement* j = r.Find(Claim::kPeakWithinBound); j && r.peak_input_bound) {
     const std::optional<double> peak = r.PeakInput();
     o.peak_ratio = peak ? *peak / *r.peak_input_bound : std::numeric_limits<double>::infinity();
   }
@@ -254,7 +253,8 @@ CampaignResult RunCampaign(const Formation& f, const SpectrumResult& spectrum, c
   res.samples = o.samples;
   res.seed = o.seed;
   res.threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-  res.claims = ClaimNames(f.leader_follower());
+  const std::vector<Claim> claims = Claims(f.leader_follower());
+  for (const Claim c : claims) res.claims.push_back(ToString(c));
   res.b = g.b;
   // Validate the sampler (throws InputError when (7) admits nothing).
   DrawStart(f, o.radius_fraction, SampleSeed(o.seed, 0));
@@ -275,7 +275,7 @@ CampaignResult RunCampaign(const Formation& f, const SpectrumResult& spectrum, c
         fs.initial = DrawStart(f, o.radius_fraction, seed);
         const DesignResult design = ComputeDesign(fs, spectrum);
         const SimulationResult r = SimulateWithDesign(fs, spectrum, design, o.simulate);
-        out = Outcome(r, res.claims);
+        out = Outcome(r, claims);
       } catch (const std::exception& e) {
         out.status = std::string("error: ") + e.what();
         out.holds.assign(res.claims.size(), std::nullopt);

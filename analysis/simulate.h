@@ -82,9 +82,26 @@ struct SimulateOptions {
   void Validate() const;
 };
 
+/// The claims a simulation judges, in the order of SimulationResult::judgements
+/// (kInvariantsConserved for leaderless formations, kLeadersStill with leaders).
+enum class Claim {
+  kConvergedAtT,
+  kCollisionAvoided,
+  kEnvelopeHolds,
+  kInvariantsConserved,
+  kLeadersStill,
+  kVNonincreasing,
+  kTailExponentMatches,
+  kInputBounded,
+  kInputC1,
+  kPeakWithinBound
+};
+/// The JSON name, e.g. "envelope_holds".
+const char* ToString(Claim c);
+
 /// A judgement from simulation: a measured figure, yes/no/undecided, evidence.
 struct Judgement {
-  std::string name;            ///< JSON key, e.g. "envelope_holds"
+  std::string name;            ///< JSON key, e.g. "envelope_holds" (ToString(Claim) for a simulation)
   std::string claim;           ///< what is claimed
   std::optional<bool> holds;   ///< nullopt: could not be decided (see evidence)
   std::optional<double> figure;
@@ -170,10 +187,10 @@ struct SimulationResult {
   std::vector<std::string> notes;
   std::vector<TrajectoryRow> rows;
 
-  /// The judgement with this name, or nullptr.
-  const Judgement* Find(const std::string& name) const;
+  /// The judgement of this claim, or nullptr.
+  const Judgement* Find(Claim claim) const;
   /// holds of a judgement (nullopt when undecided or missing).
-  std::optional<bool> Holds(const std::string& name) const;
+  std::optional<bool> Holds(Claim claim) const;
   /// Measured peak ‖u‖ (nullopt when it grows without bound or overflows).
   std::optional<double> PeakInput() const;
 

@@ -33,8 +33,8 @@ std::string SimulationResult::BriefReport() const {
   std::ostringstream os;
   os << "simulate: " << ToString(status) << ", ||delta(t0+T)|| = " << Fmt(delta_final)
      << ", min distance " << Fmt(min_distance, 6) << " (gamma " << Fmt(gamma) << "), peak ||u|| "
-     << FmtLog(log_peak_input) << ", bounded " << YesNo(Holds("input_bounded")) << ", C1 "
-     << YesNo(Holds("input_c1"));
+     << FmtLog(log_peak_input) << ", bounded " << YesNo(Holds(Claim::kInputBounded)) << ", C1 "
+     << YesNo(Holds(Claim::kInputC1));
   return os.str();
 }
 
@@ -111,7 +111,7 @@ nlohmann::json SimulationResult::ToJson() const {
   j["log_peak_input"] = Measured(log_peak_input, "ln max ||u|| is not finite");
   j["peak_input_bound"] = Measured(peak_input_bound, "design gives no finite bound (h beta < 1 with schedule (3))");
   {
-    const Judgement* pj = Find("peak_within_bound");
+    const Judgement* pj = Find(Claim::kPeakWithinBound);
     j["peak_ratio"] = Measured(pj && pj->holds.has_value() ? pj->figure : std::nullopt, "no finite measured peak or bound");
   }
   j["envelope_max_ratio"] = Measured(std::exp(envelope_max_log_ratio), "overflow");

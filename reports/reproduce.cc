@@ -60,7 +60,7 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
     const SimulationResult& s = cube.simulation;
     const CertifyResult& c = cube.certificate;
     const std::string thm = "Theorem 2 " + std::string(ToString(c.conclusion));
-    const bool converged = s.Holds("converged_at_T").value_or(false);
+    const bool converged = s.Holds(analysis::Claim::kConvergedAtT).value_or(false);
     out.push_back({kCube.label, "the target formation is achieved at 4 s", "§V, Fig. 4(a)",
                    "‖δ(t0 + T)‖ = " + Short(s.delta_final) + " at T = " + Short(s.gains.T) + " s (from ‖δ(t0)‖ = " +
                        Short(s.delta0) + "); ‖δ‖ ≤ " + Short(s.tolerance) + " ‖δ(t0)‖ after " +
@@ -74,14 +74,14 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
                    "(7) with γ = " + Short(s.gamma) + ": " + ConditionVerdict(c, "collision_7") +
                        " (Theorem 1: every distance stays above γ)",
                    "[cube report: min_distance](cube/report.html#fig-min_distance)"});
-    const bool bounded = s.Holds("input_bounded").value_or(false), c1 = s.Holds("input_c1").value_or(false);
+    const bool bounded = s.Holds(analysis::Claim::kInputBounded).value_or(false), c1 = s.Holds(analysis::Claim::kInputC1).value_or(false);
     const auto peak = s.PeakInput();
     out.push_back({kCube.label, "the control inputs u_i are bounded and smooth", "§V, Fig. 4(b)",
                    "peak ‖u‖ = " + (peak ? Short(*peak) : std::string("unbounded")) + "; tail slopes d ln‖u‖/ds = " +
                        (s.tail_u_slope ? Short(*s.tail_u_slope) : std::string("n/a")) + ", d ln‖du/dt‖/ds = " +
                        (s.tail_du_slope ? Short(*s.tail_du_slope) : std::string("n/a")) +
-                       (bounded && c1 ? " (both < 0: bounded, C¹)" : " (judged: bounded " + YesNo(s.Holds("input_bounded")) +
-                                                                         ", C¹ " + YesNo(s.Holds("input_c1")) + ")"),
+                       (bounded && c1 ? " (both < 0: bounded, C¹)" : " (judged: bounded " + YesNo(s.Holds(analysis::Claim::kInputBounded)) +
+                                                                         ", C¹ " + YesNo(s.Holds(analysis::Claim::kInputC1)) + ")"),
                    Agreement(bounded && c1),
                    thm + (c.scalars.peak_input_bound
                               ? ", certified ‖u‖ ≤ " + FormatBound(c.scalars.peak_input_bound->upper(), true)
@@ -89,7 +89,7 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
                    "[cube report: inputs](cube/report.html#fig-inputs)"});
     out.push_back({kCube.label, "the centroid is invariant", "§V, Fig. 3(b)",
                    "centroid defect removed by the projection, summed: " + Short(s.centroid_drift),
-                   Agreement(s.Holds("invariants_conserved").value_or(false)),
+                   Agreement(s.Holds(analysis::Claim::kInvariantsConserved).value_or(false)),
                    "exact: Σ_i u_i = 0 for the law (2)",
                    "[cube report: trajectories](cube/report.html#fig-trajectories)"});
   }
@@ -106,7 +106,7 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
                             ? "; the tail rate bλ = " + Short(s.predicted_tail_exponent) + " is below 2/h = " +
                                   Short(2 / s.gains.h) + ", so ‖δ‖ ~ μ^{−bλ} decays slowly"
                             : std::string()),
-                   Agreement(s.Holds("converged_at_T").value_or(false)),
+                   Agreement(s.Holds(analysis::Claim::kConvergedAtT).value_or(false)),
                    thm + ": (20) is " + ConditionVerdict(c, "gain_20") + ", so convergence is not guaranteed",
                    "[six_robots report: error_t](six_robots/report.html#fig-error_t)"});
     out.push_back({kSix.label, "there is no collision between robots", "§VI, Fig. 7(a)",
@@ -119,7 +119,7 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
     out.push_back({kSix.label, "the followers' control inputs are bounded", "§VI, Fig. 7(c)",
                    "peak ‖u‖ = " + (peak ? Short(*peak) : std::string("unbounded")) +
                        (s.input_jump_at_T ? "; u jumps by " + Short(*s.input_jump_at_T) + " at t0 + T (not C¹)" : ""),
-                   Agreement(s.Holds("input_bounded").value_or(false)),
+                   Agreement(s.Holds(analysis::Claim::kInputBounded).value_or(false)),
                    thm + (c.scalars.peak_input_bound
                               ? "; the bound (12)–(14) would give ‖u‖ ≤ " +
                                     FormatBound(c.scalars.peak_input_bound->upper(), true) + " if the hypotheses held"

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "analysis/internal/numeric.h"
+#include "lib/geometry.h"
 #include "lib/types.h"
 
 namespace bearing_cert::analysis::internal {
@@ -21,6 +22,23 @@ struct Invariants {
   double E_target = 0;
   VecX centroid_acc;
   double scale_acc = 0;
+
+  /// The invariants of the target for deviations from it, and the start's own
+  /// (m, E) measured at delta. The start counts as normalised when ‖m‖ ≤ tol·s*
+  /// and |E| ≤ tol·‖r*‖²: the invariants enforced are then the target's (0, 0),
+  /// else the start's. Returns whether it is normalised.
+  bool Setup(int dim, const VecX& target, const VecX& delta, double tol, VecX* m, double* E) {
+    d = dim;
+    n = static_cast<int>(target.size()) / dim;
+    rstar = Centered<double>(d, target);
+    R2 = rstar.squaredNorm();
+    centroid_acc = VecX::Zero(d);
+    Measure(delta, m, E);
+    const bool normalized = m->norm() <= tol * std::sqrt(R2 / n) && std::abs(*E) <= tol * R2;
+    m_target = normalized ? VecX::Zero(d) : *m;
+    E_target = normalized ? 0.0 : *E;
+    return normalized;
+  }
 
   void Measure(const VecX& delta, VecX* m, double* E) const {
     m->setZero(d);

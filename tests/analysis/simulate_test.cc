@@ -32,8 +32,8 @@ an::SimulateOptions Quiet() {
   return o;
 }
 
-bool Yes(const an::SimulationResult& r, const char* name) { return r.Holds(name) == std::optional<bool>(true); }
-bool No(const an::SimulationResult& r, const char* name) { return r.Holds(name) == std::optional<bool>(false); }
+bool Yes(const an::SimulationResult& r, an::Claim c) { return r.Holds(c) == std::optional<bool>(true); }
+bool No(const an::SimulationResult& r, an::Claim c) { return r.Holds(c) == std::optional<bool>(false); }
 
 /// The cube with leaders 0 and 1 and the follower positions scaled by 1.1
 /// about the centroid: a centroid and scale mismatch for the leaderless law.
@@ -59,28 +59,28 @@ TEST_CASE("Cube with the paper's gains: the done-when targets", "[analysis][simu
   // ‖δ(t0+T)‖ < 1e-12 (the state underflows: ≤ 1e-300 at the end of the s-phase).
   CHECK(r.delta_final < 1e-12);
   CHECK(r.delta_final <= 1e-299);
-  CHECK(Yes(r, "converged_at_T"));
+  CHECK(Yes(r, an::Claim::kConvergedAtT));
   // Minimum distance above γ = 0.5 (the paper's §V figure).
   CHECK(r.min_distance > 0.5);
-  CHECK(Yes(r, "collision_avoided"));
+  CHECK(Yes(r, an::Claim::kCollisionAvoided));
   // Input bounded and C¹, tail exponent within 5% of bλ_w (it is within 0.01%).
-  CHECK(Yes(r, "input_bounded"));
-  CHECK(Yes(r, "input_c1"));
+  CHECK(Yes(r, an::Claim::kInputBounded));
+  CHECK(Yes(r, an::Claim::kInputC1));
   REQUIRE(r.tail_exponent);
   CHECK(std::abs(*r.tail_exponent - r.predicted_tail_exponent) <= 0.05 * r.predicted_tail_exponent);
   CHECK(std::abs(*r.tail_exponent - r.predicted_tail_exponent) <= 1e-3 * r.predicted_tail_exponent);
-  CHECK(Yes(r, "tail_exponent_matches"));
+  CHECK(Yes(r, an::Claim::kTailExponentMatches));
   // The input slopes follow math.md §4: 1/h − bλ and 2/h − bλ.
   REQUIRE(r.tail_u_slope);
   REQUIRE(r.tail_du_slope);
   CHECK(*r.tail_u_slope == Approx(r.predicted_u_slope).epsilon(1e-3));
   CHECK(*r.tail_du_slope == Approx(r.predicted_du_slope).epsilon(1e-3));
   // The other claims of Theorem 2.
-  CHECK(Yes(r, "envelope_holds"));
-  CHECK(Yes(r, "v_nonincreasing"));
-  CHECK(Yes(r, "invariants_conserved"));
+  CHECK(Yes(r, an::Claim::kEnvelopeHolds));
+  CHECK(Yes(r, an::Claim::kVNonincreasing));
+  CHECK(Yes(r, an::Claim::kInvariantsConserved));
   CHECK(r.invariants == "target");
-  CHECK(Yes(r, "peak_within_bound"));
+  CHECK(Yes(r, an::Claim::kPeakWithinBound));
   REQUIRE(r.PeakInput());
   REQUIRE(r.peak_input_bound);
   CHECK(*r.PeakInput() <= *r.peak_input_bound);
@@ -113,15 +113,15 @@ TEST_CASE("Varying only b on the cube switches the judgements at 1/(h lambda_w) 
       f.gains.b = c.b;
       const an::SimulationResult r = an::Simulate(f, s, Quiet());
       REQUIRE(r.status == an::SimulationStatus::kOk);
-      CHECK(r.Holds("input_bounded") == std::optional<bool>(c.bounded));
-      CHECK(r.Holds("input_c1") == std::optional<bool>(c.c1));
+      CHECK(r.Holds(an::Claim::kInputBounded) == std::optional<bool>(c.bounded));
+      CHECK(r.Holds(an::Claim::kInputC1) == std::optional<bool>(c.c1));
       // The measured slopes have the predicted signs and values.
       REQUIRE(r.tail_u_slope);
       CHECK(*r.tail_u_slope == Approx(1.0 / 5 - c.b * r.lambda_w).margin(2e-3));
       CHECK(*r.tail_du_slope == Approx(2.0 / 5 - c.b * r.lambda_w).margin(2e-3));
       // Convergence at t0+T happens for every b > 0 (Lemma 2).
-      CHECK(Yes(r, "converged_at_T"));
-      CHECK(Yes(r, "tail_exponent_matches"));
+      CHECK(Yes(r, an::Claim::kConvergedAtT));
+      CHECK(Yes(r, an::Claim::kTailExponentMatches));
       if (!c.bounded) {
         CHECK(!r.PeakInput());  // grows without bound: no finite peak is reported
         CHECK(r.ToJson()["peak_input"]["value"].is_null());
@@ -164,7 +164,7 @@ TEST_CASE("Without the projection the leaderless tail is lost (math.md 5.3)", "[
   CHECK(r.stop == an::StopReason::kStalled);
   CHECK(r.delta_final > 1e-20);
   CHECK(r.delta_final < 1e-6);
-  CHECK(!r.Holds("invariants_conserved"));  // not judged without the projection
+  CHECK(!r.Holds(an::Claim::kInvariantsConserved));  // not judged without the projection
 }
 
 TEST_CASE("Leader-follower: leaders exactly still, convergence from a centroid/scale mismatch",
@@ -175,10 +175,10 @@ TEST_CASE("Leader-follower: leaders exactly still, convergence from a centroid/s
   REQUIRE(r.status == an::SimulationStatus::kOk);
   CHECK(r.leader_follower);
   CHECK(r.leader_max_motion == 0.0);
-  CHECK(Yes(r, "leaders_still"));
+  CHECK(Yes(r, an::Claim::kLeadersStill));
   CHECK(r.delta_final < 1e-12 * r.delta0);
-  CHECK(Yes(r, "converged_at_T"));
-  CHECK(Yes(r, "tail_exponent_matches"));
+  CHECK(Yes(r, an::Claim::kConvergedAtT));
+  CHECK(Yes(r, an::Claim::kTailExponentMatches));
   CHECK(r.predicted_tail_exponent == Approx(f.gains.b.value() * s.lambda_w_ff.value));
 
   // The same start without leaders: the law keeps the start's centroid and
@@ -190,7 +190,7 @@ TEST_CASE("Leader-follower: leaders exactly still, convergence from a centroid/s
   CHECK(q.invariants == "start");
   CHECK(!q.hypotheses_hold);
   CHECK(q.delta_final > 0.1 * q.delta0);
-  CHECK(No(q, "converged_at_T"));
+  CHECK(No(q, an::Claim::kConvergedAtT));
 }
 
 TEST_CASE("Six robots (R^2, leaders, schedule (23)): leaders still, bounded input, a jump at t0+T",
@@ -203,9 +203,9 @@ TEST_CASE("Six robots (R^2, leaders, schedule (23)): leaders still, bounded inpu
   CHECK(r.stop == an::StopReason::kHorizon);
   CHECK(r.t_end_s_phase == Approx(35.0).epsilon(1e-12));
   CHECK(r.leader_max_motion == 0.0);
-  CHECK(Yes(r, "input_bounded"));
-  CHECK(Yes(r, "collision_avoided"));
-  CHECK(Yes(r, "v_nonincreasing"));
+  CHECK(Yes(r, an::Claim::kInputBounded));
+  CHECK(Yes(r, an::Claim::kCollisionAvoided));
+  CHECK(Yes(r, an::Claim::kVNonincreasing));
   REQUIRE(r.input_jump_at_T);
   CHECK(*r.input_jump_at_T > 0);
   // With schedule (3) instead (T_bar removed) the same robots converge at t0+T.
@@ -213,7 +213,7 @@ TEST_CASE("Six robots (R^2, leaders, schedule (23)): leaders still, bounded inpu
   const an::SimulationResult r3 = an::Simulate(f, s, Quiet());
   CHECK(r3.delta_final < 1e-12 * r3.delta0);
   CHECK(r3.leader_max_motion == 0.0);
-  CHECK(Yes(r3, "tail_exponent_matches"));
+  CHECK(Yes(r3, an::Claim::kTailExponentMatches));
 }
 
 TEST_CASE("A start at the target, options and missing data", "[analysis][simulate]") {
@@ -223,7 +223,7 @@ TEST_CASE("A start at the target, options and missing data", "[analysis][simulat
   const an::SimulationResult r = an::Simulate(f, s, Quiet());
   CHECK(r.stop == an::StopReason::kZeroStart);
   CHECK(r.delta_final == 0.0);
-  CHECK(Yes(r, "converged_at_T"));
+  CHECK(Yes(r, an::Claim::kConvergedAtT));
 
   an::SimulateOptions bad;
   bad.rtol = 0;

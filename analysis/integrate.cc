@@ -1,0 +1,319 @@
+#include "analysis/integrate.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "analysis/internal/numeric.h"
+#include "analysis/internal/stepper.h"
+
+namespace bearing_cert::analysis::internal {
+
+namespace {
+
+/// The phase's gain factor c(t).
+struct GainFactor {
+  const Schedule* schedule;
+  double gain;
+  double operator()(double t) const { return schedule ? schedule->c_of_s(t) : gain; }
+};
+
+/// Deviation or polar coordinates of the integrated state.
+struct Coordinates {
+  bool polar;
+  int dn;
+  /// δ from the integrated state.
+  void ToDelta(const State& x, VecX* delta) const {
+    if (!polar) {
+      *delta = x;
+      return;
+    }
+    *delta = std::exp(x[dn]) * x.head(dn);
+  }
+  double LnDelta(const State& x) const { return polar ? x[dn] + LogNorm(x.data(), dn) : LogNorm(x); }
+  /// F(δ) at the state from the stored derivative (no new evaluation).
+  void Feedback(const State& x, const State& dxdt, double c, VecX* F) const {
+    if (!polar) {
+      *F = dxdt / c;
+      return;
+    }
+    const double yy = x.head(dn).squaredNorm();
+    *F = (std::exp(x[dn]) / c) * (dxdt.head(dn) + (dxdt[dn] / yy) * x.head(dn));
+  }
+  void FromDelta(const VecX& delta, double ln, State* x) const {
+    if (!polar) {
+      *x = delta;
+      return;
+    }
+    x->resize(dn + 1);
+    x->head(dn) = delta / std::exp(ln);
+    (*x)[dn] = ln;
+  }
+};
+
+/// x' = c(t)F(x) in deviation coordinates; in polar coordinates δ = e^z y,
+/// dz/dt = c yᵀG, dy/dt = c(G − (yᵀG)y), G = F(δ)/e^z.
+struct Rhs {
+  const FeedbackKernel* K;
+  GainFactor c;
+  Coordinates co;
+  VecX* scratch;
+  void operator()(const State& x, State& dxdt, double t) const {
+    dxdt.resize(x.size());
+    const double cc = c(t);
+    if (!co.polar) {
+      K->Eval(x.data(), dxdt.data());
+      dxdt *= cc;
+      return;
+    }
+    // Below e^-600, F(δ)/‖δ‖ equals its linear limit to ~1e-260 relative, so
+    // z is clamped there and δ never underflows.
+    const int dn = co.dn;
+    const double ez = std::exp(std::max(x[dn], -600.0));
+    VecX& dl = *scratch;
+    dl = ez * x.head(dn);
+    K->Eval(dl.data(), dxdt.data());
+    dxdt.head(dn) /= ez;
+    const double yy = x.head(dn).squaredNorm();
+    const double gdot = x.head(dn).dot(dxdt.head(dn)) / yy;
+    dxdt.head(dn) -= gdot * x.head(dn);
+    dxdt.head(dn) *= cc;
+    dxdt[dn] = cc * gdot;
+  }
+};
+
+template <class St>
+class View : public StepView {
+ public:
+  View(St& st, const Coordinates& co) : st_(st), co_(co) {}
+  double t_old() const override { return st_.t_old(); }
+  double t() const override { return st_.t(); }
+  double LnDelta() const override { return co_.LnDelta(st_.x()); }
+  double Crossing(double level) override {
+    const double hi = Bisect(level, false);
+    // Secant refinement; g is monotone decreasing and smooth on the step.
+    auto g = [&](double t) {
+      st_.AccurateAt(t, &x_);
+      return co_.LnDelta(x_) - level;
+    };
+    const double a = st_.t_old(), b = st_.t();
+    double t1 = hi, g1 = g(t1);
+    double t0 = std::clamp(hi - 1e-6 * (b - a) * (g1 > 0 ? -1 : 1), a, b), g0 = g(t0);
+    for (int it = 0; it < 6 && g1 != g0 && std::abs(t1 - t0) > 1e-15 * std::max(1.0, std::abs(t1)); ++it) {
+      const double t2 = std::clamp(t1 - g1 * (t1 - t0) / (g1 - g0), a, b);
+      t0 = t1;
+      g0 = g1;
+      t1 = t2;
+      g1 = g(t1);
+    }
+    return std::isfinite(t1) ? t1 : hi;
+  }
+  double BisectAccurate(double level) override { return Bisect(level, true); }
+
+ private:
+  double Bisect(double level, bool accurate) {
+    double lo = st_.t_old(), hi = st_.t();
+    for (int it = 0; it < 60 && hi - lo > 1e-15 * std::max(1.0, std::abs(hi)); ++it) {
+      const double mid = 0.5 * (lo + hi);
+      if (accurate)
+        st_.AccurateAt(mid, &x_);
+      else
+        st_.DenseAt(mid, &x_);
+      if (co_.LnDelta(x_) > level)
+        lo = mid;
+      else
+        hi = mid;
+    }
+    return hi;
+  }
+
+  St& st_;
+  const Coordinates& co_;
+  State x_;
+};
+
+template <Method M>
+PhaseResult Drive(const Phase& ph, const VecX& delta0, Observer& obs) {
+  const int dn = ph.K->d * ph.K->n;
+  const Coordinates co{ph.polar, dn};
+  const GainFactor c{ph.schedule, ph.gain};
+  VecX scratch;
+  Stepper<Rhs, M> st(Rhs{ph.K, c, co, &scratch}, ph.rtol, ph.polar ? dn : -1);
+  State X;
+  co.FromDelta(delta0, LogNorm(delta0), &X);
+  st.Initialize(X, ph.t0, ph.dt0);
+  PhaseResult res;
+  res.delta = delta0;
+  co.Feedback(st.x(), st.dxdt(), c(ph.t0), &res.F);
+  obs.Start(ph.t0, res.delta, res.F);
+  View<Stepper<Rhs, M>> view(st, co);
+  int stall = 0;
+  VecX xs, ds;
+  for (;;) {
+    if (res.steps >= ph.max_steps) {
+      res.max_steps = true;
+      break;
+    }
+    if (!st.Step(ph.t_limit)) {
+      res.step_failure = true;
+      break;
+    }
+    ++res.steps;
+    const double t = st.t();
+    // Dense-output points inside this step (before any projection).
+    for (double td = obs.NextDense(); td <= t; td = obs.NextDense()) {
+      st.DenseAt(td, &xs);
+      co.ToDelta(xs, &ds);
+      obs.Dense(td, ds);
+    }
+    obs.Step(view);
+    if (ph.track_stall) {
+      // Stalled: the step moved δ by no more than its own error allowance
+      // (the state then wanders on the set of equilibria at the rtol level).
+      co.ToDelta(st.x(), &ds);
+      co.ToDelta(st.x_old(), &xs);
+      const double change = (ds - xs).template lpNorm<Eigen::Infinity>();
+      stall = (change <= std::max(0x1p-46, 10 * ph.rtol) * ds.template lpNorm<Eigen::Infinity>()) ? stall + 1 : 0;
+    }
+    Invariants* inv = ph.invariants;
+    if (ph.polar) {
+      X = st.x();
+      if (inv && ph.target_invariants) {
+        VecX y = X.head(dn);
+        double z = X[dn];
+        if (inv->ProjectPolar(&y, &z, ph.projection_threshold, false)) {
+          ++res.projections;
+          X.head(dn) = y;
+          X[dn] = z;
+          st.Reset(X);
+        }
+      } else if (inv) {
+        co.ToDelta(X, &res.delta);
+        if (inv->Project(&res.delta, ph.projection_threshold, false)) {
+          ++res.projections;
+          co.FromDelta(res.delta, LogNorm(res.delta), &X);
+          st.Reset(X);
+        }
+      }
+      co.ToDelta(st.x(), &res.delta);
+    } else {
+      res.delta = st.x();
+      if (inv && inv->Project(&res.delta, ph.projection_threshold, false)) {
+        ++res.projections;
+        st.Reset(res.delta);
+      }
+    }
+    const double xinf = ph.polar ? std::exp(st.x()[dn]) * st.x().head(dn).template lpNorm<Eigen::Infinity>()
+                                 : st.x().template lpNorm<Eigen::Infinity>();
+    co.Feedback(st.x(), st.dxdt(), c(t), &res.F);
+    if (obs.Accepted(StepEnd{t, res.delta, LogNorm(res.delta), res.F, stall, xinf})) break;
+    if (t >= ph.t_limit) break;  // the observers' own rules end there already; a backstop
+  }
+  res.t = st.t();
+  res.rejected = st.rejected();
+  res.rhs_evaluations = st.rhs_evaluations();
+  return res;
+}
+
+/// Forwards to the measuring observer and applies the s-phase's stop rules.
+class SPhaseRules : public Observer {
+ public:
+  SPhaseRules(Observer& inner, const SimulateOptions& o, bool schedule23, double s_T, double lnd0)
+      : inner_(inner), o_(o), schedule23_(schedule23), s_T_(s_T), ln_stop_(lnd0 + std::log(o.stop_ratio)) {}
+  double NextDense() const override { return inner_.NextDense(); }
+  void Dense(double t, const VecX& delta) override { inner_.Dense(t, delta); }
+  void Start(double t, const VecX& delta, const VecX& F) override { inner_.Start(t, delta, F); }
+  void Step(StepView& step) override { inner_.Step(step); }
+  bool Accepted(const StepEnd& e) override {
+    inner_.Accepted(e);
+    const double s = e.t;
+    if (o_.stop_ratio > 0 && e.lnd <= ln_stop_) return Stop(StopReason::kStatedEnd);
+    if (!std::isfinite(e.xinf)) {  // a non-finite state is a failed step, never a figure
+      end.status = SimulationStatus::kFailed;
+      end.message = "the state became non-finite at s = " + Fmt(s, 8);
+      return Stop(StopReason::kStepFailure);
+    }
+    if (!schedule23_ && e.xinf <= o_.delta_floor) return Stop(StopReason::kUnderflow);
+    if (s >= s_T_) return Stop(StopReason::kHorizon);
+    if (o_.s_max > 0 && s >= o_.s_max) return Stop(StopReason::kSMax);
+    if (e.stall >= o_.stall_steps) return Stop(StopReason::kStalled);
+    return false;
+  }
+  SPhaseEnd end;
+
+ private:
+  bool Stop(StopReason r) {
+    end.stop = r;
+    return true;
+  }
+  Observer& inner_;
+  const SimulateOptions& o_;
+  bool schedule23_;
+  double s_T_, ln_stop_;
+};
+
+/// Ends the post-T phase at t_end.
+class PostRules : public Observer {
+ public:
+  PostRules(Observer& inner, double t_end) : inner_(inner), t_end_(t_end) {}
+  double NextDense() const override { return inner_.NextDense(); }
+  void Dense(double t, const VecX& delta) override { inner_.Dense(t, delta); }
+  void Step(StepView& step) override { inner_.Step(step); }
+  bool Accepted(const StepEnd& e) override {
+    inner_.Accepted(e);
+    return e.t >= t_end_;
+  }
+
+ private:
+  Observer& inner_;
+  double t_end_;
+};
+
+}  // namespace
+
+PhaseResult Integrate(const Phase& phase, const VecX& delta0, Observer& observer) {
+  if (phase.method == SimulateOptions::Method::kFehlberg78) return Drive<Method::kFehlberg78>(phase, delta0, observer);
+  return Drive<Method::kDopri5>(phase, delta0, observer);
+}
+
+SPhaseEnd IntegrateSPhase(Phase phase, const SimulateOptions& o, const VecX& delta0, Observer& observer) {
+  const Schedule& sched = *phase.schedule;
+  const double s_T = sched.s_at_T();
+  phase.t0 = 0.0;
+  phase.dt0 = 1e-4;
+  phase.t_limit = o.s_max > 0 ? std::min(s_T, o.s_max) : s_T;
+  phase.max_steps = o.max_steps;
+  phase.track_stall = true;
+  SPhaseRules rules(observer, o, sched.hardware(), s_T, LogNorm(delta0));
+  PhaseResult run = Integrate(phase, delta0, rules);
+  SPhaseEnd end = std::move(rules.end);
+  if (run.max_steps) end.stop = StopReason::kMaxSteps;
+  if (run.step_failure) {
+    end.stop = StopReason::kStepFailure;
+    end.status = SimulationStatus::kFailed;
+    end.message = "the step-size controller gave up at s = " + Fmt(run.t, 8);
+  }
+  if (end.stop == StopReason::kSMax || end.stop == StopReason::kMaxSteps) {
+    end.status = SimulationStatus::kStoppedEarly;
+    end.message = std::string("the s-integration stopped at the stated end (") + ToString(end.stop) + ") s = " +
+                  Fmt(run.t, 8) + " before the state underflowed";
+  }
+  end.run = std::move(run);
+  return end;
+}
+
+PhaseResult IntegratePostPhase(Phase phase, double post_time, const VecX& delta, Observer& observer,
+                               std::string* note) {
+  const double T = phase.schedule ? phase.schedule->g.T : phase.t0;
+  phase.polar = false;  // δ is tiny but representable here: plain deviation coordinates
+  phase.schedule = nullptr;
+  phase.t0 = T;
+  phase.dt0 = std::min(1e-3, post_time);
+  phase.t_limit = T + post_time;
+  phase.track_stall = false;
+  PostRules rules(observer, phase.t_limit);
+  PhaseResult run = Integrate(phase, delta, rules);
+  if (run.max_steps || run.step_failure) *note = "the post-T integration stopped at t = " + Fmt(run.t, 8);
+  return run;
+}
+
+}  // namespace bearing_cert::analysis::internal
