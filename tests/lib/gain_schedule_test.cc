@@ -84,3 +84,54 @@ TEST_CASE("μ̇/μ is the derivative of ln μ", "[lib][gain_schedule]") {
     }
   }
 }
+
+TEST_CASE("the s = ln μ form agrees with μ in t", "[lib][gain_schedule][s_form]") {
+  for (const Schedule& s : {Paper3(), Paper23()}) {
+    const double H = s.horizon();
+    for (double frac : {0.0, 1e-6, 0.1, 0.5, 0.9, 0.999}) {
+      const double tau = frac * s.g.T;
+      const double t = s.t0 + tau;
+      const double sv = s.s_of_tau(tau);
+      INFO("T_bar " << s.hardware() << ", tau = " << tau);
+      // s = ln μ(t), and τ(s) inverts it.
+      CHECK(sv == Approx(std::log(s.mu(t))).epsilon(1e-13).margin(1e-15));
+      CHECK(s.tau_of_s(sv) == Approx(tau).epsilon(1e-14).margin(1e-300));
+      // t0+T − t, ln(μ̇/μ), c = dt/ds·k = k/(μ̇/μ) and ln k at s.
+      CHECK(s.t_remaining_of_s(sv) == Approx(s.g.T - tau).epsilon(1e-12));
+      CHECK(s.log_mu_dot_over_mu_of_s(sv) == Approx(std::log(s.mu_dot_over_mu(t))).epsilon(1e-13));
+      CHECK(s.c_of_s(sv) == Approx(s.gain(t) / s.mu_dot_over_mu(t)).epsilon(1e-13));
+      CHECK(s.log_gain_of_s(sv) == Approx(std::log(s.gain(t))).epsilon(1e-13));
+      // dτ/ds = 1/(μ̇/μ).
+      const double ds = 1e-6;
+      const double dtau = (s.tau_of_s(sv + ds) - s.tau_of_s(sv > ds ? sv - ds : 0.0)) / (sv > ds ? 2 * ds : ds);
+      CHECK(dtau == Approx(std::exp(-s.log_mu_dot_over_mu_of_s(sv))).epsilon(1e-6));
+    }
+    // At t0: s = 0, τ = 0, the gain is initial_gain = a + bh/H.
+    CHECK(s.s_of_tau(0.0) == 0.0);
+    CHECK(s.tau_of_s(0.0) == 0.0);
+    CHECK(s.initial_gain<double>() == s.g.a + s.g.b * s.g.h / H);
+    CHECK(s.initial_gain<double>() == Approx(s.gain(s.t0)).epsilon(1e-15));
+  }
+}
+
+TEST_CASE("the s-form ends: s_T, y_min and the largest gain", "[lib][gain_schedule][s_form]") {
+  const Schedule s3 = Paper3();
+  CHECK(std::isinf(s3.s_at_T()));
+  CHECK(std::isinf(s3.max_gain<double>()));
+  CHECK(s3.y_min<double>() == 0.0);
+  // Under (3) the time left keeps its relative precision where t itself has none:
+  // at s = 200, t0+T − t = T e^{−s/h} ≈ 1.7e-17, far below the ulp of t ≈ 5.
+  CHECK(s3.t_remaining_of_s(200.0) == Approx(4 * std::exp(-40.0)).epsilon(1e-14));
+  CHECK(s3.t_remaining_of_s(200.0) > 0);
+  CHECK(s3.tau_of_s(200.0) == 4.0);  // rounded to T: why t_remaining_of_s exists
+
+  const Schedule s23 = Paper23();
+  // s_T = ln μ(t0+T) = h ln(T̄/(T̄ − T)) = 2 ln 88.5.
+  CHECK(s23.s_at_T() == Approx(2 * std::log(88.5)).epsilon(1e-14));
+  CHECK(s23.tau_of_s(s23.s_at_T()) == Approx(35.0).epsilon(1e-14));
+  CHECK(std::abs(s23.t_remaining_of_s(s23.s_at_T())) <= 1e-13);
+  CHECK(s23.y_min<double>() == Approx(1 - 35 / 35.4).epsilon(1e-15));
+  // a + bh/(T̄ − T) = 0.12 + 0.3·2/0.4 = 1.62, the gain just before T.
+  CHECK(s23.max_gain<double>() == Approx(1.62).epsilon(1e-14));
+  CHECK(std::exp(s23.log_gain_of_s(s23.s_at_T())) == Approx(1.62).epsilon(1e-12));
+}
