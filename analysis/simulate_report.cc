@@ -13,6 +13,7 @@
 #include "analysis/json_contract.h"
 #include "analysis/simulate.h"
 #include "lib/errors.h"
+#include "lib/format.h"
 #include "lib/safe_output.h"
 
 namespace bearing_cert::analysis {
@@ -146,10 +147,7 @@ namespace {
 
 std::string CsvNum(double x) {
   if (std::isnan(x)) return "";  // an undefined value is an empty field, never "nan"
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", x);
-  return buf;
+  return FormatNumber(x, 17);
 }
 
 std::string RealPathOrEmpty(const std::string& p) {

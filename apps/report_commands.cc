@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "apps/commands.h"
+#include "lib/format.h"
 #include "lib/formation_io.h"
 #include "reports/report.h"
 #include "reports/reproduce.h"
@@ -39,14 +40,8 @@ struct TerminalProgress {
   }
 };
 
-std::string Arg(double x) {
-  char buf[40];
-  for (int prec = 6; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
-}
+// The exact value, so the command line reproduces the same report.
+std::string Arg(double x) { return FormatNumber(x, 0); }
 
 // The command line that regenerates the report (the options that change it).
 std::string CommandLine(const ReportArgs& a) {

@@ -5,6 +5,7 @@ add_library(bc_lib
   control_law.cc
   design.cc
   formation.cc
+  format.cc
   formation_io.cc
   geometry.cc
   safe_output.cc

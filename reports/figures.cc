@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "lib/conditions.h"
+#include "lib/format.h"
 
 namespace bearing_cert {
 namespace {
@@ -17,17 +18,9 @@ using analysis::TrajectoryRow;
 // isometric view (54.74, 45), which draws opposite cube corners on one point.
 constexpr double kRotX = 62, kRotZ = 28;
 
-std::string Num(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
+std::string Num(double x) { return FormatNumber(x, 10); }
 
-std::string Short(double x) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
+std::string Short(double x) { return FormatNumber(x, 4); }
 
 // Ten colours that stay distinguishable (matplotlib's tab10), cycled.
 std::string Color(std::size_t k) {

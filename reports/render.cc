@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "analysis/json_contract.h"
+#include "lib/format.h"
 #include "lib/internal/format.h"
 
 namespace bearing_cert {
@@ -17,12 +18,7 @@ using internal::Num;
 
 std::string Mode(const Formation& f) { return f.leader_follower() ? "leader-follower" : "leaderless"; }
 
-std::string Fmt(double x) {
-  if (!std::isfinite(x)) return std::isnan(x) ? "n/a" : (x > 0 ? "+inf" : "-inf");
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.10g", x);
-  return buf;
-}
+std::string Fmt(double x) { return FormatNumber(x, 10); }
 
 json EigenJson(const EigenEstimate& e, const Enclosure& enc) {
   json j = Quantity(e.value, &enc.range, "no finite floating-point estimate");

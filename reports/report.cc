@@ -9,6 +9,7 @@
 
 #include "analysis/json_contract.h"
 #include "lib/errors.h"
+#include "lib/format.h"
 #include "lib/safe_output.h"
 #include "reports/render.h"
 #include "reports/versions.h"
@@ -19,12 +20,7 @@ namespace {
 using analysis::Judgement;
 using analysis::SimulationResult;
 
-std::string Short(double x) {
-  if (!std::isfinite(x)) return std::isnan(x) ? "n/a" : (x > 0 ? "+inf" : "-inf");
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
+std::string Short(double x) { return FormatNumber(x, 4); }
 std::string Val(double x) { return FormatValue(x); }
 std::string Enc(const Interval& x) { return FormatEnclosure(x); }
 std::string Opt(const std::optional<double>& x, const std::string& none) { return x ? Val(*x) : none; }

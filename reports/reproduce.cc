@@ -7,6 +7,7 @@
 
 #include "analysis/json_contract.h"
 #include "lib/errors.h"
+#include "lib/format.h"
 #include "lib/formation_io.h"
 #include "lib/safe_output.h"
 #include "reports/render.h"
@@ -21,12 +22,7 @@ namespace {
 
 using analysis::SimulationResult;
 
-std::string Short(double x) {
-  if (!std::isfinite(x)) return std::isnan(x) ? "n/a" : (x > 0 ? "+inf" : "-inf");
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.4g", x);
-  return buf;
-}
+std::string Short(double x) { return FormatNumber(x, 4); }
 
 const CertifiedCondition* FindCondition(const CertifyResult& c, const std::string& name) {
   for (const auto& k : c.conditions)

@@ -7,6 +7,7 @@
 #include <gmpxx.h>
 
 #include "lib/errors.h"
+#include "lib/format.h"
 #include "lib/geometry.h"
 #include "verify/min_distance.h"
 
@@ -43,11 +44,7 @@ mpq_class ExactScaleSquaredTimesN(int d, const VecX& p) {
 // "b = 0.3 but (20) needs b > b_min ∈ [l, u]: short by a factor ≥ l/b".
 std::string ShortfallNote(double b, const Interval& b_min, const char* eq) {
   const Interval factor = b_min / Interval(b);
-  auto g6 = [](double x) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.6g", x);
-    return std::string(buf);
-  };
+  auto g6 = [](double x) { return FormatNumber(x, 6); };
   return "b = " + g6(b) + " but " + eq + " needs b > b_min, certified in [" + g6(b_min.lower()) + ", " +
          g6(b_min.upper()) + "]: b is too small by a factor of at least " + g6(factor.lower());
 }

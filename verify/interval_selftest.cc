@@ -8,13 +8,13 @@
 
 #include <gmpxx.h>
 
+#include "lib/format.h"
 #include "verify/interval.h"
 
 namespace bearing_cert {
 
 std::string FormatDirected(double x, bool up) {
-  if (std::isnan(x)) return "n/a";
-  if (std::isinf(x)) return x > 0 ? "+inf" : "-inf";
+  if (!std::isfinite(x)) return FormatNumber(x);  // the one spelling of NaN and the infinities
   if (x == 0) return "0";
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.10g", x);

@@ -13,6 +13,8 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
+#include "lib/format.h"
+
 namespace bearing_cert::analysis::internal {
 
 constexpr double kNegInf = -std::numeric_limits<double>::infinity();
@@ -68,18 +70,12 @@ inline std::uint64_t SplitMix64(std::uint64_t x) {
   return x ^ (x >> 31);
 }
 
-/// Short decimal for reports ("inf" spelled out; NaN, an undefined quantity, as "n/a").
-inline std::string Fmt(double x, int prec = 4) {
-  if (std::isnan(x)) return "n/a";  // never NaN in output
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[48];
-  std::snprintf(buf, sizeof buf, "%.*g", prec, x);
-  return buf;
-}
+/// Short decimal for reports: FormatNumber with `prec` significant digits.
+inline std::string Fmt(double x, int prec = 4) { return FormatNumber(x, prec); }
 
 /// e^{lx} as a decimal even when it under- or overflows a double ("1.2e-450").
 inline std::string FmtLog(double lx, int prec = 4) {
-  if (std::isinf(lx)) return lx > 0 ? "inf" : "0";
+  if (std::isinf(lx)) return lx > 0 ? FormatNumber(lx) : "0";
   const double l10 = lx / std::log(10.0);
   if (l10 > -300 && l10 < 300) return Fmt(std::exp(lx), prec);
   const double e = std::floor(l10);

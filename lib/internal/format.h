@@ -1,23 +1,14 @@
-// Number formatting for messages.
+// Number formatting for messages: the exact value, as lib/format.h spells it.
 #pragma once
 
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <string>
+
+#include "lib/format.h"
 
 namespace bearing_cert::internal {
 
-/// Shortest round-trip decimal for a double ("nan", "inf" spelled out).
-inline std::string Num(double x) {
-  if (std::isnan(x)) return "NaN";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-  char buf[40];
-  for (int prec = 6; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
-}
+/// Shortest round-trip decimal of a value an error message echoes (NaN as
+/// "NaN": the value the user gave).
+inline std::string Num(double x) { return FormatNumber(x, 0, NaNAs::kInputValue); }
 
 }  // namespace bearing_cert::internal
