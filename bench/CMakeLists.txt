@@ -1,10 +1,12 @@
-# Benchmarks: programs that print tables (medians over repeats). Timing targets
-# live here, never in tests. Each bench_*.cc is its own program.
+# Benchmarks: Google Benchmark programs (medians over repetitions). Timing
+# targets live here, never in tests. Each bench_*.cc is its own program.
+find_package(benchmark REQUIRED)
 file(GLOB BC_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cc)
 foreach(src ${BC_BENCHES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE bc_reports ${GMPXX_LIBRARY} ${GMP_LIBRARY} bearing_cert_warnings)
+  target_link_libraries(${name} PRIVATE bc_reports benchmark::benchmark ${GMPXX_LIBRARY} ${GMP_LIBRARY}
+    bearing_cert_warnings)
   if(TARGET bc_analysis)
     target_link_libraries(${name} PRIVATE bc_analysis)
   endif()

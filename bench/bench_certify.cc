@@ -1,12 +1,14 @@
 // Certificates: exact rigidity (modular rank) up to dn = 3000 and certified
 // λ_{d+2} enclosures (verified Cholesky + Rayleigh quotient) up to 100 agents
-// in R³. Medians over repeats.
-#include <algorithm>
-#include <chrono>
+// in R³ (Google Benchmark, medians).
+//   bench_certify [REPEATS=3] [--benchmark_...]
+// Rigidity runs once for n >= 1000; the enclosure time covers all six
+// quantities of EncloseSpectrum. Labels hold the verdict and rank, or the
+// enclosure of λ_{d+2} and its relative width.
 #include <cstdio>
-#include <cstdlib>
-#include <vector>
+#include <string>
 
+#include "bench/bench_util.h"
 #include "bench/random_formation.h"
 #include "lib/spectrum.h"
 #include "verify/enclosures.h"
@@ -14,46 +16,30 @@
 
 using namespace bearing_cert;
 
-namespace {
-double Seconds(const std::chrono::steady_clock::time_point& t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-}  // namespace
-
 int main(int argc, char** argv) {
-  const int repeats = argc > 1 ? std::atoi(argv[1]) : 3;
-  std::printf("exact rigidity (random 3D formations, ~6 neighbours each)\n");
-  std::printf("%8s %8s %10s %8s %10s\n", "n", "dn", "verdict", "rank", "seconds");
+  benchmark::Initialize(&argc, argv);
+  const int repeats = bench::IntArg(argc, argv, 1, 3);
   for (int n : {100, 334, 1000}) {
-    Formation f = bench::RandomFormation3D(n, 6, 7 + n);
-    std::vector<double> t;
-    RigidityCertificate c;
-    for (int r = 0; r < (n >= 1000 ? 1 : repeats); ++r) {
-      auto t0 = std::chrono::steady_clock::now();
-      c = CertifyRigidity(f);
-      t.push_back(Seconds(t0));
-    }
-    std::printf("%8d %8d %10s %8d %10.3f\n", n, 3 * n, ToString(c.verdict), c.rank_lower, Median(t));
+    const Formation f = bench::RandomFormation3D(n, 6, 7 + n);
+    bench::Add(
+        "exact_rigidity/n=" + std::to_string(n) + "/dn=" + std::to_string(3 * n), n >= 1000 ? 1 : repeats,
+        [f] { return CertifyRigidity(f); },
+        [](const RigidityCertificate& c, benchmark::State&) {
+          return std::string(ToString(c.verdict)) + ", rank >= " + std::to_string(c.rank_lower);
+        });
   }
-  std::printf("\ncertified lambda_d2 enclosures\n");
-  std::printf("%8s %8s %14s %14s %12s %10s\n", "n", "dn", "lower", "upper", "rel_width", "seconds");
   for (int n : {8, 30, 100}) {
-    Formation f = bench::RandomFormation3D(n, 6, 11 + n);
+    const Formation f = bench::RandomFormation3D(n, 6, 11 + n);
     const SpectrumResult s = ComputeSpectrum(f);
-    std::vector<double> t;
-    SpectralEnclosures e;
-    for (int r = 0; r < repeats; ++r) {
-      auto t0 = std::chrono::steady_clock::now();
-      e = EncloseSpectrum(f, s);
-      t.push_back(Seconds(t0));
-    }
-    const double lo = e.lambda_d2.lower(), hi = e.lambda_d2.upper();
-    std::printf("%8d %8d %14.10g %14.10g %12.2e %10.3f\n", n, 3 * n, lo, hi, (hi - lo) / lo, Median(t));
+    bench::Add(
+        "lambda_d2_enclosure/n=" + std::to_string(n) + "/dn=" + std::to_string(3 * n), repeats,
+        [f, s] { return EncloseSpectrum(f, s); },
+        [](const SpectralEnclosures& e, benchmark::State&) {
+          const double lo = e.lambda_d2.lower(), hi = e.lambda_d2.upper();
+          char label[96];
+          std::snprintf(label, sizeof label, "[%.10g, %.10g], relative width %.2e", lo, hi, (hi - lo) / lo);
+          return std::string(label);
+        });
   }
-  std::printf("(seconds: median of %d runs; enclosure time covers all six quantities of EncloseSpectrum)\n", repeats);
-  return 0;
+  return bench::RunAll();
 }

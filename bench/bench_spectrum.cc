@@ -1,13 +1,16 @@
 // λ_{d+2}(B*) of random 3D formations with ~6 neighbours per agent: the sparse
 // path (CHOLMOD + deflated shift-invert Lanczos) against the dense solver
-// where the dense one finishes in reasonable time. Medians over repeats.
-#include <algorithm>
-#include <chrono>
-#include <cstdio>
+// where the dense one finishes in reasonable time (Google Benchmark, medians).
+//   bench_spectrum [MAX_N=10000] [REPEATS=3] [DENSE_MAX_DN=3000] [--benchmark_...]
+// Each run is one ComputeLambdaD2 call, assembly and factorisation included;
+// the dense solver runs once for n >= 1000. The label holds λ_{d+2}, its
+// residual and, on the dense line, |sparse - dense|.
 #include <cmath>
-#include <cstdlib>
-#include <vector>
+#include <cstdio>
+#include <map>
+#include <string>
 
+#include "bench/bench_util.h"
 #include "bench/random_formation.h"
 #include "lib/spectrum.h"
 
@@ -15,54 +18,52 @@ using namespace bearing_cert;
 
 namespace {
 
-double Seconds(const std::chrono::steady_clock::time_point& t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+const Formation& Cached(int n) {
+  static std::map<int, Formation> formations;
+  auto it = formations.find(n);
+  if (it == formations.end()) it = formations.emplace(n, bench::RandomFormation3D(n, 6, 42 + n)).first;
+  return it->second;
 }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
+EigenEstimate LambdaD2(int n, SpectrumOptions::Path path) {
+  SpectrumOptions o;
+  o.path = path;
+  return ComputeLambdaD2(Cached(n), o);
+}
+
+std::string Label(const EigenEstimate& e) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "lambda_d2 %.8g, residual %.2e%s", e.value, e.residual, e.ok ? "" : "  NOT OK");
+  return buf;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int max_n = argc > 1 ? std::atoi(argv[1]) : 10000;
-  const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
-  const int dense_max = argc > 3 ? std::atoi(argv[3]) : 3000;  // largest dn for the dense solver
-  std::printf("%8s %8s %8s %14s %12s %12s %14s %12s\n", "n", "dn", "edges", "lambda_d2", "sparse_s", "dense_s",
-              "|sparse-dense|", "residual");
+  benchmark::Initialize(&argc, argv);
+  const int max_n = bench::IntArg(argc, argv, 1, 10000);
+  const int repeats = bench::IntArg(argc, argv, 2, 3);
+  const int dense_max = bench::IntArg(argc, argv, 3, 3000);  // largest dn for the dense solver
+  static std::map<int, double> sparse_value;
   for (int n : {100, 1000, 10000, 20000}) {
     if (n > max_n) break;
-    Formation f = bench::RandomFormation3D(n, 6, 42 + n);
-    std::vector<double> ts, td;
-    SpectrumResult sparse, dense;
-    SpectrumOptions so;
-    so.path = SpectrumOptions::Path::kSparse;
-    for (int r = 0; r < repeats; ++r) {
-      auto t0 = std::chrono::steady_clock::now();
-      sparse.lambda_d2 = ComputeLambdaD2(f, so);
-      ts.push_back(Seconds(t0));
-    }
-    const bool run_dense = 3 * n <= dense_max;
-    if (run_dense) {
-      SpectrumOptions dopt;
-      dopt.path = SpectrumOptions::Path::kDense;
-      for (int r = 0; r < (n >= 1000 ? 1 : repeats); ++r) {
-        auto t0 = std::chrono::steady_clock::now();
-        dense.lambda_d2 = ComputeLambdaD2(f, dopt);
-        td.push_back(Seconds(t0));
-      }
-    }
-    char dense_s[32] = "(skipped)", diff[32] = "-";
-    if (run_dense) {
-      std::snprintf(dense_s, sizeof dense_s, "%.3f", Median(td));
-      std::snprintf(diff, sizeof diff, "%.2e", std::abs(sparse.lambda_d2.value - dense.lambda_d2.value));
-    }
-    std::printf("%8d %8d %8d %14.8g %12.3f %12s %14s %12.2e%s\n", n, 3 * n, f.m(), sparse.lambda_d2.value, Median(ts),
-                dense_s, diff, sparse.lambda_d2.residual, sparse.lambda_d2.ok ? "" : "  NOT OK");
+    Cached(n);  // built before any timing
+    const std::string size = "/n=" + std::to_string(n) + "/dn=" + std::to_string(3 * n);
+    bench::Add(
+        "lambda_d2/sparse" + size, repeats, [n] { return LambdaD2(n, SpectrumOptions::Path::kSparse); },
+        [n](const EigenEstimate& e, benchmark::State&) {
+          sparse_value[n] = e.value;
+          return std::to_string(Cached(n).m()) + " edges, " + Label(e);
+        });
+    if (3 * n <= dense_max)
+      bench::Add(
+          "lambda_d2/dense" + size, n >= 1000 ? 1 : repeats, [n] { return LambdaD2(n, SpectrumOptions::Path::kDense); },
+          [n](const EigenEstimate& e, benchmark::State&) {
+            if (!sparse_value.count(n)) sparse_value[n] = LambdaD2(n, SpectrumOptions::Path::kSparse).value;
+            char diff[48];
+            std::snprintf(diff, sizeof diff, ", |sparse-dense| %.2e", std::abs(sparse_value[n] - e.value));
+            return Label(e) + diff;
+          });
   }
-  std::printf("(times: median of %d runs of ComputeLambdaD2, including assembly and factorisation; dense solver up to dn = %d)\n",
-              repeats, dense_max);
-  return 0;
+  return bench::RunAll();
 }
