@@ -294,21 +294,20 @@ SPhaseEnd IntegrateSPhase(Phase phase, const SimulateOptions& o, const VecX& del
   }
   if (end.stop == StopReason::kSMax || end.stop == StopReason::kMaxSteps) {
     end.status = SimulationStatus::kStoppedEarly;
-    end.message = std::string("the s-integration stopped at the stated end (") + ToString(end.stop) + ") s = " +
-                  Fmt(run.t, 8) + " before the state underflowed";
+    end.message = std::string("the s-integration stopped at the stated end (") + ToString(end.stop) +
+                  ") s = " + Fmt(run.t, 8) + " before the state underflowed";
   }
   end.run = std::move(run);
   return end;
 }
 
-PhaseResult IntegratePostPhase(Phase phase, double post_time, const VecX& delta, Observer& observer,
+PhaseResult IntegratePostPhase(Phase phase, double t_start, double post_time, const VecX& delta, Observer& observer,
                                std::string* note) {
-  const double T = phase.schedule ? phase.schedule->g.T : phase.t0;
   phase.polar = false;  // δ is tiny but representable here: plain deviation coordinates
   phase.schedule = nullptr;
-  phase.t0 = T;
+  phase.t0 = t_start;
   phase.dt0 = std::min(1e-3, post_time);
-  phase.t_limit = T + post_time;
+  phase.t_limit = t_start + post_time;
   phase.track_stall = false;
   PostRules rules(observer, phase.t_limit);
   PhaseResult run = Integrate(phase, delta, rules);

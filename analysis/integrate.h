@@ -101,8 +101,10 @@ struct SPhaseEnd {
 };
 SPhaseEnd IntegrateSPhase(Phase phase, const SimulateOptions& o, const VecX& delta0, Observer& observer);
 
-/// After t0+T: μ̇ = 0, gain a, integrated in t on [T, T + post_time] in
-/// deviation coordinates. `note` says where it stopped early (empty otherwise).
-PhaseResult IntegratePostPhase(Phase phase, double post_time, const VecX& delta, Observer& observer, std::string* note);
+/// After t0+T: μ̇ = 0, the constant gain phase.gain (a), integrated in t on
+/// [t_start, t_start + post_time] in deviation coordinates. `note` says where
+/// it stopped early (left alone otherwise).
+PhaseResult IntegratePostPhase(Phase phase, double t_start, double post_time, const VecX& delta, Observer& observer,
+                               std::string* note);
 
 }  // namespace bearing_cert::analysis::internal

@@ -18,8 +18,8 @@ class Judging {
     ConvergedAtT(zero);
     Add(Claim::kCollisionAvoided, "||p_i(t) - p_j(t)|| > gamma for all pairs and t ((7), Theorems 1/3)",
         r_.min_distance > r_.gamma, r_.min_distance,
-        "minimum over all pairs at every accepted step = " + Fmt(r_.min_distance, 6) + " (at t - t0 = " +
-            Fmt(r_.min_distance_t, 6) + ") vs gamma = " + Fmt(r_.gamma, 6));
+        "minimum over all pairs at every accepted step = " + Fmt(r_.min_distance, 6) +
+            " (at t - t0 = " + Fmt(r_.min_distance_t, 6) + ") vs gamma = " + Fmt(r_.gamma, 6));
     EnvelopeHolds(zero);
     InvariantsOrLeaders();
     Add(Claim::kVNonincreasing, "V = ||delta||^2/2 is non-increasing", r_.v_max_log_increase <= 1e-9,
@@ -37,9 +37,9 @@ class Judging {
 
   void ConvergedAtT(bool zero) {
     const bool ok = r_.delta_final <= 1e-12 * r_.delta0;
-    std::string ev = "||delta|| = " + Fmt(r_.delta_final) + " at the end of the s-phase (s = ln mu = " +
-                     Fmt(r_.s_end, 6) + ", stop: " + ToString(r_.stop) + "), ||delta(t0)|| = " + Fmt(r_.delta0) +
-                     "; rule: ||delta(t0+T)|| <= 1e-12 ||delta(t0)||";
+    std::string ev = "||delta|| = " + Fmt(r_.delta_final) +
+                     " at the end of the s-phase (s = ln mu = " + Fmt(r_.s_end, 6) + ", stop: " + ToString(r_.stop) +
+                     "), ||delta(t0)|| = " + Fmt(r_.delta0) + "; rule: ||delta(t0+T)|| <= 1e-12 ||delta(t0)||";
     if (r_.schedule23) ev += "; schedule (23) keeps the gain finite, so delta(t0+T) is small but not 0 by design";
     if (!r_.schedule23 && (r_.stop == StopReason::kUnderflow || r_.stop == StopReason::kStatedEnd))
       ev += "; V is non-increasing, so this bounds ||delta(t0+T)||";
@@ -49,8 +49,8 @@ class Judging {
   void EnvelopeHolds(bool zero) {
     const double slack = std::log1p(o_.envelope_slack);
     std::string ev = "max over [t0, t0+T) of ||delta|| / (mu^-beta e^-alpha(t-t0) ||delta(t0)||) = " +
-                     FmtLog(r_.envelope_max_log_ratio, 8) + " with alpha = " + Fmt(in_.alpha) + ", beta = " +
-                     Fmt(in_.beta) + " from design; rule: <= 1 + " + Fmt(o_.envelope_slack);
+                     FmtLog(r_.envelope_max_log_ratio, 8) + " with alpha = " + Fmt(in_.alpha) +
+                     ", beta = " + Fmt(in_.beta) + " from design; rule: <= 1 + " + Fmt(o_.envelope_slack);
     if (!r_.hypotheses_hold) ev += "; the theorem's hypotheses do not all hold for this start, so (11) is not claimed";
     Add(Claim::kEnvelopeHolds, "envelope (11) on [t0, t0+T)", zero || r_.envelope_max_log_ratio <= slack,
         std::exp(r_.envelope_max_log_ratio), ev);
@@ -64,8 +64,7 @@ class Judging {
           std::max(r_.centroid_drift, r_.scale_drift),
           "integrator defect removed by " + std::to_string(r_.projections) + " projections, summed: centroid " +
               Fmt(r_.centroid_drift) + ", scale " + Fmt(r_.scale_drift) +
-              " (the law itself has sum_i u_i = 0 and r^T u = 0); rule: both <= 1e-6 s*; invariants: " +
-              r_.invariants);
+              " (the law itself has sum_i u_i = 0 and r^T u = 0); rule: both <= 1e-6 s*; invariants: " + r_.invariants);
     } else {
       Add(Claim::kLeadersStill, "leaders never move (F_i = 0 for leaders, (18))", r_.leader_max_motion == 0.0,
           r_.leader_max_motion, "max |p_leader(t) - p_leader(t0)| over every step = " + Fmt(r_.leader_max_motion));
@@ -84,11 +83,11 @@ class Judging {
     const bool tail_ok = r_.tail_exponent.has_value();
     const std::string tail_where =
         tail_ok ? " on the tail s in [" + Fmt(r_.tail_s_begin, 5) + ", " + Fmt(r_.tail_s_end, 5) + "] (" +
-                      std::to_string(r_.tail_points) + " steps: the second half of the tail ||delta|| <= " +
-                      Fmt(o_.tail_start) + " ||delta(t0)||)"
+                      std::to_string(r_.tail_points) +
+                      " steps: the second half of the tail ||delta|| <= " + Fmt(o_.tail_start) + " ||delta(t0)||)"
                 : "";
-    const std::string no_tail = "the integration did not reach the tail ||delta|| <= " + Fmt(o_.tail_start) +
-                                " ||delta(t0)|| of the s-phase";
+    const std::string no_tail =
+        "the integration did not reach the tail ||delta|| <= " + Fmt(o_.tail_start) + " ||delta(t0)|| of the s-phase";
     const char* kappa_claim = "kappa = -d ln||delta||/ds equals b lambda_w (math.md §4)";
     if (tail_ok) {
       const double rel = std::abs(*r_.tail_exponent - r_.predicted_tail_exponent) / r_.predicted_tail_exponent;
@@ -111,19 +110,25 @@ class Judging {
       return;
     }
     const double tol = o_.slope_tolerance;
-    const std::string rule_u = "; rule: ||u|| ~ mu^(1/h - b lambda) in the tail, bounded iff the fitted slope "
-                               "d ln||u||/ds < -" + Fmt(tol) + ", unbounded iff > " + Fmt(tol) +
-                               ", undecided between";
-    const std::string rule_du = "; rule: ||du/dt|| ~ mu^(2/h - b lambda), C^1 iff the fitted slope "
-                                "d ln||du/dt||/ds < -" + Fmt(tol) + " (du/dt -> 0 = its value after t0+T), "
-                                "not C^1 iff > " + Fmt(tol) + ", undecided between; du/dt = k'F + k J_F(kF) by "
-                                "forward-mode (dual-number) differentiation";
+    const std::string rule_u =
+        "; rule: ||u|| ~ mu^(1/h - b lambda) in the tail, bounded iff the fitted slope "
+        "d ln||u||/ds < -" +
+        Fmt(tol) + ", unbounded iff > " + Fmt(tol) + ", undecided between";
+    const std::string rule_du =
+        "; rule: ||du/dt|| ~ mu^(2/h - b lambda), C^1 iff the fitted slope "
+        "d ln||du/dt||/ds < -" +
+        Fmt(tol) +
+        " (du/dt -> 0 = its value after t0+T), "
+        "not C^1 iff > " +
+        Fmt(tol) +
+        ", undecided between; du/dt = k'F + k J_F(kF) by "
+        "forward-mode (dual-number) differentiation";
     const char* bounded_claim = "u is bounded up to and past t0+T (Theorems 2/4, Remark 7)";
     const char* c1_claim = "u is C^1 (Theorems 2/4, Remark 7)";
     if (tail_ok) {
       Add(Claim::kInputBounded, bounded_claim, SlopeJudgement(r_.tail_u_slope), r_.tail_u_slope,
-          "fitted d ln||u||/ds = " + Fmt(*r_.tail_u_slope, 6) + tail_where + ", predicted 1/h - b lambda_w = " +
-              Fmt(r_.predicted_u_slope, 6) + rule_u);
+          "fitted d ln||u||/ds = " + Fmt(*r_.tail_u_slope, 6) + tail_where +
+              ", predicted 1/h - b lambda_w = " + Fmt(r_.predicted_u_slope, 6) + rule_u);
       Add(Claim::kInputC1, c1_claim, SlopeJudgement(r_.tail_du_slope), r_.tail_du_slope,
           "fitted d ln||du/dt||/ds = " + (r_.tail_du_slope ? Fmt(*r_.tail_du_slope, 6) : std::string("n/a")) +
               tail_where + ", predicted 2/h - b lambda_w = " + Fmt(r_.predicted_du_slope, 6) + rule_du);

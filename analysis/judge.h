@@ -12,8 +12,8 @@ struct JudgeInput {
   const SimulateOptions& options;
   double alpha = 0, beta = 0;  ///< the rates of (11) from design
   const Schedule& schedule;
-  double s_star = 1;           ///< the target's scale (leaderless)
-  bool projected = false;      ///< the leaderless projection ran
+  double s_star = 1;       ///< the target's scale (leaderless)
+  bool projected = false;  ///< the leaderless projection ran
 };
 
 /// Appends the judgements to r->judgements, in the order of Claim.

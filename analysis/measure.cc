@@ -10,8 +10,7 @@
 namespace bearing_cert::analysis::internal {
 
 Measurements::Measurements(const Formation& f, const FeedbackKernel& K, const Schedule& schedule,
-                           const SimulateOptions& o, double alpha, double beta, const VecX& delta0,
-                           SimulationResult* r)
+                           const SimulateOptions& o, double alpha, double beta, const VecX& delta0, SimulationResult* r)
     : f_(f),
       K_(K),
       schedule_(schedule),
@@ -201,8 +200,7 @@ void Measurements::Observe(const Point& pt, const VecX& delta, double lnd, const
   if (pt.s_phase)
     r_->envelope_max_log_ratio =
         std::max(r_->envelope_max_log_ratio, lnd - LogEnvelope11(lnd0_, alpha_, beta_, pt.s, pt.tau));
-  for (int q : leader_coords_)
-    r_->leader_max_motion = std::max(r_->leader_max_motion, std::abs(delta[q] - delta0_[q]));
+  for (int q : leader_coords_) r_->leader_max_motion = std::max(r_->leader_max_motion, std::abs(delta[q] - delta0_[q]));
   const bool tail = pt.s_phase && lnd <= lnd0_ + std::log(o_.tail_start);
   double lndu = std::numeric_limits<double>::quiet_NaN();
   // du/dt costs about three F evaluations: every point before the tail, every

@@ -174,7 +174,8 @@ class Run {
         phase.gain = sched_.g.a;
         measure.BeginPostPhase(post_time_);
         std::string note;
-        const internal::PhaseResult post = internal::IntegratePostPhase(phase, post_time_, end.run.delta, measure, &note);
+        const internal::PhaseResult post =
+            internal::IntegratePostPhase(phase, sched_.g.T, post_time_, end.run.delta, measure, &note);
         if (!note.empty()) r_.notes.push_back(note);
         measure.EndPostPhase(post);
       }
@@ -205,10 +206,11 @@ class Run {
     } else {
       r_.hypotheses_hold = false;
       r_.invariants = "start";
-      r_.notes.push_back("the start does not meet the leaderless preconditions centroid(p(t0)) = centroid(p*), "
-                         "s(t0) = s* (centroid off by " + Fmt(m.norm()) + ", s(t0)/s* = " +
-                         Fmt(std::sqrt((inv_.R2 + E) / inv_.R2), 8) +
-                         "): the law keeps the start's centroid and scale, so delta cannot converge to 0");
+      r_.notes.push_back(
+          "the start does not meet the leaderless preconditions centroid(p(t0)) = centroid(p*), "
+          "s(t0) = s* (centroid off by " +
+          Fmt(m.norm()) + ", s(t0)/s* = " + Fmt(std::sqrt((inv_.R2 + E) / inv_.R2), 8) +
+          "): the law keeps the start's centroid and scale, so delta cannot converge to 0");
     }
     if (o_.project) {
       inv_.Project(delta, 0, true);

@@ -7,7 +7,8 @@ namespace bearing_cert {
 FeedbackKernel::FeedbackKernel(int dim, const VecX& target, const std::vector<Edge>& edges,
                                const std::vector<bool>& leader, double edge_alpha)
     : d(dim), n(dim > 0 ? static_cast<int>(target.size()) / dim : 0), alpha(edge_alpha) {
-  if (d < 1 || d > 64) throw std::invalid_argument("FeedbackKernel: dimension " + std::to_string(d) + " not in [1, 64]");
+  if (d < 1 || d > 64)
+    throw std::invalid_argument("FeedbackKernel: dimension " + std::to_string(d) + " not in [1, 64]");
   const int m = static_cast<int>(edges.size());
   ei.resize(m);
   ej.resize(m);
@@ -57,8 +58,7 @@ VecX BearingFeedbackTextbook(int d, const VecX& target, const VecX& p, const std
 std::vector<double> InverseEdgeLengths(int d, const VecX& target, const std::vector<Edge>& edges) {
   std::vector<double> out;
   out.reserve(edges.size());
-  for (const Edge& k : edges)
-    out.push_back(1.0 / (target.segment(k.j * d, d) - target.segment(k.i * d, d)).norm());
+  for (const Edge& k : edges) out.push_back(1.0 / (target.segment(k.j * d, d) - target.segment(k.i * d, d)).norm());
   return out;
 }
 

@@ -71,7 +71,8 @@ struct FeedbackKernel {
     S diff[D > 0 ? D : 64], e[D > 0 ? D : 64];
     const int m = static_cast<int>(ei.size());
     if constexpr (!internal::HasPowPositive<S>::value) {
-      if (alpha != 1.0) throw std::invalid_argument("FeedbackKernel: alpha != 1 needs PowPositive for this scalar type");
+      if (alpha != 1.0)
+        throw std::invalid_argument("FeedbackKernel: alpha != 1 needs PowPositive for this scalar type");
     }
     for (int k = 0; k < m; ++k) {
       const S* di = delta + ei[k] * dd;
