@@ -5,6 +5,7 @@ add_library(bc_analysis
   integrate.cc
   judge.cc
   measure.cc
+  pipeline.cc
   simulate.cc
   simulate_report.cc)
 add_library(bearing_cert::analysis ALIAS bc_analysis)

@@ -166,8 +166,8 @@ void Falsify(const Formation& f, const SpectrumResult& spectrum, const CampaignO
     }
   }
   if (!p_init) {
-    fr.message = "not run: no sample (nor the file's start) met the theorem's hypotheses with a finite certified "
-                 "bound, so no bound is claimed to falsify";
+    fr.message = "not run: no sample (nor the file's start) met the theorem's hypotheses (floating-point estimates) with a "
+                 "finite bound (12)-(14), so no bound is claimed to falsify";
     return;
   }
   fr.ran = true;
@@ -346,8 +346,10 @@ CampaignResult RunCampaign(const Formation& f, const SpectrumResult& spectrum, c
   if (o.falsify) Falsify(f, spectrum, o, &res);
   if (res.falsifier.exceeded) {
     res.status = "FALSIFIED";
-    res.message = "a start meeting the hypotheses has measured peak ||u|| above the certified bound (ratio " +
-                  Fmt(res.falsifier.best_ratio, 8) + "): this is a bug in a certificate or in the simulation";
+    res.message = "a start meeting the hypotheses (floating-point estimates) has measured peak ||u|| above the "
+                  "bound (12)-(14) evaluated in floating point by design (ratio " +
+                  Fmt(res.falsifier.best_ratio, 8) + "): the bound, its evaluation or the simulation is wrong; "
+                  "`certify` decides the hypotheses and the bound rigorously";
   }
   return res;
 }
@@ -376,15 +378,15 @@ std::string CampaignResult::FullReport() const {
                   judged_h ? (Fmt(100.0 * s.yes_h / judged_h, 4) + "%").c_str() : "-");
     os << line;
   }
-  os << "\n  measured/certified peak input: max "
+  os << "\n  measured peak input / bound (12)-(14) (floating-point estimate from design): max "
      << (max_peak_ratio ? Fmt(*max_peak_ratio, 5) : std::string("-")) << ", mean "
      << (mean_peak_ratio ? Fmt(*mean_peak_ratio, 5) : std::string("-")) << "\n";
   os << "\n  Worst cases (reproduce one with --sample-seed SEED):\n";
   for (const WorstCase& w : worst)
     os << "    " << w.figure << " = " << Fmt(w.value, 6) << "  sample " << w.index << "  seed " << w.seed << "\n";
-  os << "\n  Falsifier: " << (falsifier.ran ? "" : "") << falsifier.message << "\n";
+  os << "\n  Falsifier: " << falsifier.message << "\n";
   if (falsifier.ran)
-    os << "    best measured/certified peak found: " << Fmt(falsifier.best_ratio, 6)
+    os << "    best measured peak / estimated bound found: " << Fmt(falsifier.best_ratio, 6)
        << (falsifier.exceeded ? "  <-- EXCEEDS THE BOUND" : "  (bound held)") << "\n";
   if (status == "errors") os << "  some samples failed with an error (see --json)\n";
   return os.str();

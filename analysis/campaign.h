@@ -32,7 +32,8 @@ struct CampaignOptions {
   /// How many worst cases to list per figure.
   int worst = 3;
   /// The falsifier: COBYLA over admissible starts that meet the theorem's
-  /// hypotheses, maximising measured peak / certified bound.
+  /// hypotheses, maximising measured peak / the bound (12)–(14) as design
+  /// evaluates it in floating point (an estimate, not a certificate).
   bool falsify = true;
   int falsify_maxeval = 200;
   /// Called after each sample (from worker threads, serialised).
@@ -58,7 +59,7 @@ struct SampleOutcome {
   bool hypotheses_hold = false;
   std::vector<std::optional<bool>> holds;  ///< per claim (CampaignResult::claims)
   double delta_final = 0, min_distance = 0;
-  std::optional<double> peak_ratio;        ///< measured peak / certified bound
+  std::optional<double> peak_ratio;        ///< measured peak / design's floating-point bound (12)–(14)
   std::optional<double> tail_rel_error;    ///< |κ − bλ|/bλ
   double envelope_ratio = 0;
   double elapsed_ms = 0;

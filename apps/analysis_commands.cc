@@ -65,19 +65,15 @@ an::SimulateOptions SimOptions(const SimulateArgs& a) {
   return o;
 }
 
-Formation LoadForSimulation(const Common& c) {
-  Formation f = Load(c);
-  ResolveGains(f);
-  RequireGamma(f);
-  RequireInitial(f);
-  return f;
-}
-
 int RunSimulate(const SimulateArgs& a) {
-  const an::SimulateOptions o = SimOptions(a);
-  const Formation f = LoadForSimulation(a.c);
-  const SpectrumResult s = ComputeSpectrum(f, SpectrumOpts(a.c));
-  const an::SimulationResult r = an::Simulate(f, s, o);
+  AssessOptions ao = AssessOpts(a.c);
+  ao.simulate = SimOptions(a);
+  ao.design = true;  // the envelope (11) and the peak bound are judged against design's estimates
+  ao.simulation = true;
+  const Problem p = LoadProblem(a.c, Needs::kControl);
+  const Formation& f = p.formation();
+  const Assessment as = Assess(p, ao);
+  const an::SimulationResult& r = *as.simulation;
   nlohmann::json j = r.ToJson();
   j["name"] = f.name;
   std::string text = "Formation: " + f.name + "\n" + r.FullReport();
@@ -104,9 +100,9 @@ int RunCompare(const CompareArgs& a) {
   o.baseline.alpha = a.alpha;
   if (a.gain > 0) o.baseline.gain = a.gain;
   o.fractions = a.fractions;
-  const Formation f = LoadForSimulation(a.sim.c);
-  const SpectrumResult s = ComputeSpectrum(f, SpectrumOpts(a.sim.c));
-  const an::CompareResult r = an::Compare(f, s, o);
+  const Problem p = LoadProblem(a.sim.c, Needs::kControl);
+  const Formation& f = p.formation();
+  const an::CompareResult r = an::Compare(f, Assess(p, AssessOpts(a.sim.c)).spectrum, o);
   nlohmann::json j = r.ToJson();
   j["name"] = f.name;
   Print(a.sim.c, j, "Formation: " + f.name + "\n" + r.FullReport());
@@ -127,10 +123,9 @@ struct CampaignArgs {
 };
 
 int RunCampaign(const CampaignArgs& a) {
-  const Formation f = Load(a.c);
-  ResolveGains(f);
-  RequireInitial(f);  // the falsifier may start from it, as design/simulate use it
-  RequireGamma(f);
+  // Needs::kControl: the falsifier may start from the file's p0, as design/simulate use it.
+  const Problem problem = LoadProblem(a.c, Needs::kControl);
+  const Formation& f = problem.formation();
   an::CampaignOptions o;
   o.samples = a.samples;
   o.seed = a.seed;
@@ -140,7 +135,7 @@ int RunCampaign(const CampaignArgs& a) {
   o.falsify_maxeval = a.falsify_evals;
   o.simulate.rtol = a.rtol;
   o.Validate();
-  const SpectrumResult s = ComputeSpectrum(f, SpectrumOpts(a.c));
+  const SpectrumResult s = Assess(problem, AssessOpts(a.c)).spectrum;
   if (a.has_sample_seed) {
     // One sample alone, full report (the same options as inside the campaign).
     Formation fs = f;
@@ -175,8 +170,8 @@ int RunCampaign(const CampaignArgs& a) {
   if (bar) std::printf("\r%80s\r", "");
   nlohmann::json j = r.ToJson();
   j["name"] = f.name;
-  j["gains"] = contract::GainsJson(ResolveGains(f));
-  j["gamma"] = RequireGamma(f);
+  j["gains"] = contract::GainsJson(problem.gains);
+  j["gamma"] = problem.gamma;
   Print(a.c, j, "Formation: " + f.name + "\n" + r.FullReport());
   return r.falsifier.exceeded ? 1 : 0;
 }

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "analysis/json_contract.h"
+#include "analysis/pipeline.h"
 #include "lib/design.h"
 #include "lib/errors.h"
 #include "lib/formation_io.h"
@@ -53,12 +54,18 @@ bc::SpectrumOptions SpectrumOpts(const Common& c) {
   return o;
 }
 
-bc::Formation Load(const Common& c) {
+bc::Problem LoadProblem(const Common& c, bc::Needs needs) {
   // One read: the hash is of the bytes parsed (FILE may be a pipe).
-  bc::Source src = bc::LoadSource(c.file);
-  c.input_sha256 = src.sha256;
-  bc::ApplyOverrides(c.overrides, &src.formation);
-  return src.formation;
+  bc::Problem p = bc::ResolveProblem(bc::LoadSource(c.file), c.overrides, needs);
+  c.input_sha256 = p.source.sha256;
+  return p;
+}
+
+bc::AssessOptions AssessOpts(const Common& c) {
+  bc::AssessOptions o;
+  o.spectrum = SpectrumOpts(c);
+  o.certify.normalize = c.normalize;
+  return o;
 }
 
 void Print(const Common& c, nlohmann::json j, const std::string& text) {
@@ -78,29 +85,28 @@ namespace {
 using namespace bearing_cert::apps;
 
 int RunCheck(const Common& c) {
-  const bc::Formation f = Load(c);
-  const bc::SpectrumResult s = bc::ComputeSpectrum(f, SpectrumOpts(c));
-  const bc::CheckCertificate cert = bc::CertifyCheck(f, s);
-  Print(c, bc::CheckJson(f, s, cert), bc::CheckText(f, s, cert));
+  const bc::Problem p = LoadProblem(c, bc::Needs::kTarget);
+  bc::AssessOptions o = AssessOpts(c);
+  o.check = true;
+  const bc::Assessment a = bc::Assess(p, o);
+  Print(c, bc::CheckJson(p.formation(), a.spectrum, *a.check), bc::CheckText(p.formation(), a.spectrum, *a.check));
   return 0;
 }
 
 int RunDesignOrCertify(const Common& c, bool certify) {
-  const bc::Formation f = Load(c);
-  bc::CertifyOptions o;
-  o.normalize = c.normalize;
-  // Input errors first, before any long computation.
-  bc::ValidateCertifyInput(f, o);
-  const bc::SpectrumResult s = bc::ComputeSpectrum(f, SpectrumOpts(c));
-  bc::DesignOptions dopt;
-  dopt.normalize = c.normalize;
-  const bc::DesignResult d = bc::ComputeDesign(f, s, dopt);
-  const bc::CertifyResult r = bc::Certify(f, s, o);
+  const bc::Problem p = LoadProblem(c, bc::Needs::kControl);
+  bc::AssessOptions o = AssessOpts(c);
+  o.design = true;
+  o.certificate = true;  // design prints the enclosures beside its estimates
+  const bc::Assessment a = bc::Assess(p, o);
+  const bc::Formation& f = p.formation();
   if (certify) {
-    Print(c, bc::CertifyJson(f, s, d, r), bc::CertifyText(f, s, d, r));
-    return r.ExitCode();
+    Print(c, bc::CertifyJson(f, a.spectrum, *a.design, *a.certificate),
+          bc::CertifyText(f, a.spectrum, *a.design, *a.certificate));
+    return a.certificate->ExitCode();
   }
-  Print(c, bc::DesignJson(f, s, d, r), bc::DesignText(f, s, d, r));
+  Print(c, bc::DesignJson(f, a.spectrum, *a.design, *a.certificate),
+        bc::DesignText(f, a.spectrum, *a.design, *a.certificate));
   return 0;
 }
 

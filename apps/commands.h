@@ -8,7 +8,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "analysis/pipeline.h"
 #include "lib/formation.h"
+#include "lib/problem.h"
 #include "lib/spectrum.h"
 
 namespace bearing_cert::apps {
@@ -37,9 +39,12 @@ void AddFile(CLI::App* cmd, Common& c);
 /// --a --b --h --T --T-bar --gamma.
 void AddOverrides(CLI::App* cmd, Common& c);
 SpectrumOptions SpectrumOpts(const Common& c);
-/// Loads the file once (recording its SHA-256 in c.input_sha256) and applies
-/// the overrides. @throws InputError.
-Formation Load(const Common& c);
+/// Loads the file once (recording its SHA-256 in c.input_sha256), applies the
+/// overrides and resolves what `needs` asks for. @throws InputError naming
+/// the key and the flag.
+Problem LoadProblem(const Common& c, Needs needs);
+/// The pipeline's options from the shared flags (spectrum path, --normalize).
+AssessOptions AssessOpts(const Common& c);
 /// The JSON object or the text on stdout. The object gets the envelope of
 /// the output contract (docs/schema/README.md): schema, command, version,
 /// input_sha256.

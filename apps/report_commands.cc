@@ -63,15 +63,13 @@ std::string CommandLine(const ReportArgs& a) {
 
 int RunReport(const ReportArgs& a) {
   // The hash is of the bytes parsed (FILE may be a pipe: it is read once).
-  Source src = LoadSource(a.common.file);
-  a.common.input_sha256 = src.sha256;
-  ApplyOverrides(a.common.overrides, &src.formation);
-  const Formation& f = src.formation;
+  const Problem problem = LoadProblem(a.common, Needs::kControl);
+  const Formation& f = problem.formation();
   ReportOptions o;
   o.spectrum = SpectrumOpts(a.common);
   o.certify.normalize = a.common.normalize;
   o.input_path = a.common.file;
-  o.input_sha256 = src.sha256;
+  o.input_sha256 = problem.source.sha256;
   o.command = CommandLine(a);
   const TerminalProgress progress(a.common.json);
   o.progress = progress.callback();

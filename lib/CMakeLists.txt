@@ -8,6 +8,7 @@ add_library(bc_lib
   format.cc
   formation_io.cc
   geometry.cc
+  problem.cc
   safe_output.cc
   sha256.cc
   spectrum.cc)

@@ -260,7 +260,11 @@ std::string CertifyText(const Formation& f, const SpectrumResult& s, const Desig
     o << "  " << v << k.claim << "\n               " << k.reason << "\n";
   }
   o << "conclusion (Theorem " << c.theorem << "): " << ToString(c.conclusion) << for_start;
-  if (c.conclusion == Verdict::kVerified) {
+  if (c.conclusion == Verdict::kVerified && d.gains.T_bar) {
+    o << ": every inter-agent distance stays above gamma and u is bounded; schedule (23) stops short of exact "
+         "convergence at t0 + T and u jumps there (see the claims)";
+    if (c.scalars.peak_input_bound) o << ", ||u|| <= " << FormatDirected(c.scalars.peak_input_bound->upper(), true);
+  } else if (c.conclusion == Verdict::kVerified) {
     o << ": p(t) reaches p* at t0 + T, every inter-agent distance stays above gamma, u is bounded and C1";
     if (c.scalars.peak_input_bound) o << ", ||u|| <= " << FormatDirected(c.scalars.peak_input_bound->upper(), true);
   } else if (c.conclusion == Verdict::kRefuted) {

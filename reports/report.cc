@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "analysis/json_contract.h"
+#include "analysis/pipeline.h"
 #include "lib/errors.h"
 #include "lib/format.h"
 #include "lib/safe_output.h"
@@ -394,37 +395,30 @@ Section ReproduceSection(const ReportData& r, const std::string& gnuplot_version
 }  // namespace
 
 ReportData ComputeReport(const Formation& f, const ReportOptions& o) {
-  ValidateCertifyInput(f, o.certify);
-  o.simulate.Validate();
-  auto progress = [&](const std::string& what) {
-    if (o.progress) o.progress(what);
-  };
+  // The one pipeline (analysis/pipeline.h): design, certificate and simulation.
+  const Problem problem = ResolveProblem(Source{o.input_path, o.input_sha256, f}, {}, Needs::kControl);
+  AssessOptions ao;
+  ao.spectrum = o.spectrum;
+  ao.certify = o.certify;
+  ao.simulate = o.simulate;
+  ao.design = ao.certificate = ao.simulation = true;
+  ao.progress = o.progress;
+  Assessment a = Assess(problem, ao);
   ReportData r;
   r.formation = f;
   r.input_path = o.input_path;
   r.command = o.command;
   r.simulate_options = o.simulate;
   r.input_sha256 = o.input_sha256;
-  progress("spectrum of B*");
-  r.spectrum = ComputeSpectrum(f, o.spectrum);
-  DesignOptions dopt;
-  dopt.normalize = o.certify.normalize;
-  r.design = ComputeDesign(f, r.spectrum, dopt);
-  progress("certificate (exact rigidity, interval enclosures)");
-  r.certificate = Certify(f, r.spectrum, o.certify);
+  r.spectrum = std::move(a.spectrum);
+  r.design = std::move(*a.design);
+  r.certificate = std::move(*a.certificate);
   // certify --json without its wall-clock `timing`: byte-reproducible.
   r.certificate_json = contract::WithoutTiming(CertifyJson(f, r.spectrum, r.design, r.certificate));
   contract::Stamp(r.certificate_json, "certify", ToolVersion(), r.input_sha256);
-  progress("simulation");
-  r.simulated_start = RequireInitial(f);
-  Formation sim_f = f;
-  if (r.certificate.normalized) {
-    r.simulated_start = NormalizedStart<double>(f.d, r.simulated_start, f.target);
-    sim_f.initial = r.simulated_start;
-    r.simulated_normalized = true;
-  }
-  const DesignResult& sim_design = r.design;
-  r.simulation = analysis::SimulateWithDesign(sim_f, r.spectrum, sim_design, o.simulate);
+  r.simulation = std::move(*a.simulation);
+  r.simulated_start = std::move(a.start);
+  r.simulated_normalized = a.start_normalized;
   return r;
 }
 
@@ -437,6 +431,10 @@ std::string VerdictLine(const ReportData& r) {
       std::string s = "VERIFIED: every hypothesis of " + th + " holds for " + who + ": p(t) reaches p* at t0 + T = " +
                       Short(r.design.gains.T) + " s, every inter-agent distance stays above γ = " +
                       Short(r.design.gamma) + ", u is bounded and C¹";
+      if (r.design.gains.T_bar)
+        s = "VERIFIED: every hypothesis of " + th + " holds for " + who + ": every inter-agent distance stays above γ = " +
+            Short(r.design.gamma) + " and u is bounded; schedule (23) (T̄ = " + Short(*r.design.gains.T_bar) +
+            " s) stops short of exact convergence at t0 + T and u jumps there";
       if (c.scalars.peak_input_bound) s += " (‖u‖ ≤ " + Short(c.scalars.peak_input_bound->upper()) + ")";
       return s;
     }

@@ -292,7 +292,7 @@ SpectralEnclosures EncloseSpectrum(const Formation& f, const SpectrumResult& s, 
   } else {
     double maxdeg = 0;
     for (int i = 0; i < n; ++i) maxdeg = std::max(maxdeg, L.coeff(i, i));
-    out.H_norm2.range = Hull(s.H_norm2.ok ? 0.0 : 0.0, 2 * maxdeg);
+    out.H_norm2.range = Hull(0.0, 2 * maxdeg);  // the trivial lower bound
     out.H_norm2.method = "upper: 2 * max degree";
   }
   return out;

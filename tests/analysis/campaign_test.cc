@@ -113,3 +113,20 @@ TEST_CASE("Campaign below the bounded-input threshold: the claims that fail are 
   bad.samples = 0;
   CHECK_THROWS_AS(an::RunCampaign(f, s, bad), bc::InputError);
 }
+
+TEST_CASE("Campaign never calls design's floating-point bound certified (issue 12)", "[analysis][campaign]") {
+  // The peak bound (12)-(14) the campaign compares against is design's
+  // floating-point evaluation; only `certify` certifies it.
+  const bc::Formation f = Example("cube.json");
+  const bc::SpectrumResult s = bc::ComputeSpectrum(f);
+  an::CampaignOptions o;
+  o.samples = 4;
+  o.seed = 5;
+  o.threads = 1;
+  o.falsify_maxeval = 10;
+  const an::CampaignResult r = an::RunCampaign(f, s, o);
+  const std::string text = r.FullReport();
+  CHECK(text.find("certified") == std::string::npos);
+  CHECK(text.find("floating-point estimate") != std::string::npos);
+  CHECK(r.ToJson().dump().find("certified bound") == std::string::npos);
+}

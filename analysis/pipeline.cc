@@ -1,0 +1,49 @@
+#include "analysis/pipeline.h"
+
+#include "lib/errors.h"
+#include "lib/geometry.h"
+
+namespace bearing_cert {
+
+Assessment Assess(const Problem& problem, const AssessOptions& o) {
+  const Formation& f = problem.formation();
+  const bool control = o.design || o.certificate || o.simulation;
+  if (control && problem.needs != Needs::kControl)
+    throw std::logic_error("Assess: design, certify and simulate need a Problem resolved with Needs::kControl");
+  // Every input check first.
+  if (o.certificate || o.design) ValidateCertifyInput(f, o.certify);
+  if (o.simulation) o.simulate.Validate();
+  auto progress = [&](const std::string& what) {
+    if (o.progress) o.progress(what);
+  };
+
+  Assessment a;
+  progress("spectrum of B*");
+  a.spectrum = ComputeSpectrum(f, o.spectrum);
+  if (o.check && !o.certificate) {
+    progress("check (exact rigidity, interval enclosures)");
+    a.check = CertifyCheck(f, a.spectrum, o.certify);
+  }
+  if (!control) return a;
+
+  // The start design and simulation use: the certificate's (p0 or p0').
+  a.start = problem.initial;
+  Formation at_start = f;
+  if (o.certify.normalize && !f.leader_follower() && Scale<double>(f.d, a.start) > 0) {
+    a.start = NormalizedStart<double>(f.d, a.start, f.target);
+    a.start_normalized = true;
+    at_start.initial = a.start;
+  }
+  a.design = ComputeDesign(at_start, a.spectrum);
+  if (o.certificate) {
+    progress("certificate (exact rigidity, interval enclosures)");
+    a.certificate = Certify(f, a.spectrum, o.certify);
+  }
+  if (o.simulation) {
+    progress("simulation");
+    a.simulation = analysis::SimulateWithDesign(at_start, a.spectrum, *a.design, o.simulate);
+  }
+  return a;
+}
+
+}  // namespace bearing_cert
