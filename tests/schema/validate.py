@@ -9,8 +9,10 @@ inputs that still produce JSON, and checks each object:
   * no duration outside `timing` (no key naming seconds, elapsed, ms, clock);
   * seeds are exact decimal strings equal to their `_number` twins.
 It also checks that the schemas reject objects that break the contract (so
-this test can fail), the files `report` and `reproduce` write, and that two
-`report` runs on the same input write byte-identical certificate.json.
+this test can fail), the files `report` and `reproduce` write, that two
+`report` runs on the same input write byte-identical certificate.json and
+simulation.json, and that the README's JSON samples are what the commands
+print now (README.md beside docs/).
 
 usage: validate.py BEARING_CERT SCHEMA_DIR EXAMPLES_DIR HOSTILE_DIR [--quick]
 """
@@ -261,6 +263,68 @@ def check_report(path, tmp):
             fail("report %s: certificate.json is not certify --json without timing" % path)
 
 
+def readme_samples():
+    """The README's ```json blocks, "..." abridgements removed; a string that
+    ends in "..." is a prefix of the real one (marked with a trailing NUL)."""
+    with open(os.path.join(SCHEMA_DIR, "..", "..", "README.md")) as f:
+        text = f.read()
+    out = []
+    for block in re.findall(r"```json\n(.*?)```", text, re.S):
+        block = re.sub(r",\s*\.\.\.\s*(?=[}\]])", "", block)
+        block = re.sub(r'\.\.\."', lambda m: '\\u0000"', block)
+        out.append(strict_parse(block, "README.md"))
+    return out
+
+
+def same_as_run(expected, actual, path, errors):
+    """expected (a README sample) is a part of actual: same keys and strings,
+    numbers within 1e-6 relative (rounding noise below 1e-9 only as small)."""
+    where = "/".join(path)
+    if isinstance(expected, dict):
+        if not isinstance(actual, dict):
+            errors.append(where + ": not an object")
+            return
+        for k, v in expected.items():
+            if k not in actual:
+                errors.append(where + "/" + k + ": no such key")
+            elif "timing" not in path + [k]:
+                same_as_run(v, actual[k], path + [k], errors)
+    elif isinstance(expected, str) and expected.endswith("\0"):
+        if not (isinstance(actual, str) and actual.startswith(expected[:-1])):
+            errors.append("%s: %r does not start with %r" % (where, actual, expected[:-1]))
+    elif isinstance(expected, bool) or expected is None or isinstance(expected, str):
+        if expected != actual:
+            errors.append("%s: README %r, run %r" % (where, expected, actual))
+    elif isinstance(expected, (int, float)):
+        if not isinstance(actual, (int, float)) or isinstance(actual, bool):
+            errors.append("%s: README %r, run %r" % (where, expected, actual))
+        elif abs(expected) < 1e-9:
+            if abs(actual) >= 1e-9:
+                errors.append("%s: README %r, run %r" % (where, expected, actual))
+        elif abs(actual - expected) > 1e-6 * abs(expected):
+            errors.append("%s: README %r, run %r" % (where, expected, actual))
+
+
+def check_readme():
+    """Every JSON sample in the README is (part of) what the command prints
+    now: its `command` on the example its `input_sha256` names."""
+    by_sha = {sha256_of(p): p for p in glob.glob(os.path.join(EXAMPLES, "*.json"))}
+    samples = readme_samples()
+    if not samples:
+        fail("README.md: no JSON samples")
+    for sample in samples:
+        path = by_sha.get(sample.get("input_sha256"))
+        if "command" not in sample or path is None:
+            fail("README.md: a JSON sample without `command` and the `input_sha256` of a bundled example")
+            continue
+        obj = cli(sample["command"], path, ok_codes=(0, 1, 3))
+        if obj is not None:
+            errors = []
+            same_as_run(sample, obj, [], errors)
+            for e in errors:
+                fail("README.md sample of %s %s: %s" % (sample["command"], path, e))
+
+
 def check_reproduce(tmp):
     out = os.path.join(tmp, "reproduce")
     obj, what = run(["reproduce", "--out", out, "--examples", EXAMPLES, "--json"])
@@ -276,6 +340,7 @@ def check_reproduce(tmp):
 
 def main():
     self_test()
+    check_readme()
     examples = sorted(glob.glob(os.path.join(EXAMPLES, "*.json")))
     if not examples:
         fail("no examples in " + EXAMPLES)
