@@ -18,7 +18,6 @@
 namespace bearing_cert::analysis {
 
 using internal::Fmt;
-using internal::FmtLog;
 using internal::kNegInf;
 using internal::LogNorm;
 
@@ -401,7 +400,6 @@ nlohmann::json CompareResult::ToJson() const {
   nlohmann::json j;
   j["judgements_from"] = "simulation: floating-point measurements and judgements, not certificates";
   j["r_star"] = Measured(r_star);
-  j["T"] = T;
   j["tolerances"] = {coarse_level, fine_level};
   nlohmann::json js = nlohmann::json::array();
   for (const CompareStart& cs : starts) {

@@ -20,7 +20,6 @@
 namespace bearing_cert::analysis {
 
 using internal::Fmt;
-using internal::FmtLog;
 using internal::kNegInf;
 using internal::LogNorm;
 
