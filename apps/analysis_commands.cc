@@ -105,6 +105,8 @@ int RunCompare(const CompareArgs& a) {
   const an::CompareResult r = an::Compare(f, Assess(p, AssessOpts(a.sim.c)).spectrum, o);
   nlohmann::json j = r.ToJson();
   j["name"] = f.name;
+  j["gains"] = contract::GainsJson(p.gains);
+  j["gamma"] = p.gamma;
   Print(a.sim.c, j, "Formation: " + f.name + "\n" + r.FullReport());
   return 0;
 }
