@@ -150,74 +150,47 @@ std::string CsvNum(double x) {
   return FormatNumber(x, 17);
 }
 
-std::string RealPathOrEmpty(const std::string& p) {
-  char* rp = ::realpath(p.c_str(), nullptr);
-  if (!rp) return {};
-  std::string out(rp);
-  std::free(rp);
-  return out;
-}
-
 }  // namespace
 
 std::string WriteTrajectoryCsv(const SimulationResult& r, int d, const std::string& dir, const std::string& refuse) {
   struct stat st {};
   if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
     throw InputError("--out " + dir + ": not an existing directory");
-  const std::string path = dir + "/trajectory.csv";
-  const std::string rp_target = RealPathOrEmpty(path);
-  const std::string rp_refuse = RealPathOrEmpty(refuse);
-  if (!rp_target.empty() && rp_target == rp_refuse)
-    throw InputError("--out " + dir + ": " + path + " is the input file; refusing to overwrite it");
-  // Only a trajectory.csv bearing-cert wrote is replaced: one in a stamped
-  // directory, or one that starts with this function's own header.
-  struct stat ft {};
-  if (::lstat(path.c_str(), &ft) == 0) {
-    if (!S_ISREG(ft.st_mode))
-      throw InputError("--out " + dir + ": " + path + " exists and is not a regular file; refusing to replace it");
+  static const std::string kHeaderStart = "phase,t,t_remaining,s,";
+  std::ostringstream out;
+  const int n = r.rows.empty() ? 0 : static_cast<int>(r.rows.front().u_agent.size());
+  const char* axes = "xyz";
+  out << "phase,t,t_remaining,s";
+  for (int i = 0; i < n; ++i)
+    for (int c = 0; c < d; ++c) {
+      out << ",p" << i << "_";
+      if (d <= 3)
+        out << axes[c];
+      else
+        out << c;
+    }
+  out << ",delta_norm";
+  for (int i = 0; i < n; ++i) out << ",u" << i;
+  out << ",u_norm,min_distance\n";
+  for (const TrajectoryRow& row : r.rows) {
+    out << row.phase << ',' << CsvNum(row.t) << ',' << CsvNum(row.t_remaining) << ',' << CsvNum(row.s);
+    for (Eigen::Index q = 0; q < row.p.size(); ++q) out << ',' << CsvNum(row.p[q]);
+    out << ',' << CsvNum(row.delta_norm);
+    for (double u : row.u_agent) out << ',' << CsvNum(u);
+    out << ',' << CsvNum(row.u_norm) << ',' << CsvNum(row.min_distance) << '\n';
+  }
+  // Never the input file; an existing trajectory.csv only when bearing-cert
+  // wrote it: one in a stamped directory, or one that starts with this header.
+  WriteRules rules;
+  if (!refuse.empty()) rules.inputs = {refuse};
+  rules.context = "--out " + dir + ": ";
+  rules.replaceable = [&dir](const std::string& existing) {
     std::string first;
-    std::getline(std::ifstream(path), first);
-    if (!IsStampedOutput(dir) && first.rfind("phase,t,t_remaining,s,", 0) != 0)
-      throw InputError("--out " + dir + ": " + path +
-                       " exists and was not written by bearing-cert; refusing to replace it (remove it or choose "
-                       "another --out)");
-  }
-  const std::string tmp = dir + "/.trajectory.csv.tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(tmp);
-    if (!out) throw InputError("--out " + dir + ": cannot create " + tmp + ": " + std::strerror(errno));
-    const int n = r.rows.empty() ? 0 : static_cast<int>(r.rows.front().u_agent.size());
-    const char* axes = "xyz";
-    out << "phase,t,t_remaining,s";
-    for (int i = 0; i < n; ++i)
-      for (int c = 0; c < d; ++c) {
-        out << ",p" << i << "_";
-        if (d <= 3)
-          out << axes[c];
-        else
-          out << c;
-      }
-    out << ",delta_norm";
-    for (int i = 0; i < n; ++i) out << ",u" << i;
-    out << ",u_norm,min_distance\n";
-    for (const TrajectoryRow& row : r.rows) {
-      out << row.phase << ',' << CsvNum(row.t) << ',' << CsvNum(row.t_remaining) << ',' << CsvNum(row.s);
-      for (Eigen::Index q = 0; q < row.p.size(); ++q) out << ',' << CsvNum(row.p[q]);
-      out << ',' << CsvNum(row.delta_norm);
-      for (double u : row.u_agent) out << ',' << CsvNum(u);
-      out << ',' << CsvNum(row.u_norm) << ',' << CsvNum(row.min_distance) << '\n';
-    }
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw InputError("--out " + dir + ": write to " + tmp + " failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string why = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw InputError("--out " + dir + ": cannot rename " + tmp + " to " + path + ": " + why);
-  }
+    std::getline(std::ifstream(existing), first);
+    return IsStampedOutput(dir) || first.rfind(kHeaderStart, 0) == 0;
+  };
+  const std::string path = dir + "/trajectory.csv";
+  WriteFileAtomically(path, out.str(), rules);
   return path;
 }
 

@@ -90,27 +90,45 @@ bool IsStampedOutput(const std::string& dir) {
   return fs::is_regular_file(fs::symlink_status(fs::path(dir) / kOutputStamp, ec));
 }
 
-void WriteFileAtomic(const std::string& path, const std::string& content, const std::vector<std::string>& inputs) {
-  for (const auto& in : inputs)
-    if (SameFile(path, in)) throw InputError(path + ": refusing to overwrite the input file");
+void WriteFileAtomically(const std::string& path, std::string_view bytes, const WriteRules& rules) {
+  const std::string where = rules.context + path;
+  for (const auto& in : rules.inputs)
+    if (SameFile(path, in)) throw InputError(where + ": refusing to overwrite the input file");
   std::error_code ec;
-  if (fs::is_directory(path, ec)) throw InputError(path + ": is a directory, not a file to write");
+  if (fs::is_directory(path, ec)) throw InputError(where + ": is a directory, not a file to write");
+  if (rules.replaceable) {
+    const fs::file_status st = fs::symlink_status(path, ec);
+    if (fs::exists(st)) {
+      if (!fs::is_regular_file(st))
+        throw InputError(where + ": exists and is not a regular file; refusing to replace it");
+      if (!rules.replaceable(path))
+        throw InputError(where + ": exists and was not written by bearing-cert; refusing to replace it (remove it "
+                         "or choose another --out)");
+    }
+  }
   const std::string tmp = path + Suffix();
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw InputError(path + ": cannot write: " + std::strerror(errno));
-    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    if (!out) throw InputError(where + ": cannot write: " + std::strerror(errno));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
     out.flush();
     if (!out) {
+      const std::string why = std::strerror(errno);
       std::remove(tmp.c_str());
-      throw InputError(path + ": write failed: " + std::strerror(errno));
+      throw InputError(where + ": write failed: " + why);
     }
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     std::remove(tmp.c_str());
-    throw InputError(path + ": cannot rename into place: " + why);
+    throw InputError(where + ": cannot rename into place: " + why);
   }
+}
+
+void WriteFileAtomic(const std::string& path, const std::string& content, const std::vector<std::string>& inputs) {
+  WriteRules rules;
+  rules.inputs = inputs;
+  WriteFileAtomically(path, content, rules);
 }
 
 StagedDirectory::StagedDirectory(const std::string& target, bool force, const std::vector<std::string>& inputs,

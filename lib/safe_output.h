@@ -1,15 +1,33 @@
 // Outputs that are never half-written: atomic files and staged directories.
 #pragma once
 
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace bearing_cert {
 
-/// Writes `content` to `path` through a temporary file in the same directory
-/// and rename(2), so an interrupted run leaves either the old file or the new
-/// one. Refuses to write over any of `inputs` (compared by device and inode).
-/// @throws InputError for a refused or failed write (message names the path).
+/// What WriteFileAtomically may write over.
+struct WriteRules {
+  /// Files never written over, under any name (compared by device and inode).
+  std::vector<std::string> inputs;
+  /// Unset: an existing file at the path is replaced. Set: it is replaced
+  /// only when it is a regular file (not a symbolic link) and
+  /// replaceable(path) is true, i.e. bearing-cert wrote it; otherwise the
+  /// write is refused.
+  std::function<bool(const std::string& path)> replaceable;
+  /// Put before every message ("--out DIR: "); empty: messages start with the path.
+  std::string context;
+};
+
+/// The one way bearing-cert writes a file: `bytes` go to a temporary file in
+/// the same directory, which rename(2) moves onto `path`, so an interrupted
+/// run leaves either the old file or the new one, never a half-written one.
+/// @throws InputError for a refused or failed write, one line naming the path.
+void WriteFileAtomically(const std::string& path, std::string_view bytes, const WriteRules& rules = {});
+
+/// WriteFileAtomically with only `inputs` protected.
 void WriteFileAtomic(const std::string& path, const std::string& content,
                      const std::vector<std::string>& inputs = {});
 

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "lib/safe_output.h"
 #include "reports/internal/process.h"
 
 namespace bearing_cert {
@@ -37,13 +38,6 @@ std::string LastLines(const std::string& s, int k) {
   for (std::size_t i = lines.size() > static_cast<std::size_t>(k) ? lines.size() - k : 0; i < lines.size(); ++i)
     out += (out.empty() ? "" : " | ") + lines[i];
   return out;
-}
-
-void WriteFile(const std::string& path, const std::string& content) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  out << content;
-  out.flush();
-  if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
 bool NonEmptyFile(const std::string& path) {
@@ -96,7 +90,7 @@ void RenderFigure(const Gnuplot& g, const PlotScript& plot, const std::string& d
   std::error_code ec;
   fs::create_directories(sub, ec);
   if (ec) throw std::runtime_error(sub + ": cannot create: " + ec.message());
-  for (const auto& [name, content] : plot.data) WriteFile(sub + "/" + name, content);
+  for (const auto& [name, content] : plot.data) WriteFileAtomic(sub + "/" + name, content);
   const std::string size = std::to_string(g.options.width) + "," + std::to_string(g.options.height);
   std::string script;
   script += "# " + plot.stem + ": rendered by bearing-cert with " + g.version + ".\n";
@@ -109,7 +103,7 @@ void RenderFigure(const Gnuplot& g, const PlotScript& plot, const std::string& d
   script += "set output " + GnuplotQuote(plot.stem + ".svg") + "\n";
   script += plot.commands + "\nunset output\n";
   const std::string script_name = "gnuplot/" + plot.stem + ".gp";
-  WriteFile(dir + "/" + script_name, script);
+  WriteFileAtomic(dir + "/" + script_name, script);
   const internal::ProcessResult r = internal::RunProcess({g.path, script_name}, dir);
   if (!r.started || r.exit_code != 0)
     throw std::runtime_error("gnuplot failed on " + script_name + " (exit " + std::to_string(r.exit_code) +

@@ -102,6 +102,40 @@ TEST_CASE("WriteFileAtomic writes, replaces, and refuses the input file", "[lib]
   CHECK_THROWS_AS(WriteFileAtomic((s.dir / "missing" / "f").string(), "x"), InputError);
 }
 
+TEST_CASE("WriteFileAtomically: the overwrite and refusal rules are parameters", "[lib][safe_output]") {
+  using bearing_cert::WriteFileAtomically;
+  using bearing_cert::WriteRules;
+  Scratch s;
+  const fs::path f = s.dir / "data.csv";
+  WriteRules mine;
+  mine.context = "--out D: ";
+  mine.replaceable = [](const std::string& path) { return Read(path).rfind("ours,", 0) == 0; };
+  // A new file is written; one it recognises as its own is replaced.
+  WriteFileAtomically(f.string(), "ours,1\n", mine);
+  CHECK(Read(f) == "ours,1\n");
+  WriteFileAtomically(f.string(), "ours,2\n", mine);
+  CHECK(Read(f) == "ours,2\n");
+  // A foreign file is refused and kept, with the context and the path in one line.
+  std::ofstream(f) << "theirs\n";
+  CHECK_THROWS_WITH(WriteFileAtomically(f.string(), "ours,3\n", mine),
+                    Contains("--out D: " + f.string() + ": exists and was not written by bearing-cert"));
+  CHECK(Read(f) == "theirs\n");
+  // Without the rule any existing file is replaced (a staging directory's own files).
+  WriteFileAtomically(f.string(), "ours,4\n");
+  CHECK(Read(f) == "ours,4\n");
+  // A symbolic link is not a regular file: refused under the rule, its target untouched.
+  const fs::path link = s.dir / "link.csv";
+  fs::create_symlink(f, link);
+  CHECK_THROWS_WITH(WriteFileAtomically(link.string(), "ours,5\n", mine), Contains("is not a regular file"));
+  CHECK(Read(f) == "ours,4\n");
+  // The input file, under any name, is refused before the replaceable rule is asked.
+  WriteRules input = mine;
+  input.inputs = {f.string()};
+  CHECK_THROWS_WITH(WriteFileAtomically(f.string(), "ours,6\n", input), Contains("refusing to overwrite the input file"));
+  CHECK(Read(f) == "ours,4\n");
+  CHECK(Entries(s.dir) == 2);  // data.csv and link.csv: no temporary left behind
+}
+
 TEST_CASE("StagedDirectory commits atomically and leaves nothing on failure", "[lib][safe_output]") {
   Scratch s;
   const fs::path out = s.dir / "report";
