@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
+#include <utility>
 
 #include "lib/conditions.h"
 #include "lib/format.h"
@@ -177,19 +179,55 @@ std::string Join(const std::vector<std::string>& clauses) {
   return s;
 }
 
+// The figure with nothing to draw: the setup, a message in the plot and the caption.
+FigureSpec EmptyFigure(FigureSpec fig, const std::string& setup, const std::string& why, bool log_axis,
+                       const std::string& caption) {
+  fig.plot.commands = setup + EmptyPlot(why, log_axis);
+  fig.caption = caption;
+  return fig;
+}
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// "x y" lines for the rows whose xy(row) is finite in both; returns how many.
+template <typename XY>
+int XYRows(const std::vector<TrajectoryRow>& rows, std::ostringstream* o, XY xy) {
+  int points = 0;
+  for (const TrajectoryRow& row : rows) {
+    const auto [x, y] = xy(row);
+    if (!Finite(x) || !Finite(y)) continue;
+    *o << Num(x) << " " << Num(y) << "\n";
+    ++points;
+  }
+  return points;
+}
+
+// The picture's data blocks and one plot command after `setup`.
+void DrawPicture(const Picture& pic, const std::string& setup, int d, FigureSpec* fig) {
+  fig->plot.data = pic.data;
+  fig->plot.commands = setup + PlotVerb(d) + Join(pic.clauses) + "\n";
+}
+
+// A figure with its file stem, the paper's figure it corresponds to (may be
+// empty) and its one-line title.
+FigureSpec NewFigure(const std::string& stem, const std::string& paper, const std::string& title) {
+  FigureSpec fig;
+  fig.plot.stem = stem;
+  fig.paper = paper;
+  fig.title = title;
+  return fig;
+}
+
 FigureSpec FormationFigure(const FigureContext& c) {
   const Formation& f = c.formation;
-  FigureSpec fig;
-  fig.plot.stem = "formation";
-  fig.title = "Target formation p* with the graph's edges";
   Picture pic;
   AddEdges(f, f.target, "formation_edges.dat", "lc rgb '#7f7f7f' lw 1.2", "edge of G", &pic);
   AddAgents(f, f.target, "formation", "pt 7 ps 1.8 lc rgb '#1f77b4'",
             f.leader_follower() ? "follower" : "agent", true, &pic);
-  fig.plot.data = pic.data;
-  fig.plot.commands = "set title " + GnuplotQuote("target formation p*: n = " + std::to_string(f.n()) +
-                                                   ", m = " + std::to_string(f.m()) + " edges") +
-                      "\n" + PositionSetup(f.d) + PlotVerb(f.d) + Join(pic.clauses) + "\n";
+  FigureSpec fig = NewFigure("formation", "", "Target formation p* with the graph's edges");
+  DrawPicture(pic, "set title " + GnuplotQuote("target formation p*: n = " + std::to_string(f.n()) + ", m = " +
+                                              std::to_string(f.m()) + " edges") + "\n" + PositionSetup(f.d),
+              f.d, &fig);
   fig.caption = "Target positions p* (agent index as in the file, 0-based) and the " + std::to_string(f.m()) +
                 " edges of the graph." +
                 (f.leader_follower() ? " Leaders are the red squares, labelled L1, L2, ... in the paper's notation." : "") +
@@ -200,18 +238,13 @@ FigureSpec FormationFigure(const FigureContext& c) {
 
 FigureSpec InitialFigure(const FigureContext& c) {
   const Formation& f = c.formation;
-  FigureSpec fig;
-  fig.plot.stem = "initial";
-  fig.paper = "Fig. 3(a)";
-  fig.title = "Initial positions p(t0)";
+  FigureSpec fig = NewFigure("initial", "Fig. 3(a)", "Initial positions p(t0)");
   Picture pic;
   AddEdges(f, f.target, "initial_target_edges.dat", "lc rgb '#c7c7c7' dt 3 lw 1", "target p* (edges)", &pic);
   AddEdges(f, c.start, "initial_edges.dat", "lc rgb '#7f7f7f' dt 2 lw 1.2", "bearing p_j - p_i at t0", &pic);
   AddAgents(f, c.start, "initial", "pt 7 ps 1.8 lc rgb '#1f77b4'", "p_i(t0)", true, &pic);
   if (!f.leader_follower()) AddCentroid(f, c.start, "initial_centroid.dat", &pic);
-  fig.plot.data = pic.data;
-  fig.plot.commands = "set title 'initial positions p(t_0)'\n" + PositionSetup(f.d) + PlotVerb(f.d) +
-                      Join(pic.clauses) + "\n";
+  DrawPicture(pic, "set title 'initial positions p(t_0)'\n" + PositionSetup(f.d), f.d, &fig);
   fig.caption = "The start p(t0) the simulation uses, with the graph's edges drawn between the agents (dashed) and "
                 "the target p* faintly behind." +
                 std::string(f.leader_follower() ? "" : " The plus sign is the centroid p̄(t0).") +
@@ -222,10 +255,7 @@ FigureSpec InitialFigure(const FigureContext& c) {
 FigureSpec TrajectoryFigure(const FigureContext& c) {
   const Formation& f = c.formation;
   const SimulationResult& sim = c.simulation;
-  FigureSpec fig;
-  fig.plot.stem = "trajectories";
-  fig.paper = "Fig. 3(b), 7(a)";
-  fig.title = "Trajectories p_i(t) with start and end positions";
+  FigureSpec fig = NewFigure("trajectories", "Fig. 3(b), 7(a)", "Trajectories p_i(t) with start and end positions");
   const std::string header = "set title 'trajectories'\n" + PositionSetup(f.d);
   if (sim.rows.empty()) {
     fig.plot.commands = EmptyPlot("the simulation recorded no rows (" + sim.message + ")", false);
@@ -263,8 +293,7 @@ FigureSpec TrajectoryFigure(const FigureContext& c) {
   }
   AddAgents(f, end, "trajectories_end", "pt 7 ps 1.6 lc rgb '#1f77b4'", "end p_i(t_{end})", false, &pic);
   if (!f.leader_follower()) AddCentroid(f, end, "trajectories_centroid.dat", &pic);
-  fig.plot.data = pic.data;
-  fig.plot.commands = header + PlotVerb(f.d) + Join(pic.clauses) + "\n";
+  DrawPicture(pic, header, f.d, &fig);
   fig.caption = "Solid lines: the agents' paths from the start (open circles) to the last sample at t - t0 = " +
                 Short(sim.rows.back().t) + " s (filled; t0 + T = " + Short(sim.gains.T) +
                 " s), with the edges drawn dashed between the end positions." +
@@ -285,24 +314,14 @@ std::string LogY() { return "set logscale y\nset format y '10^{%T}'\nset grid lc
 FigureSpec ErrorTimeFigure(const FigureContext& c) {
   const SimulationResult& sim = c.simulation;
   const DesignResult& d = c.design;
-  FigureSpec fig;
-  fig.plot.stem = "error_t";
-  fig.paper = "Fig. 4(a), 7(b)";
-  fig.title = "Position error ‖δ(t)‖ = ‖p(t) − p*‖ against time (log scale)";
+  FigureSpec fig = NewFigure("error_t", "Fig. 4(a), 7(b)", "Position error ‖δ(t)‖ = ‖p(t) − p*‖ against time (log scale)");
   std::ostringstream o;
-  int points = 0;
-  for (const TrajectoryRow& row : sim.rows)
-    if (Positive(row.delta_norm) && Finite(row.t)) {
-      o << Num(row.t) << " " << Num(row.delta_norm) << "\n";
-      ++points;
-    }
+  const int points = XYRows(sim.rows, &o, [](const TrajectoryRow& row) {
+    return std::make_pair(row.t, Positive(row.delta_norm) ? row.delta_norm : kNaN);  // a log axis: ‖δ‖ > 0
+  });
   std::string s = "set title 'position error'\nset xlabel 't - t_0 [s]'\nset ylabel '‖p(t) - p*‖ (log scale)'\n"
                   "set key top right opaque box\n";
-  if (points == 0) {
-    fig.plot.commands = s + EmptyPlot("no sample with ‖δ‖ > 0", true);
-    fig.caption = "No positive ‖δ‖ was recorded.";
-    return fig;
-  }
+  if (points == 0) return EmptyFigure(fig, s, "no sample with ‖δ‖ > 0", true, "No positive ‖δ‖ was recorded.");
   fig.plot.data.emplace_back("error_t.dat", o.str());
   s += LogY() + MarkT(sim.gains.T);
   std::string plot = "plot 'gnuplot/error_t.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc rgb '#1f77b4' title "
@@ -332,10 +351,7 @@ FigureSpec ErrorTimeFigure(const FigureContext& c) {
 
 FigureSpec ErrorSFigure(const FigureContext& c) {
   const SimulationResult& sim = c.simulation;
-  FigureSpec fig;
-  fig.plot.stem = "error_s";
-  fig.paper = "Fig. 4(a), 7(b) against s";
-  fig.title = "Position error ‖δ‖ against s = ln μ(t) (log scale): the tail exponent";
+  FigureSpec fig = NewFigure("error_s", "Fig. 4(a), 7(b) against s", "Position error ‖δ‖ against s = ln μ(t) (log scale): the tail exponent");
   std::ostringstream o;
   int points = 0;
   double s_last = 0, d_last = 0;
@@ -348,11 +364,7 @@ FigureSpec ErrorSFigure(const FigureContext& c) {
     }
   std::string s = "set title 'position error against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
                   "set ylabel '‖p - p*‖ (log scale)'\nset key top right opaque box\n";
-  if (points == 0) {
-    fig.plot.commands = s + EmptyPlot("no sample before t0 + T with ‖δ‖ > 0", true);
-    fig.caption = "No positive ‖δ‖ was recorded before t0 + T.";
-    return fig;
-  }
+  if (points == 0) return EmptyFigure(fig, s, "no sample before t0 + T with ‖δ‖ > 0", true, "No positive ‖δ‖ was recorded before t0 + T.");
   fig.plot.data.emplace_back("error_s.dat", o.str());
   s += LogY();
   const std::string measured =
@@ -378,88 +390,77 @@ FigureSpec ErrorSFigure(const FigureContext& c) {
 
 // One data block per agent of ‖u_i‖ against t (all samples with finite
 // values) or against s (samples before t0+T with positive values, for a log
-// axis), and the plot clause of each block. Returns the number of points.
-int AgentInputCurves(const SimulationResult& sim, const std::vector<int>& agents, bool against_s,
-                     const std::string& file, std::ostringstream* o, std::vector<std::string>* clauses) {
-  const bool legend = agents.size() <= 12;
+// axis), the plot clause of each block (one legend entry above 12 agents),
+// and the number of points.
+struct AgentCurves {
+  std::vector<int> agents;
+  std::string data;  ///< also added to the figure's data when there are points
+  std::vector<std::string> clauses;
   int points = 0;
-  for (std::size_t k = 0; k < agents.size(); ++k) {
-    const int i = agents[k];
+};
+AgentCurves AgentInputCurves(const Formation& f, const SimulationResult& sim, bool against_s, const std::string& file,
+                             FigureSpec* fig) {
+  AgentCurves out;
+  out.agents = CurveAgents(f, true);
+  const bool legend = out.agents.size() <= 12;
+  std::ostringstream o;
+  for (std::size_t k = 0; k < out.agents.size(); ++k) {
+    const int i = out.agents[k];
     for (const TrajectoryRow& row : sim.rows) {
       const double x = against_s ? row.s : row.t;
       if (static_cast<int>(row.u_agent.size()) <= i || !Finite(x)) continue;
       const double u = row.u_agent[i];
       if (against_s ? row.phase == "s" && Positive(u) : Finite(u)) {
-        *o << Num(x) << " " << Num(u) << "\n";
-        ++points;
+        o << Num(x) << " " << Num(u) << "\n";
+        ++out.points;
       }
     }
-    *o << "\n\n";
-    clauses->push_back("'gnuplot/" + file + "' index " + std::to_string(k) + " using 1:2 with lines lw 2 " + Color(k) +
-                       " " + (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
+    o << "\n\n";
+    out.clauses.push_back("'gnuplot/" + file + "' index " + std::to_string(k) + " using 1:2 with lines lw 2 " +
+                          Color(k) + " " +
+                          (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
   }
-  return points;
+  if (!legend) OneTitle(&out.clauses, "‖u_i‖ (" + std::to_string(out.agents.size()) + " agents)");
+  out.data = o.str();
+  if (out.points > 0) fig->plot.data.emplace_back(file, out.data);
+  return out;
 }
 
 FigureSpec InputFigure(const FigureContext& c) {
   const Formation& f = c.formation;
   const SimulationResult& sim = c.simulation;
-  FigureSpec fig;
-  fig.plot.stem = "inputs";
-  fig.paper = "Fig. 4(b), 7(c)";
-  fig.title = "Control input ‖u_i(t)‖ of each agent against time";
-  const std::vector<int> agents = CurveAgents(f, true);
-  const bool legend = agents.size() <= 12;
-  std::string s = "set title 'control inputs'\nset xlabel 't - t_0 [s]'\nset ylabel '‖u_i‖ (length unit / s)'\n"
-                  "set key outside right top\nset grid lc rgb '#dddddd'\nset yrange [0:*]\n";
-  std::ostringstream o;
-  std::vector<std::string> clauses;
-  const int points = AgentInputCurves(sim, agents, false, "inputs.dat", &o, &clauses);
-  if (points == 0) {
-    fig.plot.commands = s + EmptyPlot("no finite ‖u_i‖ was recorded", false);
-    fig.caption = "No finite input was recorded.";
-    return fig;
-  }
-  if (!legend) OneTitle(&clauses, "‖u_i‖ (" + std::to_string(agents.size()) + " agents)");
-  fig.plot.data.emplace_back("inputs.dat", o.str());
-  fig.plot.commands = s + MarkT(sim.gains.T) + "plot " + Join(clauses) + "\n";
+  const std::string s = "set title 'control inputs'\nset xlabel 't - t_0 [s]'\nset ylabel '‖u_i‖ (length unit / s)'\n"
+                        "set key outside right top\nset grid lc rgb '#dddddd'\nset yrange [0:*]\n";
+  FigureSpec fig = NewFigure("inputs", "Fig. 4(b), 7(c)", "Control input ‖u_i(t)‖ of each agent against time");
+  const AgentCurves curves = AgentInputCurves(f, sim, false, "inputs.dat", &fig);
+  if (curves.points == 0) return EmptyFigure(fig, s, "no finite ‖u_i‖ was recorded", false, "No finite input was recorded.");
+  fig.plot.commands = s + MarkT(sim.gains.T) + "plot " + Join(curves.clauses) + "\n";
   const auto peak = sim.PeakInput();
   fig.caption = std::string("‖u_i‖ = ‖ṗ_i‖ at the recorded samples (linear scale)") +
                 (f.leader_follower() ? ", followers only (the leaders do not move, u = 0)" : "") + "." +
                 (peak ? " Measured peak ‖u‖ = " + Short(*peak) + " at t - t0 = " + Short(sim.peak_input_t) + " s."
                       : " The measured ‖u‖ grows without bound or overflows (non-finite samples are left out).") +
                 (sim.peak_input_bound ? " The bound (12)–(14) is " + Short(*sim.peak_input_bound) + "." : "") +
-                SubsetNote(f, agents, true);
+                SubsetNote(f, curves.agents, true);
   return fig;
 }
 
 FigureSpec InputTailFigure(const FigureContext& c) {
-  const Formation& f = c.formation;
   const SimulationResult& sim = c.simulation;
-  FigureSpec fig;
-  fig.plot.stem = "inputs_s";
-  fig.paper = "Fig. 4(b), 7(c) against s";
-  fig.title = "Control input ‖u_i‖ against s = ln μ(t) (log scale): bounded and smooth in the tail";
-  const std::vector<int> agents = CurveAgents(f, true);
-  const bool legend = agents.size() <= 12;
-  std::string s = "set title 'control inputs against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
-                  "set ylabel '‖u_i‖ (length unit / s, log scale)'\nset key top right opaque box\n";
-  std::ostringstream o;
-  std::vector<std::string> clauses;
-  const int points = AgentInputCurves(sim, agents, true, "inputs_s.dat", &o, &clauses);
+  // The anchor of the predicted slope: the last positive ‖u‖ before t0+T.
   double s_last = 0, u_last = 0;
   for (const TrajectoryRow& row : sim.rows)
     if (row.phase == "s" && Positive(row.u_norm) && Finite(row.s)) {
       s_last = row.s;
       u_last = row.u_norm;
     }
-  if (points == 0) {
-    fig.plot.commands = s + EmptyPlot("no positive finite ‖u_i‖ before t0 + T", true);
-    fig.caption = "No positive finite input was recorded before t0 + T.";
-    return fig;
-  }
-  if (!legend) OneTitle(&clauses, "‖u_i‖ (" + std::to_string(agents.size()) + " agents)");
-  fig.plot.data.emplace_back("inputs_s.dat", o.str());
+  const Formation& f = c.formation;
+  FigureSpec fig = NewFigure("inputs_s", "Fig. 4(b), 7(c) against s", "Control input ‖u_i‖ against s = ln μ(t) (log scale): bounded and smooth in the tail");
+  std::string s = "set title 'control inputs against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
+                  "set ylabel '‖u_i‖ (length unit / s, log scale)'\nset key top right opaque box\n";
+  const AgentCurves curves = AgentInputCurves(f, sim, true, "inputs_s.dat", &fig);
+  if (curves.points == 0) return EmptyFigure(fig, s, "no positive finite ‖u_i‖ before t0 + T", true, "No positive finite input was recorded before t0 + T.");
+  std::vector<std::string> clauses = curves.clauses;
   s += LogY();
   const double slope = sim.predicted_u_slope;
   if (Finite(slope) && u_last > 0) {
@@ -476,32 +477,21 @@ FigureSpec InputTailFigure(const FigureContext& c) {
                 (sim.tail_du_slope ? " Fitted d ln‖du/dt‖/ds = " + Short(*sim.tail_du_slope) + ", predicted " +
                                          Short(sim.predicted_du_slope) + "."
                                    : "") +
-                SubsetNote(f, agents, true);
+                SubsetNote(f, curves.agents, true);
   return fig;
 }
 
 FigureSpec MinDistanceFigure(const FigureContext& c) {
   const SimulationResult& sim = c.simulation;
-  FigureSpec fig;
-  fig.plot.stem = "min_distance";
-  fig.paper = "Fig. 3(c)";
-  fig.title = "Minimum inter-agent distance min_{i≠j} ‖p_i − p_j‖ against time, with γ";
+  FigureSpec fig = NewFigure("min_distance", "Fig. 3(c)", "Minimum inter-agent distance min_{i≠j} ‖p_i − p_j‖ against time, with γ");
   std::string s = "set title 'minimum distance between agents'\nset xlabel 't - t_0 [s]'\n"
                   "set ylabel 'min_{i≠j} ‖p_i - p_j‖ (length unit of the file)'\nset key bottom right opaque box\n"
                   "set offsets 0, 0, graph 0.08, 0\n"
                   "set grid lc rgb '#dddddd'\n";
   std::ostringstream o;
-  int points = 0;
-  for (const TrajectoryRow& row : sim.rows)
-    if (Finite(row.min_distance) && Finite(row.t)) {
-      o << Num(row.t) << " " << Num(row.min_distance) << "\n";
-      ++points;
-    }
-  if (points == 0) {
-    fig.plot.commands = s + EmptyPlot("no finite distance was recorded", false);
-    fig.caption = "No distance was recorded.";
-    return fig;
-  }
+  const int points =
+      XYRows(sim.rows, &o, [](const TrajectoryRow& row) { return std::make_pair(row.t, row.min_distance); });
+  if (points == 0) return EmptyFigure(fig, s, "no finite distance was recorded", false, "No distance was recorded.");
   fig.plot.data.emplace_back("min_distance.dat", o.str());
   const double dmin = boost::numeric::median(c.certificate.scalars.dmin);
   s += "set yrange [0:*]\n" + MarkT(sim.gains.T);
