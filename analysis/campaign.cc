@@ -365,7 +365,7 @@ std::string CampaignResult::FullReport() const {
      << Fmt(elapsed_s, 4) << " s (" << Fmt(sims_per_second, 4) << " simulations/s)\n";
   os << "  starts meet (7) (radius uniform, direction uniform) and, leaderless, centroid and scale of p*;\n"
      << "  " << hypotheses_count << " of " << samples << " also meet every hypothesis of the theorem (design, estimate)\n";
-  os << "  b = " << Fmt(b) << "; sharp thresholds (math.md 4): bounded iff b > " << Fmt(b_sharp_bounded, 5)
+  os << "  b = " << Fmt(b) << "; sharp thresholds (docs/theory.md 4): bounded iff b > " << Fmt(b_sharp_bounded, 5)
      << ", C1 iff b > " << Fmt(b_sharp_c1, 5) << "\n\n";
   char line[256];
   std::snprintf(line, sizeof line, "  %-24s %8s %8s %10s   %s\n", "claim (from simulation)", "yes", "NO", "undecided",

@@ -88,7 +88,7 @@ class Judging {
                 : "";
     const std::string no_tail =
         "the integration did not reach the tail ||delta|| <= " + Fmt(o_.tail_start) + " ||delta(t0)|| of the s-phase";
-    const char* kappa_claim = "kappa = -d ln||delta||/ds equals b lambda_w (math.md §4)";
+    const char* kappa_claim = "kappa = -d ln||delta||/ds equals b lambda_w (docs/theory.md §4)";
     if (tail_ok) {
       const double rel = std::abs(*r_.tail_exponent - r_.predicted_tail_exponent) / r_.predicted_tail_exponent;
       Add(Claim::kTailExponentMatches, kappa_claim, rel <= 0.05, *r_.tail_exponent,

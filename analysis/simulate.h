@@ -1,5 +1,5 @@
 // Simulation of the prescribed-time law (2)/(18) exactly up to and past t0+T
-// (math.md §5), and the empirical checks of Theorems 2 and 4 on the result.
+// (docs/theory.md §5), and the empirical checks of Theorems 2 and 4 on the result.
 #pragma once
 
 #include <optional>
@@ -20,7 +20,7 @@ struct SimulateOptions {
   /// 5(4) with its dense output, or Fehlberg 7(8) (fewer steps at tight rtol).
   enum class Method { kDopri5, kFehlberg78 };
   Method method = Method::kFehlberg78;
-  /// Coordinates of the s-phase. kDeviation integrates δ itself (math.md §5.2).
+  /// Coordinates of the s-phase. kDeviation integrates δ itself (docs/theory.md §5.2).
   /// kPolar integrates δ = e^z·y with ‖y‖ = 1: dz/ds = c yᵀG, dy/ds = c(G − (yᵀG)y),
   /// G = F(δ)/e^z, the same cancellation-free F. In the tail y settles on the
   /// slowest mode and z is linear in s, so the steps are limited by stability
@@ -55,7 +55,7 @@ struct SimulateOptions {
   /// time_to_tolerance is the first t with ‖δ(t)‖ ≤ tolerance·‖δ(t0)‖.
   double tolerance = 1e-6;
   /// The tail where κ and the input slopes are fitted: accepted steps of the
-  /// s-phase with ‖δ‖ ≤ tail_start·‖δ(t0)‖ (the linear regime of math.md §4).
+  /// s-phase with ‖δ‖ ≤ tail_start·‖δ(t0)‖ (the linear regime of docs/theory.md §4).
   double tail_start = 1e-8;
   /// A fitted slope (per unit s = ln μ) within ±slope_tolerance of 0 is
   /// "marginal": the judgement is left undecided (null).
@@ -64,7 +64,7 @@ struct SimulateOptions {
   /// (slack for the integration error).
   double envelope_slack = 1e-6;
   /// Leaderless: project δ back onto the centroid/scale invariants whenever the
-  /// integrator's defect exceeds projection_threshold·‖δ‖ (math.md §5.3).
+  /// integrator's defect exceeds projection_threshold·‖δ‖ (docs/theory.md §5.3).
   bool project = true;
   double projection_threshold = 1e-12;
   /// Leaderless: the start counts as normalised (p̄(t0) = p̄*, s(t0) = s*) when
@@ -141,7 +141,7 @@ struct SimulationResult {
   Gains gains;
   double gamma = 0;
   double delta0 = 0;              ///< ‖δ(t0)‖ (after normalisation, see invariants)
-  double lambda_w = 0;            ///< λ of math.md §4 used for the prediction
+  double lambda_w = 0;            ///< λ of docs/theory.md §4 used for the prediction
   bool hypotheses_hold = false;   ///< every condition of design holds (estimate)
   std::string invariants;         ///< "target", "start" or "none"
   double tolerance = 0;           ///< SimulateOptions::tolerance

@@ -38,7 +38,7 @@ void AddSimulateOptions(CLI::App* cmd, SimulateArgs& a, bool with_out) {
   cmd->add_option("--method", a.method, "Embedded Runge-Kutta pair: fehlberg78 (default) or dopri5")
       ->check(CLI::IsMember({"fehlberg78", "dopri5"}));
   cmd->add_option("--coordinates", a.coordinates,
-                  "s-phase state: polar (delta = e^z y, default) or deviation (delta itself, math.md 5.2)")
+                  "s-phase state: polar (delta = e^z y, default) or deviation (delta itself, docs/theory.md 5.2)")
       ->check(CLI::IsMember({"polar", "deviation"}));
   cmd->add_option("--rtol", a.rtol, "Norm-wise relative error per step (default 1e-10)");
   cmd->add_option("--tolerance", a.tolerance, "time_to_tolerance: first t with ||delta|| <= tolerance ||delta(t0)||");

@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
       "design", "The paper's conditions (7), (9)/(20), b_min and the sharp gain thresholds for the file's gains");
   AddFile(design, design_c);
   AddOverrides(design, design_c);
-  design->add_flag("--normalize", design_c.normalize, "Certify the normalised start p0' (math.md 6.4)");
+  design->add_flag("--normalize", design_c.normalize, "Certify the normalised start p0' (docs/theory.md 6.4)");
   CLI::App* certify = app.add_subcommand(
       "certify", "Certify every hypothesis of Theorem 2 (leaderless) or 4 (leaders); exit 0/1/3 = verified/refuted/inconclusive");
   AddFile(certify, certify_c);

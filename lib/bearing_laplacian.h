@@ -13,7 +13,7 @@ namespace bearing_cert {
 /// Which edge weight multiplies P_{g_k} in H̄ᵀ diag(w_k P_{g_k}) H̄.
 enum class Weighting {
   kUnit,           ///< B of the paper (§II): w_k = 1
-  kInverseLength,  ///< B_w of math.md §4: w_k = 1/‖e_k‖ (linearisation of F)
+  kInverseLength,  ///< B_w of docs/theory.md §4: w_k = 1/‖e_k‖ (linearisation of F)
   kSquaredLength,  ///< ‖e_k‖² P_{g_k} = ‖e_k‖² I − e_k e_kᵀ: same null space, polynomial entries
 };
 

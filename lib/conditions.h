@@ -1,5 +1,5 @@
 // The paper's sufficient conditions (7), (9), (20), the rates ᾱ, β̄, the peak
-// input bound (12)–(14) and the sharp thresholds of math.md §4, written once
+// input bound (12)–(14) and the sharp thresholds of docs/theory.md §4, written once
 // for any scalar type (double here, intervals in verify/).
 #pragma once
 
@@ -194,24 +194,24 @@ S PeakFactor(const ConditionScalars<S>& c, const S& gamma) {
 }
 
 /// In the tail (s → ∞ under (3)) ‖δ‖ ~ μ^{−bλ_w}, ‖u‖ ~ μ^{1/h − bλ_w} and
-/// ‖du/dt‖ ~ μ^{2/h − bλ_w} (math.md §4): the exponent of ‖u‖ (order 0) or of
+/// ‖du/dt‖ ~ μ^{2/h − bλ_w} (docs/theory.md §4): the exponent of ‖u‖ (order 0) or of
 /// ‖du/dt‖ (order 1) per unit s = ln μ.
 template <typename S>
 S TailSlope(int order, const S& b, const S& h, const S& lambda_w) {
   return S(order + 1) / h - b * lambda_w;
 }
 /// The b where TailSlope(order) changes sign: bounded u needs b > 1/(hλ_w),
-/// C¹ u needs b > 2/(hλ_w) (math.md §4).
+/// C¹ u needs b > 2/(hλ_w) (docs/theory.md §4).
 template <typename S>
 S BSharp(int order, const S& h, const S& lambda_w) {
   return S(order + 1) / (h * lambda_w);
 }
-/// Sharp asymptotic threshold for a bounded input: b > 1/(hλ_w) (math.md §4).
+/// Sharp asymptotic threshold for a bounded input: b > 1/(hλ_w) (docs/theory.md §4).
 template <typename S>
 S BSharpBounded(const ConditionScalars<S>& c, const S& h) {
   return BSharp(0, h, c.lambda_w);
 }
-/// Sharp asymptotic threshold for a C¹ input: b > 2/(hλ_w) (math.md §4).
+/// Sharp asymptotic threshold for a C¹ input: b > 2/(hλ_w) (docs/theory.md §4).
 template <typename S>
 S BSharpC1(const ConditionScalars<S>& c, const S& h) {
   return BSharp(1, h, c.lambda_w);

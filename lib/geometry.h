@@ -40,7 +40,7 @@ S Scale(int d, const Vec<S>& p) {
   return sqrt(ScaleSquared<S>(d, p));
 }
 
-/// The normalised start p0' = p̄* + (s*/s0)(p0 − p̄0) (math.md §6.4): the
+/// The normalised start p0' = p̄* + (s*/s0)(p0 − p̄0) (docs/theory.md §6.4): the
 /// point with the target's centroid and scale nearest in shape to p0.
 /// Precondition s0 = s(p0) > 0 (not every agent at one point).
 template <typename S>

@@ -380,7 +380,7 @@ FigureSpec ErrorSFigure(const FigureContext& c) {
   }
   fig.plot.commands = s + plot + "\n";
   fig.caption = "In s = ln μ the finite-time convergence becomes exponential: the tail of ‖δ‖ decays like "
-                "μ^{-bλ} = e^{-bλ s} (math.md §4), a straight line on this axis." +
+                "μ^{-bλ} = e^{-bλ s} (docs/theory.md §4), a straight line on this axis." +
                 (sim.tail_exponent ? " Fitted tail exponent κ = " + Short(*sim.tail_exponent) + " against bλ = " +
                                          Short(k) + "."
                                    : " The tail was not reached, so no exponent was fitted.") +
@@ -469,7 +469,7 @@ FigureSpec InputTailFigure(const FigureContext& c) {
                       GnuplotQuote("predicted slope 1/h - bλ_w = " + Short(slope) + " (of ‖u‖)"));
   }
   fig.plot.commands = s + "plot " + Join(clauses) + "\n";
-  fig.caption = "In the tail ‖u‖ ~ μ^{1/h − bλ} and ‖du/dt‖ ~ μ^{2/h − bλ} (math.md §4): u is bounded when the slope "
+  fig.caption = "In the tail ‖u‖ ~ μ^{1/h − bλ} and ‖du/dt‖ ~ μ^{2/h − bλ} (docs/theory.md §4): u is bounded when the slope "
                 "on this axis is negative, C¹ when 2/h − bλ < 0." +
                 std::string(sim.tail_u_slope ? " Fitted d ln‖u‖/ds = " + Short(*sim.tail_u_slope) + ", predicted " +
                                                    Short(slope) + "."

@@ -242,9 +242,9 @@ Section GainsSection(const ReportData& r) {
   t.rows.push_back({"b_min " + eq, est(ClampToEnclosure(d.b_min, sc.b_min)), Enc(sc.b_min),
                     "the paper's sufficient condition " + eq + " ⇔ b > b_min", Meets(g.b, sc.b_min)});
   t.rows.push_back({"b > 1/(h λ_w)", est(ClampToEnclosure(d.b_sharp_bounded, sc.b_sharp_bounded)), Enc(sc.b_sharp_bounded),
-                    "sharp asymptotic threshold for a bounded u (math.md §4, local)", Meets(g.b, sc.b_sharp_bounded)});
+                    "sharp asymptotic threshold for a bounded u (docs/theory.md §4, local)", Meets(g.b, sc.b_sharp_bounded)});
   t.rows.push_back({"b > 2/(h λ_w)", est(ClampToEnclosure(d.b_sharp_c1, sc.b_sharp_c1)), Enc(sc.b_sharp_c1),
-                    "sharp asymptotic threshold for a C¹ u (math.md §4, local)", Meets(g.b, sc.b_sharp_c1)});
+                    "sharp asymptotic threshold for a C¹ u (docs/theory.md §4, local)", Meets(g.b, sc.b_sharp_c1)});
   const bool gamma_ok = d.gamma < sc.gamma_max.lower();
   t.rows.push_back({"γ_max of (7)", Val(ClampToEnclosure(d.gamma_max, sc.gamma_max)), Enc(sc.gamma_max), "largest collision radius (7) allows",
                     gamma_ok ? "met: γ = " + Short(d.gamma) + " < " + FormatBound(sc.gamma_max.lower(), false)
@@ -261,7 +261,7 @@ Section GainsSection(const ReportData& r) {
         "The paper's " + eq + " asks for b > " + Short(d.b_min) + "; the sharp C¹ threshold is " +
         Short(d.b_sharp_c1) + ", so " + eq + " is " + Short(d.b_min / d.b_sharp_c1) +
         "× more demanding here. The sharp thresholds are local statements about the tail near p* for generic starts "
-        "(math.md §4), not a global certificate; the simulation below tests them."));
+        "(docs/theory.md §4), not a global certificate; the simulation below tests them."));
   return s;
 }
 
@@ -272,7 +272,7 @@ Section SimulationSection(const ReportData& r, const std::vector<FigureSpec>& fi
                       " simulated from p(t0)" + (r.simulated_normalized ? "' (the normalised start the certificate is for)" : "") +
                       " with schedule " + (sim.schedule23 ? "(23), T̄ = " + Short(*sim.gains.T_bar) + " s" : std::string("(3)")) +
                       ", integrated in s = ln μ with a controlled Dormand–Prince 5(4) step on the deviation δ "
-                      "(math.md §5), then " + Short(sim.post_time) + " s after t0 + T with μ̇ = 0. Status: **" +
+                      "(docs/theory.md §5), then " + Short(sim.post_time) + " s after t0 + T with μ̇ = 0. Status: **" +
                       analysis::ToString(sim.status) + "** (s-phase ended: " + analysis::ToString(sim.stop) + " at s = " +
                       Short(sim.s_end) + "; " + std::to_string(sim.steps) + " steps, " + Short(sim.elapsed_ms) + " ms)." +
                       (sim.message.empty() ? "" : " " + Literal(sim.message) + ".") +
@@ -350,7 +350,7 @@ Section NotVerifiedSection(const ReportData& r) {
                   "tolerance " + Short(r.simulate_options.rtol) +
                   ", not a certificate; it covers this one start p(t0) only.");
   items.push_back("The tail exponent and the sharp thresholds b > 1/(hλ_w), b > 2/(hλ_w) are asymptotic statements about "
-                  "the linearised tail near p* (math.md §4) for generic starts; they are compared with the simulation, "
+                  "the linearised tail near p* (docs/theory.md §4) for generic starts; they are compared with the simulation, "
                   "not proven.");
   if (sim.schedule23)
     items.push_back("Schedule (23) (T̄ = " + Short(*sim.gains.T_bar) + " s > T) keeps the gain finite, so δ(t0 + T) is small "

@@ -19,7 +19,7 @@ namespace bearing_cert {
 /// Options of the certification stage.
 struct CertifyOptions {
   /// Certify the normalised start p0' = p̄* + (s*/s0)(p0 − p̄0) instead of the
-  /// file's p0 (math.md §6.4). Off by default: a certificate is about the
+  /// file's p0 (docs/theory.md §6.4). Off by default: a certificate is about the
   /// input as written, so a p0 whose centroid or scale differs from the
   /// target's (however slightly) gets those preconditions refuted.
   bool normalize = false;

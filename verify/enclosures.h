@@ -32,7 +32,7 @@ struct SpectralEnclosures {
 };
 
 /// Lower bounds by verified positive definiteness of the exactly deflated
-/// matrix B* + cN − σI (math.md §6.2, Rump's bound), upper bounds by Rayleigh
+/// matrix B* + cN − σI (docs/theory.md §6.2, Rump's bound), upper bounds by Rayleigh
 /// quotients in interval arithmetic. `estimate` supplies the floating-point
 /// eigenpairs the bounds start from; it need not be accurate for soundness.
 SpectralEnclosures EncloseSpectrum(const Formation& f, const SpectrumResult& estimate,

@@ -34,7 +34,7 @@ struct RigidityCertificate {
 };
 
 /// Rank of the integer-scaled bearing Laplacian modulo p: the matrix with edge
-/// blocks (e_kᵀe_k)I − e_k e_kᵀ (same rank as B*, math.md §6.1), its dyadic
+/// blocks (e_kᵀe_k)I − e_k e_kᵀ (same rank as B*, docs/theory.md §6.1), its dyadic
 /// entries mapped to F_p. A lower bound on the rank over Q.
 int RankModPrime(const Formation& f, std::uint32_t p);
 

@@ -1,5 +1,5 @@
 // The leaderless invariants (centroid and scale) enforced in deviation
-// coordinates without cancellation (math.md §5.3).
+// coordinates without cancellation (docs/theory.md §5.3).
 #pragma once
 
 #include <algorithm>

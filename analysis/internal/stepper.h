@@ -1,6 +1,6 @@
 // A thin driver around Boost.Odeint's controlled Dormand–Prince 5(4) on an
 // Eigen state: one accepted step at a time, FSAL derivative kept, dense output
-// of the last step, and a reset after a projection (math.md §5.3).
+// of the last step, and a reset after a projection (docs/theory.md §5.3).
 #pragma once
 
 #include <algorithm>
@@ -75,7 +75,7 @@ using Dopri5 = boost::numeric::odeint::runge_kutta_dopri5<State, double, State, 
 using Fehlberg78 = boost::numeric::odeint::runge_kutta_fehlberg78<State, double, State, double,
                                                                   boost::numeric::odeint::vector_space_algebra>;
 
-/// The two embedded pairs math.md §5.5 names.
+/// The two embedded pairs docs/theory.md §5.5 names.
 enum class Method { kDopri5, kFehlberg78 };
 
 /// One-step-at-a-time adaptive integration of x' = f(x, t).

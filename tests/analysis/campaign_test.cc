@@ -97,7 +97,7 @@ TEST_CASE("Campaign on the cube: every claim holds, results do not depend on the
 TEST_CASE("Campaign below the bounded-input threshold: the claims that fail are reported",
           "[analysis][campaign]") {
   bc::Formation f = Example("cube.json");
-  f.gains.b = 0.18;  // bounded but not C¹ (math.md §4)
+  f.gains.b = 0.18;  // bounded but not C¹ (docs/theory.md §4)
   const bc::SpectrumResult s = bc::ComputeSpectrum(f);
   an::CampaignOptions o;
   o.samples = 8;

@@ -1,5 +1,5 @@
 // analysis/simulate.h: the done-when targets of issue 4 on the bundled cube,
-// the b-thresholds of math.md §4, leaders, and the CSV/JSON outputs.
+// the b-thresholds of docs/theory.md §4, leaders, and the CSV/JSON outputs.
 #include <unistd.h>
 
 #include <algorithm>
@@ -70,7 +70,7 @@ TEST_CASE("Cube with the paper's gains: the done-when targets", "[analysis][simu
   CHECK(std::abs(*r.tail_exponent - r.predicted_tail_exponent) <= 0.05 * r.predicted_tail_exponent);
   CHECK(std::abs(*r.tail_exponent - r.predicted_tail_exponent) <= 1e-3 * r.predicted_tail_exponent);
   CHECK(Yes(r, an::Claim::kTailExponentMatches));
-  // The input slopes follow math.md §4: 1/h − bλ and 2/h − bλ.
+  // The input slopes follow docs/theory.md §4: 1/h − bλ and 2/h − bλ.
   REQUIRE(r.tail_u_slope);
   REQUIRE(r.tail_du_slope);
   CHECK(*r.tail_u_slope == Approx(r.predicted_u_slope).epsilon(1e-3));
@@ -101,7 +101,7 @@ TEST_CASE("Varying only b on the cube switches the judgements at 1/(h lambda_w) 
   bc::Formation f = Example("cube.json");
   const bc::SpectrumResult s = bc::ComputeSpectrum(f);
   const bc::DesignResult d = bc::ComputeDesign(f, s);
-  // math.md §4 thresholds for the cube (design): ≈ 0.1221 and ≈ 0.2442.
+  // docs/theory.md §4 thresholds for the cube (design): ≈ 0.1221 and ≈ 0.2442.
   REQUIRE(d.b_sharp_bounded == Approx(0.1221).epsilon(1e-3));
   REQUIRE(d.b_sharp_c1 == Approx(2 * d.b_sharp_bounded).epsilon(1e-12));
   struct Case {
@@ -153,7 +153,7 @@ TEST_CASE("Polar and deviation coordinates, Fehlberg and Dormand-Prince agree", 
   CHECK(a.steps * 4 < b.steps);
 }
 
-TEST_CASE("Without the projection the leaderless tail is lost (math.md 5.3)", "[analysis][simulate]") {
+TEST_CASE("Without the projection the leaderless tail is lost (docs/theory.md 5.3)", "[analysis][simulate]") {
   const bc::Formation f = Example("cube.json");
   const bc::SpectrumResult s = bc::ComputeSpectrum(f);
   an::SimulateOptions o = Quiet();

@@ -125,7 +125,7 @@ TEST_CASE("the cube's paper gains meet (7) and (9)", "[lib][design]") {
   CHECK(Find(r, "centroid").holds);
   CHECK(Find(r, "scale").holds);
   CHECK(Find(r, "not_reflected").holds);
-  // Sharp thresholds are below the paper's sufficient b_min (math.md §4).
+  // Sharp thresholds are below the paper's sufficient b_min (docs/theory.md §4).
   CHECK(r.b_sharp_bounded < r.b_sharp_c1);
   CHECK(r.b_sharp_c1 == Approx(2 * r.b_sharp_bounded));
 }

@@ -4,7 +4,7 @@
 // Nothing here calls the code under test: the matrices are rebuilt from the
 // exact input doubles, the symmetric eigenvalues come from our own Householder
 // tridiagonalisation and Sturm-sequence bisection (not Eigen), and the
-// condition scalars follow math.md §1–§4 directly.
+// condition scalars follow docs/theory.md §1–§4 directly.
 #pragma once
 
 #include <algorithm>
@@ -207,7 +207,7 @@ inline HpSpectrum ComputeHpSpectrum(const bearing_cert::Formation& f) {
   return s;
 }
 
-// ---- Scalars of the conditions, straight from math.md §1–§3. ----
+// ---- Scalars of the conditions, straight from docs/theory.md §1–§3. ----
 
 inline std::vector<Big> ToBig(const bearing_cert::VecX& x) {
   std::vector<Big> out(static_cast<size_t>(x.size()));
@@ -256,7 +256,7 @@ inline Big HpMinDistance(int d, const std::vector<Big>& p) {
   return best;
 }
 
-/// p0' = p̄* + (s*/s0)(p0 − p̄0) (math.md §6.4).
+/// p0' = p̄* + (s*/s0)(p0 − p̄0) (docs/theory.md §6.4).
 inline std::vector<Big> HpNormalisedStart(int d, const std::vector<Big>& p0, const std::vector<Big>& ps) {
   const std::vector<Big> c0 = HpCentroid(d, p0), cs = HpCentroid(d, ps);
   const Big ratio = HpScale(d, ps) / HpScale(d, p0);
@@ -270,7 +270,7 @@ inline std::vector<Big> HpNormalisedStart(int d, const std::vector<Big>& p0, con
 struct HpConditions {
   Big n, dmin, s_star, lambda, lambda_w, sin2, delta0, H2, B_norm;
   Big a, b, h, T, horizon, y_min, gamma;
-  // Derived (math.md §3–§4).
+  // Derived (docs/theory.md §3–§4).
   Big bound7, gamma_max, lhs9, rhs9, b_min9, lhs20, rhs20, b_min20, K, alpha, beta;
   Big b_sharp_bounded, b_sharp_c1;
   Big centroid_error, scale0, reflect_norm;
