@@ -112,8 +112,11 @@ hostile_case() {  # file, expected rigidity verdict
     if grep -qiwE "nan|-?inf" "$tmp/out"; then
       echo "FAIL [hostile $sub $1]: NaN or inf in the output"; fail=$((fail + 1)); continue
     fi
-    if [[ "$sub" == check || "$sub" == certify ]] && ! grep -q "\"rigid\": \"$want\"" "$tmp/out"; then
-      echo "FAIL [hostile $sub $1]: rigidity verdict is not $want"; grep '"rigid"' "$tmp/out"; fail=$((fail + 1)); continue
+    # rigidity.verdict: the "verdict" line of the top-level "rigidity" object.
+    if [[ "$sub" == check || "$sub" == certify ]] &&
+       ! sed -n '/^  "rigidity": {/,/^  }/p' "$tmp/out" | grep -q "\"verdict\": \"$want\""; then
+      echo "FAIL [hostile $sub $1]: rigidity verdict is not $want"; sed -n '/^  "rigidity": {/,/^  }/p' "$tmp/out"
+      fail=$((fail + 1)); continue
     fi
     # The text output must not show NaN either.
     timeout "$TIME_LIMIT" "$BIN" "${args[@]/--json}" >"$tmp/out" 2>/dev/null
