@@ -112,10 +112,11 @@ LawRun SimulateBaseline(const Formation& f, Law law, const BaselineOptions& o) {
   run.law = law;
   run.gain = o.gain ? *o.gain : BaselineGain(g);
   const double alpha = law == Law::kFiniteTime ? o.alpha : 1.0;
-  run.form = law == Law::kExponential
-                 ? "u_i = -k sum_j P(g_ij) g*_ij, k = " + Fmt(run.gain, 6) + " (Zhao-Zelazo [13])"
-                 : "u_i = -k sum_j sig_alpha(P(g_ij) g*_ij), sig_alpha(x) = ||x||^(alpha-1) x, alpha = " +
-                       Fmt(alpha, 4) + ", k = " + Fmt(run.gain, 6) + " (finite time, after [17])";
+  run.form =
+      law == Law::kExponential
+          ? "u_i = -k sum_j P(g_ij) g*_ij, k = " + Fmt(run.gain, 6) + " (Zhao-Zelazo [13])"
+          : "u_i = -k sum_j sig_alpha(P(g_ij) g*_ij), sig_alpha(x) = ||x||^(alpha-1) x, alpha = " + Fmt(alpha, 4) +
+                ", k = " + Fmt(run.gain, 6) + " (finite time, after [17])";
   const FeedbackKernel K(f, alpha);
   VecX delta = p0 - f.target;
 
@@ -179,15 +180,16 @@ LawRun SimulateBaseline(const Formation& f, Law law, const BaselineOptions& o) {
   if (law == Law::kExponential) {
     run.convergence_note = "asymptotic: delta never reaches 0 in finite time";
     run.c1 = true;
-    run.smoothness_evidence = "u = k F(delta(t)) with F smooth along the trajectory: C-infinity; tail exponents "
-                              "nu_u = " + (run.nu_u ? Fmt(*run.nu_u, 4) : std::string("n/a")) +
-                              ", nu_du = " + (run.nu_du ? Fmt(*run.nu_du, 4) : std::string("n/a")) +
-                              " (d ln X / d ln||delta||, 1 expected)";
+    run.smoothness_evidence =
+        "u = k F(delta(t)) with F smooth along the trajectory: C-infinity; tail exponents "
+        "nu_u = " +
+        (run.nu_u ? Fmt(*run.nu_u, 4) : std::string("n/a")) +
+        ", nu_du = " + (run.nu_du ? Fmt(*run.nu_du, 4) : std::string("n/a")) + " (d ln X / d ln||delta||, 1 expected)";
   } else {
     if (lnd <= ln_end) {
       run.convergence_time = run.t_end;
-      run.convergence_note = "settling time: the first t with ||delta|| <= " + Fmt(o.end_level) +
-                             " (delta reaches 0 in finite time)";
+      run.convergence_note =
+          "settling time: the first t with ||delta|| <= " + Fmt(o.end_level) + " (delta reaches 0 in finite time)";
     } else {
       run.convergence_note = "did not settle within " + Fmt(t_max) + " s";
     }
@@ -332,21 +334,20 @@ CompareResult Compare(const Formation& f, const SpectrumResult& spectrum, const 
     for (const auto& c : conv) all_T = all_T && c && *c == g.T;
     bool fine_within = true;
     for (const auto& c : fine) fine_within = fine_within && c && *c <= g.T;
-    res.judgements.push_back(
-        {"prescribed_time_independent", "the prescribed-time law converges at t0+T from every start",
-         all_T && fine_within, g.T,
-         "exact convergence times " + list(conv) + " (T = " + Fmt(g.T) + "); times to ||delta|| <= " +
-             Fmt(res.fine_level) + ": " + list(fine) + ", all <= T: " + (fine_within ? "yes" : "NO")});
+    res.judgements.push_back({"prescribed_time_independent",
+                              "the prescribed-time law converges at t0+T from every start", all_T && fine_within, g.T,
+                              "exact convergence times " + list(conv) + " (T = " + Fmt(g.T) +
+                                  "); times to ||delta|| <= " + Fmt(res.fine_level) + ": " + list(fine) +
+                                  ", all <= T: " + (fine_within ? "yes" : "NO")});
   }
   {
     const auto fine = times(1, false);
     double spread = 0;
     const bool inc = increasing(fine, &spread);
-    res.judgements.push_back({"exponential_time_grows",
-                              "the exponential law's time to ||delta|| <= eps grows with ||delta(t0)||",
-                              res.starts.size() >= 2 ? std::optional<bool>(inc && spread > 0) : std::nullopt, spread,
-                              "times to " + Fmt(res.fine_level) + " by increasing ||delta(t0)||: " + list(fine) +
-                                  " (never exactly 0)"});
+    res.judgements.push_back(
+        {"exponential_time_grows", "the exponential law's time to ||delta|| <= eps grows with ||delta(t0)||",
+         res.starts.size() >= 2 ? std::optional<bool>(inc && spread > 0) : std::nullopt, spread,
+         "times to " + Fmt(res.fine_level) + " by increasing ||delta(t0)||: " + list(fine) + " (never exactly 0)"});
   }
   {
     const auto conv = times(2, true);
@@ -387,10 +388,12 @@ std::string CompareResult::FullReport() const {
   }
   for (const std::string& s : skipped) os << "  skipped " << s << "\n";
   os << "\n  Judgements (from simulation):\n";
-  for (const Judgement& j : judgements) os << "    " << j.name << ": " << YesNo(j.holds) << "\n      " << j.evidence << "\n";
+  for (const Judgement& j : judgements)
+    os << "    " << j.name << ": " << YesNo(j.holds) << "\n      " << j.evidence << "\n";
   if (!starts.empty()) {
     os << "\n  Smoothness evidence (first start):\n";
-    for (const LawRun& r : starts.front().runs) os << "    " << ToString(r.law) << ": " << r.smoothness_evidence << "\n";
+    for (const LawRun& r : starts.front().runs)
+      os << "    " << ToString(r.law) << ": " << r.smoothness_evidence << "\n";
   }
   return os.str();
 }

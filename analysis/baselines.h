@@ -52,7 +52,7 @@ struct BaselineOptions {
 /// What one law did from one start.
 struct LawRun {
   Law law = Law::kExponential;
-  std::string form;                             ///< the exact law integrated
+  std::string form;  ///< the exact law integrated
   double gain = 0;
   double delta0 = 0, delta_end = 0, t_end = 0;
   std::vector<std::optional<double>> crossing_times;  ///< t − t0 per level

@@ -26,7 +26,8 @@ using internal::Fmt;
 void CampaignOptions::Validate() const {
   if (samples < 1 || samples > 100000000)
     throw InputError("--samples = " + std::to_string(samples) + ": must be in [1, 1e8]");
-  if (threads < 0 || threads > 1024) throw InputError("--threads = " + std::to_string(threads) + ": must be in [0, 1024]");
+  if (threads < 0 || threads > 1024)
+    throw InputError("--threads = " + std::to_string(threads) + ": must be in [0, 1024]");
   if (!(radius_fraction > 0 && radius_fraction < 1))
     throw InputError("--radius = " + Fmt(radius_fraction, 17) + ": must be in (0, 1)");
   if (worst < 0) throw InputError("campaign: worst must be >= 0");
@@ -35,7 +36,8 @@ void CampaignOptions::Validate() const {
 }
 
 std::uint64_t SampleSeed(std::uint64_t seed, int index) {
-  return internal::SplitMix64(internal::SplitMix64(seed) ^ (0x632be59bd9b4e019ULL * static_cast<std::uint64_t>(index + 1)));
+  return internal::SplitMix64(internal::SplitMix64(seed) ^
+                              (0x632be59bd9b4e019ULL * static_cast<std::uint64_t>(index + 1)));
 }
 
 namespace {
@@ -166,8 +168,9 @@ void Falsify(const Formation& f, const SpectrumResult& spectrum, const CampaignO
     }
   }
   if (!p_init) {
-    fr.message = "not run: no sample (nor the file's start) met the theorem's hypotheses (floating-point estimates) with a "
-                 "finite bound (12)-(14), so no bound is claimed to falsify";
+    fr.message =
+        "not run: no sample (nor the file's start) met the theorem's hypotheses (floating-point estimates) with a "
+        "finite bound (12)-(14), so no bound is claimed to falsify";
     return;
   }
   fr.ran = true;
@@ -197,7 +200,7 @@ void Falsify(const Formation& f, const SpectrumResult& spectrum, const CampaignO
     }
     const DesignResult design = ComputeDesign(fs, spectrum);
     cache.c_gain = design.b_min - b;  // ≤ 0 when (9)/(20) holds
-    bool hyp = true;  // centroid and scale hold by construction (StartFrom normalises)
+    bool hyp = true;                  // centroid and scale hold by construction (StartFrom normalises)
     for (const auto& c : design.conditions)
       if (c.name != "centroid" && c.name != "scale") hyp = hyp && c.holds;
     if (!hyp || !design.peak_input_bound) return;
@@ -331,25 +334,33 @@ CampaignResult RunCampaign(const Formation& f, const SpectrumResult& spectrum, c
       const std::optional<double> x = value(s);
       if (x) v.push_back({*x, s.index});
     }
-    std::sort(v.begin(), v.end(), [&](const auto& p, const auto& q) { return largest ? p.first > q.first : p.first < q.first; });
+    std::sort(v.begin(), v.end(),
+              [&](const auto& p, const auto& q) { return largest ? p.first > q.first : p.first < q.first; });
     for (int k = 0; k < o.worst && k < static_cast<int>(v.size()); ++k)
       res.worst.push_back({name, v[k].second, res.outcomes[v[k].second].seed, v[k].first});
   };
-  add_worst("min_distance", [](const SampleOutcome& s) { return std::optional<double>(s.min_distance); }, false);
-  add_worst("peak_ratio", [](const SampleOutcome& s) { return s.peak_ratio; }, true);
-  add_worst("delta_final_ratio",
-            [](const SampleOutcome& s) { return std::optional<double>(s.delta0 > 0 ? s.delta_final / s.delta0 : 0.0); },
-            true);
-  add_worst("tail_rel_error", [](const SampleOutcome& s) { return s.tail_rel_error; }, true);
-  add_worst("envelope_ratio", [](const SampleOutcome& s) { return std::optional<double>(s.envelope_ratio); }, true);
+  add_worst(
+      "min_distance", [](const SampleOutcome& s) { return std::optional<double>(s.min_distance); }, false);
+  add_worst(
+      "peak_ratio", [](const SampleOutcome& s) { return s.peak_ratio; }, true);
+  add_worst(
+      "delta_final_ratio",
+      [](const SampleOutcome& s) { return std::optional<double>(s.delta0 > 0 ? s.delta_final / s.delta0 : 0.0); },
+      true);
+  add_worst(
+      "tail_rel_error", [](const SampleOutcome& s) { return s.tail_rel_error; }, true);
+  add_worst(
+      "envelope_ratio", [](const SampleOutcome& s) { return std::optional<double>(s.envelope_ratio); }, true);
 
   if (o.falsify) Falsify(f, spectrum, o, &res);
   if (res.falsifier.exceeded) {
     res.status = "FALSIFIED";
-    res.message = "a start meeting the hypotheses (floating-point estimates) has measured peak ||u|| above the "
-                  "bound (12)-(14) evaluated in floating point by design (ratio " +
-                  Fmt(res.falsifier.best_ratio, 8) + "): the bound, its evaluation or the simulation is wrong; "
-                  "`certify` decides the hypotheses and the bound rigorously";
+    res.message =
+        "a start meeting the hypotheses (floating-point estimates) has measured peak ||u|| above the "
+        "bound (12)-(14) evaluated in floating point by design (ratio " +
+        Fmt(res.falsifier.best_ratio, 8) +
+        "): the bound, its evaluation or the simulation is wrong; "
+        "`certify` decides the hypotheses and the bound rigorously";
   }
   return res;
 }
@@ -364,7 +375,8 @@ std::string CampaignResult::FullReport() const {
   os << "Campaign: " << samples << " admissible starts (seed " << seed << "), " << threads << " threads, "
      << Fmt(elapsed_s, 4) << " s (" << Fmt(sims_per_second, 4) << " simulations/s)\n";
   os << "  starts meet (7) (radius uniform, direction uniform) and, leaderless, centroid and scale of p*;\n"
-     << "  " << hypotheses_count << " of " << samples << " also meet every hypothesis of the theorem (design, estimate)\n";
+     << "  " << hypotheses_count << " of " << samples
+     << " also meet every hypothesis of the theorem (design, estimate)\n";
   os << "  b = " << Fmt(b) << "; sharp thresholds (docs/theory.md 4): bounded iff b > " << Fmt(b_sharp_bounded, 5)
      << ", C1 iff b > " << Fmt(b_sharp_c1, 5) << "\n\n";
   char line[256];

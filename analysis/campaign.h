@@ -59,8 +59,8 @@ struct SampleOutcome {
   bool hypotheses_hold = false;
   std::vector<std::optional<bool>> holds;  ///< per claim (CampaignResult::claims)
   double delta_final = 0, min_distance = 0;
-  std::optional<double> peak_ratio;        ///< measured peak / design's floating-point bound (12)–(14)
-  std::optional<double> tail_rel_error;    ///< |κ − bλ|/bλ
+  std::optional<double> peak_ratio;      ///< measured peak / design's floating-point bound (12)–(14)
+  std::optional<double> tail_rel_error;  ///< |κ − bλ|/bλ
   double envelope_ratio = 0;
   double elapsed_ms = 0;
   std::string status;
@@ -84,9 +84,9 @@ struct FalsifierResult {
   bool ran = false;
   std::string message;
   int evaluations = 0;
-  double best_ratio = 0;      ///< largest measured peak / bound found
-  VecX best_start;            ///< positions
-  bool exceeded = false;      ///< a start beat the bound: a bug somewhere
+  double best_ratio = 0;  ///< largest measured peak / bound found
+  VecX best_start;        ///< positions
+  bool exceeded = false;  ///< a start beat the bound: a bug somewhere
 };
 
 struct CampaignResult {

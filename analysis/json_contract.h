@@ -79,7 +79,10 @@ inline void PutSeed(nlohmann::json& j, const std::string& key, std::uint64_t see
 
 /// {"a", "b", "h", "T", "T_bar"}; T_bar is null for the schedule (3).
 inline nlohmann::json GainsJson(const Gains& g) {
-  return {{"a", g.a}, {"b", g.b}, {"h", g.h}, {"T", g.T},
+  return {{"a", g.a},
+          {"b", g.b},
+          {"h", g.h},
+          {"T", g.T},
           {"T_bar", g.T_bar ? nlohmann::json(*g.T_bar) : nlohmann::json(nullptr)}};
 }
 

@@ -18,12 +18,12 @@ namespace bearing_cert {
 /// Which stages to run, and their options.
 struct AssessOptions {
   SpectrumOptions spectrum;
-  CertifyOptions certify;           ///< certify.normalize also selects p0' for design and simulation
+  CertifyOptions certify;  ///< certify.normalize also selects p0' for design and simulation
   analysis::SimulateOptions simulate;
-  bool check = false;      ///< exact rigidity and enclosures alone (`check`)
-  bool design = false;     ///< floating-point conditions and thresholds (`design`)
-  bool certificate = false;///< the full certificate (`certify`, `report`); implies check's enclosures
-  bool simulation = false; ///< simulate the law (`simulate`, `report`); needs design
+  bool check = false;        ///< exact rigidity and enclosures alone (`check`)
+  bool design = false;       ///< floating-point conditions and thresholds (`design`)
+  bool certificate = false;  ///< the full certificate (`certify`, `report`); implies check's enclosures
+  bool simulation = false;   ///< simulate the law (`simulate`, `report`); needs design
   /// Called with a short description before each long stage (may be empty).
   std::function<void(const std::string&)> progress;
 };

@@ -101,20 +101,20 @@ const char* ToString(Claim c);
 
 /// A judgement from simulation: a measured figure, yes/no/undecided, evidence.
 struct Judgement {
-  std::string name;            ///< JSON key, e.g. "envelope_holds" (ToString(Claim) for a simulation)
-  std::string claim;           ///< what is claimed
-  std::optional<bool> holds;   ///< nullopt: could not be decided (see evidence)
+  std::string name;           ///< JSON key, e.g. "envelope_holds" (ToString(Claim) for a simulation)
+  std::string claim;          ///< what is claimed
+  std::optional<bool> holds;  ///< nullopt: could not be decided (see evidence)
   std::optional<double> figure;
   std::string evidence;
 };
 
 /// One output row (sampled trajectory).
 struct TrajectoryRow {
-  std::string phase;        ///< "s" (before t0+T, integrated in s = ln μ) or "t" (after)
-  double t = 0;             ///< time
-  double t_remaining = 0;   ///< t0+T − t, kept exactly (T e^{−s/h} for (3))
-  double s = 0;             ///< ln μ (held at its final value after t0+T)
-  VecX p;                   ///< positions
+  std::string phase;       ///< "s" (before t0+T, integrated in s = ln μ) or "t" (after)
+  double t = 0;            ///< time
+  double t_remaining = 0;  ///< t0+T − t, kept exactly (T e^{−s/h} for (3))
+  double s = 0;            ///< ln μ (held at its final value after t0+T)
+  VecX p;                  ///< positions
   double delta_norm = 0;
   std::vector<double> u_agent;  ///< ‖u_i‖ (may be +inf when it overflows a double)
   double u_norm = 0;
@@ -140,48 +140,48 @@ struct SimulationResult {
   bool schedule23 = false;
   Gains gains;
   double gamma = 0;
-  double delta0 = 0;              ///< ‖δ(t0)‖ (after normalisation, see invariants)
-  double lambda_w = 0;            ///< λ of docs/theory.md §4 used for the prediction
-  bool hypotheses_hold = false;   ///< every condition of design holds (estimate)
-  std::string invariants;         ///< "target", "start" or "none"
-  double tolerance = 0;           ///< SimulateOptions::tolerance
-  std::string method;             ///< the Runge–Kutta pair used
-  std::string coordinates;        ///< "polar" or "deviation"
+  double delta0 = 0;             ///< ‖δ(t0)‖ (after normalisation, see invariants)
+  double lambda_w = 0;           ///< λ of docs/theory.md §4 used for the prediction
+  bool hypotheses_hold = false;  ///< every condition of design holds (estimate)
+  std::string invariants;        ///< "target", "start" or "none"
+  double tolerance = 0;          ///< SimulateOptions::tolerance
+  std::string method;            ///< the Runge–Kutta pair used
+  std::string coordinates;       ///< "polar" or "deviation"
   double rtol = 0;
-  double post_time = 0;           ///< duration simulated after t0+T
+  double post_time = 0;  ///< duration simulated after t0+T
 
   // Integration.
-  double s_end = 0;               ///< last s of the s-phase
-  double t_end_s_phase = 0;       ///< t(s_end)
+  double s_end = 0;          ///< last s of the s-phase
+  double t_end_s_phase = 0;  ///< t(s_end)
   long steps = 0, rejected_steps = 0, rhs_evaluations = 0, projections = 0;
   double elapsed_ms = 0;
 
   // Figures.
-  double delta_final = 0;                 ///< ‖δ‖ at the end of the s-phase (t0+T)
-  double delta_after = 0;                 ///< ‖δ‖ at the end of the post phase
+  double delta_final = 0;                   ///< ‖δ‖ at the end of the s-phase (t0+T)
+  double delta_after = 0;                   ///< ‖δ‖ at the end of the post phase
   std::optional<double> time_to_tolerance;  ///< t − t0 of ‖δ‖ ≤ tolerance·‖δ0‖
   std::optional<double> s_to_tolerance;
   std::vector<std::optional<double>> crossing_times;  ///< t − t0 per crossing level
   double min_distance = 0;
   double min_distance_t = 0;
-  double envelope_max_log_ratio = 0;      ///< max ln(‖δ‖ / bound (11)) on [t0, t0+T)
-  double centroid_drift = 0;              ///< total centroid defect removed by projection
-  double scale_drift = 0;                 ///< total scale defect removed by projection
-  double v_max_log_increase = 0;          ///< max over steps of ln‖δ_{k+1}‖ − ln‖δ_k‖
-  double leader_max_motion = 0;           ///< max |δ_leader(t) − δ_leader(t0)|
-  double log_peak_input = 0;              ///< ln max ‖u‖ over the samples
+  double envelope_max_log_ratio = 0;  ///< max ln(‖δ‖ / bound (11)) on [t0, t0+T)
+  double centroid_drift = 0;          ///< total centroid defect removed by projection
+  double scale_drift = 0;             ///< total scale defect removed by projection
+  double v_max_log_increase = 0;      ///< max over steps of ln‖δ_{k+1}‖ − ln‖δ_k‖
+  double leader_max_motion = 0;       ///< max |δ_leader(t) − δ_leader(t0)|
+  double log_peak_input = 0;          ///< ln max ‖u‖ over the samples
   double peak_input_t = 0;
-  std::optional<double> peak_input_bound; ///< (12)–(14) from design
-  std::optional<double> input_jump_at_T;  ///< (23): ‖u(T−) − u(T+)‖
-  std::optional<double> tail_exponent;    ///< κ fitted on the tail
-  double predicted_tail_exponent = 0;     ///< b λ
-  std::optional<double> tail_u_slope;     ///< d ln‖u‖/ds on the tail
-  std::optional<double> tail_du_slope;    ///< d ln‖du/dt‖/ds on the tail
-  double predicted_u_slope = 0;           ///< 1/h − bλ
-  double predicted_du_slope = 0;          ///< 2/h − bλ
+  std::optional<double> peak_input_bound;  ///< (12)–(14) from design
+  std::optional<double> input_jump_at_T;   ///< (23): ‖u(T−) − u(T+)‖
+  std::optional<double> tail_exponent;     ///< κ fitted on the tail
+  double predicted_tail_exponent = 0;      ///< b λ
+  std::optional<double> tail_u_slope;      ///< d ln‖u‖/ds on the tail
+  std::optional<double> tail_du_slope;     ///< d ln‖du/dt‖/ds on the tail
+  double predicted_u_slope = 0;            ///< 1/h − bλ
+  double predicted_du_slope = 0;           ///< 2/h − bλ
   int tail_points = 0;
   double tail_s_begin = 0, tail_s_end = 0;
-  double log_peak_du = 0;                 ///< ln max ‖du/dt‖ over the samples
+  double log_peak_du = 0;  ///< ln max ‖du/dt‖ over the samples
 
   std::vector<Judgement> judgements;
   std::vector<std::string> notes;

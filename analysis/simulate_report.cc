@@ -32,10 +32,9 @@ std::string YesNo(const std::optional<bool>& b) {
 
 std::string SimulationResult::BriefReport() const {
   std::ostringstream os;
-  os << "simulate: " << ToString(status) << ", ||delta(t0+T)|| = " << Fmt(delta_final)
-     << ", min distance " << Fmt(min_distance, 6) << " (gamma " << Fmt(gamma) << "), peak ||u|| "
-     << FmtLog(log_peak_input) << ", bounded " << YesNo(Holds(Claim::kInputBounded)) << ", C1 "
-     << YesNo(Holds(Claim::kInputC1));
+  os << "simulate: " << ToString(status) << ", ||delta(t0+T)|| = " << Fmt(delta_final) << ", min distance "
+     << Fmt(min_distance, 6) << " (gamma " << Fmt(gamma) << "), peak ||u|| " << FmtLog(log_peak_input) << ", bounded "
+     << YesNo(Holds(Claim::kInputBounded)) << ", C1 " << YesNo(Holds(Claim::kInputC1));
   return os.str();
 }
 
@@ -45,7 +44,8 @@ std::string SimulationResult::FullReport() const {
      << ", schedule " << (schedule23 ? "(23), T_bar = " + Fmt(*gains.T_bar, 8) : std::string("(3)")) << "\n";
   os << "  gains a = " << Fmt(gains.a, 8) << ", b = " << Fmt(gains.b, 8) << ", h = " << Fmt(gains.h, 8)
      << ", T = " << Fmt(gains.T, 8) << "; gamma = " << Fmt(gamma, 8) << "\n";
-  os << "  integrated in s = ln mu with controlled " << method << " (Boost.Odeint, rtol " << Fmt(rtol) << "), " << coordinates << " coordinates, "
+  os << "  integrated in s = ln mu with controlled " << method << " (Boost.Odeint, rtol " << Fmt(rtol) << "), "
+     << coordinates << " coordinates, "
      << (leader_follower ? "no projection (leaders fixed)" : "projection onto the " + invariants + " invariants")
      << "\n";
   os << "  s-phase ended at s = " << Fmt(s_end, 8) << " (" << ToString(stop) << "), t - t0 = " << Fmt(t_end_s_phase, 17)
@@ -55,16 +55,19 @@ std::string SimulationResult::FullReport() const {
   os << "\n  Measured (floating-point simulation, not a certificate):\n";
   os << "    ||delta(t0)||            " << Fmt(delta0, 8) << "\n";
   os << "    ||delta(t0+T)||          " << Fmt(delta_final, 6) << "\n";
-  if (post_time > 0) os << "    ||delta(t0+T+" << Fmt(post_time) << ")||" << std::string(post_time >= 10 ? 4 : 5, ' ') << Fmt(delta_after, 6) << "\n";
-  os << "    first ||delta|| <= " << Fmt(tolerance) << " ||delta0||: "
-     << (time_to_tolerance ? Fmt(*time_to_tolerance, 8) + " (t - t0)" : std::string("not reached")) << "\n";
+  if (post_time > 0)
+    os << "    ||delta(t0+T+" << Fmt(post_time) << ")||" << std::string(post_time >= 10 ? 4 : 5, ' ')
+       << Fmt(delta_after, 6) << "\n";
+  os << "    first ||delta|| <= " << Fmt(tolerance)
+     << " ||delta0||: " << (time_to_tolerance ? Fmt(*time_to_tolerance, 8) + " (t - t0)" : std::string("not reached"))
+     << "\n";
   os << "    min distance             " << Fmt(min_distance, 8) << " at t - t0 = " << Fmt(min_distance_t, 6) << "\n";
   os << "    peak ||u||               " << FmtLog(log_peak_input, 6) << " at t - t0 = " << Fmt(peak_input_t, 6)
      << (peak_input_bound ? ", bound (12)-(14) " + Fmt(*peak_input_bound, 6) : std::string(", no finite bound"))
      << "\n";
   if (tail_exponent)
-    os << "    tail exponent kappa      " << Fmt(*tail_exponent, 8) << " (predicted b lambda_w = "
-       << Fmt(predicted_tail_exponent, 8) << ")\n";
+    os << "    tail exponent kappa      " << Fmt(*tail_exponent, 8)
+       << " (predicted b lambda_w = " << Fmt(predicted_tail_exponent, 8) << ")\n";
   else
     os << "    tail exponent kappa      not measured (predicted b lambda_w = " << Fmt(predicted_tail_exponent, 8)
        << ")\n";
@@ -75,7 +78,8 @@ std::string SimulationResult::FullReport() const {
     os << "    d ln||du/dt||/ds (tail)  " << Fmt(*tail_du_slope, 6) << " (predicted " << Fmt(predicted_du_slope, 6)
        << ")\n";
   os << "\n  Judgements (from simulation; yes/NO/undecided):\n";
-  for (const Judgement& j : judgements) os << "    " << j.name << ": " << YesNo(j.holds) << "\n      " << j.evidence << "\n";
+  for (const Judgement& j : judgements)
+    os << "    " << j.name << ": " << YesNo(j.holds) << "\n      " << j.evidence << "\n";
   if (!hypotheses_hold)
     os << "\n  Note: the start does not meet every hypothesis of Theorem " << (leader_follower ? "4" : "2")
        << " (see design); the paper's claims are sufficient conditions, simulation shows what happens anyway.\n";
@@ -113,7 +117,8 @@ nlohmann::json SimulationResult::ToJson() const {
   j["peak_input_bound"] = Measured(peak_input_bound, "design gives no finite bound (h beta < 1 with schedule (3))");
   {
     const Judgement* pj = Find(Claim::kPeakWithinBound);
-    j["peak_ratio"] = Measured(pj && pj->holds.has_value() ? pj->figure : std::nullopt, "no finite measured peak or bound");
+    j["peak_ratio"] =
+        Measured(pj && pj->holds.has_value() ? pj->figure : std::nullopt, "no finite measured peak or bound");
   }
   j["envelope_max_ratio"] = Measured(std::exp(envelope_max_log_ratio), "overflow");
   if (!leader_follower) {

@@ -53,7 +53,7 @@ an::SimulateOptions SimOptions(const SimulateArgs& a) {
   an::SimulateOptions o;
   o.method = a.method == "dopri5" ? an::SimulateOptions::Method::kDopri5 : an::SimulateOptions::Method::kFehlberg78;
   o.coordinates = a.coordinates == "deviation" ? an::SimulateOptions::Coordinates::kDeviation
-                                              : an::SimulateOptions::Coordinates::kPolar;
+                                               : an::SimulateOptions::Coordinates::kPolar;
   o.rtol = a.rtol;
   o.tolerance = a.tolerance;
   o.post_time = a.post_time;
@@ -153,8 +153,8 @@ int RunCampaign(const CampaignArgs& a) {
       initial.push_back(row);
     }
     j["initial"] = initial;
-    Print(a.c, j, "Formation: " + f.name + ", campaign sample seed " + std::to_string(a.sample_seed) + "\n" +
-                      r.FullReport());
+    Print(a.c, j,
+          "Formation: " + f.name + ", campaign sample seed " + std::to_string(a.sample_seed) + "\n" + r.FullReport());
     return r.status == an::SimulationStatus::kFailed ? 1 : 0;
   }
   const bool bar = !a.c.json && ::isatty(STDOUT_FILENO);
@@ -194,7 +194,8 @@ std::vector<Command> RegisterAnalysisCommands(CLI::App& app) {
 
   auto cmp = std::make_shared<CompareArgs>();
   CLI::App* compare = app.add_subcommand(
-      "compare", "Prescribed-time law vs the exponential law [13] and a finite-time law [17] from starts at growing distance");
+      "compare",
+      "Prescribed-time law vs the exponential law [13] and a finite-time law [17] from starts at growing distance");
   AddFile(compare, cmp->sim.c);
   AddOverrides(compare, cmp->sim.c);
   AddSimulateOptions(compare, cmp->sim, false);
@@ -202,8 +203,9 @@ std::vector<Command> RegisterAnalysisCommands(CLI::App& app) {
   compare->add_option("--gain", cmp->gain,
                       "Constant gain k of both baselines (default: the prescribed-time law's gain at t0, "
                       "a + b h/T, or a + b h/T_bar with T_bar)");
-  compare->add_option("--fractions", cmp->fractions,
-                      "Starts at ||delta0|| = q (d*_min - gamma)/sqrt(n) for each q in (0, 1)")
+  compare
+      ->add_option("--fractions", cmp->fractions,
+                   "Starts at ||delta0|| = q (d*_min - gamma)/sqrt(n) for each q in (0, 1)")
       ->delimiter(',');
   out.push_back({compare, [cmp]() { return RunCompare(*cmp); }});
 
@@ -215,7 +217,8 @@ std::vector<Command> RegisterAnalysisCommands(CLI::App& app) {
   campaign->add_option("--samples", cam->samples, "Number of starts (default 100)");
   campaign->add_option("--seed", cam->seed, "Campaign seed (default 1)");
   campaign->add_option("--threads", cam->threads, "Worker threads (default: all cores)");
-  campaign->add_option("--radius", cam->radius, "Starts within this fraction of the radius allowed by (7) (default 0.999)");
+  campaign->add_option("--radius", cam->radius,
+                       "Starts within this fraction of the radius allowed by (7) (default 0.999)");
   campaign->add_option_function<std::uint64_t>(
       "--sample-seed",
       [cam](const std::uint64_t& v) {

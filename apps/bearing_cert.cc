@@ -37,7 +37,8 @@ void AddFile(CLI::App* cmd, Common& c) {
 
 void AddOverrides(CLI::App* cmd, Common& c) {
   auto opt = [&](const char* name, std::optional<double>* dst, const char* help) {
-    cmd->add_option_function<double>(name, [dst](const double& v) { *dst = v; }, help);
+    cmd->add_option_function<double>(
+        name, [dst](const double& v) { *dst = v; }, help);
   };
   opt("--a", &c.overrides.gains.a, "Gain a > 0 of (2)/(18) (overrides gains.a)");
   opt("--b", &c.overrides.gains.b, "Gain b > 0 of (2)/(18) (overrides gains.b)");
@@ -131,7 +132,8 @@ int main(int argc, char** argv) {
   AddOverrides(design, design_c);
   design->add_flag("--normalize", design_c.normalize, "Certify the normalised start p0' (docs/theory.md 6.4)");
   CLI::App* certify = app.add_subcommand(
-      "certify", "Certify every hypothesis of Theorem 2 (leaderless) or 4 (leaders); exit 0/1/3 = verified/refuted/inconclusive");
+      "certify",
+      "Certify every hypothesis of Theorem 2 (leaderless) or 4 (leaders); exit 0/1/3 = verified/refuted/inconclusive");
   AddFile(certify, certify_c);
   AddOverrides(certify, certify_c);
   certify->add_flag("--normalize", certify_c.normalize,

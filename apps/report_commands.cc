@@ -89,8 +89,9 @@ int RunReport(const ReportArgs& a) {
   j["files"] = r.files;
   int figures = 0;
   for (const auto& file : r.files) figures += file.size() > 4 && file.compare(file.size() - 4, 4, ".png") == 0;
-  const std::string text = r.verdict + "\nreport written to " + r.out_dir + "/: report.html, report.md, certificate.json, " +
-                           std::to_string(figures) + " figures as PNG and SVG\n";
+  const std::string text = r.verdict + "\nreport written to " + r.out_dir +
+                           "/: report.html, report.md, certificate.json, " + std::to_string(figures) +
+                           " figures as PNG and SVG\n";
   Print(a.common, j, text);
   return r.exit_code;
 }
@@ -114,11 +115,11 @@ int RunReproduce(const ReproduceArgs& a) {
   } else {
     char secs[32];
     std::snprintf(secs, sizeof secs, "%.1f", r.seconds);
-    std::cout << "reproduce: wrote " << r.out_dir << "/reproduce.html and reproduce.md, with the reports "
-              << r.out_dir << "/cube/ and " << r.out_dir << "/six_robots/, in " << secs << " s\n";
+    std::cout << "reproduce: wrote " << r.out_dir << "/reproduce.html and reproduce.md, with the reports " << r.out_dir
+              << "/cube/ and " << r.out_dir << "/six_robots/, in " << secs << " s\n";
     for (const auto& c : r.claims)
-      std::cout << "  " << c.example << ": " << c.claim << " (" << c.where << "): "
-                << (c.agreement == "agrees" ? "agrees" : "DIFFERS") << "; measured " << c.measured << "\n";
+      std::cout << "  " << c.example << ": " << c.claim << " (" << c.where
+                << "): " << (c.agreement == "agrees" ? "agrees" : "DIFFERS") << "; measured " << c.measured << "\n";
   }
   std::cout.flush();
   return 0;
@@ -138,7 +139,9 @@ std::vector<Command> RegisterReportCommands(CLI::App& app) {
   report->add_flag("--normalize", ra->common.normalize,
                    "Certify (and simulate) the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
   report->add_option("--out", ra->out, "Output directory DIR (built beside it, then renamed into place)")->required();
-  report->add_flag("--force", ra->force, "Replace DIR when it exists and bearing-cert wrote it (its .bearing-cert-output stamp); never the current directory, an ancestor of it, $HOME, / or a directory holding the input");
+  report->add_flag("--force", ra->force,
+                   "Replace DIR when it exists and bearing-cert wrote it (its .bearing-cert-output stamp); never the "
+                   "current directory, an ancestor of it, $HOME, / or a directory holding the input");
 
   auto pa = std::make_shared<ReproduceArgs>();
   CLI::App* reproduce = app.add_subcommand(
@@ -146,7 +149,9 @@ std::vector<Command> RegisterReportCommands(CLI::App& app) {
       "Regenerate the paper's section V (cube) and section VI (six robots) examples as reports in DIR, with a page "
       "comparing the paper's claims with the toolkit's figures (needs gnuplot)");
   reproduce->add_option("--out", pa->out, "Output directory DIR")->required();
-  reproduce->add_flag("--force", pa->force, "Replace DIR when it exists and bearing-cert wrote it (its .bearing-cert-output stamp); never the current directory, an ancestor of it, $HOME, / or a directory holding the input");
+  reproduce->add_flag("--force", pa->force,
+                      "Replace DIR when it exists and bearing-cert wrote it (its .bearing-cert-output stamp); never "
+                      "the current directory, an ancestor of it, $HOME, / or a directory holding the input");
   reproduce->add_option("--examples", pa->examples,
                         "Directory holding cube.json and six_robots.json (default: " + DefaultExamplesDir() + ")");
   reproduce->add_flag("--json", pa->json, "Print exactly one JSON object on stdout");

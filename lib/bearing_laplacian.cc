@@ -26,8 +26,7 @@ Eigen::SparseMatrix<double> GraphLaplacian(int n, const std::vector<Edge>& edges
   return L;
 }
 
-Eigen::SparseMatrix<double> PrincipalSubmatrix(const Eigen::SparseMatrix<double>& B,
-                                               const std::vector<int>& idx) {
+Eigen::SparseMatrix<double> PrincipalSubmatrix(const Eigen::SparseMatrix<double>& B, const std::vector<int>& idx) {
   std::vector<int> map(static_cast<size_t>(B.rows()), -1);
   for (size_t k = 0; k < idx.size(); ++k) map[idx[k]] = static_cast<int>(k);
   std::vector<Eigen::Triplet<double>> t;

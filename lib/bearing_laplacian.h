@@ -55,8 +55,7 @@ void ForEachEdgeBlock(int d, const Vec<S>& p, const std::vector<Edge>& edges, We
 /// Dense bearing Laplacian B(G, p) ∈ R^{dn×dn} (paper §II, Lemma 1).
 /// Block (i,i) = Σ_j w P_{g_ij}, block (i,j) = −w P_{g_ij} for an edge.
 template <typename S>
-Mat<S> BearingLaplacianDense(int d, const Vec<S>& p, const std::vector<Edge>& edges,
-                             Weighting w = Weighting::kUnit) {
+Mat<S> BearingLaplacianDense(int d, const Vec<S>& p, const std::vector<Edge>& edges, Weighting w = Weighting::kUnit) {
   const Eigen::Index dn = p.size();
   Mat<S> B = Mat<S>::Constant(dn, dn, S(0));
   ForEachEdgeBlock<S>(d, p, edges, w, [&](int i, int j, const Mat<S>& P) {
@@ -101,7 +100,6 @@ Mat<S> PrincipalSubmatrix(const Mat<S>& B, const std::vector<int>& idx) {
 }
 
 /// Sparse principal submatrix on the given (ascending) coordinate indices.
-Eigen::SparseMatrix<double> PrincipalSubmatrix(const Eigen::SparseMatrix<double>& B,
-                                               const std::vector<int>& idx);
+Eigen::SparseMatrix<double> PrincipalSubmatrix(const Eigen::SparseMatrix<double>& B, const std::vector<int>& idx);
 
 }  // namespace bearing_cert

@@ -12,15 +12,15 @@ namespace bearing_cert {
 /// The scalars every condition is built from.
 template <typename S>
 struct ConditionScalars {
-  S n;        ///< number of agents
-  S dmin;     ///< d*_min over all pairs of p*
-  S s_star;   ///< s*, the scale of p*
-  S lambda;   ///< λ_{d+2}(B*) leaderless, λ_min(B*_ff) with leaders
-  S lambda_w; ///< λ_{d+2}(B*_w) leaderless, λ_min((B*_w)_ff) with leaders
-  S sin2;     ///< sin²θ(t0), angle between δ(t0) and −r* (leaderless)
-  S delta0;   ///< ‖δ(t0)‖
-  S H2;       ///< ‖H‖²
-  S B_norm;   ///< ‖B*‖
+  S n;         ///< number of agents
+  S dmin;      ///< d*_min over all pairs of p*
+  S s_star;    ///< s*, the scale of p*
+  S lambda;    ///< λ_{d+2}(B*) leaderless, λ_min(B*_ff) with leaders
+  S lambda_w;  ///< λ_{d+2}(B*_w) leaderless, λ_min((B*_w)_ff) with leaders
+  S sin2;      ///< sin²θ(t0), angle between δ(t0) and −r* (leaderless)
+  S delta0;    ///< ‖δ(t0)‖
+  S H2;        ///< ‖H‖²
+  S B_norm;    ///< ‖B*‖
 };
 
 /// Gains in the scalar type.
@@ -37,8 +37,8 @@ enum class Hypothesis { kCollision7, kGain9, kGain20, kCentroid, kScale, kNotRef
 /// A hypothesis as data: `lhs relation rhs`, with the JSON name and labels.
 struct HypothesisSpec {
   Hypothesis id;
-  const char* name;      ///< JSON name, e.g. "gain_9"
-  const char* lhs;       ///< what the left side is, e.g. "||delta(t0)||"
+  const char* name;  ///< JSON name, e.g. "gain_9"
+  const char* lhs;   ///< what the left side is, e.g. "||delta(t0)||"
   const char* rhs;
   const char* relation;  ///< "<", ">", "=", "!="
 };
@@ -54,8 +54,9 @@ inline const std::vector<HypothesisSpec>& TheoremHypotheses(bool leader_follower
       {Hypothesis::kCentroid, "centroid", "||centroid(p(t0)) - centroid(p*)||", "0", "="},
       {Hypothesis::kScale, "scale", "s(t0)", "s*", "="},
       {Hypothesis::kNotReflected, "not_reflected", "||delta(t0) + 2 r*||", "0", "!="}};
-  static const std::vector<HypothesisSpec> theorem4{
-      k7, {Hypothesis::kGain20, "gain_20", "b h lambda_min(B*_ff) d*_min", "2 ||H||^2 (||delta(t0)|| + sqrt(n) s*)^2", ">"}};
+  static const std::vector<HypothesisSpec> theorem4{k7,
+                                                    {Hypothesis::kGain20, "gain_20", "b h lambda_min(B*_ff) d*_min",
+                                                     "2 ||H||^2 (||delta(t0)|| + sqrt(n) s*)^2", ">"}};
   return leader_follower ? theorem4 : theorem2;
 }
 

@@ -17,9 +17,9 @@ struct ConditionEstimate {
   std::string name;       ///< collision_7, gain_9, gain_20, centroid, scale, not_reflected
   std::string lhs_label;  ///< what lhs is, e.g. "||delta(t0)||"
   std::string rhs_label;
-  std::string relation;   ///< "<", ">", "=", "!="
+  std::string relation;  ///< "<", ">", "=", "!="
   double lhs = 0, rhs = 0;
-  bool holds = false;     ///< the floating-point comparison (an estimate)
+  bool holds = false;  ///< the floating-point comparison (an estimate)
 };
 
 /// Everything `design` reports. All values are floating-point estimates.
@@ -28,9 +28,9 @@ struct DesignResult {
   Gains gains;
   double gamma = 0;
   ConditionScalars<double> scalars{};
-  double scale0 = 0;                 ///< s(t0)
-  double centroid_error = 0;         ///< ‖p̄(t0) − p̄*‖
-  double b_min = 0;                  ///< (9) or (20)
+  double scale0 = 0;          ///< s(t0)
+  double centroid_error = 0;  ///< ‖p̄(t0) − p̄*‖
+  double b_min = 0;           ///< (9) or (20)
   double b_sharp_bounded = 0, b_sharp_c1 = 0;
   double gamma_max = 0;
   double K = 0, alpha = 0, beta = 0;

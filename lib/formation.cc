@@ -34,8 +34,7 @@ namespace {
 void CheckPositive(const char* key, const std::optional<double>& v) {
   if (!v) return;
   if (!std::isfinite(*v) || !(*v > 0))
-    throw InputError(std::string(key) + " = " + internal::Num(*v) +
-                     ": must be a finite number > 0");
+    throw InputError(std::string(key) + " = " + internal::Num(*v) + ": must be a finite number > 0");
 }
 
 }  // namespace
@@ -65,8 +64,10 @@ void ApplyOverrides(const Overrides& o, Formation* f) {
 Gains ResolveGains(const Formation& f) {
   auto need = [](const std::optional<double>& v, const char* key, const char* flag) {
     if (!v)
-      throw InputError(std::string("gains.") + key + " is missing: give it in the file's "
-                       "\"gains\" object or with " + flag);
+      throw InputError(std::string("gains.") + key +
+                       " is missing: give it in the file's "
+                       "\"gains\" object or with " +
+                       flag);
     return *v;
   };
   Gains g;
@@ -81,14 +82,14 @@ Gains ResolveGains(const Formation& f) {
 
 const VecX& RequireInitial(const Formation& f) {
   if (!f.initial)
-    throw InputError("initial is missing: this command needs the initial positions p(t0), "
-                     "n rows of d numbers");
+    throw InputError(
+        "initial is missing: this command needs the initial positions p(t0), "
+        "n rows of d numbers");
   return *f.initial;
 }
 
 double RequireGamma(const Formation& f) {
-  if (!f.gamma)
-    throw InputError("gamma is missing: give the collision radius in the file or with --gamma");
+  if (!f.gamma) throw InputError("gamma is missing: give the collision radius in the file or with --gamma");
   return *f.gamma;
 }
 

@@ -26,12 +26,12 @@ struct Gains {
 struct Formation {
   std::string name;
   int d = 0;
-  VecX target;                    ///< p*
-  std::vector<Edge> edges;        ///< each undirected edge once
-  std::vector<int> leaders;       ///< sorted, empty = leaderless
-  std::optional<VecX> initial;    ///< p(t0)
+  VecX target;                  ///< p*
+  std::vector<Edge> edges;      ///< each undirected edge once
+  std::vector<int> leaders;     ///< sorted, empty = leaderless
+  std::optional<VecX> initial;  ///< p(t0)
   GainSpec gains;
-  std::optional<double> gamma;    ///< collision radius
+  std::optional<double> gamma;  ///< collision radius
 
   int n() const { return d > 0 ? static_cast<int>(target.size()) / d : 0; }
   int m() const { return static_cast<int>(edges.size()); }

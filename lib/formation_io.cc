@@ -39,8 +39,7 @@ std::string PrintableKey(const std::string& key) {
 
 class Parser {
  public:
-  Parser(const std::string& source, const FormationLimits& limits)
-      : source_(source), limits_(limits) {}
+  Parser(const std::string& source, const FormationLimits& limits) : source_(source), limits_(limits) {}
 
   [[noreturn]] void Fail(const std::string& key, const std::string& msg) const {
     throw InputError(source_ + ": " + key + ": " + msg);
@@ -94,16 +93,15 @@ class Parser {
       Fail(key, "has " + std::to_string(v.size()) + " rows: must have one row per agent of target (" +
                     std::to_string(expect_rows) + ")");
     if (v.size() > static_cast<size_t>(limits_.max_agents))
-      Fail(key, "has " + std::to_string(v.size()) + " rows: at most " +
-                    std::to_string(limits_.max_agents) + " agents are supported");
+      Fail(key, "has " + std::to_string(v.size()) + " rows: at most " + std::to_string(limits_.max_agents) +
+                    " agents are supported");
     VecX p(static_cast<Eigen::Index>(v.size()) * d);
     for (size_t i = 0; i < v.size(); ++i) {
       std::string ki = key + "[" + std::to_string(i) + "]";
       const json& row = v[i];
       if (!row.is_array()) Fail(ki, row, "must be an array of " + std::to_string(d) + " numbers");
       if (static_cast<int>(row.size()) != d)
-        Fail(ki, row, "has " + std::to_string(row.size()) + " numbers: must have dimension = " +
-                          std::to_string(d));
+        Fail(ki, row, "has " + std::to_string(row.size()) + " numbers: must have dimension = " + std::to_string(d));
       for (int k = 0; k < d; ++k)
         p[static_cast<Eigen::Index>(i) * d + k] = Coordinate(ki + "[" + std::to_string(k) + "]", row[k]);
     }
@@ -124,8 +122,9 @@ class Parser {
                                                 "leaders", "initial",   "gains",  "gamma"};
     for (auto it = root.begin(); it != root.end(); ++it)
       if (!kKeys.count(it.key()))
-        Fail(PrintableKey(it.key()), "unknown key: allowed keys are name, dimension, target, edges, leaders, "
-                       "initial, gains, gamma");
+        Fail(PrintableKey(it.key()),
+             "unknown key: allowed keys are name, dimension, target, edges, leaders, "
+             "initial, gains, gamma");
     Formation f;
     if (root.contains("name")) {
       if (!root["name"].is_string()) Fail("name", root["name"], "must be a string");
@@ -147,8 +146,8 @@ class Parser {
     const json& edges = root["edges"];
     if (!edges.is_array()) Fail("edges", edges, "must be an array of [i, j] pairs of agent indices");
     if (static_cast<long long>(edges.size()) > limits_.max_edges)
-      Fail("edges", "has " + std::to_string(edges.size()) + " entries: at most " +
-                        std::to_string(limits_.max_edges) + " are supported");
+      Fail("edges", "has " + std::to_string(edges.size()) + " entries: at most " + std::to_string(limits_.max_edges) +
+                        " are supported");
     std::set<std::pair<int, int>> seen;
     for (size_t k = 0; k < edges.size(); ++k) {
       std::string key = "edges[" + std::to_string(k) + "]";
@@ -158,8 +157,9 @@ class Parser {
       for (int t = 0; t < 2; ++t) {
         ij[t] = Integer(key + "[" + std::to_string(t) + "]", e[t]);
         if (ij[t] < 0 || ij[t] >= n)
-          Fail(key, e, "agent index " + std::to_string(ij[t]) + " is out of range: indices are 0-based, 0 <= i < " +
-                           std::to_string(n));
+          Fail(key, e,
+               "agent index " + std::to_string(ij[t]) + " is out of range: indices are 0-based, 0 <= i < " +
+                   std::to_string(n));
       }
       if (ij[0] == ij[1]) Fail(key, e, "is a self edge: an edge must join two different agents");
       auto lo = std::min(ij[0], ij[1]), hi = std::max(ij[0], ij[1]);
@@ -167,12 +167,14 @@ class Parser {
         Fail(key, e, "duplicates an earlier edge: list each undirected edge once");
       Edge edge{static_cast<int>(ij[0]), static_cast<int>(ij[1])};
       if (f.target.segment(edge.i * f.d, f.d) == f.target.segment(edge.j * f.d, f.d))
-        Fail(key, e, "joins agents " + std::to_string(edge.i) + " and " + std::to_string(edge.j) +
-                         " that coincide in target: the bearing is undefined");
+        Fail(key, e,
+             "joins agents " + std::to_string(edge.i) + " and " + std::to_string(edge.j) +
+                 " that coincide in target: the bearing is undefined");
       const double len = (f.target.segment(edge.j * f.d, f.d) - f.target.segment(edge.i * f.d, f.d)).norm();
       if (!(len >= kMinEdgeLength))
-        Fail(key, e, "joins agents " + std::to_string(edge.i) + " and " + std::to_string(edge.j) + " only " +
-                         internal::Num(len) + " apart in target: edge lengths must be at least 1e-140");
+        Fail(key, e,
+             "joins agents " + std::to_string(edge.i) + " and " + std::to_string(edge.j) + " only " +
+                 internal::Num(len) + " apart in target: edge lengths must be at least 1e-140");
       f.edges.push_back(edge);
     }
 
@@ -183,8 +185,7 @@ class Parser {
       for (size_t k = 0; k < l.size(); ++k) {
         std::string key = "leaders[" + std::to_string(k) + "]";
         long long i = Integer(key, l[k]);
-        if (i < 0 || i >= n)
-          Fail(key, l[k], "is out of range: indices are 0-based, 0 <= i < " + std::to_string(n));
+        if (i < 0 || i >= n) Fail(key, l[k], "is out of range: indices are 0-based, 0 <= i < " + std::to_string(n));
         if (!ls.insert(static_cast<int>(i)).second) Fail(key, l[k], "is listed twice");
       }
       if (ls.size() < 2) Fail("leaders", l, "must list at least 2 agents (leader-follower mode needs n_l >= 2)");
@@ -199,7 +200,8 @@ class Parser {
         const double len = (f.initial->segment(e.j * f.d, f.d) - f.initial->segment(e.i * f.d, f.d)).norm();
         if (!(len >= kMinEdgeLength))
           Fail("initial", "agents " + std::to_string(e.i) + " and " + std::to_string(e.j) + " of edges[" +
-                              std::to_string(k) + "] " + (len == 0 ? std::string("coincide") : "are only " + internal::Num(len) + " apart") +
+                              std::to_string(k) + "] " +
+                              (len == 0 ? std::string("coincide") : "are only " + internal::Num(len) + " apart") +
                               ": the bearing is undefined (edge lengths must be at least 1e-140)");
       }
       if (f.leader_follower()) {
@@ -246,14 +248,20 @@ int MaxDepth(const std::string& text) {
   bool in_string = false, escape = false;
   for (char c : text) {
     if (in_string) {
-      if (escape) escape = false;
-      else if (c == '\\') escape = true;
-      else if (c == '"') in_string = false;
+      if (escape)
+        escape = false;
+      else if (c == '\\')
+        escape = true;
+      else if (c == '"')
+        in_string = false;
       continue;
     }
-    if (c == '"') in_string = true;
-    else if (c == '[' || c == '{') best = std::max(best, ++depth);
-    else if (c == ']' || c == '}') --depth;
+    if (c == '"')
+      in_string = true;
+    else if (c == '[' || c == '{')
+      best = std::max(best, ++depth);
+    else if (c == ']' || c == '}')
+      --depth;
   }
   return best;
 }
@@ -303,8 +311,10 @@ class DuplicateKeyGuard {
   std::string Path() const {
     std::string p;
     for (const Frame& f : stack_) {
-      if (f.object) p += (p.empty() ? "" : ".") + PrintableKey(f.key);
-      else p += "[" + std::to_string(f.count - 1) + "]";
+      if (f.object)
+        p += (p.empty() ? "" : ".") + PrintableKey(f.key);
+      else
+        p += "[" + std::to_string(f.count - 1) + "]";
     }
     return p;
   }
@@ -334,15 +344,19 @@ std::pair<size_t, size_t> KeyPosition(const std::string& text, size_t key_number
     } else if (c == ',') {
       expect_key = !open.empty() && open.back() == '{';
     }
-    if (c == '\n') { ++line; col = 1; } else { ++col; }
+    if (c == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
   }
   return {0, 0};
 }
 
 }  // namespace
 
-Formation ParseFormation(const std::string& text, const std::string& source,
-                         const FormationLimits& limits) {
+Formation ParseFormation(const std::string& text, const std::string& source, const FormationLimits& limits) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(source + ": the file is empty: expected a JSON object");
   if (MaxDepth(text) > limits.max_json_depth)
@@ -351,9 +365,8 @@ Formation ParseFormation(const std::string& text, const std::string& source,
   json root;
   DuplicateKeyGuard guard;
   try {
-    root = json::parse(text, [&guard](int depth, json::parse_event_t event, json& parsed) {
-      return guard(depth, event, parsed);
-    });
+    root = json::parse(
+        text, [&guard](int depth, json::parse_event_t event, json& parsed) { return guard(depth, event, parsed); });
   } catch (const DuplicateKey& dup) {
     const auto [line, col] = KeyPosition(text, dup.key_number);
     const std::string where = line == 0 ? "" : ":" + std::to_string(line) + ":" + std::to_string(col);
@@ -365,15 +378,19 @@ Formation ParseFormation(const std::string& text, const std::string& source,
     size_t byte = e.byte == 0 ? 0 : e.byte - 1;
     size_t line = 1, col = 1;
     for (size_t k = 0; k < byte && k < text.size(); ++k) {
-      if (text[k] == '\n') { ++line; col = 1; } else { ++col; }
+      if (text[k] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
     }
     std::string what = e.what();
     auto pos = what.find("parse error");
     if (pos != std::string::npos) what = what.substr(pos);
     for (char& ch : what)  // never echo raw bytes of a hostile file
       if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) >= 0x7f) ch = '?';
-    throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                     ": malformed JSON: " + what);
+    throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col) + ": malformed JSON: " + what);
   } catch (const json::exception& e) {
     throw InputError(source + ": malformed JSON: " + e.what());
   }

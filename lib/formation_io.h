@@ -19,8 +19,7 @@ struct FormationLimits {
 
 /// Parses a formation from JSON text. `source` names the input in messages.
 /// @throws InputError for every violation of the file format (see README).
-Formation ParseFormation(const std::string& text, const std::string& source,
-                         const FormationLimits& limits = {});
+Formation ParseFormation(const std::string& text, const std::string& source, const FormationLimits& limits = {});
 
 /// A formation together with the identity of the input it came from: the
 /// path it was read from and the SHA-256 of exactly the bytes that were parsed.

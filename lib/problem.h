@@ -18,7 +18,7 @@ enum class Needs {
 };
 
 struct Problem {
-  Source source;       ///< path and SHA-256 of the bytes read; formation with overrides applied
+  Source source;  ///< path and SHA-256 of the bytes read; formation with overrides applied
   Needs needs = Needs::kTarget;
   /// Resolved when needs == kControl (ResolveProblem threw otherwise).
   Gains gains;

@@ -102,7 +102,8 @@ void WriteFileAtomically(const std::string& path, std::string_view bytes, const 
       if (!fs::is_regular_file(st))
         throw InputError(where + ": exists and is not a regular file; refusing to replace it");
       if (!rules.replaceable(path))
-        throw InputError(where + ": exists and was not written by bearing-cert; refusing to replace it (remove it "
+        throw InputError(where +
+                         ": exists and was not written by bearing-cert; refusing to replace it (remove it "
                          "or choose another --out)");
     }
   }

@@ -28,8 +28,7 @@ struct WriteRules {
 void WriteFileAtomically(const std::string& path, std::string_view bytes, const WriteRules& rules = {});
 
 /// WriteFileAtomically with only `inputs` protected.
-void WriteFileAtomic(const std::string& path, const std::string& content,
-                     const std::vector<std::string>& inputs = {});
+void WriteFileAtomic(const std::string& path, const std::string& content, const std::vector<std::string>& inputs = {});
 
 /// Name of the stamp file bearing-cert puts in every directory it writes
 /// (one line: "bearing-cert SUBCOMMAND"). Only a directory holding it as a

@@ -187,8 +187,8 @@ SpectrumResult ComputeSpectrum(const Formation& f, const SpectrumOptions& o) {
   res.dn = d * n;
   res.expected_rank = res.dn - d - 1;
   res.has_ff = f.leader_follower();
-  const bool dense = o.path == SpectrumOptions::Path::kDense ||
-                     (o.path == SpectrumOptions::Path::kAuto && res.dn <= o.dense_max_dim);
+  const bool dense =
+      o.path == SpectrumOptions::Path::kDense || (o.path == SpectrumOptions::Path::kAuto && res.dn <= o.dense_max_dim);
   res.path = dense ? "dense" : "sparse";
   const std::vector<int> ff = f.follower_coordinates();
   auto fail = [&](const std::string& what) {
@@ -266,8 +266,8 @@ SpectrumResult ComputeSpectrum(const Formation& f, const SpectrumOptions& o) {
 EigenEstimate ComputeLambdaD2(const Formation& f, const SpectrumOptions& o) {
   const int d = f.d;
   const int dn = d * f.n();
-  const bool dense = o.path == SpectrumOptions::Path::kDense ||
-                     (o.path == SpectrumOptions::Path::kAuto && dn <= o.dense_max_dim);
+  const bool dense =
+      o.path == SpectrumOptions::Path::kDense || (o.path == SpectrumOptions::Path::kAuto && dn <= o.dense_max_dim);
   if (dense) {
     const MatX B = BearingLaplacianDense<double>(d, f.target, f.edges);
     const DenseEig eb = DenseEigen(B);

@@ -24,31 +24,31 @@ struct SpectrumOptions {
 /// estimate, not a certificate (verify/ encloses it).
 struct EigenEstimate {
   double value = 0;
-  double residual = 0;   ///< ‖Av − λv‖ for the returned unit vector v
-  bool ok = false;       ///< converged and residual within tolerance
-  VecX vector;           ///< unit eigenvector (empty for ‖H‖² on the sparse path)
+  double residual = 0;  ///< ‖Av − λv‖ for the returned unit vector v
+  bool ok = false;      ///< converged and residual within tolerance
+  VecX vector;          ///< unit eigenvector (empty for ‖H‖² on the sparse path)
 };
 
 /// The spectrum of a formation's target.
 struct SpectrumResult {
-  std::string path;              ///< "dense" or "sparse"
+  std::string path;  ///< "dense" or "sparse"
   int dn = 0;
-  int expected_rank = 0;         ///< dn − d − 1
-  EigenEstimate lambda_d2;       ///< λ_{d+2}(B*)
-  EigenEstimate lambda_w;        ///< λ_{d+2}(B*_w)
-  bool has_ff = false;           ///< leader-follower mode
-  EigenEstimate lambda_ff;       ///< λ_min(B*_ff)
-  EigenEstimate lambda_w_ff;     ///< λ_min((B*_w)_ff)
-  EigenEstimate B_norm;          ///< ‖B*‖ = λ_max(B*)
-  EigenEstimate H_norm2;         ///< ‖H‖² = λ_max(HᵀH)
+  int expected_rank = 0;      ///< dn − d − 1
+  EigenEstimate lambda_d2;    ///< λ_{d+2}(B*)
+  EigenEstimate lambda_w;     ///< λ_{d+2}(B*_w)
+  bool has_ff = false;        ///< leader-follower mode
+  EigenEstimate lambda_ff;    ///< λ_min(B*_ff)
+  EigenEstimate lambda_w_ff;  ///< λ_min((B*_w)_ff)
+  EigenEstimate B_norm;       ///< ‖B*‖ = λ_max(B*)
+  EigenEstimate H_norm2;      ///< ‖H‖² = λ_max(HᵀH)
   /// Numerical rank of B*: eigenvalues above rank_tolerance = dn·ε·‖B*‖.
   /// Dense path: an exact count of the computed eigenvalues. Sparse path:
   /// dn−d−1 when λ_{d+2} is above the tolerance, else an upper bound.
   int rank = 0;
   bool rank_is_count = true;
   double rank_tolerance = 0;
-  bool ok = true;                ///< every eigenpair passed its residual check
-  std::string message;           ///< what failed, when !ok
+  bool ok = true;       ///< every eigenpair passed its residual check
+  std::string message;  ///< what failed, when !ok
 
   /// The floating-point estimate of infinitesimal bearing rigidity.
   bool rigid_estimate() const { return rank == expected_rank && lambda_d2.value > rank_tolerance; }

@@ -20,9 +20,18 @@ inline const char* ToString(Verdict v) {
 }
 
 inline bool FromString(const std::string& s, Verdict* v) {
-  if (s == "verified") { *v = Verdict::kVerified; return true; }
-  if (s == "refuted") { *v = Verdict::kRefuted; return true; }
-  if (s == "inconclusive") { *v = Verdict::kInconclusive; return true; }
+  if (s == "verified") {
+    *v = Verdict::kVerified;
+    return true;
+  }
+  if (s == "refuted") {
+    *v = Verdict::kRefuted;
+    return true;
+  }
+  if (s == "inconclusive") {
+    *v = Verdict::kInconclusive;
+    return true;
+  }
   return false;
 }
 

@@ -116,8 +116,9 @@ std::string InlineMd(const std::string& s) {
       out += "**";
       ++k;
     } else if (c == '*' || c == '_' || (c == ']' && k + 1 < s.size() && s[k + 1] == '(') ||
-               (c == '<' && k + 1 < s.size() && (std::isalpha(static_cast<unsigned char>(s[k + 1])) ||
-                                                 s[k + 1] == '/' || s[k + 1] == '!' || s[k + 1] == '?'))) {
+               (c == '<' && k + 1 < s.size() &&
+                (std::isalpha(static_cast<unsigned char>(s[k + 1])) || s[k + 1] == '/' || s[k + 1] == '!' ||
+                 s[k + 1] == '?'))) {
       out += '\\';
       out += c;
     } else if (c == '\n') {
@@ -129,7 +130,8 @@ std::string InlineMd(const std::string& s) {
   return out;
 }
 
-const char* kCss = R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1100px;margin:1.5em auto;padding:0 1em;color:#222;line-height:1.45}
+const char* kCss =
+    R"(body{font-family:"DejaVu Sans",Helvetica,Arial,sans-serif;max-width:1100px;margin:1.5em auto;padding:0 1em;color:#222;line-height:1.45}
 .verdict{font-size:1.35em;font-weight:bold;padding:.6em .8em;border-radius:6px;margin:0 0 .6em 0}
 .verdict.verified{background:#e3f4e1;border:2px solid #2e7d32;color:#1b5e20}
 .verdict.refuted{background:#fde7e7;border:2px solid #c62828;color:#8e0000}
@@ -225,7 +227,9 @@ std::string ToMarkdown(const Document& doc) {
             << InlineMd(f.title) << ".* " << InlineMd(f.caption) << " [SVG](" << f.stem << ".svg)\n\n";
           break;
         }
-        case Block::Kind::kCode: o << "```\n" << b.text << (b.text.empty() || b.text.back() == '\n' ? "" : "\n") << "```\n\n"; break;
+        case Block::Kind::kCode:
+          o << "```\n" << b.text << (b.text.empty() || b.text.back() == '\n' ? "" : "\n") << "```\n\n";
+          break;
       }
     }
   }
@@ -258,16 +262,19 @@ std::string ToHtml(const Document& doc) {
           break;
         case Block::Kind::kTable:
           o << "<table>\n";
-          WriteRows(o, {b.table.header}, "<tr>", "</tr>\n", [](const std::string& c) { return "<th>" + InlineHtml(c) + "</th>"; });
-          WriteRows(o, b.table.rows, "<tr>", "</tr>\n", [](const std::string& c) { return "<td>" + InlineHtml(c) + "</td>"; });
+          WriteRows(o, {b.table.header}, "<tr>", "</tr>\n",
+                    [](const std::string& c) { return "<th>" + InlineHtml(c) + "</th>"; });
+          WriteRows(o, b.table.rows, "<tr>", "</tr>\n",
+                    [](const std::string& c) { return "<td>" + InlineHtml(c) + "</td>"; });
           o << "</table>\n";
           break;
         case Block::Kind::kFigure: {
           const FigureRef& f = b.figure;
-          o << "<figure id=\"fig-" << EscapeHtml(f.stem) << "\">\n<a href=\"" << EscapeHtml(f.stem) << ".svg\"><img src=\""
-            << EscapeHtml(f.stem) << ".png\" alt=\"" << EscapeHtml(InlinePlain(f.title)) << "\"></a>\n<figcaption><strong>"
-            << InlineHtml(f.title) << "</strong>" << (f.paper.empty() ? "" : " (paper: " + EscapeHtml(f.paper) + ")")
-            << ". " << InlineHtml(f.caption) << " <a href=\"" << EscapeHtml(f.stem) << ".svg\">SVG</a></figcaption>\n</figure>\n";
+          o << "<figure id=\"fig-" << EscapeHtml(f.stem) << "\">\n<a href=\"" << EscapeHtml(f.stem)
+            << ".svg\"><img src=\"" << EscapeHtml(f.stem) << ".png\" alt=\"" << EscapeHtml(InlinePlain(f.title))
+            << "\"></a>\n<figcaption><strong>" << InlineHtml(f.title) << "</strong>"
+            << (f.paper.empty() ? "" : " (paper: " + EscapeHtml(f.paper) + ")") << ". " << InlineHtml(f.caption)
+            << " <a href=\"" << EscapeHtml(f.stem) << ".svg\">SVG</a></figcaption>\n</figure>\n";
           break;
         }
         case Block::Kind::kCode: o << "<pre>" << EscapeHtml(b.text) << "</pre>\n"; break;

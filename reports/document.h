@@ -36,7 +36,7 @@ struct Block {
 };
 
 struct Section {
-  std::string id;     ///< HTML anchor, e.g. "rigidity"
+  std::string id;  ///< HTML anchor, e.g. "rigidity"
   std::string title;
   std::vector<Block> blocks;
 };

@@ -222,17 +222,21 @@ FigureSpec FormationFigure(const FigureContext& c) {
   const Formation& f = c.formation;
   Picture pic;
   AddEdges(f, f.target, "formation_edges.dat", "lc rgb '#7f7f7f' lw 1.2", "edge of G", &pic);
-  AddAgents(f, f.target, "formation", "pt 7 ps 1.8 lc rgb '#1f77b4'",
-            f.leader_follower() ? "follower" : "agent", true, &pic);
+  AddAgents(f, f.target, "formation", "pt 7 ps 1.8 lc rgb '#1f77b4'", f.leader_follower() ? "follower" : "agent", true,
+            &pic);
   FigureSpec fig = NewFigure("formation", "", "Target formation p* with the graph's edges");
-  DrawPicture(pic, "set title " + GnuplotQuote("target formation p*: n = " + std::to_string(f.n()) + ", m = " +
-                                              std::to_string(f.m()) + " edges") + "\n" + PositionSetup(f.d),
+  DrawPicture(pic,
+              "set title " +
+                  GnuplotQuote("target formation p*: n = " + std::to_string(f.n()) + ", m = " + std::to_string(f.m()) +
+                               " edges") +
+                  "\n" + PositionSetup(f.d),
               f.d, &fig);
-  fig.caption = "Target positions p* (agent index as in the file, 0-based) and the " + std::to_string(f.m()) +
-                " edges of the graph." +
-                (f.leader_follower() ? " Leaders are the red squares, labelled L1, L2, ... in the paper's notation." : "") +
-                " View: " + ProjectionNote(f.d) + "." +
-                (f.m() > kMaxEdges ? " Only the first " + std::to_string(kMaxEdges) + " edges are drawn." : "");
+  fig.caption =
+      "Target positions p* (agent index as in the file, 0-based) and the " + std::to_string(f.m()) +
+      " edges of the graph." +
+      (f.leader_follower() ? " Leaders are the red squares, labelled L1, L2, ... in the paper's notation." : "") +
+      " View: " + ProjectionNote(f.d) + "." +
+      (f.m() > kMaxEdges ? " Only the first " + std::to_string(kMaxEdges) + " edges are drawn." : "");
   return fig;
 }
 
@@ -245,10 +249,11 @@ FigureSpec InitialFigure(const FigureContext& c) {
   AddAgents(f, c.start, "initial", "pt 7 ps 1.8 lc rgb '#1f77b4'", "p_i(t0)", true, &pic);
   if (!f.leader_follower()) AddCentroid(f, c.start, "initial_centroid.dat", &pic);
   DrawPicture(pic, "set title 'initial positions p(t_0)'\n" + PositionSetup(f.d), f.d, &fig);
-  fig.caption = "The start p(t0) the simulation uses, with the graph's edges drawn between the agents (dashed) and "
-                "the target p* faintly behind." +
-                std::string(f.leader_follower() ? "" : " The plus sign is the centroid p̄(t0).") +
-                " View: " + ProjectionNote(f.d) + ".";
+  fig.caption =
+      "The start p(t0) the simulation uses, with the graph's edges drawn between the agents (dashed) and "
+      "the target p* faintly behind." +
+      std::string(f.leader_follower() ? "" : " The plus sign is the centroid p̄(t0).") +
+      " View: " + ProjectionNote(f.d) + ".";
   return fig;
 }
 
@@ -297,7 +302,8 @@ FigureSpec TrajectoryFigure(const FigureContext& c) {
   fig.caption = "Solid lines: the agents' paths from the start (open circles) to the last sample at t - t0 = " +
                 Short(sim.rows.back().t) + " s (filled; t0 + T = " + Short(sim.gains.T) +
                 " s), with the edges drawn dashed between the end positions." +
-                (f.leader_follower() ? " Leaders (red squares) do not move." : " The plus sign is the centroid, which the law keeps fixed.") +
+                (f.leader_follower() ? " Leaders (red squares) do not move."
+                                     : " The plus sign is the centroid, which the law keeps fixed.") +
                 " View: " + ProjectionNote(f.d) + "." + SubsetNote(f, agents, false);
   return fig;
 }
@@ -314,18 +320,21 @@ std::string LogY() { return "set logscale y\nset format y '10^{%T}'\nset grid lc
 FigureSpec ErrorTimeFigure(const FigureContext& c) {
   const SimulationResult& sim = c.simulation;
   const DesignResult& d = c.design;
-  FigureSpec fig = NewFigure("error_t", "Fig. 4(a), 7(b)", "Position error ‖δ(t)‖ = ‖p(t) − p*‖ against time (log scale)");
+  FigureSpec fig =
+      NewFigure("error_t", "Fig. 4(a), 7(b)", "Position error ‖δ(t)‖ = ‖p(t) − p*‖ against time (log scale)");
   std::ostringstream o;
   const int points = XYRows(sim.rows, &o, [](const TrajectoryRow& row) {
     return std::make_pair(row.t, Positive(row.delta_norm) ? row.delta_norm : kNaN);  // a log axis: ‖δ‖ > 0
   });
-  std::string s = "set title 'position error'\nset xlabel 't - t_0 [s]'\nset ylabel '‖p(t) - p*‖ (log scale)'\n"
-                  "set key top right opaque box\n";
+  std::string s =
+      "set title 'position error'\nset xlabel 't - t_0 [s]'\nset ylabel '‖p(t) - p*‖ (log scale)'\n"
+      "set key top right opaque box\n";
   if (points == 0) return EmptyFigure(fig, s, "no sample with ‖δ‖ > 0", true, "No positive ‖δ‖ was recorded.");
   fig.plot.data.emplace_back("error_t.dat", o.str());
   s += LogY() + MarkT(sim.gains.T);
-  std::string plot = "plot 'gnuplot/error_t.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc rgb '#1f77b4' title "
-                     "'‖δ(t)‖ (simulation)'";
+  std::string plot =
+      "plot 'gnuplot/error_t.dat' using 1:2 with linespoints lw 2 pt 7 ps 0.4 lc rgb '#1f77b4' title "
+      "'‖δ(t)‖ (simulation)'";
   // The envelope (11) with the design's ᾱ, β̄ at the recorded samples before
   // t0+T (lib/conditions.h Envelope11), as a second data block.
   const bool envelope = Finite(d.alpha) && Finite(d.beta) && d.alpha > 0 && d.beta > 0 && sim.delta0 > 0;
@@ -337,21 +346,25 @@ FigureSpec ErrorTimeFigure(const FigureContext& c) {
         if (Positive(e)) env << Num(row.t) << " " << Num(e) << "\n";
       }
     fig.plot.data.emplace_back("error_t_envelope.dat", env.str());
-    plot += ", 'gnuplot/error_t_envelope.dat' using 1:2 with lines dt 2 lw 1.5 lc rgb '#d62728' title 'bound (11): "
-            "μ^{-β̄} e^{-ᾱ(t-t_0)} ‖δ(t_0)‖'";
+    plot +=
+        ", 'gnuplot/error_t_envelope.dat' using 1:2 with lines dt 2 lw 1.5 lc rgb '#d62728' title 'bound (11): "
+        "μ^{-β̄} e^{-ᾱ(t-t_0)} ‖δ(t_0)‖'";
   }
   fig.plot.commands = s + plot + "\n";
-  fig.caption = "‖δ‖ at the recorded samples (uniform in t before t0 + T, then one per decade of ‖δ‖, then after t0 + T"
-                " with μ̇ = 0). The dashed vertical line is t0 + T = " + Short(sim.gains.T) + " s." +
-                (envelope ? " The red dashed curve is the envelope (11) with the design's ᾱ = " + Short(d.alpha) +
-                                ", β̄ = " + Short(d.beta) + "; it is a claim of the theorem only when its hypotheses hold."
-                          : " The envelope (11) is not drawn: the design has no finite positive ᾱ, β̄.");
+  fig.caption =
+      "‖δ‖ at the recorded samples (uniform in t before t0 + T, then one per decade of ‖δ‖, then after t0 + T"
+      " with μ̇ = 0). The dashed vertical line is t0 + T = " +
+      Short(sim.gains.T) + " s." +
+      (envelope ? " The red dashed curve is the envelope (11) with the design's ᾱ = " + Short(d.alpha) +
+                      ", β̄ = " + Short(d.beta) + "; it is a claim of the theorem only when its hypotheses hold."
+                : " The envelope (11) is not drawn: the design has no finite positive ᾱ, β̄.");
   return fig;
 }
 
 FigureSpec ErrorSFigure(const FigureContext& c) {
   const SimulationResult& sim = c.simulation;
-  FigureSpec fig = NewFigure("error_s", "Fig. 4(a), 7(b) against s", "Position error ‖δ‖ against s = ln μ(t) (log scale): the tail exponent");
+  FigureSpec fig = NewFigure("error_s", "Fig. 4(a), 7(b) against s",
+                             "Position error ‖δ‖ against s = ln μ(t) (log scale): the tail exponent");
   std::ostringstream o;
   int points = 0;
   double s_last = 0, d_last = 0;
@@ -362,9 +375,12 @@ FigureSpec ErrorSFigure(const FigureContext& c) {
       s_last = row.s;
       d_last = row.delta_norm;
     }
-  std::string s = "set title 'position error against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
-                  "set ylabel '‖p - p*‖ (log scale)'\nset key top right opaque box\n";
-  if (points == 0) return EmptyFigure(fig, s, "no sample before t0 + T with ‖δ‖ > 0", true, "No positive ‖δ‖ was recorded before t0 + T.");
+  std::string s =
+      "set title 'position error against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
+      "set ylabel '‖p - p*‖ (log scale)'\nset key top right opaque box\n";
+  if (points == 0)
+    return EmptyFigure(fig, s, "no sample before t0 + T with ‖δ‖ > 0", true,
+                       "No positive ‖δ‖ was recorded before t0 + T.");
   fig.plot.data.emplace_back("error_s.dat", o.str());
   s += LogY();
   const std::string measured =
@@ -379,12 +395,12 @@ FigureSpec ErrorSFigure(const FigureContext& c) {
             GnuplotQuote("slope of the prediction e^{-bλ_w s}, bλ_w = " + Short(k));
   }
   fig.plot.commands = s + plot + "\n";
-  fig.caption = "In s = ln μ the finite-time convergence becomes exponential: the tail of ‖δ‖ decays like "
-                "μ^{-bλ} = e^{-bλ s} (docs/theory.md §4), a straight line on this axis." +
-                (sim.tail_exponent ? " Fitted tail exponent κ = " + Short(*sim.tail_exponent) + " against bλ = " +
-                                         Short(k) + "."
-                                   : " The tail was not reached, so no exponent was fitted.") +
-                (predicted ? " The red dashed line has the predicted slope, anchored at the last sample." : "");
+  fig.caption =
+      "In s = ln μ the finite-time convergence becomes exponential: the tail of ‖δ‖ decays like "
+      "μ^{-bλ} = e^{-bλ s} (docs/theory.md §4), a straight line on this axis." +
+      (sim.tail_exponent ? " Fitted tail exponent κ = " + Short(*sim.tail_exponent) + " against bλ = " + Short(k) + "."
+                         : " The tail was not reached, so no exponent was fitted.") +
+      (predicted ? " The red dashed line has the predicted slope, anchored at the last sample." : "");
   return fig;
 }
 
@@ -416,9 +432,9 @@ AgentCurves AgentInputCurves(const Formation& f, const SimulationResult& sim, bo
       }
     }
     o << "\n\n";
-    out.clauses.push_back("'gnuplot/" + file + "' index " + std::to_string(k) + " using 1:2 with lines lw 2 " +
-                          Color(k) + " " +
-                          (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
+    out.clauses.push_back(
+        "'gnuplot/" + file + "' index " + std::to_string(k) + " using 1:2 with lines lw 2 " + Color(k) + " " +
+        (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
   }
   if (!legend) OneTitle(&out.clauses, "‖u_i‖ (" + std::to_string(out.agents.size()) + " agents)");
   out.data = o.str();
@@ -429,11 +445,13 @@ AgentCurves AgentInputCurves(const Formation& f, const SimulationResult& sim, bo
 FigureSpec InputFigure(const FigureContext& c) {
   const Formation& f = c.formation;
   const SimulationResult& sim = c.simulation;
-  const std::string s = "set title 'control inputs'\nset xlabel 't - t_0 [s]'\nset ylabel '‖u_i‖ (length unit / s)'\n"
-                        "set key outside right top\nset grid lc rgb '#dddddd'\nset yrange [0:*]\n";
+  const std::string s =
+      "set title 'control inputs'\nset xlabel 't - t_0 [s]'\nset ylabel '‖u_i‖ (length unit / s)'\n"
+      "set key outside right top\nset grid lc rgb '#dddddd'\nset yrange [0:*]\n";
   FigureSpec fig = NewFigure("inputs", "Fig. 4(b), 7(c)", "Control input ‖u_i(t)‖ of each agent against time");
   const AgentCurves curves = AgentInputCurves(f, sim, false, "inputs.dat", &fig);
-  if (curves.points == 0) return EmptyFigure(fig, s, "no finite ‖u_i‖ was recorded", false, "No finite input was recorded.");
+  if (curves.points == 0)
+    return EmptyFigure(fig, s, "no finite ‖u_i‖ was recorded", false, "No finite input was recorded.");
   fig.plot.commands = s + MarkT(sim.gains.T) + "plot " + Join(curves.clauses) + "\n";
   const auto peak = sim.PeakInput();
   fig.caption = std::string("‖u_i‖ = ‖ṗ_i‖ at the recorded samples (linear scale)") +
@@ -455,11 +473,15 @@ FigureSpec InputTailFigure(const FigureContext& c) {
       u_last = row.u_norm;
     }
   const Formation& f = c.formation;
-  FigureSpec fig = NewFigure("inputs_s", "Fig. 4(b), 7(c) against s", "Control input ‖u_i‖ against s = ln μ(t) (log scale): bounded and smooth in the tail");
-  std::string s = "set title 'control inputs against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
-                  "set ylabel '‖u_i‖ (length unit / s, log scale)'\nset key top right opaque box\n";
+  FigureSpec fig = NewFigure("inputs_s", "Fig. 4(b), 7(c) against s",
+                             "Control input ‖u_i‖ against s = ln μ(t) (log scale): bounded and smooth in the tail");
+  std::string s =
+      "set title 'control inputs against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
+      "set ylabel '‖u_i‖ (length unit / s, log scale)'\nset key top right opaque box\n";
   const AgentCurves curves = AgentInputCurves(f, sim, true, "inputs_s.dat", &fig);
-  if (curves.points == 0) return EmptyFigure(fig, s, "no positive finite ‖u_i‖ before t0 + T", true, "No positive finite input was recorded before t0 + T.");
+  if (curves.points == 0)
+    return EmptyFigure(fig, s, "no positive finite ‖u_i‖ before t0 + T", true,
+                       "No positive finite input was recorded before t0 + T.");
   std::vector<std::string> clauses = curves.clauses;
   s += LogY();
   const double slope = sim.predicted_u_slope;
@@ -469,25 +491,28 @@ FigureSpec InputTailFigure(const FigureContext& c) {
                       GnuplotQuote("predicted slope 1/h - bλ_w = " + Short(slope) + " (of ‖u‖)"));
   }
   fig.plot.commands = s + "plot " + Join(clauses) + "\n";
-  fig.caption = "In the tail ‖u‖ ~ μ^{1/h − bλ} and ‖du/dt‖ ~ μ^{2/h − bλ} (docs/theory.md §4): u is bounded when the slope "
-                "on this axis is negative, C¹ when 2/h − bλ < 0." +
-                std::string(sim.tail_u_slope ? " Fitted d ln‖u‖/ds = " + Short(*sim.tail_u_slope) + ", predicted " +
-                                                   Short(slope) + "."
-                                             : " The tail was not reached, so no slope was fitted.") +
-                (sim.tail_du_slope ? " Fitted d ln‖du/dt‖/ds = " + Short(*sim.tail_du_slope) + ", predicted " +
-                                         Short(sim.predicted_du_slope) + "."
-                                   : "") +
-                SubsetNote(f, curves.agents, true);
+  fig.caption =
+      "In the tail ‖u‖ ~ μ^{1/h − bλ} and ‖du/dt‖ ~ μ^{2/h − bλ} (docs/theory.md §4): u is bounded when the slope "
+      "on this axis is negative, C¹ when 2/h − bλ < 0." +
+      std::string(sim.tail_u_slope
+                      ? " Fitted d ln‖u‖/ds = " + Short(*sim.tail_u_slope) + ", predicted " + Short(slope) + "."
+                      : " The tail was not reached, so no slope was fitted.") +
+      (sim.tail_du_slope ? " Fitted d ln‖du/dt‖/ds = " + Short(*sim.tail_du_slope) + ", predicted " +
+                               Short(sim.predicted_du_slope) + "."
+                         : "") +
+      SubsetNote(f, curves.agents, true);
   return fig;
 }
 
 FigureSpec MinDistanceFigure(const FigureContext& c) {
   const SimulationResult& sim = c.simulation;
-  FigureSpec fig = NewFigure("min_distance", "Fig. 3(c)", "Minimum inter-agent distance min_{i≠j} ‖p_i − p_j‖ against time, with γ");
-  std::string s = "set title 'minimum distance between agents'\nset xlabel 't - t_0 [s]'\n"
-                  "set ylabel 'min_{i≠j} ‖p_i - p_j‖ (length unit of the file)'\nset key bottom right opaque box\n"
-                  "set offsets 0, 0, graph 0.08, 0\n"
-                  "set grid lc rgb '#dddddd'\n";
+  FigureSpec fig =
+      NewFigure("min_distance", "Fig. 3(c)", "Minimum inter-agent distance min_{i≠j} ‖p_i − p_j‖ against time, with γ");
+  std::string s =
+      "set title 'minimum distance between agents'\nset xlabel 't - t_0 [s]'\n"
+      "set ylabel 'min_{i≠j} ‖p_i - p_j‖ (length unit of the file)'\nset key bottom right opaque box\n"
+      "set offsets 0, 0, graph 0.08, 0\n"
+      "set grid lc rgb '#dddddd'\n";
   std::ostringstream o;
   const int points =
       XYRows(sim.rows, &o, [](const TrajectoryRow& row) { return std::make_pair(row.t, row.min_distance); });
@@ -495,17 +520,20 @@ FigureSpec MinDistanceFigure(const FigureContext& c) {
   fig.plot.data.emplace_back("min_distance.dat", o.str());
   const double dmin = boost::numeric::median(c.certificate.scalars.dmin);
   s += "set yrange [0:*]\n" + MarkT(sim.gains.T);
-  std::string plot = "plot 'gnuplot/min_distance.dat' using 1:2 with lines lw 2.5 lc rgb '#1f77b4' title "
-                     "'min distance (simulation)', " +
-                     Num(sim.gamma) + " with lines dt 2 lw 2 lc rgb '#d62728' title " +
-                     GnuplotQuote("γ = " + Short(sim.gamma) + " (collision radius of (7))");
+  std::string plot =
+      "plot 'gnuplot/min_distance.dat' using 1:2 with lines lw 2.5 lc rgb '#1f77b4' title "
+      "'min distance (simulation)', " +
+      Num(sim.gamma) + " with lines dt 2 lw 2 lc rgb '#d62728' title " +
+      GnuplotQuote("γ = " + Short(sim.gamma) + " (collision radius of (7))");
   if (Finite(dmin) && dmin > 0)
     plot += ", " + Num(dmin) + " with lines dt 3 lw 1.5 lc rgb '#7f7f7f' title " +
             GnuplotQuote("d*_{min} = " + Short(dmin) + " (target)");
   fig.plot.commands = s + plot + "\n";
-  fig.caption = "The smallest distance over all pairs of agents at each recorded sample; the measured minimum over "
-                "every accepted step is " + Short(sim.min_distance) + " at t - t0 = " + Short(sim.min_distance_t) +
-                " s, against γ = " + Short(sim.gamma) + ".";
+  fig.caption =
+      "The smallest distance over all pairs of agents at each recorded sample; the measured minimum over "
+      "every accepted step is " +
+      Short(sim.min_distance) + " at t - t0 = " + Short(sim.min_distance_t) + " s, against γ = " + Short(sim.gamma) +
+      ".";
   return fig;
 }
 

@@ -76,8 +76,10 @@ Gnuplot FindGnuplot(const GnuplotOptions& options) {
                       "): reports draw their figures with gnuplot; " + install);
   if (g.path[0] != '/') g.path = std::filesystem::absolute(g.path).string();
   // Both terminals must exist: an unknown terminal is a gnuplot error (non-zero exit).
-  const internal::ProcessResult r = internal::RunProcess(
-      {g.path, "-e", "set terminal pngcairo; set terminal svg; print sprintf('gnuplot %g patchlevel %s', GPVAL_VERSION, GPVAL_PATCHLEVEL)"});
+  const internal::ProcessResult r =
+      internal::RunProcess({g.path, "-e",
+                            "set terminal pngcairo; set terminal svg; print sprintf('gnuplot %g patchlevel %s', "
+                            "GPVAL_VERSION, GPVAL_PATCHLEVEL)"});
   if (!r.started || r.exit_code != 0)
     throw ToolMissing(g.path + " cannot render PNG (pngcairo) and SVG: " + FirstLine(r.output) + "; " + install);
   g.version = FirstLine(LastLines(r.output, 1));
@@ -96,7 +98,8 @@ void RenderFigure(const Gnuplot& g, const PlotScript& plot, const std::string& d
   script += "# " + plot.stem + ": rendered by bearing-cert with " + g.version + ".\n";
   script += "# Regenerate from the report directory: gnuplot gnuplot/" + plot.stem + ".gp\n";
   script += "set encoding utf8\n";
-  script += "set terminal pngcairo size " + size + " enhanced font 'DejaVu Sans,12' linewidth 1.5 background rgb 'white'\n";
+  script +=
+      "set terminal pngcairo size " + size + " enhanced font 'DejaVu Sans,12' linewidth 1.5 background rgb 'white'\n";
   script += "set output " + GnuplotQuote(plot.stem + ".png") + "\n";
   script += plot.commands + "\nunset output\nreset\n";
   script += "set terminal svg size " + size + " enhanced font 'DejaVu Sans,12' linewidth 1.5 background rgb 'white'\n";

@@ -40,9 +40,9 @@ Gnuplot FindGnuplot(const GnuplotOptions& options = {});
 /// One figure: its data files and the plotting commands (terminal-independent;
 /// RenderFigure sets the terminal and output around them).
 struct PlotScript {
-  std::string stem;                                        ///< output files stem.png, stem.svg
-  std::vector<std::pair<std::string, std::string>> data;   ///< (file name, contents)
-  std::string commands;                                    ///< gnuplot commands that draw the figure
+  std::string stem;                                       ///< output files stem.png, stem.svg
+  std::vector<std::pair<std::string, std::string>> data;  ///< (file name, contents)
+  std::string commands;                                   ///< gnuplot commands that draw the figure
 };
 
 /// A string as a gnuplot double-quoted string literal (escapes \ and ").

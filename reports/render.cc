@@ -13,8 +13,8 @@
 namespace bearing_cert {
 namespace {
 
-using nlohmann::json;
 using internal::Num;
+using nlohmann::json;
 
 std::string Mode(const Formation& f) { return f.leader_follower() ? "leader-follower" : "leaderless"; }
 
@@ -54,7 +54,8 @@ std::string Line(const std::string& key, const std::string& value) {
 }
 
 std::string EigenLine(const char* name, const EigenEstimate& e, const Enclosure& enc) {
-  return Line(name, Fmt(ClampToEnclosure(e.value, enc.range)) + "   certified " + FormatInterval(enc.range) + (enc.tight ? "" : "  (lower bound trivial)"));
+  return Line(name, Fmt(ClampToEnclosure(e.value, enc.range)) + "   certified " + FormatInterval(enc.range) +
+                        (enc.tight ? "" : "  (lower bound trivial)"));
 }
 
 }  // namespace
@@ -150,7 +151,8 @@ json DesignJson(const Formation& f, const SpectrumResult& s, const DesignResult&
     j["peak_input_bound"] = Quantity(*d.peak_input_bound, &*sc.peak_input_bound, no_bound);
   } else {
     // No enclosure: a floating-point figure at most, and no certified bound.
-    const std::string why_none = d.peak_input_bound ? "a floating-point estimate only: no certified enclosure" : no_bound;
+    const std::string why_none =
+        d.peak_input_bound ? "a floating-point estimate only: no certified enclosure" : no_bound;
     j["peak_input_bound"] = Quantity(d.peak_input_bound ? *d.peak_input_bound : NAN, nullptr, why_none);
     j["peak_input_bound"]["note"] = why_none;
   }
@@ -176,9 +178,10 @@ json CertifyJson(const Formation& f, const SpectrumResult& s, const DesignResult
   json j = DesignJson(f, s, d, c);
   j["theorem"] = c.theorem;
   j["conclusion"] = ToString(c.conclusion);
-  j["conclusion_meaning"] = "verified: rigidity and every hypothesis of the theorem are verified, so every claim "
-                            "holds; refuted: some hypothesis is proven false (the theorem does not apply, which by "
-                            "itself refutes no claim); inconclusive: otherwise";
+  j["conclusion_meaning"] =
+      "verified: rigidity and every hypothesis of the theorem are verified, so every claim "
+      "holds; refuted: some hypothesis is proven false (the theorem does not apply, which by "
+      "itself refutes no claim); inconclusive: otherwise";
   j["start"] = c.normalized ? "p0' (normalised start, --normalize)" : "p0 (as written in the file)";
   json claims = json::object();
   for (const auto& k : c.claims) {
@@ -200,7 +203,7 @@ std::string CheckText(const Formation& f, const SpectrumResult& s, const CheckCe
   o << "bearing rigidity: " << ToString(c.rigidity.verdict) << " (" << c.rigidity.method << ")\n";
   o << "  " << c.rigidity.reason << "\n";
   o << Line("rank B* (estimate)", std::to_string(s.rank) + " of expected " + std::to_string(s.expected_rank) +
-                                   "  (tolerance " + Fmt(s.rank_tolerance) + ", " + s.path + " path)");
+                                      "  (tolerance " + Fmt(s.rank_tolerance) + ", " + s.path + " path)");
   o << "spectrum (estimate, then certified enclosure):\n";
   o << EigenLine("lambda_d2(B*)", s.lambda_d2, c.spectrum.lambda_d2);
   o << EigenLine("lambda_d2(B*_w)", s.lambda_w, c.spectrum.lambda_w);
@@ -227,15 +230,21 @@ std::string DesignText(const Formation& f, const SpectrumResult& s, const Design
   const bool rigid_est = s.rigid_estimate();
   auto est = [&](double x, const Interval& e) { return rigid_est ? Fmt(ClampToEnclosure(x, e)) : std::string("n/a"); };
   o << "thresholds on b (estimate, certified enclosure):\n";
-  o << Line(std::string("b_min ") + (d.leader_follower ? "(20)" : "(9)"), est(d.b_min, sc.b_min) + "   " + FormatInterval(sc.b_min));
-  o << Line("b_sharp bounded 1/(h lam_w)", est(d.b_sharp_bounded, sc.b_sharp_bounded) + "   " + FormatInterval(sc.b_sharp_bounded));
+  o << Line(std::string("b_min ") + (d.leader_follower ? "(20)" : "(9)"),
+            est(d.b_min, sc.b_min) + "   " + FormatInterval(sc.b_min));
+  o << Line("b_sharp bounded 1/(h lam_w)",
+            est(d.b_sharp_bounded, sc.b_sharp_bounded) + "   " + FormatInterval(sc.b_sharp_bounded));
   o << Line("b_sharp C1 2/(h lam_w)", est(d.b_sharp_c1, sc.b_sharp_c1) + "   " + FormatInterval(sc.b_sharp_c1));
-  o << Line("gamma_max of (7)", Fmt(ClampToEnclosure(d.gamma_max, sc.gamma_max)) + "   " + FormatInterval(sc.gamma_max));
-  o << Line("alpha, beta", est(d.alpha, sc.alpha) + ", " + est(d.beta, sc.beta) + "   certified " + FormatInterval(sc.alpha) + ", " +
-                               FormatInterval(sc.beta));
-  o << Line("peak input bound", d.peak_input_bound ? Fmt(*d.peak_input_bound) +
-                                                        (sc.peak_input_bound ? "   certified <= " + FormatDirected(sc.peak_input_bound->upper(), true) : "")
-                                                  : std::string("none (h*beta < 1)"));
+  o << Line("gamma_max of (7)",
+            Fmt(ClampToEnclosure(d.gamma_max, sc.gamma_max)) + "   " + FormatInterval(sc.gamma_max));
+  o << Line("alpha, beta", est(d.alpha, sc.alpha) + ", " + est(d.beta, sc.beta) + "   certified " +
+                               FormatInterval(sc.alpha) + ", " + FormatInterval(sc.beta));
+  o << Line(
+      "peak input bound",
+      d.peak_input_bound
+          ? Fmt(*d.peak_input_bound) +
+                (sc.peak_input_bound ? "   certified <= " + FormatDirected(sc.peak_input_bound->upper(), true) : "")
+          : std::string("none (h*beta < 1)"));
   o << "conditions:\n";
   for (const auto& k : c.conditions) {
     std::string v = ToString(k.verdict);

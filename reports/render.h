@@ -28,7 +28,7 @@ nlohmann::json DesignJson(const Formation& f, const SpectrumResult& s, const Des
 /// The `certify` object: the `design` keys plus theorem and conclusion.
 nlohmann::json CertifyJson(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c);
 
-/// A floating-point value with 10 significant digits ("n/a", "+inf", "-inf" when not finite).
+/// A floating-point value with 10 significant digits ("n/a", "inf", "-inf" when not finite).
 std::string FormatValue(double x);
 /// An enclosure as "[lower, upper]" with 10 significant digits, rounded
 /// outward so the printed interval still encloses the exact value.

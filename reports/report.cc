@@ -120,8 +120,8 @@ Section RigiditySection(const ReportData& r) {
   const SpectrumResult& sp = r.spectrum;
   Section s{"rigidity", "Bearing rigidity", {}};
   s.blocks.push_back(Block::Paragraph("Infinitesimal bearing rigidity (Definition 1, Lemma 1: rank B* = dn − d − 1 = " +
-                                      std::to_string(sp.expected_rank) + "): " + Verdicts(rig.verdict) +
-                                      ", by **" + rig.method + "**. " + Capitalised(rig.reason) + "."));
+                                      std::to_string(sp.expected_rank) + "): " + Verdicts(rig.verdict) + ", by **" +
+                                      rig.method + "**. " + Capitalised(rig.reason) + "."));
   std::vector<std::string> witness;
   if (rig.prime)
     witness.push_back("Witness: the rank of the integer-scaled bearing Laplacian modulo the prime " +
@@ -129,7 +129,8 @@ Section RigiditySection(const ReportData& r) {
                       "; a rank modulo a prime is a lower bound on the rank over Q.");
   if (rig.rank_lower >= 0 || rig.rank_upper >= 0)
     witness.push_back("Proven bounds: " + (rig.rank_lower >= 0 ? std::to_string(rig.rank_lower) : std::string("?")) +
-                      " ≤ rank B* ≤ " + (rig.rank_upper >= 0 ? std::to_string(rig.rank_upper) : std::string("?")) + ".");
+                      " ≤ rank B* ≤ " + (rig.rank_upper >= 0 ? std::to_string(rig.rank_upper) : std::string("?")) +
+                      ".");
   witness.push_back("Floating-point estimate: rank " + std::to_string(sp.rank) + " of " +
                     std::to_string(sp.expected_rank) + " (tolerance " + Val(sp.rank_tolerance) + ", " + sp.path +
                     " path) — an estimate only; the verdict above is exact.");
@@ -154,7 +155,8 @@ Section RigiditySection(const ReportData& r) {
   }
   Table t{{"quantity", "estimate", "certified enclosure", "how"}, {}};
   auto eig = [&](const std::string& name, const EigenEstimate& e, const Enclosure& en) {
-    t.rows.push_back({name, Val(ClampToEnclosure(e.value, en.range)), Enc(en.range) + (en.tight ? "" : " (lower bound trivial)"), Literal(en.method)});
+    t.rows.push_back({name, Val(ClampToEnclosure(e.value, en.range)),
+                      Enc(en.range) + (en.tight ? "" : " (lower bound trivial)"), Literal(en.method)});
   };
   eig("λ_{d+2}(B*)", sp.lambda_d2, c.spectrum.lambda_d2);
   eig("λ_{d+2}(B*_w) (1/‖e*‖-weighted)", sp.lambda_w, c.spectrum.lambda_w);
@@ -166,8 +168,9 @@ Section RigiditySection(const ReportData& r) {
   eig("‖B*‖", sp.B_norm, c.spectrum.B_norm);
   t.rows.push_back({"d*_min (all pairs)", Val(boost::numeric::median(c.dmin)), Enc(c.dmin), "interval arithmetic"});
   t.rows.push_back({"scale s*", Val(boost::numeric::median(c.s_star)), Enc(c.s_star), "interval arithmetic"});
-  s.blocks.push_back(Block::Paragraph("Spectral quantities the conditions use (estimate, then certified enclosure of the "
-                                      "exact value, printed with outward rounding):"));
+  s.blocks.push_back(
+      Block::Paragraph("Spectral quantities the conditions use (estimate, then certified enclosure of the "
+                       "exact value, printed with outward rounding):"));
   s.blocks.push_back(Block::Tab(t));
   if (!sp.ok) s.blocks.push_back(Block::Paragraph("Warning from the eigen-solver: " + Literal(sp.message)));
   return s;
@@ -182,17 +185,15 @@ Section HypothesesSection(const ReportData& r) {
       "input, **refuted** that it certainly fails, **inconclusive** that the enclosures overlap."));
   Table t{{"hypothesis", "left side", "relation", "right side", "verdict", "note"}, {}};
   const RigidityCertificate& rig = c.check.rigidity;
-  t.rows.push_back({"infinitesimal bearing rigidity (Def. 1)", "rank B*", "=", "dn − d − 1 = " +
-                                                                                   std::to_string(rig.expected_rank),
-                    Verdicts(rig.verdict), rig.method});
+  t.rows.push_back({"infinitesimal bearing rigidity (Def. 1)", "rank B*", "=",
+                    "dn − d − 1 = " + std::to_string(rig.expected_rank), Verdicts(rig.verdict), rig.method});
   if (c.theorem == "4")
-    t.rows.push_back({"B*_ff ≻ 0 (leaders fix the formation)", "λ_min(B*_ff) = " + Enc(c.check.spectrum.lambda_ff.range),
-                      ">", "0",
-                      Verdicts(c.check.spectrum.lambda_ff.range.lower() > 0 ? Verdict::kVerified
-                                                                            : (c.check.spectrum.lambda_ff.range.upper() <= 0
-                                                                                   ? Verdict::kRefuted
-                                                                                   : Verdict::kInconclusive)),
-                      "from the certified enclosure"});
+    t.rows.push_back(
+        {"B*_ff ≻ 0 (leaders fix the formation)", "λ_min(B*_ff) = " + Enc(c.check.spectrum.lambda_ff.range), ">", "0",
+         Verdicts(c.check.spectrum.lambda_ff.range.lower() > 0
+                      ? Verdict::kVerified
+                      : (c.check.spectrum.lambda_ff.range.upper() <= 0 ? Verdict::kRefuted : Verdict::kInconclusive)),
+         "from the certified enclosure"});
   for (const CertifiedCondition& k : c.conditions)
     t.rows.push_back({HypothesisLabel(k.name) + " `" + k.name + "`", k.lhs_label + " = " + Enc(k.lhs), k.relation,
                       k.rhs_label + " = " + Enc(k.rhs), Verdicts(k.verdict), k.note});
@@ -202,8 +203,9 @@ Section HypothesesSection(const ReportData& r) {
     concl += ": p(t) reaches p* at t0 + T, every inter-agent distance stays above γ, u is bounded and C¹";
     if (c.scalars.peak_input_bound) concl += ", ‖u‖ ≤ " + FormatBound(c.scalars.peak_input_bound->upper(), true);
   } else {
-    concl += ": the theorem does not guarantee convergence at t0 + T, collision avoidance or a bounded C¹ input for "
-             "this formation and start (its conditions are sufficient, not necessary)";
+    concl +=
+        ": the theorem does not guarantee convergence at t0 + T, collision avoidance or a bounded C¹ input for "
+        "this formation and start (its conditions are sufficient, not necessary)";
   }
   s.blocks.push_back(Block::Paragraph(concl + "."));
   if (!c.normalization_note.empty()) s.blocks.push_back(Block::Paragraph("Note: " + Literal(c.normalization_note)));
@@ -213,7 +215,8 @@ Section HypothesesSection(const ReportData& r) {
       "it, **inconclusive** otherwise. The simulation below is evidence for this one start, reported as measured; it "
       "never verifies or refutes a claim."));
   Table ct{{"claim", "certificate", "why"}, {}};
-  for (const CertifiedClaim& k : c.claims) ct.rows.push_back({Literal(k.claim), Verdicts(k.verdict), Literal(k.reason)});
+  for (const CertifiedClaim& k : c.claims)
+    ct.rows.push_back({Literal(k.claim), Verdicts(k.verdict), Literal(k.reason)});
   s.blocks.push_back(Block::Tab(ct));
   return s;
 }
@@ -233,24 +236,30 @@ Section GainsSection(const ReportData& r) {
   auto est = [&](double x) { return rigid_est ? Val(x) : std::string("n/a"); };
   Section s{"gains", "Gains against the paper's b_min and the sharp thresholds", {}};
   std::string gains = "a = " + Val(g.a) + ", b = " + Val(g.b) + ", h = " + Val(g.h) + ", T = " + Val(g.T) + " s";
-  if (g.T_bar) gains += ", T̄ = " + Val(*g.T_bar) + " s (schedule (23): μ stays finite at t0 + T)";
-  else gains += " (schedule (3))";
+  if (g.T_bar)
+    gains += ", T̄ = " + Val(*g.T_bar) + " s (schedule (23): μ stays finite at t0 + T)";
+  else
+    gains += " (schedule (3))";
   gains += "; γ = " + Val(d.gamma) + ".";
   s.blocks.push_back(Block::Paragraph("Gains: " + gains));
   const std::string eq = d.leader_follower ? "(20)" : "(9)";
   Table t{{"threshold", "estimate", "certified enclosure", "meaning", "the chosen gain"}, {}};
   t.rows.push_back({"b_min " + eq, est(ClampToEnclosure(d.b_min, sc.b_min)), Enc(sc.b_min),
                     "the paper's sufficient condition " + eq + " ⇔ b > b_min", Meets(g.b, sc.b_min)});
-  t.rows.push_back({"b > 1/(h λ_w)", est(ClampToEnclosure(d.b_sharp_bounded, sc.b_sharp_bounded)), Enc(sc.b_sharp_bounded),
-                    "sharp asymptotic threshold for a bounded u (docs/theory.md §4, local)", Meets(g.b, sc.b_sharp_bounded)});
+  t.rows.push_back({"b > 1/(h λ_w)", est(ClampToEnclosure(d.b_sharp_bounded, sc.b_sharp_bounded)),
+                    Enc(sc.b_sharp_bounded), "sharp asymptotic threshold for a bounded u (docs/theory.md §4, local)",
+                    Meets(g.b, sc.b_sharp_bounded)});
   t.rows.push_back({"b > 2/(h λ_w)", est(ClampToEnclosure(d.b_sharp_c1, sc.b_sharp_c1)), Enc(sc.b_sharp_c1),
                     "sharp asymptotic threshold for a C¹ u (docs/theory.md §4, local)", Meets(g.b, sc.b_sharp_c1)});
   const bool gamma_ok = d.gamma < sc.gamma_max.lower();
-  t.rows.push_back({"γ_max of (7)", Val(ClampToEnclosure(d.gamma_max, sc.gamma_max)), Enc(sc.gamma_max), "largest collision radius (7) allows",
+  t.rows.push_back({"γ_max of (7)", Val(ClampToEnclosure(d.gamma_max, sc.gamma_max)), Enc(sc.gamma_max),
+                    "largest collision radius (7) allows",
                     gamma_ok ? "met: γ = " + Short(d.gamma) + " < " + FormatBound(sc.gamma_max.lower(), false)
                              : (d.gamma >= sc.gamma_max.upper() ? "**not met**: γ = " + Short(d.gamma)
                                                                 : "undecided for γ = " + Short(d.gamma))});
-  t.rows.push_back({"ᾱ, β̄ (rates of (11))", est(ClampToEnclosure(d.alpha, sc.alpha)) + ", " + est(ClampToEnclosure(d.beta, sc.beta)), Enc(sc.alpha) + ", " + Enc(sc.beta),
+  t.rows.push_back({"ᾱ, β̄ (rates of (11))",
+                    est(ClampToEnclosure(d.alpha, sc.alpha)) + ", " + est(ClampToEnclosure(d.beta, sc.beta)),
+                    Enc(sc.alpha) + ", " + Enc(sc.beta),
                     "‖δ(t)‖ ≤ μ^{−β̄} e^{−ᾱ(t−t0)} ‖δ(t0)‖ when the hypotheses hold", "h β̄ = " + est(g.h * d.beta)});
   t.rows.push_back({"peak input bound (12)–(14)", d.peak_input_bound ? Val(*d.peak_input_bound) : "none",
                     sc.peak_input_bound ? "≤ " + FormatBound(sc.peak_input_bound->upper(), true) : "no finite bound",
@@ -258,8 +267,8 @@ Section GainsSection(const ReportData& r) {
   s.blocks.push_back(Block::Tab(t));
   if (rigid_est && d.b_sharp_c1 > 0 && std::isfinite(d.b_min) && std::isfinite(d.b_sharp_c1))
     s.blocks.push_back(Block::Paragraph(
-        "The paper's " + eq + " asks for b > " + Short(d.b_min) + "; the sharp C¹ threshold is " +
-        Short(d.b_sharp_c1) + ", so " + eq + " is " + Short(d.b_min / d.b_sharp_c1) +
+        "The paper's " + eq + " asks for b > " + Short(d.b_min) + "; the sharp C¹ threshold is " + Short(d.b_sharp_c1) +
+        ", so " + eq + " is " + Short(d.b_min / d.b_sharp_c1) +
         "× more demanding here. The sharp thresholds are local statements about the tail near p* for generic starts "
         "(docs/theory.md §4), not a global certificate; the simulation below tests them."));
   return s;
@@ -268,15 +277,17 @@ Section GainsSection(const ReportData& r) {
 Section SimulationSection(const ReportData& r, const std::vector<FigureSpec>& figures) {
   const SimulationResult& sim = r.simulation;
   Section s{"simulation", "Simulation: the paper's figures", {}};
-  std::string intro = std::string("The law ") + (sim.leader_follower ? "(18) with fixed leaders" : "(2)") +
-                      " simulated from p(t0)" + (r.simulated_normalized ? "' (the normalised start the certificate is for)" : "") +
-                      " with schedule " + (sim.schedule23 ? "(23), T̄ = " + Short(*sim.gains.T_bar) + " s" : std::string("(3)")) +
-                      ", integrated in s = ln μ with a controlled Dormand–Prince 5(4) step on the deviation δ "
-                      "(docs/theory.md §5), then " + Short(sim.post_time) + " s after t0 + T with μ̇ = 0. Status: **" +
-                      analysis::ToString(sim.status) + "** (s-phase ended: " + analysis::ToString(sim.stop) + " at s = " +
-                      Short(sim.s_end) + "; " + std::to_string(sim.steps) + " steps, " + Short(sim.elapsed_ms) + " ms)." +
-                      (sim.message.empty() ? "" : " " + Literal(sim.message) + ".") +
-                      " Everything in this section is a floating-point measurement, not a certificate.";
+  std::string intro =
+      std::string("The law ") + (sim.leader_follower ? "(18) with fixed leaders" : "(2)") + " simulated from p(t0)" +
+      (r.simulated_normalized ? "' (the normalised start the certificate is for)" : "") + " with schedule " +
+      (sim.schedule23 ? "(23), T̄ = " + Short(*sim.gains.T_bar) + " s" : std::string("(3)")) +
+      ", integrated in s = ln μ with a controlled Dormand–Prince 5(4) step on the deviation δ "
+      "(docs/theory.md §5), then " +
+      Short(sim.post_time) + " s after t0 + T with μ̇ = 0. Status: **" + analysis::ToString(sim.status) +
+      "** (s-phase ended: " + analysis::ToString(sim.stop) + " at s = " + Short(sim.s_end) + "; " +
+      std::to_string(sim.steps) + " steps, " + Short(sim.elapsed_ms) + " ms)." +
+      (sim.message.empty() ? "" : " " + Literal(sim.message) + ".") +
+      " Everything in this section is a floating-point measurement, not a certificate.";
   s.blocks.push_back(Block::Paragraph(intro));
   for (const char* stem : {"initial", "trajectories", "error_t", "error_s", "inputs", "inputs_s", "min_distance"})
     s.blocks.push_back(FigureBlock(figures, stem));
@@ -285,32 +296,35 @@ Section SimulationSection(const ReportData& r, const std::vector<FigureSpec>& fi
   t.rows.push_back({"‖δ(t0)‖", Val(sim.delta0), ""});
   t.rows.push_back({"‖δ(t0 + T)‖ (end of the s-phase)", Val(sim.delta_final),
                     "tolerance · ‖δ(t0)‖ = " + Short(sim.tolerance * sim.delta0)});
-  if (sim.post_time > 0)
-    t.rows.push_back({"‖δ(t0 + T + " + Short(sim.post_time) + " s)‖", Val(sim.delta_after), ""});
+  if (sim.post_time > 0) t.rows.push_back({"‖δ(t0 + T + " + Short(sim.post_time) + " s)‖", Val(sim.delta_after), ""});
   t.rows.push_back({"time to ‖δ‖ ≤ " + Short(sim.tolerance) + " ‖δ(t0)‖",
                     sim.time_to_tolerance ? Val(*sim.time_to_tolerance) + " s" : std::string("not reached"),
                     "T = " + Short(sim.gains.T) + " s"});
-  t.rows.push_back({"minimum inter-agent distance", Val(sim.min_distance) + " at t − t0 = " + Short(sim.min_distance_t) + " s",
+  t.rows.push_back({"minimum inter-agent distance",
+                    Val(sim.min_distance) + " at t − t0 = " + Short(sim.min_distance_t) + " s",
                     "γ = " + Short(sim.gamma)});
   const auto peak = sim.PeakInput();
-  t.rows.push_back({"peak ‖u‖", peak ? Val(*peak) + " at t − t0 = " + Short(sim.peak_input_t) + " s"
-                                     : "unbounded or overflows (ln max ‖u‖ = " + Short(sim.log_peak_input) + ")",
+  t.rows.push_back({"peak ‖u‖",
+                    peak ? Val(*peak) + " at t − t0 = " + Short(sim.peak_input_t) + " s"
+                         : "unbounded or overflows (ln max ‖u‖ = " + Short(sim.log_peak_input) + ")",
                     sim.peak_input_bound ? "bound (12)–(14) = " + Short(*sim.peak_input_bound) : "no finite bound"});
-  t.rows.push_back({"**tail exponent κ** = −d ln‖δ‖/ds", sim.tail_exponent ? Val(*sim.tail_exponent) : "not measured (tail not reached)",
+  t.rows.push_back({"**tail exponent κ** = −d ln‖δ‖/ds",
+                    sim.tail_exponent ? Val(*sim.tail_exponent) : "not measured (tail not reached)",
                     "predicted bλ = " + Short(sim.predicted_tail_exponent) + " (λ = " + Short(sim.lambda_w) + ")"});
   t.rows.push_back({"d ln‖u‖/ds in the tail", Opt(sim.tail_u_slope, "not measured"),
                     "predicted 1/h − bλ = " + Short(sim.predicted_u_slope) + " (bounded iff < 0)"});
   t.rows.push_back({"d ln‖du/dt‖/ds in the tail", Opt(sim.tail_du_slope, "not measured"),
                     "predicted 2/h − bλ = " + Short(sim.predicted_du_slope) + " (C¹ iff < 0)"});
-  if (sim.input_jump_at_T) t.rows.push_back({"jump of u at t0 + T (schedule (23))", Val(*sim.input_jump_at_T), "0 for a C¹ input"});
+  if (sim.input_jump_at_T)
+    t.rows.push_back({"jump of u at t0 + T (schedule (23))", Val(*sim.input_jump_at_T), "0 for a C¹ input"});
   s.blocks.push_back(Block::Paragraph(
-      sim.tail_exponent
-          ? "**Tail exponent**: the measured κ = " + Short(*sim.tail_exponent) + " against the predicted bλ = " +
-                Short(sim.predicted_tail_exponent) + " (fitted on " + std::to_string(sim.tail_points) +
-                " steps with s in [" + Short(sim.tail_s_begin) + ", " + Short(sim.tail_s_end) + "])."
-          : "**Tail exponent**: not measured — the integration did not reach the tail ‖δ‖ ≤ " +
-                Short(r.simulate_options.tail_start) + " ‖δ(t0)‖ before t0 + T; the predicted bλ is " +
-                Short(sim.predicted_tail_exponent) + "."));
+      sim.tail_exponent ? "**Tail exponent**: the measured κ = " + Short(*sim.tail_exponent) +
+                              " against the predicted bλ = " + Short(sim.predicted_tail_exponent) + " (fitted on " +
+                              std::to_string(sim.tail_points) + " steps with s in [" + Short(sim.tail_s_begin) + ", " +
+                              Short(sim.tail_s_end) + "])."
+                        : "**Tail exponent**: not measured — the integration did not reach the tail ‖δ‖ ≤ " +
+                              Short(r.simulate_options.tail_start) + " ‖δ(t0)‖ before t0 + T; the predicted bλ is " +
+                              Short(sim.predicted_tail_exponent) + "."));
   s.blocks.push_back(Block::Tab(t));
   Table j{{"judgement", "claim", "holds", "evidence"}, {}};
   for (const Judgement& jd : sim.judgements)
@@ -333,30 +347,39 @@ Section NotVerifiedSection(const ReportData& r) {
     items.push_back("Bearing rigidity could not be decided: " + Literal(c.check.rigidity.reason) + ".");
   for (const CertifiedCondition& k : c.conditions) {
     if (k.verdict == Verdict::kRefuted)
-      items.push_back(HypothesisLabel(k.name) + " is **refuted**" + (k.note.empty() ? "" : " (" + Literal(k.note) + ")") +
-                      ": Theorem " + c.theorem + "'s guarantees do not follow for this formation and start. The paper's "
-                      "conditions are sufficient, not necessary: the simulation shows what happens for this start only.");
+      items.push_back(
+          HypothesisLabel(k.name) + " is **refuted**" + (k.note.empty() ? "" : " (" + Literal(k.note) + ")") +
+          ": Theorem " + c.theorem +
+          "'s guarantees do not follow for this formation and start. The paper's "
+          "conditions are sufficient, not necessary: the simulation shows what happens for this start only.");
     if (k.verdict == Verdict::kInconclusive)
-      items.push_back(HypothesisLabel(k.name) + " is **inconclusive**: the certified enclosures of its two sides overlap" +
+      items.push_back(HypothesisLabel(k.name) +
+                      " is **inconclusive**: the certified enclosures of its two sides overlap" +
                       (k.note.empty() ? "" : " (" + Literal(k.note) + ")") + ".");
   }
   for (const auto* e : {&c.check.spectrum.lambda_d2, &c.check.spectrum.lambda_w})
     if (!e->tight) {
-      items.push_back("Some spectral lower bounds are the trivial 0 (no positive definiteness could be proven, or the "
-                      "formation is beyond the size where it is attempted): the conditions that need them cannot be verified.");
+      items.push_back(
+          "Some spectral lower bounds are the trivial 0 (no positive definiteness could be proven, or the "
+          "formation is beyond the size where it is attempted): the conditions that need them cannot be verified.");
       break;
     }
-  items.push_back("The simulation (figures, measured values, judgements) is floating-point integration with relative "
-                  "tolerance " + Short(r.simulate_options.rtol) +
-                  ", not a certificate; it covers this one start p(t0) only.");
-  items.push_back("The tail exponent and the sharp thresholds b > 1/(hλ_w), b > 2/(hλ_w) are asymptotic statements about "
-                  "the linearised tail near p* (docs/theory.md §4) for generic starts; they are compared with the simulation, "
-                  "not proven.");
+  items.push_back(
+      "The simulation (figures, measured values, judgements) is floating-point integration with relative "
+      "tolerance " +
+      Short(r.simulate_options.rtol) + ", not a certificate; it covers this one start p(t0) only.");
+  items.push_back(
+      "The tail exponent and the sharp thresholds b > 1/(hλ_w), b > 2/(hλ_w) are asymptotic statements about "
+      "the linearised tail near p* (docs/theory.md §4) for generic starts; they are compared with the simulation, "
+      "not proven.");
   if (sim.schedule23)
-    items.push_back("Schedule (23) (T̄ = " + Short(*sim.gains.T_bar) + " s > T) keeps the gain finite, so δ(t0 + T) is small "
-                    "but not 0 and u jumps at t0 + T: the paper's convergence at T and C¹ input are not claimed for it.");
-  items.push_back("Single integrators ṗ_i = u_i are simulated: no unicycle dynamics, hand-position linearisation, "
-                  "control sampling, bearing noise or motion-capture errors (paper §VI).");
+    items.push_back(
+        "Schedule (23) (T̄ = " + Short(*sim.gains.T_bar) +
+        " s > T) keeps the gain finite, so δ(t0 + T) is small "
+        "but not 0 and u jumps at t0 + T: the paper's convergence at T and C¹ input are not claimed for it.");
+  items.push_back(
+      "Single integrators ṗ_i = u_i are simulated: no unicycle dynamics, hand-position linearisation, "
+      "control sampling, bearing noise or motion-capture errors (paper §VI).");
   if (r.simulated_normalized)
     items.push_back("The certificate and the simulation are for the normalised start p0', not the file's p0: " +
                     Literal(c.normalization_note) + ".");
@@ -428,12 +451,14 @@ std::string VerdictLine(const ReportData& r) {
   const std::string th = "Theorem " + c.theorem;
   switch (c.conclusion) {
     case Verdict::kVerified: {
-      std::string s = "VERIFIED: every hypothesis of " + th + " holds for " + who + ": p(t) reaches p* at t0 + T = " +
-                      Short(r.design.gains.T) + " s, every inter-agent distance stays above γ = " +
-                      Short(r.design.gamma) + ", u is bounded and C¹";
+      std::string s = "VERIFIED: every hypothesis of " + th + " holds for " + who +
+                      ": p(t) reaches p* at t0 + T = " + Short(r.design.gains.T) +
+                      " s, every inter-agent distance stays above γ = " + Short(r.design.gamma) +
+                      ", u is bounded and C¹";
       if (r.design.gains.T_bar)
-        s = "VERIFIED: every hypothesis of " + th + " holds for " + who + ": every inter-agent distance stays above γ = " +
-            Short(r.design.gamma) + " and u is bounded; schedule (23) (T̄ = " + Short(*r.design.gains.T_bar) +
+        s = "VERIFIED: every hypothesis of " + th + " holds for " + who +
+            ": every inter-agent distance stays above γ = " + Short(r.design.gamma) +
+            " and u is bounded; schedule (23) (T̄ = " + Short(*r.design.gains.T_bar) +
             " s) stops short of exact convergence at t0 + T and u jumps there";
       if (c.scalars.peak_input_bound) s += " (‖u‖ ≤ " + Short(c.scalars.peak_input_bound->upper()) + ")";
       return s;
@@ -480,14 +505,15 @@ Document BuildReportDocument(const ReportData& r, const std::vector<FigureSpec>&
 
 std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g, const std::string& dir,
                                           const Progress& progress) {
-  const std::vector<std::string> inputs = r.input_path.empty() ? std::vector<std::string>{}
-                                                                : std::vector<std::string>{r.input_path};
+  const std::vector<std::string> inputs =
+      r.input_path.empty() ? std::vector<std::string>{} : std::vector<std::string>{r.input_path};
   const FigureContext ctx{r.formation, r.design, r.certificate, r.simulation, r.simulated_start};
   const std::vector<FigureSpec> figures = BuildFigures(ctx);
   std::vector<std::string> files;
   int k = 0;
   for (const FigureSpec& fig : figures) {
-    if (progress) progress("figure " + std::to_string(++k) + "/" + std::to_string(figures.size()) + ": " + fig.plot.stem);
+    if (progress)
+      progress("figure " + std::to_string(++k) + "/" + std::to_string(figures.size()) + ": " + fig.plot.stem);
     RenderFigure(g, fig.plot, dir);
     files.push_back(fig.plot.stem + ".png");
     files.push_back(fig.plot.stem + ".svg");
@@ -511,8 +537,8 @@ ReportOutcome MakeReport(const Formation& f, const ReportOptions& o, const std::
   ValidateCertifyInput(f, o.certify);
   o.simulate.Validate();
   const Gnuplot g = FindGnuplot(o.gnuplot);
-  const std::vector<std::string> inputs = o.input_path.empty() ? std::vector<std::string>{}
-                                                                : std::vector<std::string>{o.input_path};
+  const std::vector<std::string> inputs =
+      o.input_path.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.input_path};
   StagedDirectory staged(out, force, inputs, "report");
   const ReportData r = ComputeReport(f, o);
   ReportOutcome outcome;

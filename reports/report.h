@@ -50,7 +50,7 @@ struct ReportData {
   /// its `timing`: the same bytes for the same input and version.
   nlohmann::json certificate_json;
   analysis::SimulationResult simulation;
-  VecX simulated_start;             ///< p(t0) the simulation started from
+  VecX simulated_start;               ///< p(t0) the simulation started from
   bool simulated_normalized = false;  ///< simulated_start is the normalised p0' of the certificate
   analysis::SimulateOptions simulate_options;
   std::string input_path, input_sha256, command;
@@ -82,10 +82,10 @@ std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g,
 /// What `report` did.
 struct ReportOutcome {
   std::string out_dir;
-  std::string verdict;              ///< VerdictLine
+  std::string verdict;  ///< VerdictLine
   Verdict conclusion = Verdict::kInconclusive;
-  int exit_code = 3;                ///< as `certify`: 0 verified, 1 refuted, 3 inconclusive
-  std::vector<std::string> files;   ///< relative to out_dir
+  int exit_code = 3;               ///< as `certify`: 0 verified, 1 refuted, 3 inconclusive
+  std::vector<std::string> files;  ///< relative to out_dir
 };
 
 /// The whole stage: checks the input and finds gnuplot first (so a missing

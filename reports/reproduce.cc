@@ -58,26 +58,28 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
     const std::string thm = "Theorem 2 " + std::string(ToString(c.conclusion));
     const bool converged = s.Holds(analysis::Claim::kConvergedAtT).value_or(false);
     out.push_back({kCube.label, "the target formation is achieved at 4 s", "§V, Fig. 4(a)",
-                   "‖δ(t0 + T)‖ = " + Short(s.delta_final) + " at T = " + Short(s.gains.T) + " s (from ‖δ(t0)‖ = " +
-                       Short(s.delta0) + "); ‖δ‖ ≤ " + Short(s.tolerance) + " ‖δ(t0)‖ after " +
+                   "‖δ(t0 + T)‖ = " + Short(s.delta_final) + " at T = " + Short(s.gains.T) +
+                       " s (from ‖δ(t0)‖ = " + Short(s.delta0) + "); ‖δ‖ ≤ " + Short(s.tolerance) + " ‖δ(t0)‖ after " +
                        (s.time_to_tolerance ? Short(*s.time_to_tolerance) + " s" : std::string("never")),
                    Agreement(converged), thm + ": convergence at t0 + T is " + ToString(c.conclusion),
                    "[cube report: error_t](cube/report.html#fig-error_t)"});
-    out.push_back({kCube.label, "the minimum distance between agents is larger than 0.5", "§V, Fig. 3(c)",
-                   "minimum over every step " + Short(s.min_distance) + " (at t − t0 = " + Short(s.min_distance_t) +
-                       " s)",
-                   Agreement(s.min_distance > 0.5),
-                   "(7) with γ = " + Short(s.gamma) + ": " + ConditionVerdict(c, "collision_7") +
-                       " (Theorem 1: every distance stays above γ)",
-                   "[cube report: min_distance](cube/report.html#fig-min_distance)"});
-    const bool bounded = s.Holds(analysis::Claim::kInputBounded).value_or(false), c1 = s.Holds(analysis::Claim::kInputC1).value_or(false);
+    out.push_back(
+        {kCube.label, "the minimum distance between agents is larger than 0.5", "§V, Fig. 3(c)",
+         "minimum over every step " + Short(s.min_distance) + " (at t − t0 = " + Short(s.min_distance_t) + " s)",
+         Agreement(s.min_distance > 0.5),
+         "(7) with γ = " + Short(s.gamma) + ": " + ConditionVerdict(c, "collision_7") +
+             " (Theorem 1: every distance stays above γ)",
+         "[cube report: min_distance](cube/report.html#fig-min_distance)"});
+    const bool bounded = s.Holds(analysis::Claim::kInputBounded).value_or(false),
+               c1 = s.Holds(analysis::Claim::kInputC1).value_or(false);
     const auto peak = s.PeakInput();
     out.push_back({kCube.label, "the control inputs u_i are bounded and smooth", "§V, Fig. 4(b)",
-                   "peak ‖u‖ = " + (peak ? Short(*peak) : std::string("unbounded")) + "; tail slopes d ln‖u‖/ds = " +
-                       (s.tail_u_slope ? Short(*s.tail_u_slope) : std::string("n/a")) + ", d ln‖du/dt‖/ds = " +
-                       (s.tail_du_slope ? Short(*s.tail_du_slope) : std::string("n/a")) +
-                       (bounded && c1 ? " (both < 0: bounded, C¹)" : " (judged: bounded " + YesNo(s.Holds(analysis::Claim::kInputBounded)) +
-                                                                         ", C¹ " + YesNo(s.Holds(analysis::Claim::kInputC1)) + ")"),
+                   "peak ‖u‖ = " + (peak ? Short(*peak) : std::string("unbounded")) +
+                       "; tail slopes d ln‖u‖/ds = " + (s.tail_u_slope ? Short(*s.tail_u_slope) : std::string("n/a")) +
+                       ", d ln‖du/dt‖/ds = " + (s.tail_du_slope ? Short(*s.tail_du_slope) : std::string("n/a")) +
+                       (bounded && c1 ? " (both < 0: bounded, C¹)"
+                                      : " (judged: bounded " + YesNo(s.Holds(analysis::Claim::kInputBounded)) +
+                                            ", C¹ " + YesNo(s.Holds(analysis::Claim::kInputC1)) + ")"),
                    Agreement(bounded && c1),
                    thm + (c.scalars.peak_input_bound
                               ? ", certified ‖u‖ ≤ " + FormatBound(c.scalars.peak_input_bound->upper(), true)
@@ -99,8 +101,8 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
                        Short(100 * ratio) + " % of ‖δ(t0)‖ = " + Short(s.delta0) +
                        (s.schedule23 ? " (schedule (23), T̄ = " + Short(*s.gains.T_bar) + " s)" : "") +
                        (s.predicted_tail_exponent < 2 / s.gains.h
-                            ? "; the tail rate bλ = " + Short(s.predicted_tail_exponent) + " is below 2/h = " +
-                                  Short(2 / s.gains.h) + ", so ‖δ‖ ~ μ^{−bλ} decays slowly"
+                            ? "; the tail rate bλ = " + Short(s.predicted_tail_exponent) +
+                                  " is below 2/h = " + Short(2 / s.gains.h) + ", so ‖δ‖ ~ μ^{−bλ} decays slowly"
                             : std::string()),
                    Agreement(s.Holds(analysis::Claim::kConvergedAtT).value_or(false)),
                    thm + ": (20) is " + ConditionVerdict(c, "gain_20") + ", so convergence is not guaranteed",
@@ -142,13 +144,15 @@ Table ConditionsTable(const ReportData& r) {
                  ? (b > sc.b_min.upper() ? " (b exceeds it by a factor " + Short(b / sc.b_min.upper()) + ")"
                                          : " (b is below it by a factor " + Short(sc.b_min.lower() / b) + ")")
                  : "");
-    t.rows.push_back({"`" + k.name + "`", k.verdict == Verdict::kVerified ? "met (verified)"
-                                                                          : "**not met** (" + std::string(ToString(k.verdict)) + ")",
-                      fig});
+    t.rows.push_back(
+        {"`" + k.name + "`",
+         k.verdict == Verdict::kVerified ? "met (verified)" : "**not met** (" + std::string(ToString(k.verdict)) + ")",
+         fig});
   }
-  t.rows.push_back({"sharp threshold b > 1/(hλ_w) (bounded u, local)",
-                    b > sc.b_sharp_bounded.upper() ? "met" : (b <= sc.b_sharp_bounded.lower() ? "**not met**" : "undecided"),
-                    "1/(hλ_w) = " + FormatEnclosure(sc.b_sharp_bounded)});
+  t.rows.push_back(
+      {"sharp threshold b > 1/(hλ_w) (bounded u, local)",
+       b > sc.b_sharp_bounded.upper() ? "met" : (b <= sc.b_sharp_bounded.lower() ? "**not met**" : "undecided"),
+       "1/(hλ_w) = " + FormatEnclosure(sc.b_sharp_bounded)});
   t.rows.push_back({"sharp threshold b > 2/(hλ_w) (C¹ u, local)",
                     b > sc.b_sharp_c1.upper() ? "met" : (b <= sc.b_sharp_c1.lower() ? "**not met**" : "undecided"),
                     "2/(hλ_w) = " + FormatEnclosure(sc.b_sharp_c1)});
@@ -176,14 +180,16 @@ Document BuildReproduceDocument(const ReportData& cube, const ReportData& six, c
       "initial positions; this file states its own choice."));
   intro.blocks.push_back(Block::Paragraph(
       "**§VI-style six robots** ([report](six_robots/report.html), [Markdown](six_robots/report.md)): " +
-      Literal(six.formation.name) + "; the paper's gains a = 0.12, b = 0.3, h = 2, T = 35 s, T̄ = 35.4 s. The "
+      Literal(six.formation.name) +
+      "; the paper's gains a = 0.12, b = 0.3, h = 2, T = 35 s, T̄ = 35.4 s. The "
       "paper's robots are unicycles with hand-position linearisation and motion-capture noise; here they are single "
       "integrators ṗ = u."));
 
   Section cl{"claims", "The paper's claims and the toolkit's figures", {}};
   Table t{{"example", "the paper states", "where", "bearing-cert measures (simulation)", "", "certificate", "shown in"},
           {}};
-  for (const auto& c : claims) t.rows.push_back({c.example, c.claim, c.where, c.measured, c.agreement, c.certificate, c.link});
+  for (const auto& c : claims)
+    t.rows.push_back({c.example, c.claim, c.where, c.measured, c.agreement, c.certificate, c.link});
   cl.blocks.push_back(Block::Tab(t));
   cl.blocks.push_back(Block::Paragraph(
       "Measured figures come from floating-point simulation; the certificate column is decided in exact and interval "
@@ -191,11 +197,11 @@ Document BuildReproduceDocument(const ReportData& cube, const ReportData& six, c
       "example's report for why."));
 
   Section cond{"conditions", "Which of the paper's sufficient conditions its own gains meet", {}};
-  cond.blocks.push_back(Block::Paragraph("**§V cube**, Theorem 2 (leaderless): " +
-                                         std::string(ToString(cube.certificate.conclusion)) + "."));
+  cond.blocks.push_back(Block::Paragraph(
+      "**§V cube**, Theorem 2 (leaderless): " + std::string(ToString(cube.certificate.conclusion)) + "."));
   cond.blocks.push_back(Block::Tab(ConditionsTable(cube)));
-  cond.blocks.push_back(Block::Paragraph("**§VI six robots**, Theorem 4 (leader–follower): " +
-                                         std::string(ToString(six.certificate.conclusion)) + "."));
+  cond.blocks.push_back(Block::Paragraph(
+      "**§VI six robots**, Theorem 4 (leader–follower): " + std::string(ToString(six.certificate.conclusion)) + "."));
   cond.blocks.push_back(Block::Tab(ConditionsTable(six)));
 
   Section rep{"reproduce", "How to reproduce", {}};
@@ -246,7 +252,8 @@ ReproduceOutcome Reproduce(const ReproduceOptions& o, const std::string& out, bo
     const std::string path = (fs::path(dir) / e->file).string();
     std::error_code ec;
     if (!fs::is_regular_file(path, ec))
-      throw InputError("--examples " + dir + ": " + e->file + " not found there: pass --examples DIR, the directory "
+      throw InputError("--examples " + dir + ": " + e->file +
+                       " not found there: pass --examples DIR, the directory "
                        "holding the bundled cube.json and six_robots.json");
     inputs.push_back(path);
     sources.push_back(LoadSource(path));
@@ -269,7 +276,8 @@ ReproduceOutcome Reproduce(const ReproduceOptions& o, const std::string& out, bo
     std::error_code ec;
     fs::create_directory(sub, ec);
     if (ec) throw InputError(sub + ": cannot create: " + ec.message());
-    for (const std::string& f : WriteReportFiles(data.back(), g, sub, ro.progress)) outcome.files.push_back(e->key + "/" + f);
+    for (const std::string& f : WriteReportFiles(data.back(), g, sub, ro.progress))
+      outcome.files.push_back(e->key + "/" + f);
     ++k;
   }
   outcome.claims = PaperClaims(data[0], data[1]);

@@ -53,7 +53,7 @@ struct ReproduceOutcome {
   std::string out_dir;
   std::vector<PaperClaim> claims;
   double seconds = 0;
-  std::vector<std::string> files;  ///< relative to out_dir
+  std::vector<std::string> files;                           ///< relative to out_dir
   std::vector<std::pair<std::string, std::string>> inputs;  ///< (path, SHA-256) of each example read
   /// The `reproduce` object of the output contract (docs/schema/reproduce.json).
   nlohmann::json ToJson() const;

@@ -17,7 +17,9 @@
 namespace bearing_cert {
 namespace {
 
-std::string Dotted(int a, int b, int c) { return std::to_string(a) + "." + std::to_string(b) + "." + std::to_string(c); }
+std::string Dotted(int a, int b, int c) {
+  return std::to_string(a) + "." + std::to_string(b) + "." + std::to_string(c);
+}
 
 }  // namespace
 
@@ -31,8 +33,8 @@ std::vector<std::pair<std::string, std::string>> LibraryVersions() {
       {"Spectra", Dotted(SPECTRA_MAJOR_VERSION, SPECTRA_MINOR_VERSION, SPECTRA_PATCH_VERSION)},
       {"Boost (Interval, Odeint, Multiprecision)",
        Dotted(BOOST_VERSION / 100000, BOOST_VERSION / 100 % 1000, BOOST_VERSION % 100)},
-      {"GMP", Dotted(__GNU_MP_VERSION, __GNU_MP_VERSION_MINOR, __GNU_MP_VERSION_PATCHLEVEL) +
-                  " (headers; run time " + gmp_version + ")"},
+      {"GMP", Dotted(__GNU_MP_VERSION, __GNU_MP_VERSION_MINOR, __GNU_MP_VERSION_PATCHLEVEL) + " (headers; run time " +
+                  gmp_version + ")"},
       {"CHOLMOD (SuiteSparse)", Dotted(CHOLMOD_MAIN_VERSION, CHOLMOD_SUB_VERSION, CHOLMOD_SUBSUB_VERSION)},
       {"NLopt", Dotted(nl_major, nl_minor, nl_bugfix) + " (run time)"},
       {"nlohmann/json", Dotted(NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR, NLOHMANN_JSON_VERSION_PATCH)},
@@ -42,7 +44,8 @@ std::vector<std::pair<std::string, std::string>> LibraryVersions() {
 #elif defined(__GNUC__)
                        "GCC "
 #endif
-                       ) + __VERSION__},
+                       ) +
+                       __VERSION__},
   };
 }
 

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Command 2 of the README: install what is missing, build (warnings are
-# errors) and run the whole test suite with ctest; then the same suite under
+# errors) and run the whole test suite with ctest; the house style
+# (scripts/lint.sh: clang-format, clang-tidy); then the same suite under
 # AddressSanitizer + UndefinedBehaviorSanitizer (build-asan/), and a bounded
 # libFuzzer run on the formation parser (scripts/fuzz.sh).
 # BC_QUICK=1 skips the sanitizer and fuzz stages (for a quick local run).
@@ -8,6 +9,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh build
 (cd build && ctest --output-on-failure -j"$(nproc)" "$@")
+echo "== house style: clang-format and clang-tidy (scripts/lint.sh) ==" >&2
+scripts/lint.sh build
 if [[ "${BC_QUICK:-0}" == 1 ]]; then exit 0; fi
 echo "== the same suite under AddressSanitizer + UBSan ==" >&2
 scripts/setup.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBEARING_CERT_SANITIZE=ON -DBEARING_CERT_BENCH=OFF

@@ -90,8 +90,9 @@ void ValidateCertifyInput(const Formation& f, const CertifyOptions& o) {
     bool one_point = true;
     for (Eigen::Index i = f.d; i < p0.size() && one_point; ++i) one_point = p0[i] == p0[i % f.d];
     if (one_point)
-      throw InputError("--normalize: every agent of 'initial' is at one point (s(t0) = 0), so there is no "
-                       "normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
+      throw InputError(
+          "--normalize: every agent of 'initial' is at one point (s(t0) = 0), so there is no "
+          "normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
   }
 }
 
@@ -152,9 +153,10 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
       r.normalized = true;
       r.normalization_distance = dist;
       P0 = P0n;
-      r.normalization_note = std::string("--normalize: this certificate is for the normalised start p0' = "
-                                         "centroid(p*) + (s*/s0)(p0 - centroid(p0)), not for the file's p0; "
-                                         "max_i ||p0_i - p0'_i|| in ") +
+      r.normalization_note = std::string(
+                                 "--normalize: this certificate is for the normalised start p0' = "
+                                 "centroid(p*) + (s*/s0)(p0 - centroid(p0)), not for the file's p0; "
+                                 "max_i ||p0_i - p0'_i|| in ") +
                              FormatInterval(dist) +
                              (centroid_exact && scale_exact ? " (p0 already meets both preconditions)" : "");
       vc = vs = Verdict::kVerified;
@@ -166,12 +168,13 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
       r.normalization_note = "p0 as written misses the preconditions of Theorem 2 exactly (" + off +
                              "); --normalize certifies the normalised start p0' = centroid(p*) + (s*/s0)(p0 - "
                              "centroid(p0)) instead";
-      if (!centroid_exact) note_c = "centroid(p0) != centroid(p*) exactly (rational arithmetic); " + r.normalization_note;
+      if (!centroid_exact)
+        note_c = "centroid(p0) != centroid(p*) exactly (rational arithmetic); " + r.normalization_note;
       if (!scale_exact) note_s = "s(p0) != s* exactly (rational arithmetic); " + r.normalization_note;
     }
     // The sides for the certified start: p0's own offsets, or recomputed for p0'.
-    const Interval cerr =
-        r.normalized ? sqrt((Centroid<Interval>(d, P0) - Centroid<Interval>(d, Pstar)).squaredNorm()) : r.centroid_offset;
+    const Interval cerr = r.normalized ? sqrt((Centroid<Interval>(d, P0) - Centroid<Interval>(d, Pstar)).squaredNorm())
+                                       : r.centroid_offset;
     const Interval s0 = r.normalized ? Scale<Interval>(d, P0) : s0_written;
     pre.push_back({"", "", "", "", cerr, Interval(0.0), vc, note_c});  // labels from TheoremHypotheses
     pre.push_back({"", "", "", "", s0, sc.s_star, vs, note_s});
@@ -230,8 +233,8 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   }
   // The hypotheses, in the order of lib/conditions.h's one list.
   for (const HypothesisSpec& spec : TheoremHypotheses(lf)) {
-    CertifiedCondition k{spec.name, spec.lhs, spec.rhs, spec.relation, Interval(0.0), Interval(0.0),
-                         Verdict::kInconclusive, ""};
+    CertifiedCondition k{
+        spec.name, spec.lhs, spec.rhs, spec.relation, Interval(0.0), Interval(0.0), Verdict::kInconclusive, ""};
     switch (spec.id) {
       case Hypothesis::kCollision7: {  // with 0 < γ < d*_min
         const Sides<Interval> v = FormulaSides(spec.id, c, g, G);
@@ -288,8 +291,8 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
     sc.b_sharp_bounded = sc.b_sharp_c1 = Interval(0.0, kInf);
   }
   // Peak input (12)–(14): factor × sup of the profile (lib/conditions.h).
-  if (std::isfinite(sc.beta.upper()) && std::isfinite(sc.alpha.upper()) && sc.alpha.lower() >= 0 &&
-      c.H2.lower() >= 0 && c.B_norm.lower() >= 0 && std::isfinite(c.H2.upper()) && std::isfinite(c.B_norm.upper())) {
+  if (std::isfinite(sc.beta.upper()) && std::isfinite(sc.alpha.upper()) && sc.alpha.lower() >= 0 && c.H2.lower() >= 0 &&
+      c.B_norm.lower() >= 0 && std::isfinite(c.H2.upper()) && std::isfinite(c.B_norm.upper())) {
     const std::optional<Interval> sup = PeakProfileSup(g, sc.alpha, sc.beta);
     if (sup) sc.peak_input_bound = PeakFactor(c, G) * *sup;
     if (sc.peak_input_bound && !std::isfinite(sc.peak_input_bound->upper())) sc.peak_input_bound.reset();
@@ -330,8 +333,9 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   };
   const Decision not_reached = [&]() -> Decision {
     if (!lf && !r.normalized && !centroid_exact)
-      return {Verdict::kRefuted, "the centroid is invariant under (2) and centroid(p0) != centroid(p*) exactly, so "
-                                 "p(t) != p* for all t"};
+      return {Verdict::kRefuted,
+              "the centroid is invariant under (2) and centroid(p0) != centroid(p*) exactly, so "
+              "p(t) != p* for all t"};
     if (!lf && !r.normalized && !scale_exact)
       return {Verdict::kRefuted, "the scale is invariant under (2) and s(p0) != s* exactly, so p(t) != p* for all t"};
     if (!lf && !r.normalized && verdict_of("not_reflected") == Verdict::kRefuted)  // p0 = 2p̄* − p* ≠ p*
@@ -356,8 +360,8 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
     if (d0.upper() < gamma)
       return {Verdict::kRefuted, "two agents start closer than gamma: min_{i!=j} ||p_i(t0) - p_j(t0)|| in " +
                                      FormatInterval(d0) + " < gamma, and distances are continuous in t"};
-    return {Verdict::kInconclusive, "not proven: " + th13 + " needs " +
-                                        Missing({{"rigidity", r.check.rigidity.verdict}, {"collision_7", v7}})};
+    return {Verdict::kInconclusive,
+            "not proven: " + th13 + " needs " + Missing({{"rigidity", r.check.rigidity.verdict}, {"collision_7", v7}})};
   }();
   const Decision input = from_theorem(
       "schedule (23): mu-dot/mu drops from h/(T_bar - T) to 0 at t0 + T, so u jumps there by b h/(T_bar - T) "
@@ -367,8 +371,8 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
       {Verdict::kInconclusive,
        unproven.second + "; (9)/(20) are sufficient, not necessary, so their failure refutes nothing"});
   r.claims.push_back({"convergence_at_t0_plus_T", "p(t) reaches p* at t0 + T", convergence.first, convergence.second});
-  r.claims.push_back({"distance_above_gamma", "every inter-agent distance stays above gamma for t > t0",
-                      distance.first, distance.second});
+  r.claims.push_back({"distance_above_gamma", "every inter-agent distance stays above gamma for t > t0", distance.first,
+                      distance.second});
   r.claims.push_back({"input_bounded_and_C1", "u is bounded and C1 on [t0, t0 + T]", input.first, input.second});
   return r;
 }

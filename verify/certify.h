@@ -61,17 +61,17 @@ struct CertifiedClaim {
   std::string name;   ///< convergence_at_t0_plus_T, distance_above_gamma, input_bounded_and_C1
   std::string claim;  ///< the statement, in words
   Verdict verdict = Verdict::kInconclusive;
-  std::string reason; ///< the theorem that gives it, the proof against it, or the missing hypotheses
+  std::string reason;  ///< the theorem that gives it, the proof against it, or the missing hypotheses
 };
 
 /// The full certificate.
 struct CertifyResult {
   CheckCertificate check;
-  std::string theorem;     ///< "2" or "4"
+  std::string theorem;  ///< "2" or "4"
   CertifiedScalars scalars;
   std::vector<CertifiedCondition> conditions;  ///< hypotheses of the theorem
   std::vector<CertifiedClaim> claims;          ///< each claim, decided on its own
-  bool normalized = false;        ///< the certificate is for p0', not p0 (--normalize)
+  bool normalized = false;                     ///< the certificate is for p0', not p0 (--normalize)
   /// Enclosure of max_i ‖p0_i − p0'_i‖ (only when normalized).
   Interval normalization_distance{0.0};
   /// Leaderless, not normalised: enclosures of ‖p̄(t0) − p̄*‖ and s(t0) − s*.

@@ -81,8 +81,10 @@ double ProveLowerBound(const IMat& A, double est, std::string* method) {
       double good = t, bad = k == 0 ? 0 : t / 4;
       for (int it = 0; it < 4 && bad > 0; ++it) {
         const double mid = std::sqrt(good * bad);
-        if (ProveMinEigenvalueAbove(A, est - mid).proven) good = mid;
-        else bad = mid;
+        if (ProveMinEigenvalueAbove(A, est - mid).proven)
+          good = mid;
+        else
+          bad = mid;
       }
       return est - good;
     }
@@ -275,8 +277,8 @@ SpectralEnclosures EncloseSpectrum(const Formation& f, const SpectrumResult& s, 
     out.B_norm = EncloseLargest(BearingLaplacianDense<Interval>(d, P, f.edges), s.B_norm, o);
   } else {
     out.B_norm.range = Hull(0.0, GershgorinEdges(d, P, f.edges, Weighting::kUnit, n));
-    const Interval den = s.B_norm.vector.size() == dn && s.B_norm.vector.allFinite() ? SquaredNorm(s.B_norm.vector)
-                                                                                          : Interval(0.0);
+    const Interval den =
+        s.B_norm.vector.size() == dn && s.B_norm.vector.allFinite() ? SquaredNorm(s.B_norm.vector) : Interval(0.0);
     if (den.lower() > 0) {
       const Interval q = QuadraticForm(d, P, f.edges, Weighting::kUnit, s.B_norm.vector) / den;
       out.B_norm.range = Hull(std::max(0.0, q.lower()), out.B_norm.upper());

@@ -19,8 +19,8 @@ struct EnclosureOptions {
 /// A certified enclosure: the exact value lies in [lower, upper].
 struct Enclosure {
   Interval range{0.0};
-  bool tight = false;   ///< both bounds come from a proof, not a trivial fallback
-  std::string method;   ///< how each end was proven
+  bool tight = false;  ///< both bounds come from a proof, not a trivial fallback
+  std::string method;  ///< how each end was proven
   double lower() const { return range.lower(); }
   double upper() const { return range.upper(); }
 };

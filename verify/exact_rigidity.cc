@@ -50,7 +50,7 @@ u64 PrimeBelow(int bits, int k) {
 u64 DoubleModP(double x, u64 p) {
   if (x == 0) return 0;
   int e;
-  const double fr = std::frexp(x, &e);              // x = fr·2^e, 0.5 ≤ |fr| < 1
+  const double fr = std::frexp(x, &e);                             // x = fr·2^e, 0.5 ≤ |fr| < 1
   const long long m = static_cast<long long>(std::ldexp(fr, 53));  // exact
   e -= 53;
   u64 mm = static_cast<u64>(m < 0 ? -m : m) % p;
@@ -174,7 +174,10 @@ std::optional<mpq_class> Reconstruct(const mpz_class& x, const mpz_class& M) {
   while (r1 > bound) {
     mpz_class q = r0 / r1;
     mpz_class r2 = r0 - q * r1, t2 = t0 - q * t1;
-    r0 = r1; r1 = r2; t0 = t1; t1 = t2;
+    r0 = r1;
+    r1 = r2;
+    t0 = t1;
+    t1 = t2;
   }
   if (t1 == 0 || abs(t1) > bound) return std::nullopt;
   mpq_class out(r1, t1);
@@ -191,7 +194,10 @@ int RationalRank(std::vector<std::vector<mpq_class>> a) {
   for (int c = 0; c < cols && rank < rows; ++c) {
     int piv = -1;
     for (int r = rank; r < rows; ++r)
-      if (a[r][c] != 0) { piv = r; break; }
+      if (a[r][c] != 0) {
+        piv = r;
+        break;
+      }
     if (piv < 0) continue;
     std::swap(a[piv], a[rank]);
     for (int r = rank + 1; r < rows; ++r) {
@@ -337,9 +343,9 @@ RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& o
     c.seconds = elapsed();
     return c;
   }
-  std::vector<int> piv;                      // pivot columns shared by the accumulated primes
-  std::vector<int> free_cols;                // the other columns
-  std::vector<std::vector<mpz_class>> acc;   // acc[r][k]: entry piv[r] of the kernel vector of free_cols[k], mod M
+  std::vector<int> piv;                     // pivot columns shared by the accumulated primes
+  std::vector<int> free_cols;               // the other columns
+  std::vector<std::vector<mpz_class>> acc;  // acc[r][k]: entry piv[r] of the kernel vector of free_cols[k], mod M
   mpz_class M = 1;
   int primes_used = 0;
   u64 next = (u64{1} << 31) - 1;
@@ -385,8 +391,10 @@ RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& o
       bool ok = true;
       for (size_t r = 0; r < piv.size() && ok; ++r) {
         auto rq = Reconstruct(acc[r][q], M);
-        if (!rq) ok = false;
-        else v[piv[r]] = *rq;
+        if (!rq)
+          ok = false;
+        else
+          v[piv[r]] = *rq;
       }
       if (!ok || !InKernel(f, v)) continue;
       ++in_kernel;  // independent of the others: its free coordinate is the only nonzero one among free columns

@@ -12,11 +12,11 @@ namespace bearing_cert {
 
 /// Limits of the exact rigidity decision; beyond them the verdict is inconclusive.
 struct RigidityOptions {
-  int max_dim = 6000;           ///< largest dn handled by dense modular elimination
-  int primes = 3;               ///< primes tried before looking for a flex
-  int max_flex_dim = 3000;      ///< largest dn for the exact flex search
-  int max_flex_primes = 64;     ///< most 31-bit primes combined (CRT) to reconstruct a flex
-  double time_limit_s = 120;    ///< wall-clock budget
+  int max_dim = 6000;         ///< largest dn handled by dense modular elimination
+  int primes = 3;             ///< primes tried before looking for a flex
+  int max_flex_dim = 3000;    ///< largest dn for the exact flex search
+  int max_flex_primes = 64;   ///< most 31-bit primes combined (CRT) to reconstruct a flex
+  double time_limit_s = 120;  ///< wall-clock budget
 };
 
 /// The rigidity certificate: verdict, method and witness.

@@ -27,12 +27,8 @@ namespace internal {
 /// in any mode is within one ulp of the exact root, so this is sound even if
 /// the two evaluations are merged.
 struct SafeSqrtRounding : boost::numeric::interval_lib::rounded_arith_opp<double> {
-  double sqrt_down(const double& x) {
-    return std::nextafter(std::sqrt(x), -std::numeric_limits<double>::infinity());
-  }
-  double sqrt_up(const double& x) {
-    return std::nextafter(std::sqrt(x), std::numeric_limits<double>::infinity());
-  }
+  double sqrt_down(const double& x) { return std::nextafter(std::sqrt(x), -std::numeric_limits<double>::infinity()); }
+  double sqrt_up(const double& x) { return std::nextafter(std::sqrt(x), std::numeric_limits<double>::infinity()); }
 };
 
 }  // namespace internal
@@ -42,9 +38,8 @@ struct SafeSqrtRounding : boost::numeric::interval_lib::rounded_arith_opp<double
 /// (libraries.md); interval_selftest.h checks it. sqrt is made immune to
 /// merged evaluations, see internal::SafeSqrtRounding.
 using Interval = boost::numeric::interval<
-    double, boost::numeric::interval_lib::policies<
-                boost::numeric::interval_lib::save_state<internal::SafeSqrtRounding>,
-                boost::numeric::interval_lib::checking_strict<double>>>;
+    double, boost::numeric::interval_lib::policies<boost::numeric::interval_lib::save_state<internal::SafeSqrtRounding>,
+                                                   boost::numeric::interval_lib::checking_strict<double>>>;
 
 }  // namespace bearing_cert
 
@@ -100,7 +95,7 @@ inline VecX Mid(const IVec& x) {
 
 /// x printed with 10 significant digits, rounded down (up = false) or up, so
 /// that the printed decimal is itself a bound: printed ≤ x (≥ x when up).
-/// Infinite bounds print as "-inf"/"+inf"; NaN (never a valid bound) as "n/a".
+/// Infinite bounds print as "-inf"/"inf"; NaN (never a valid bound) as "n/a".
 std::string FormatDirected(double x, bool up);
 
 /// "[lower, upper]" with each end printed outward (FormatDirected): the printed
@@ -147,4 +142,3 @@ inline Interval Larger(const Interval& x, const Interval& y) {
 }  // namespace internal
 
 }  // namespace bearing_cert
-

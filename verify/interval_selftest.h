@@ -9,9 +9,9 @@ namespace bearing_cert {
 /// Result of IntervalSelfTest.
 struct IntervalSelfTestResult {
   bool ok = false;
-  long long checks = 0;   ///< operations compared against exact rationals
+  long long checks = 0;  ///< operations compared against exact rationals
   long long failures = 0;
-  std::string message;    ///< the first failure, if any
+  std::string message;  ///< the first failure, if any
 };
 
 /// Evaluates +, −, ×, ÷ and sqrt on `samples` pseudo-random operand pairs

@@ -56,8 +56,8 @@ PdCertificate ProveMinEigenvalueAbove(const IMat& A, double sigma) {
   const Interval IN(static_cast<double>(N));
   const Interval k2 = Interval(2.0) * (IN + Interval(1.0));
   const Interval gamma = k2 * Interval(u) / (Interval(1.0) - k2 * Interval(u));
-  const Interval c = Interval(0.5) * gamma * trace +
-                     Interval(4.0) * Interval(eta) * IN * (k2 + Interval(max_diag)) + IN * r;
+  const Interval c =
+      Interval(0.5) * gamma * trace + Interval(4.0) * Interval(eta) * IN * (k2 + Interval(max_diag)) + IN * r;
   cert.rump_c = c.upper();
   for (Eigen::Index i = 0; i < N; ++i) {
     Interval shifted = Interval(M(i, i)) - Interval(cert.rump_c);

@@ -8,10 +8,10 @@ namespace bearing_cert {
 
 /// Outcome of a verified positive-definiteness test.
 struct PdCertificate {
-  bool proven = false;   ///< true: every symmetric X in the enclosure has λ_min(X) > sigma
-  double rump_c = 0;     ///< the diagonal shift of Rump's bound that was subtracted
-  double radius = 0;     ///< the entrywise radius of the enclosure
-  int failed_pivot = -1; ///< first non-positive pivot when !proven
+  bool proven = false;    ///< true: every symmetric X in the enclosure has λ_min(X) > sigma
+  double rump_c = 0;      ///< the diagonal shift of Rump's bound that was subtracted
+  double radius = 0;      ///< the entrywise radius of the enclosure
+  int failed_pivot = -1;  ///< first non-positive pivot when !proven
 };
 
 /// Proves λ_min(X) > sigma for every symmetric X in the interval matrix A,

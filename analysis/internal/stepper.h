@@ -161,8 +161,8 @@ class Stepper {
       const double hh = t_ - t_old_;
       const double th = hh > 0 ? (t - t_old_) / hh : 1.0;
       const double th2 = th * th, th3 = th2 * th;
-      *out = (2 * th3 - 3 * th2 + 1) * x_old_ + ((th3 - 2 * th2 + th) * hh) * dxdt_old_ +
-             (-2 * th3 + 3 * th2) * x_ + ((th3 - th2) * hh) * dxdt_;
+      *out = (2 * th3 - 3 * th2 + 1) * x_old_ + ((th3 - 2 * th2 + th) * hh) * dxdt_old_ + (-2 * th3 + 3 * th2) * x_ +
+             ((th3 - th2) * hh) * dxdt_;
     }
   }
 

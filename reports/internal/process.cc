@@ -94,8 +94,8 @@ ProcessResult RunProcess(const std::vector<std::string>& argv, const std::string
   if (err != 0) {
     ::close(pipefd[0]);
     struct stat st {};
-    const bool bad_dir = !cwd.empty() && (::stat(cwd.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) ||
-                                          ::access(cwd.c_str(), X_OK) != 0);
+    const bool bad_dir =
+        !cwd.empty() && (::stat(cwd.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || ::access(cwd.c_str(), X_OK) != 0);
     r.output = bad_dir ? "cannot enter directory " + cwd : "cannot execute " + argv[0] + ": " + std::strerror(err);
     return r;
   }

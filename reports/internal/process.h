@@ -8,9 +8,9 @@ namespace bearing_cert::internal {
 
 /// The outcome of a child process.
 struct ProcessResult {
-  bool started = false;   ///< false: the program could not be executed (see output)
-  int exit_code = -1;     ///< exit status, or 128 + signal number
-  std::string output;     ///< stdout and stderr, interleaved
+  bool started = false;  ///< false: the program could not be executed (see output)
+  int exit_code = -1;    ///< exit status, or 128 + signal number
+  std::string output;    ///< stdout and stderr, interleaved
 };
 
 /// Full path of `program` (a path containing '/' is taken as is) when it is an

@@ -37,8 +37,7 @@ TEST_CASE("DrawStart: admissible, normalised, reproducible", "[analysis][campaig
   CHECK(q.head(4) == g.target.head(4));
 }
 
-TEST_CASE("Campaign on the cube: every claim holds, results do not depend on the threads",
-          "[analysis][campaign]") {
+TEST_CASE("Campaign on the cube: every claim holds, results do not depend on the threads", "[analysis][campaign]") {
   const bc::Formation f = Example("cube.json");
   const bc::SpectrumResult s = bc::ComputeSpectrum(f);
   an::CampaignOptions o;
@@ -94,8 +93,7 @@ TEST_CASE("Campaign on the cube: every claim holds, results do not depend on the
   CHECK(j.dump().find("NaN") == std::string::npos);
 }
 
-TEST_CASE("Campaign below the bounded-input threshold: the claims that fail are reported",
-          "[analysis][campaign]") {
+TEST_CASE("Campaign below the bounded-input threshold: the claims that fail are reported", "[analysis][campaign]") {
   bc::Formation f = Example("cube.json");
   f.gains.b = 0.18;  // bounded but not C¹ (docs/theory.md §4)
   const bc::SpectrumResult s = bc::ComputeSpectrum(f);

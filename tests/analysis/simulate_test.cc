@@ -247,8 +247,8 @@ TEST_CASE("JSON keeps the output contract and never has a NaN or an infinity", "
     const an::SimulationResult r = an::Simulate(f, s, Quiet());
     const nlohmann::json j = r.ToJson();
     // Measured quantities: {value, certified: false}, never an enclosure.
-    for (const char* key : {"delta_final", "time_to_tolerance", "min_distance_measured", "peak_input",
-                            "centroid_drift", "scale_drift", "tail_exponent", "predicted_tail_exponent"}) {
+    for (const char* key : {"delta_final", "time_to_tolerance", "min_distance_measured", "peak_input", "centroid_drift",
+                            "scale_drift", "tail_exponent", "predicted_tail_exponent"}) {
       REQUIRE(j.contains(key));
       CHECK(j[key]["certified"] == false);
       CHECK(!j[key].contains("lower"));
@@ -258,8 +258,8 @@ TEST_CASE("JSON keeps the output contract and never has a NaN or an infinity", "
     CHECK(!j.contains("min_distance"));
     CHECK(j["min_distance_measured"]["value"].get<double>() == r.min_distance);
     // Judgements keyed by name, true/false/null, matching the result.
-    for (const an::Claim c : {an::Claim::kEnvelopeHolds, an::Claim::kVNonincreasing, an::Claim::kInputBounded,
-                              an::Claim::kInputC1}) {
+    for (const an::Claim c :
+         {an::Claim::kEnvelopeHolds, an::Claim::kVNonincreasing, an::Claim::kInputBounded, an::Claim::kInputC1}) {
       const char* key = an::ToString(c);
       REQUIRE(j["judgements"].contains(key));
       CHECK(j["judgements"][key]["holds"].is_boolean());

@@ -271,7 +271,8 @@ TEST_CASE("reproduce --force replaces only a directory bearing-cert wrote", "[cl
   Scratch s;
   const std::string examples = " --examples " + std::string(BC_SOURCE_DIR) + "/examples";
   Thesis(s / "mine");
-  RequireRefused(ExecIn(s, s.dir, "reproduce --out mine --force" + examples), "mine", "mine: was not written by bearing-cert");
+  RequireRefused(ExecIn(s, s.dir, "reproduce --out mine --force" + examples), "mine",
+                 "mine: was not written by bearing-cert");
   CHECK(ThesisIntact(s / "mine"));
   const RunErr first = ExecIn(s, s.dir, "reproduce --out repro --force" + examples);
   INFO(first.err);
@@ -338,7 +339,8 @@ TEST_CASE("report on a pipe records the SHA-256 of the bytes it read, not of a s
     script = "timeout 120 '" + bin + "' report <(cat '" + cube + "') --out r";
   }
   SECTION("a named pipe filled by a background writer") {
-    script = "mkfifo in.fifo && { cat '" + cube + "' > in.fifo & } && timeout 120 '" + bin + "' report in.fifo --out r; st=$?; wait; exit $st";
+    script = "mkfifo in.fifo && { cat '" + cube + "' > in.fifo & } && timeout 120 '" + bin +
+             "' report in.fifo --out r; st=$?; wait; exit $st";
   }
   const RunErr r = Bash(s, script);
   INFO(script << "\n" << r.err);

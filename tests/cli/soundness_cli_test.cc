@@ -31,7 +31,8 @@ struct Run {
 };
 
 Run Exec(const std::string& args) {
-  const std::string errfile = (fs::temp_directory_path() / ("bc_soundness_cli_err_" + std::to_string(getpid()))).string();
+  const std::string errfile =
+      (fs::temp_directory_path() / ("bc_soundness_cli_err_" + std::to_string(getpid()))).string();
   const std::string cmd = std::string(BEARING_CERT_BIN) + " " + args + " 2>" + errfile;
   Run r;
   FILE* p = popen(cmd.c_str(), "r");
@@ -104,7 +105,8 @@ int CheckTextValuesEnclosed(const std::string& text, std::vector<std::string>* b
 bool PrintsNan(const std::string& s) {
   auto letter = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) != 0; };
   for (size_t i = 0; i + 3 <= s.size(); ++i) {
-    if (std::tolower(static_cast<unsigned char>(s[i])) != 'n' || std::tolower(static_cast<unsigned char>(s[i + 1])) != 'a' ||
+    if (std::tolower(static_cast<unsigned char>(s[i])) != 'n' ||
+        std::tolower(static_cast<unsigned char>(s[i + 1])) != 'a' ||
         std::tolower(static_cast<unsigned char>(s[i + 2])) != 'n')
       continue;
     if ((i == 0 || !letter(s[i - 1])) && (i + 3 == s.size() || !letter(s[i + 3]))) return true;
@@ -133,8 +135,10 @@ TEST_CASE("printed values lie in their enclosures, for every subcommand and form
         }
         CHECK_FALSE(PrintsNan(r.out));
         std::vector<std::string> bad;
-        if (as_json) CheckJsonValuesEnclosed(json::parse(r.out), "", &bad);
-        else CHECK(CheckTextValuesEnclosed(r.out, &bad) >= 4);  // at least the spectral lines
+        if (as_json)
+          CheckJsonValuesEnclosed(json::parse(r.out), "", &bad);
+        else
+          CHECK(CheckTextValuesEnclosed(r.out, &bad) >= 4);  // at least the spectral lines
         for (const auto& b : bad) FAIL_CHECK(b);
       }
     }

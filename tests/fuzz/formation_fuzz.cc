@@ -112,7 +112,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   } catch (const bc::InputError&) {
     Defect("FormationToJson wrote what ParseFormation refuses");
   }
-  if (g.target != f.target || g.m() != f.m() || g.leaders != f.leaders || g.d != f.d) Defect("round trip changed the formation");
+  if (g.target != f.target || g.m() != f.m() || g.leaders != f.leaders || g.d != f.d)
+    Defect("round trip changed the formation");
 
   // Small formations only, so that an execution stays in milliseconds.
   // The options derive from the input's size, so that a crash reproduces from the file alone.

@@ -93,8 +93,7 @@ TEST_CASE("peak profile of (12)–(14) and its constant factor", "[lib][conditio
   CHECK(PeakProfile(g, 0.3, 0.7, 1.0) == Approx(6.45).epsilon(1e-15));
   // f(0.5) = (0.2 + 25/2)·0.5^{5β̄}·e^{−4ᾱ·0.5}.
   const double alpha = 0.1, beta = 0.4;
-  CHECK(PeakProfile(g, alpha, beta, 0.5) ==
-        Approx(12.7 * std::pow(0.5, 2.0) * std::exp(-0.2)).epsilon(1e-14));
+  CHECK(PeakProfile(g, alpha, beta, 0.5) == Approx(12.7 * std::pow(0.5, 2.0) * std::exp(-0.2)).epsilon(1e-14));
   // ‖H‖ ‖B*‖^{1/2} ‖δ0‖/γ = 2·√3·0.1/0.5.
   CHECK(PeakFactor(c, 0.5) == Approx(0.4 * std::sqrt(3.0)).epsilon(1e-15));
 }

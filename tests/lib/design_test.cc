@@ -27,9 +27,9 @@ const ConditionEstimate& Find(const DesignResult& r, const std::string& name) {
 
 // Four well-conditioned problems: (2D, 3D) × (leaderless, leader-follower).
 Formation Planar5() {
-  Formation f = bc_test::MakeFormation(
-      2, Stack({{0, 0}, {4, 0}, {5, 3}, {2, 5}, {-1, 3}}),
-      bc_test::Edges({{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 0}, {0, 2}, {1, 3}, {2, 4}}));
+  Formation f =
+      bc_test::MakeFormation(2, Stack({{0, 0}, {4, 0}, {5, 3}, {2, 5}, {-1, 3}}),
+                             bc_test::Edges({{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 0}, {0, 2}, {1, 3}, {2, 4}}));
   VecX p0 = f.target + Stack({{0.25, -0.125}, {-0.125, 0.25}, {0.0625, 0.125}, {-0.25, 0}, {0.125, -0.0625}});
   bc_test::SetProblem(&f, p0, 0.5, 3, 2, 10, 0.2);
   return f;

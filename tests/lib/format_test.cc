@@ -65,7 +65,8 @@ TEST_CASE("FormatNumber(x, 0) is the shortest %g decimal that reads back exactly
     INFO(s);
     CHECK(std::strtod(s.c_str(), nullptr) == x);
     // Nothing shorter (from six digits up) reads back.
-    for (int prec = 6; prec < 17 && Printf(x, prec) != s; ++prec) CHECK(std::strtod(Printf(x, prec).c_str(), nullptr) != x);
+    for (int prec = 6; prec < 17 && Printf(x, prec) != s; ++prec)
+      CHECK(std::strtod(Printf(x, prec).c_str(), nullptr) != x);
   }
 }
 

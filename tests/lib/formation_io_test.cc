@@ -138,7 +138,9 @@ TEST_CASE("malformed JSON names the position", "[lib][formation_io][bad_input]")
   SECTION("deep nesting is refused before parsing") {
     CHECK_THAT(ErrorOf(std::string(100, '[') + std::string(100, ']')), Contains("nested deeper"));
   }
-  SECTION("top level must be an object") { CHECK_THAT(ErrorOf("[1, 2]"), Contains("(top level)") && Contains("object")); }
+  SECTION("top level must be an object") {
+    CHECK_THAT(ErrorOf("[1, 2]"), Contains("(top level)") && Contains("object"));
+  }
 }
 
 TEST_CASE("wrong types name the key", "[lib][formation_io][bad_input]") {
@@ -257,7 +259,8 @@ TEST_CASE("indices must be in range", "[lib][formation_io][bad_input]") {
   json j = Base();
   SECTION("edge index too large") {
     j["edges"][3] = {2, 4};
-    CHECK_THAT(ErrorOfJson(j), Contains("edges[3]") && Contains("agent index 4 is out of range") && Contains("0 <= i < 4"));
+    CHECK_THAT(ErrorOfJson(j),
+               Contains("edges[3]") && Contains("agent index 4 is out of range") && Contains("0 <= i < 4"));
   }
   SECTION("negative edge index") {
     j["edges"][0] = {-1, 1};
@@ -456,7 +459,8 @@ TEST_CASE("coordinates are bounded so squared distances stay finite", "[lib][for
   }
 }
 
-TEST_CASE("a key repeated in an object is refused at every depth, with its position", "[lib][formation_io][bad_input]") {
+TEST_CASE("a key repeated in an object is refused at every depth, with its position",
+          "[lib][formation_io][bad_input]") {
   const std::string head = "{\n  \"dimension\": 2,\n  \"target\": [[0, 0], [1, 0], [0, 1]],\n";
   SECTION("two edges at the top level: the second one is named, line and column") {
     const std::string m = ErrorOf(head + "  \"edges\": [[0, 1], [1, 2], [0, 2]],\n  \"edges\": [[0, 1]]\n}");

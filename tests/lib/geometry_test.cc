@@ -50,11 +50,11 @@ TEST_CASE("scale in R³ and its behaviour under translation and scaling", "[lib]
 
 TEST_CASE("sin²θ between δ and −r", "[lib][geometry]") {
   const VecX r = Stack({{1, 0}, {-1, 0}});
-  CHECK(SinSquaredTheta<double>(VecX(-r), r) == 0.0);        // along −r
-  CHECK(SinSquaredTheta<double>(VecX(3.0 * r), r) == 0.0);   // along +r: sin² = 0 too
+  CHECK(SinSquaredTheta<double>(VecX(-r), r) == 0.0);                 // along −r
+  CHECK(SinSquaredTheta<double>(VecX(3.0 * r), r) == 0.0);            // along +r: sin² = 0 too
   CHECK(SinSquaredTheta<double>(Stack({{0, 1}, {0, 1}}), r) == 1.0);  // orthogonal
   CHECK(SinSquaredTheta<double>(Stack({{1, 1}, {-1, -1}}), r) == Approx(0.5).epsilon(1e-15));  // 45°
-  CHECK(SinSquaredTheta<double>(VecX::Zero(4), r) == 1.0);   // δ = 0: convention 1
+  CHECK(SinSquaredTheta<double>(VecX::Zero(4), r) == 1.0);                                     // δ = 0: convention 1
   SECTION("a tiny angle keeps its relative precision") {
     // δ = −r + ε u with u ⊥ r, ‖u‖ = ‖r‖: sin²θ = ε²/(1 + ε²); 1 − cos²θ would give 0.
     const double eps = 1e-10;

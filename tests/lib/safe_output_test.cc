@@ -16,8 +16,8 @@ namespace fs = std::filesystem;
 using bearing_cert::InputError;
 using bearing_cert::kOutputStamp;
 using bearing_cert::StagedDirectory;
-using Catch::Matchers::Contains;
 using bearing_cert::WriteFileAtomic;
+using Catch::Matchers::Contains;
 
 namespace {
 
@@ -131,7 +131,8 @@ TEST_CASE("WriteFileAtomically: the overwrite and refusal rules are parameters",
   // The input file, under any name, is refused before the replaceable rule is asked.
   WriteRules input = mine;
   input.inputs = {f.string()};
-  CHECK_THROWS_WITH(WriteFileAtomically(f.string(), "ours,6\n", input), Contains("refusing to overwrite the input file"));
+  CHECK_THROWS_WITH(WriteFileAtomically(f.string(), "ours,6\n", input),
+                    Contains("refusing to overwrite the input file"));
   CHECK(Read(f) == "ours,4\n");
   CHECK(Entries(s.dir) == 2);  // data.csv and link.csv: no temporary left behind
 }
@@ -324,8 +325,10 @@ TEST_CASE("Without --force an existing directory is refused, stamped or not", "[
   Written(stamped);
   fs::create_directory(plain);
   std::ofstream(plain / "keep.txt") << "keep";
-  CHECK_THROWS_WITH(StagedDirectory(stamped.string(), false), Contains(stamped.string() + ": already exists: pass --force"));
-  CHECK_THROWS_WITH(StagedDirectory(plain.string(), false), Contains(plain.string() + ": already exists: pass --force"));
+  CHECK_THROWS_WITH(StagedDirectory(stamped.string(), false),
+                    Contains(stamped.string() + ": already exists: pass --force"));
+  CHECK_THROWS_WITH(StagedDirectory(plain.string(), false),
+                    Contains(plain.string() + ": already exists: pass --force"));
   CHECK(Read(stamped / "old.txt") == "old");
   CHECK(Read(plain / "keep.txt") == "keep");
   CHECK(Entries(s.dir) == 2);

@@ -61,8 +61,7 @@ int main() {
   // 0.1 + 0.2 in intervals must contain the exact sum of the two doubles.
   const bc::Interval sum = bc::Interval(0.1) + bc::Interval(0.2);
   const mpq_class exact_sum = Q(0.1) + Q(0.2);
-  Expect(Q(sum.lower()) <= exact_sum && exact_sum <= Q(sum.upper()) && sum.lower() < sum.upper(),
-         "0.1 + 0.2", sum);
+  Expect(Q(sum.lower()) <= exact_sum && exact_sum <= Q(sum.upper()) && sum.lower() < sum.upper(), "0.1 + 0.2", sum);
 
   // The right triangle (0,0), (1,0), (0,1): B* has eigenvalues 0, 0, 0, 1, 2, 3, so λ_4(B*) = 1.
   const bc::Formation tri = Planar({0, 0, 1, 0, 0, 1}, {{0, 1}, {1, 2}, {0, 2}});
@@ -71,14 +70,14 @@ int main() {
     ++failures;
   }
   const bc::Enclosure tri_l = bc::EncloseSpectrum(tri, bc::ComputeSpectrum(tri)).lambda_d2;
-  Expect(tri_l.tight && tri_l.upper() - tri_l.lower() < 1e-6 && Q(tri_l.lower()) <= 1 && 1 <= Q(tri_l.upper()), "triangle lambda_4 = 1 (" + tri_l.method + ")",
-         tri_l.range);
+  Expect(tri_l.tight && tri_l.upper() - tri_l.lower() < 1e-6 && Q(tri_l.lower()) <= 1 && 1 <= Q(tri_l.upper()),
+         "triangle lambda_4 = 1 (" + tri_l.method + ")", tri_l.range);
 
   // The unit square with one diagonal: charpoly x³(x − 2)³(x² − 4x + 2), so λ_4(B*) = 2 − √2.
   const bc::Formation sq = Planar({0, 0, 1, 0, 1, 1, 0, 1}, {{0, 1}, {1, 2}, {2, 3}, {3, 0}, {0, 2}});
   const bc::Enclosure sq_l = bc::EncloseSpectrum(sq, bc::ComputeSpectrum(sq)).lambda_d2;
-  Expect(sq_l.tight && sq_l.upper() - sq_l.lower() < 1e-6 && ContainsTwoMinusSqrt2(sq_l.range), "square+diagonal lambda_4 = 2 - sqrt(2) (" + sq_l.method + ")",
-         sq_l.range);
+  Expect(sq_l.tight && sq_l.upper() - sq_l.lower() < 1e-6 && ContainsTwoMinusSqrt2(sq_l.range),
+         "square+diagonal lambda_4 = 2 - sqrt(2) (" + sq_l.method + ")", sq_l.range);
 
   if (failures) std::printf("%d enclosure(s) unsound or missing\n", failures);
   return failures ? 1 : 0;

@@ -77,7 +77,8 @@ TEST_CASE("every enclosure contains the 50-digit eigenvalue", "[properties][veri
     Formation f = *GenFormation(Shape(*bc_test::Uni(2, 4), true));
     SpectrumResult est = ComputeSpectrum(f);
     const double factor = *rc::gen::element(0.0, 0.5, 0.999, 1.001, 2.0, -1.0);
-    for (EigenEstimate* x : {&est.lambda_d2, &est.lambda_w, &est.lambda_ff, &est.lambda_w_ff, &est.B_norm, &est.H_norm2}) {
+    for (EigenEstimate* x :
+         {&est.lambda_d2, &est.lambda_w, &est.lambda_ff, &est.lambda_w_ff, &est.B_norm, &est.H_norm2}) {
       x->value *= factor;
       for (Eigen::Index i = 0; i < x->vector.size(); ++i) x->vector[i] += *bc_test::Uni(-10, 11) / 100.0;
     }

@@ -178,7 +178,8 @@ TEST_CASE("every eigenpair of ComputeSpectrum passes a recomputed residual check
   }
 }
 
-TEST_CASE("dense path = sparse path on formations large enough for the sparse one", "[properties][lib][spectrum][sparse]") {
+TEST_CASE("dense path = sparse path on formations large enough for the sparse one",
+          "[properties][lib][spectrum][sparse]") {
   for (int d : {2, 3}) {
     rc::prop("dense vs sparse (d = " + std::to_string(d) + ")", [d] {
       FormationShape sh = Shape(d);
@@ -249,7 +250,8 @@ TEST_CASE("MinDistance is the minimum over all pairs", "[properties][lib][geomet
     const int n = f.n();
     double best = std::numeric_limits<double>::infinity();
     for (int i = 0; i < n; ++i)
-      for (int j = i + 1; j < n; ++j) best = std::min(best, (f.target.segment(i * d, d) - f.target.segment(j * d, d)).norm());
+      for (int j = i + 1; j < n; ++j)
+        best = std::min(best, (f.target.segment(i * d, d) - f.target.segment(j * d, d)).norm());
     const ClosestPair c = MinDistance(d, f.target);
     RC_ASSERT(c.distance == best);
     RC_ASSERT((f.target.segment(c.i * d, d) - f.target.segment(c.j * d, d)).norm() == best);

@@ -24,7 +24,8 @@ Document Sample(const std::string& outside) {
   d.title = "Report on " + Literal(outside);
   Section a{"first", "First", {Block::Paragraph("λ_{d+2} and μ^{−β} with `code_x` and **bold**")}};
   Section b{"second", "Second", {Block::Tab(Table{{"a", "b"}, {{"x | y", Literal(outside)}}})}};
-  Section c{"third", "Third",
+  Section c{"third",
+            "Third",
             {Block::Figure({"fig", "A figure", "Fig. 1", "caption"}), Block::List({"[link](other.html#x)"}),
              Block::Code("a < b\n")}};
   d.sections = {a, b, c};

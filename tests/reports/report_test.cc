@@ -266,8 +266,8 @@ TEST_CASE("Reproduce: both examples, the comparison page states each claim", "[r
   CHECK_THAT(md, StartsWith("# Reproduction of the paper"));
   // The paper's claims (convergence at 4 s and at 35 s, distance above 0.5,
   // bounded smooth input), each with a measured figure beside it.
-  for (const char* claim : {"achieved at 4 s", "achieved at 35 s", "larger than 0.5", "bounded and smooth",
-                            "inputs are bounded"})
+  for (const char* claim :
+       {"achieved at 4 s", "achieved at 35 s", "larger than 0.5", "bounded and smooth", "inputs are bounded"})
     CHECK_THAT(md, Contains(claim));
   REQUIRE(r.claims.size() >= 6);
   for (const auto& c : r.claims) {

@@ -68,8 +68,10 @@ inline std::vector<std::string> CertifyViolations(const bearing_cert::Formation&
   }
   if (sc.peak_input_bound && lambda_pos && sin_pos) {
     const Big peak = HpPeakInputBound(hp);
-    if (boost::multiprecision::isinf(peak)) bad.push_back("a finite peak bound where the 50-digit one is infinite");
-    else encl("peak_input_bound", *sc.peak_input_bound, peak);
+    if (boost::multiprecision::isinf(peak))
+      bad.push_back("a finite peak bound where the 50-digit one is infinite");
+    else
+      encl("peak_input_bound", *sc.peak_input_bound, peak);
   }
   for (const auto& c : r.conditions) {
     const std::string tag = "condition " + c.name + " " + show(c.lhs) + " " + c.relation + " " + show(c.rhs) + " (" +
@@ -105,10 +107,14 @@ inline std::vector<std::string> CertifyViolations(const bearing_cert::Formation&
     const Big margin = Big("1e-35") * (abs(lhs) + abs(rhs) + 1);
     if (decidable && abs(lhs - rhs) > margin) {
       bool holds = false;
-      if (c.relation == "<") holds = lhs < rhs;
-      else if (c.relation == ">") holds = lhs > rhs;
-      else if (c.relation == "!=") holds = lhs != rhs;
-      else bad.push_back("unexpected relation in " + tag);
+      if (c.relation == "<")
+        holds = lhs < rhs;
+      else if (c.relation == ">")
+        holds = lhs > rhs;
+      else if (c.relation == "!=")
+        holds = lhs != rhs;
+      else
+        bad.push_back("unexpected relation in " + tag);
       if (c.verdict == Verdict::kVerified && !holds) bad.push_back(tag + ": verified but false in 50 digits");
       if (c.verdict == Verdict::kRefuted && holds) bad.push_back(tag + ": refuted but true in 50 digits");
     } else if (decidable) {

@@ -37,8 +37,8 @@ using bearing_cert::VecX;
 struct FormationShape {
   int d = 2;
   int n_min = 3, n_max = 8;
-  int range = 8;          ///< integer grid [-range, range]^d before the dyadic shift
-  int max_shift = 2;      ///< coordinates k / 2^s with s ∈ [0, max_shift]
+  int range = 8;      ///< integer grid [-range, range]^d before the dyadic shift
+  int max_shift = 2;  ///< coordinates k / 2^s with s ∈ [0, max_shift]
   bool allow_leaders = false;
   bool tree_only = false;  ///< no extra edges (never rigid for n ≥ 3)
   bool dense = false;      ///< many extra edges (usually rigid)

@@ -19,8 +19,7 @@
 
 namespace bc_test {
 
-using Big = boost::multiprecision::number<boost::multiprecision::cpp_bin_float<50>,
-                                          boost::multiprecision::et_off>;
+using Big = boost::multiprecision::number<boost::multiprecision::cpp_bin_float<50>, boost::multiprecision::et_off>;
 
 inline double ToDouble(const Big& x) { return static_cast<double>(x); }
 
@@ -158,8 +157,10 @@ class HpSymmetricEigen {
     const Big tol = norm_ * Big("1e-46");
     for (int it = 0; it < 400 && hi - lo > tol; ++it) {
       const Big mid = (lo + hi) / 2;
-      if (CountBelow(mid) > k) hi = mid;
-      else lo = mid;
+      if (CountBelow(mid) > k)
+        hi = mid;
+      else
+        lo = mid;
     }
     return (lo + hi) / 2;
   }
@@ -319,8 +320,7 @@ inline HpConditions ComputeHpConditions(const bearing_cert::Formation& f, const 
   c.lhs20 = c.b * c.h * c.lambda * c.dmin;
   c.rhs20 = 2 * c.H2 * q * q;
   c.b_min20 = c.rhs20 / (c.h * c.lambda * c.dmin);
-  c.K = lf ? c.lambda * c.dmin / (c.H2 * q * q)
-           : c.lambda * c.sin2 * c.dmin / (4 * (c.n - 1) * c.s_star * c.s_star);
+  c.K = lf ? c.lambda * c.dmin / (c.H2 * q * q) : c.lambda * c.sin2 * c.dmin / (4 * (c.n - 1) * c.s_star * c.s_star);
   c.alpha = c.a * c.K;
   c.beta = c.b * c.K;
   c.b_sharp_bounded = 1 / (c.h * c.lambda_w);
@@ -346,8 +346,10 @@ inline Big HpPeakProfile(const HpConditions& c, const Big& y) {
 inline Big HpPeakInputBound(const HpConditions& c) {
   const Big factor = sqrt(c.H2) * sqrt(c.B_norm) * c.delta0 / c.gamma;
   Big sup = HpPeakProfile(c, Big(1));
-  if (c.y_min > 0) sup = std::max(sup, HpPeakProfile(c, c.y_min));
-  else if (c.h * c.beta < 1) return std::numeric_limits<Big>::infinity();
+  if (c.y_min > 0)
+    sup = std::max(sup, HpPeakProfile(c, c.y_min));
+  else if (c.h * c.beta < 1)
+    return std::numeric_limits<Big>::infinity();
   return factor * sup;
 }
 

@@ -41,7 +41,8 @@ struct HostileCase {
 
 inline void showValue(const HostileCase& c, std::ostream& os) {
   os << "kind " << c.kind << (c.normalize ? ", --normalize" : "") << (c.sparse ? ", --spectrum-path sparse" : "")
-     << "\n" << bearing_cert::FormationToJson(c.f);
+     << "\n"
+     << bearing_cert::FormationToJson(c.f);
 }
 
 namespace hostile_internal {
@@ -70,8 +71,8 @@ inline rc::Gen<HostileCase> GenHostileCase() {
     f.d = d;
     f.name = "hostile";
     const int kind = *Uni(0, 7);
-    static const char* kKinds[] = {"generic", "collinear subset", "coplanar subset", "near-coincident pair",
-                                   "coincident pair", "decimal", "all collinear"};
+    static const char* kKinds[] = {"generic",         "collinear subset", "coplanar subset", "near-coincident pair",
+                                   "coincident pair", "decimal",          "all collinear"};
     hc.kind = kKinds[kind];
     const auto pts = DistinctGridPoints(d, n, 4);
     VecX p(d * n);
@@ -228,7 +229,8 @@ inline ExactFacts ComputeExactFacts(const Formation& f) {
   e.scale_equal = s0 == ss;
   e.reflected = true;
   for (int i = 0; i < n && e.reflected; ++i)
-    for (int k = 0; k < d && e.reflected; ++k) e.reflected = Q(p0[i * d + k]) * n == 2 * cs[k] - Q(f.target[i * d + k]) * n;
+    for (int k = 0; k < d && e.reflected; ++k)
+      e.reflected = Q(p0[i * d + k]) * n == 2 * cs[k] - Q(f.target[i * d + k]) * n;
   e.at_target = p0 == f.target;
   return e;
 }
@@ -287,7 +289,8 @@ inline std::vector<std::string> HostileViolations(const HostileCase& hc) {
 
   // Spectral enclosures: the reference is accurate to ~1e-46·‖A‖.
   auto encl = [&](const char* what, const Interval& iv, const Big& x, const Big& scale) {
-    if (!In(iv, x, tiny * (abs(scale) + abs(x)))) bad.push_back(std::string(what) + " = " + Show(iv) + " misses " + Str(x));
+    if (!In(iv, x, tiny * (abs(scale) + abs(x))))
+      bad.push_back(std::string(what) + " = " + Show(iv) + " misses " + Str(x));
   };
   const auto& e = r.check.spectrum;
   encl("lambda_d2", e.lambda_d2.range, sp.lambda_d2, sp.B_norm);
@@ -346,7 +349,8 @@ inline std::vector<std::string> HostileViolations(const HostileCase& hc) {
     } else if (c.name == "centroid") {
       decided = false;
       holds = r.normalized || ex.centroid_equal;
-      if (c.verdict == Verdict::kVerified && !holds) bad.push_back(tag + ": verified, but the centroids differ exactly");
+      if (c.verdict == Verdict::kVerified && !holds)
+        bad.push_back(tag + ": verified, but the centroids differ exactly");
       if (c.verdict == Verdict::kRefuted && holds) bad.push_back(tag + ": refuted, but it holds exactly");
     } else if (c.name == "scale") {
       decided = false;
@@ -360,14 +364,17 @@ inline std::vector<std::string> HostileViolations(const HostileCase& hc) {
       scale = hp.delta0 + hp.s_star;
       holds = r.normalized ? lhs > tiny * scale : !ex.reflected;
       if (!r.normalized) {
-        if (c.verdict == Verdict::kVerified && ex.reflected) bad.push_back(tag + ": verified, but p0 is the reflection");
-        if (c.verdict == Verdict::kRefuted && !ex.reflected) bad.push_back(tag + ": refuted, but p0 is not the reflection");
+        if (c.verdict == Verdict::kVerified && ex.reflected)
+          bad.push_back(tag + ": verified, but p0 is the reflection");
+        if (c.verdict == Verdict::kRefuted && !ex.reflected)
+          bad.push_back(tag + ": refuted, but p0 is not the reflection");
       }
     } else {
       bad.push_back("unexpected " + tag);
       continue;
     }
-    if (c.name == "collision_7" || c.name == "gain_9" || c.name == "gain_20" || (c.name == "not_reflected" && r.normalized)) {
+    if (c.name == "collision_7" || c.name == "gain_9" || c.name == "gain_20" ||
+        (c.name == "not_reflected" && r.normalized)) {
       if (!In(c.lhs, lhs, tiny * scale)) bad.push_back(tag + ": lhs " + Show(c.lhs) + " misses " + Str(lhs));
       if (!In(c.rhs, rhs, tiny * scale)) bad.push_back(tag + ": rhs " + Show(c.rhs) + " misses " + Str(rhs));
       if (decided && abs(lhs - rhs) > Big("1e-30") * scale) {
@@ -392,14 +399,15 @@ inline std::vector<std::string> HostileViolations(const HostileCase& hc) {
       const bool thm = ex.rigid && hp.gamma < hp.dmin && hp.delta0 < hp.bound7 + Big("1e-30") * (hp.dmin + hp.gamma);
       const bool eq = ex.at_target && init_dmin > hp.gamma;
       if (k.verdict == Verdict::kVerified && !thm && !eq) bad.push_back(tag + ": no theorem gives it");
-      if (k.verdict == Verdict::kRefuted && !(init_dmin < hp.gamma)) bad.push_back(tag + ": no start pair is closer than gamma");
+      if (k.verdict == Verdict::kRefuted && !(init_dmin < hp.gamma))
+        bad.push_back(tag + ": no start pair is closer than gamma");
     } else if (k.name == "convergence_at_t0_plus_T") {
       if (k.verdict == Verdict::kVerified && !all_hold && !ex.at_target) bad.push_back(tag + ": hypotheses fail");
       // Schedule (23): a finite gain reaches no equilibrium in finite time.
       if (k.verdict == Verdict::kVerified && schedule23 && !ex.at_target) bad.push_back(tag + ": (23) never converges");
-      const bool proof = (!lf && !r.normalized &&
-                          (!ex.centroid_equal || !ex.scale_equal || (ex.reflected && !ex.at_target))) ||
-                         (schedule23 && hp.delta0 > 0);
+      const bool proof =
+          (!lf && !r.normalized && (!ex.centroid_equal || !ex.scale_equal || (ex.reflected && !ex.at_target))) ||
+          (schedule23 && hp.delta0 > 0);
       if (k.verdict == Verdict::kRefuted && !proof) bad.push_back(tag + ": refuted without a proof");
     } else if (k.name == "input_bounded_and_C1") {
       if (k.verdict == Verdict::kVerified && !all_hold && !ex.at_target) bad.push_back(tag + ": hypotheses fail");
@@ -415,7 +423,8 @@ inline std::vector<std::string> HostileViolations(const HostileCase& hc) {
 
   // Rendering: every printed value lies in its own enclosure; nothing is NaN.
   std::vector<std::string> path;
-  std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& x, const std::string& at) {
+  std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& x,
+                                                                            const std::string& at) {
     if (x.is_object()) {
       if (x.contains("value") && x.contains("lower") && x.contains("upper") && x["value"].is_number() &&
           x["lower"].is_number() && x["upper"].is_number()) {

@@ -111,8 +111,7 @@ TEST_CASE("trap: triangle of height 1e-7, λ_{d+2} near 1e-14", "[verify][enclos
 }
 
 TEST_CASE("trap: collinear formation, enclosure contains 0", "[verify][enclosures][trap]") {
-  const Formation f =
-      bc_test::MakeFormation(2, Stack({{0, 1}, {1, 3}, {3, 7}, {-2, -3}}), bc_test::CompleteGraph(4));
+  const Formation f = bc_test::MakeFormation(2, Stack({{0, 1}, {1, 3}, {3, 7}, {-2, -3}}), bc_test::CompleteGraph(4));
   const SpectralEnclosures e = Enclose(f);
   CheckAll(f, e, bc_test::ComputeHpSpectrum(f));
   CHECK(e.lambda_d2.lower() <= 0.0);
@@ -146,7 +145,8 @@ TEST_CASE("a wrong floating-point estimate gives a wider but sound enclosure", "
   std::normal_distribution<double> nd;
   for (double factor : {0.5, 1.5, 10.0, 1e-3}) {
     SpectrumResult bad = good;
-    for (EigenEstimate* e : {&bad.lambda_d2, &bad.lambda_w, &bad.lambda_ff, &bad.lambda_w_ff, &bad.B_norm, &bad.H_norm2}) {
+    for (EigenEstimate* e :
+         {&bad.lambda_d2, &bad.lambda_w, &bad.lambda_ff, &bad.lambda_w_ff, &bad.B_norm, &bad.H_norm2}) {
       e->value *= factor;
       for (Eigen::Index i = 0; i < e->vector.size(); ++i) e->vector[i] += 0.3 * nd(rng);
     }
@@ -154,7 +154,8 @@ TEST_CASE("a wrong floating-point estimate gives a wider but sound enclosure", "
     CheckAll(f, EncloseSpectrum(f, bad), hp);
   }
   SpectrumResult empty = good;
-  for (EigenEstimate* e : {&empty.lambda_d2, &empty.lambda_w, &empty.lambda_ff, &empty.lambda_w_ff, &empty.B_norm, &empty.H_norm2}) {
+  for (EigenEstimate* e :
+       {&empty.lambda_d2, &empty.lambda_w, &empty.lambda_ff, &empty.lambda_w_ff, &empty.B_norm, &empty.H_norm2}) {
     e->vector.resize(0);
     e->value = 0;
   }
@@ -184,11 +185,11 @@ TEST_CASE("random well-conditioned 3D formations: contained, ≤ 1e-8 wide up to
     const auto t0 = std::chrono::steady_clock::now();
     const SpectralEnclosures e = EncloseSpectrum(f, s);
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    INFO("n = " << c.n << ": lambda_d2 [" << e.lambda_d2.lower() << ", " << e.lambda_d2.upper() << "], "
-                << secs << " s");
+    INFO("n = " << c.n << ": lambda_d2 [" << e.lambda_d2.lower() << ", " << e.lambda_d2.upper() << "], " << secs
+                << " s");
     if (std::getenv("BC_TEST_TIMING"))  // observed, never asserted
       WARN("EncloseSpectrum n = " << c.n << " (dn = " << 3 * c.n << "): " << secs << " s, lambda_d2 rel width "
-                                << RelativeWidth(e.lambda_d2.range));
+                                  << RelativeWidth(e.lambda_d2.range));
     REQUIRE(s.lambda_d2.value > 1e-3 * s.B_norm.value);  // well conditioned indeed
     CHECK(e.lambda_d2.tight);
     CHECK(RelativeWidth(e.lambda_d2.range) <= 1e-8);

@@ -75,21 +75,21 @@ TEST_CASE("two agents are always bearing rigid", "[verify][exact_rigidity]") {
 
 TEST_CASE("trap: exactly collinear agents are refuted, never verified", "[verify][exact_rigidity][trap]") {
   SECTION("2D, integer coordinates on y = 2x + 1, complete graph") {
-    const Formation f =
-        bc_test::MakeFormation(2, Stack({{0, 1}, {1, 3}, {3, 7}, {-2, -3}}), bc_test::CompleteGraph(4));
+    const Formation f = bc_test::MakeFormation(2, Stack({{0, 1}, {1, 3}, {3, 7}, {-2, -3}}), bc_test::CompleteGraph(4));
     const RigidityCertificate c = CertifyRigidity(f);
     CHECK(c.verdict == Verdict::kRefuted);
     CheckCertificate(f, c);
   }
   SECTION("3D, three agents on a line") {
-    const Formation f = bc_test::MakeFormation(3, Stack({{1, 2, 3}, {2, 4, 6}, {5, 10, 15}}), bc_test::CompleteGraph(3));
+    const Formation f =
+        bc_test::MakeFormation(3, Stack({{1, 2, 3}, {2, 4, 6}, {5, 10, 15}}), bc_test::CompleteGraph(3));
     const RigidityCertificate c = CertifyRigidity(f);
     CHECK(c.verdict == Verdict::kRefuted);
     CheckCertificate(f, c);
   }
   SECTION("collinear at scale 1e-6 (not a power of two) stays exactly collinear on the diagonal") {
-    const Formation f = Scaled(
-        bc_test::MakeFormation(2, Stack({{1, 1}, {3, 3}, {7, 7}, {-4, -4}}), bc_test::CompleteGraph(4)), 1e-6);
+    const Formation f =
+        Scaled(bc_test::MakeFormation(2, Stack({{1, 1}, {3, 3}, {7, 7}, {-4, -4}}), bc_test::CompleteGraph(4)), 1e-6);
     REQUIRE(bc_test::ExactBearingRank(f) < 5);
     CheckCertificate(f, CertifyRigidity(f));
   }
@@ -108,8 +108,7 @@ TEST_CASE("trap: a triangle of height 1e-7 is rigid", "[verify][exact_rigidity][
   CHECK(c.verdict == Verdict::kVerified);
   CheckCertificate(f, c);
   SECTION("and so is a height of 1e-12 at scale 1e6") {
-    const Formation g =
-        bc_test::MakeFormation(2, Stack({{0, 0}, {1e6, 0}, {5e5, 1e-6}}), bc_test::CompleteGraph(3));
+    const Formation g = bc_test::MakeFormation(2, Stack({{0, 0}, {1e6, 0}, {5e5, 1e-6}}), bc_test::CompleteGraph(3));
     CHECK(CertifyRigidity(g).verdict == Verdict::kVerified);
   }
 }
@@ -152,8 +151,8 @@ TEST_CASE("disconnected graphs and trees are refuted with a flex", "[verify][exa
     CheckCertificate(f, CertifyRigidity(f));
   }
   SECTION("a star in 2D") {
-    const Formation f = bc_test::MakeFormation(2, Stack({{0, 0}, {3, 1}, {-1, 4}, {-2, -5}}),
-                                               Edges({{0, 1}, {0, 2}, {0, 3}}));
+    const Formation f =
+        bc_test::MakeFormation(2, Stack({{0, 0}, {3, 1}, {-1, 4}, {-2, -5}}), Edges({{0, 1}, {0, 2}, {0, 3}}));
     CheckCertificate(f, CertifyRigidity(f));
   }
 }

@@ -69,8 +69,8 @@ TEST_CASE("d*_min is enclosed when non-adjacent agents are closer than 1e-154", 
     for (double eps : {5e-324, 1e-310, 1e-300, std::ldexp(1.0, -1000), 1e-200, 1e-160, 1e-154, 1e-150}) {
       for (int d : {2, 3, 4}) {
         VecX p = VecX::Zero(3 * d);
-        p[d] = 1;          // agent 1 at e_1
-        p[2 * d] = eps;    // agent 2 at eps·e_1, next to agent 0 at the origin
+        p[d] = 1;        // agent 1 at e_1
+        p[2 * d] = eps;  // agent 2 at eps·e_1, next to agent 0 at the origin
         p[2 * d + d - 1] = -eps;
         const Big ex = sqrt(Big(2)) * Big(eps);
         const Interval iv = EncloseMinDistance(d, p);

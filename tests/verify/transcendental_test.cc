@@ -11,9 +11,9 @@
 #include "lib/gain_schedule.h"
 #include "verify/interval.h"
 
+using bearing_cert::Gains;
 using bearing_cert::GainScalars;
 using bearing_cert::GainScalarsOf;
-using bearing_cert::Gains;
 using bearing_cert::Interval;
 using bearing_cert::PeakProfile;
 using bearing_cert::PeakProfileSup;

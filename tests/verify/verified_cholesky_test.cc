@@ -39,7 +39,7 @@ TEST_CASE("identity and a 2×2 with eigenvalues 1 and 3", "[verify][cholesky]") 
   CHECK(no.failed_pivot >= 0);
   CHECK(no.rump_c > 0);
   // Negative and indefinite matrices are never proven.
-  CHECK(ProveMinEigenvalueAbove(Point(MatX(-I)), -2.0).proven);  // λ_min(−I) = −1 > −2
+  CHECK(ProveMinEigenvalueAbove(Point(MatX(-I)), -2.0).proven);        // λ_min(−I) = −1 > −2
   CHECK_FALSE(ProveMinEigenvalueAbove(Point(MatX(-I)), -0.5).proven);  // −1 > −0.5 is false
   MatX indef(2, 2);
   indef << 1, 2, 2, 1;  // eigenvalues −1, 3
