@@ -152,10 +152,7 @@ void Falsify(const Formation& f, const SpectrumResult& spectrum, const CampaignO
     fs.initial = StartFrom(f, moving, xf.data());
     if (Admissible(f, *fs.initial, limit)) {
       const DesignResult design = ComputeDesign(fs, spectrum);
-      bool hyp = true;
-      for (const auto& c : design.conditions)
-        if (c.name != "centroid" && c.name != "scale") hyp = hyp && c.holds;
-      if (hyp && design.peak_input_bound) {
+      if (design.HoldsUpToNormalization() && design.peak_input_bound) {
         const SimulationResult r = SimulateWithDesign(fs, spectrum, design, o.simulate);
         const std::optional<double> peak = r.PeakInput();
         const double ratio = peak ? *peak / *design.peak_input_bound : 1e300;
@@ -200,10 +197,8 @@ void Falsify(const Formation& f, const SpectrumResult& spectrum, const CampaignO
     }
     const DesignResult design = ComputeDesign(fs, spectrum);
     cache.c_gain = design.b_min - b;  // ≤ 0 when (9)/(20) holds
-    bool hyp = true;                  // centroid and scale hold by construction (StartFrom normalises)
-    for (const auto& c : design.conditions)
-      if (c.name != "centroid" && c.name != "scale") hyp = hyp && c.holds;
-    if (!hyp || !design.peak_input_bound) return;
+    // Centroid and scale hold by construction (StartFrom normalises).
+    if (!design.HoldsUpToNormalization() || !design.peak_input_bound) return;
     const SimulationResult r = SimulateWithDesign(fs, spectrum, design, so);
     ++fr.evaluations;
     const std::optional<double> peak = r.PeakInput();

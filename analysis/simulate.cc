@@ -128,9 +128,7 @@ class Run {
     // Centroid and scale are exact equalities that a floating-point start meets
     // only to rounding: they are judged by SetupInvariants (normalised within
     // normalized_tolerance) instead of by design's == comparison.
-    r_.hypotheses_hold = true;
-    for (const auto& c : design.conditions)
-      if (c.name != "centroid" && c.name != "scale") r_.hypotheses_hold = r_.hypotheses_hold && c.holds;
+    r_.hypotheses_hold = design.HoldsUpToNormalization();
     post_time_ = o.post_time >= 0 ? o.post_time : (r_.schedule23 ? g.T : 0.25 * g.T);
     r_.tolerance = o.tolerance;
     r_.method = o.method == SimulateOptions::Method::kDopri5 ? "Dormand-Prince 5(4)" : "Fehlberg 7(8)";

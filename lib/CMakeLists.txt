@@ -1,5 +1,6 @@
-# SHA-256 of the inputs through OpenSSL's EVP API (lib/sha256.h).
-find_package(OpenSSL REQUIRED)
+# SHA-256 of the inputs through nettle (lib/sha256.h).
+find_path(NETTLE_INCLUDE_DIR nettle/sha2.h REQUIRED)
+find_library(NETTLE_LIBRARY nettle REQUIRED)
 add_library(bc_lib
   bearing_laplacian.cc
   control_law.cc
@@ -22,4 +23,4 @@ target_compile_features(bc_lib PUBLIC cxx_std_17)
 target_compile_options(bc_lib PUBLIC ${BC_FP_SOUNDNESS_FLAGS})
 target_link_libraries(bc_lib
   PUBLIC Eigen3::Eigen Spectra::Spectra
-  PRIVATE nlohmann_json::nlohmann_json OpenSSL::Crypto ${CHOLMOD_LIBRARY} bearing_cert_warnings)
+  PRIVATE nlohmann_json::nlohmann_json ${NETTLE_LIBRARY} ${CHOLMOD_LIBRARY} bearing_cert_warnings)

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace bearing_cert {
@@ -41,23 +42,34 @@ struct HypothesisSpec {
   const char* lhs;   ///< what the left side is, e.g. "||delta(t0)||"
   const char* rhs;
   const char* relation;  ///< "<", ">", "=", "!="
+  const char* title;     ///< the paper's name, for reports, e.g. "(7) collision avoidance"
 };
 
 /// The hypotheses of Theorem 2 (leaderless) or 4 (leader-follower), in the
 /// order every stage reports them. The one list design and certify share.
 inline const std::vector<HypothesisSpec>& TheoremHypotheses(bool leader_follower) {
-  static const HypothesisSpec k7{Hypothesis::kCollision7, "collision_7", "||delta(t0)||", "(d*_min - gamma)/sqrt(n)",
-                                 "<"};
+  static const HypothesisSpec k7{Hypothesis::kCollision7,    "collision_7", "||delta(t0)||",
+                                 "(d*_min - gamma)/sqrt(n)", "<",           "(7) collision avoidance"};
   static const std::vector<HypothesisSpec> theorem2{
       k7,
-      {Hypothesis::kGain9, "gain_9", "b h lambda_d2(B*) sin^2(theta0) d*_min", "8 (n-1) s*^2", ">"},
-      {Hypothesis::kCentroid, "centroid", "||centroid(p(t0)) - centroid(p*)||", "0", "="},
-      {Hypothesis::kScale, "scale", "s(t0)", "s*", "="},
-      {Hypothesis::kNotReflected, "not_reflected", "||delta(t0) + 2 r*||", "0", "!="}};
-  static const std::vector<HypothesisSpec> theorem4{k7,
-                                                    {Hypothesis::kGain20, "gain_20", "b h lambda_min(B*_ff) d*_min",
-                                                     "2 ||H||^2 (||delta(t0)|| + sqrt(n) s*)^2", ">"}};
+      {Hypothesis::kGain9, "gain_9", "b h lambda_d2(B*) sin^2(theta0) d*_min", "8 (n-1) s*^2", ">",
+       "(9) gain condition"},
+      {Hypothesis::kCentroid, "centroid", "||centroid(p(t0)) - centroid(p*)||", "0", "=", "centroid p̄(t0) = p̄*"},
+      {Hypothesis::kScale, "scale", "s(t0)", "s*", "=", "scale s(t0) = s*"},
+      {Hypothesis::kNotReflected, "not_reflected", "||delta(t0) + 2 r*||", "0", "!=", "δ(t0) ≠ −2r*"}};
+  static const std::vector<HypothesisSpec> theorem4{
+      k7,
+      {Hypothesis::kGain20, "gain_20", "b h lambda_min(B*_ff) d*_min", "2 ||H||^2 (||delta(t0)|| + sqrt(n) s*)^2", ">",
+       "(20) gain condition"}};
   return leader_follower ? theorem4 : theorem2;
+}
+
+/// The hypothesis with this JSON name, or nullptr.
+inline const HypothesisSpec* FindHypothesis(const std::string& name) {
+  for (bool lf : {false, true})
+    for (const HypothesisSpec& s : TheoremHypotheses(lf))
+      if (name == s.name) return &s;
+  return nullptr;
 }
 
 /// The JSON name of a hypothesis.

@@ -28,6 +28,12 @@ ConditionScalars<double> ConditionScalarsOf(const Formation& f, const SpectrumRe
   return c;
 }
 
+bool DesignResult::HoldsUpToNormalization() const {
+  for (const ConditionEstimate& c : conditions)
+    if (c.name != ToString(Hypothesis::kCentroid) && c.name != ToString(Hypothesis::kScale) && !c.holds) return false;
+  return true;
+}
+
 DesignResult ComputeDesign(const Formation& f, const SpectrumResult& s, const DesignOptions& o) {
   if (o.normalize && !f.leader_follower() && Scale<double>(f.d, RequireInitial(f)) > 0) {
     Formation g = f;

@@ -38,6 +38,11 @@ struct DesignResult {
   /// bound is infinite (hβ̄ < 1 with schedule (3)).
   std::optional<double> peak_input_bound;
   std::vector<ConditionEstimate> conditions;
+
+  /// Every condition holds in floating point except the exact equalities
+  /// centroid and scale, which a floating-point start meets only to rounding
+  /// (simulation and campaigns judge those by their own tolerance).
+  bool HoldsUpToNormalization() const;
 };
 
 /// The scalars of the conditions from the formation, its initial condition and

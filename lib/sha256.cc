@@ -1,48 +1,43 @@
 #include "lib/sha256.h"
 
-#include <openssl/evp.h>
+#include <nettle/sha2.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <memory>
-#include <stdexcept>
 
 #include "lib/errors.h"
 
 namespace bearing_cert {
 namespace {
 
-// One EVP digest context, fed in pieces.
+// One nettle SHA-256 context, fed in pieces. nettle needs no library-wide
+// initialisation (OpenSSL 3's EVP loads its provider on first use, and the
+// library alone added about 7 ms to every start of the CLI).
 class Digest {
  public:
-  Digest() : ctx_(EVP_MD_CTX_new(), &EVP_MD_CTX_free) {
-    if (!ctx_ || EVP_DigestInit_ex(ctx_.get(), EVP_sha256(), nullptr) != 1)
-      throw std::runtime_error("SHA-256: OpenSSL could not initialise a digest");
-  }
+  Digest() { sha256_init(&ctx_); }
 
   void Update(const char* data, std::size_t len) {
-    if (len > 0 && EVP_DigestUpdate(ctx_.get(), data, len) != 1)
-      throw std::runtime_error("SHA-256: OpenSSL digest update failed");
+    if (len > 0) sha256_update(&ctx_, len, reinterpret_cast<const std::uint8_t*>(data));
   }
 
   std::string HexDigest() {
-    unsigned char md[EVP_MAX_MD_SIZE];
-    unsigned int len = 0;
-    if (EVP_DigestFinal_ex(ctx_.get(), md, &len) != 1)
-      throw std::runtime_error("SHA-256: OpenSSL digest finalisation failed");
+    std::uint8_t md[SHA256_DIGEST_SIZE];
+    sha256_digest(&ctx_, SHA256_DIGEST_SIZE, md);
     static const char kHex[] = "0123456789abcdef";
     std::string out;
-    out.reserve(2 * len);
-    for (unsigned int i = 0; i < len; ++i) {
-      out += kHex[md[i] >> 4];
-      out += kHex[md[i] & 0xf];
+    out.reserve(2 * SHA256_DIGEST_SIZE);
+    for (std::uint8_t b : md) {
+      out += kHex[b >> 4];
+      out += kHex[b & 0xf];
     }
     return out;
   }
 
  private:
-  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx_;
+  sha256_ctx ctx_;
 };
 
 }  // namespace

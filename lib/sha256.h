@@ -1,4 +1,4 @@
-// SHA-256 (FIPS 180-4) of a byte string or a file, through OpenSSL's EVP API:
+// SHA-256 (FIPS 180-4) of a byte string or a file, through nettle:
 // the input hash the reports record.
 #pragma once
 

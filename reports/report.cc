@@ -34,15 +34,15 @@ std::string ShortName(const ReportData& r) {
   return name;
 }
 
-// The paper's name of each hypothesis.
+// The paper's name of each hypothesis (lib/conditions.h).
 std::string HypothesisLabel(const std::string& name) {
-  if (name == "collision_7") return "(7) collision avoidance";
-  if (name == "gain_9") return "(9) gain condition";
-  if (name == "gain_20") return "(20) gain condition";
-  if (name == "centroid") return "centroid p̄(t0) = p̄*";
-  if (name == "scale") return "scale s(t0) = s*";
-  if (name == "not_reflected") return "δ(t0) ≠ −2r*";
-  return name;
+  const HypothesisSpec* h = FindHypothesis(name);
+  return h ? h->title : name;
+}
+
+// (9) or (20): the hypotheses b_min is computed for.
+bool IsGainCondition(const std::string& name) {
+  return name == ToString(Hypothesis::kGain9) || name == ToString(Hypothesis::kGain20);
 }
 
 std::string Verdicts(Verdict v) {
@@ -59,7 +59,7 @@ std::string YesNo(const std::optional<bool>& b) { return !b ? "undecided" : (*b 
 // Why a refuted hypothesis fails, in a few words.
 std::string RefutedBrief(const ReportData& r, const CertifiedCondition& k) {
   const Interval& bmin = r.certificate.scalars.b_min;
-  if ((k.name == "gain_9" || k.name == "gain_20") && std::isfinite(bmin.upper()) && bmin.lower() > 0)
+  if (IsGainCondition(k.name) && std::isfinite(bmin.upper()) && bmin.lower() > 0)
     return HypothesisLabel(k.name) + " refuted: b = " + Short(r.design.gains.b) + ", it needs b > " +
            Short(bmin.lower());
   return HypothesisLabel(k.name) + " refuted";

@@ -67,7 +67,7 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
         {kCube.label, "the minimum distance between agents is larger than 0.5", "§V, Fig. 3(c)",
          "minimum over every step " + Short(s.min_distance) + " (at t − t0 = " + Short(s.min_distance_t) + " s)",
          Agreement(s.min_distance > 0.5),
-         "(7) with γ = " + Short(s.gamma) + ": " + ConditionVerdict(c, "collision_7") +
+         "(7) with γ = " + Short(s.gamma) + ": " + ConditionVerdict(c, ToString(Hypothesis::kCollision7)) +
              " (Theorem 1: every distance stays above γ)",
          "[cube report: min_distance](cube/report.html#fig-min_distance)"});
     const bool bounded = s.Holds(analysis::Claim::kInputBounded).value_or(false),
@@ -96,21 +96,22 @@ std::vector<PaperClaim> PaperClaims(const ReportData& cube, const ReportData& si
     const CertifyResult& c = six.certificate;
     const std::string thm = "Theorem 4 " + std::string(ToString(c.conclusion));
     const double ratio = s.delta0 > 0 ? s.delta_final / s.delta0 : NAN;
-    out.push_back({kSix.label, "the target configuration is achieved at 35 s", "§VI, Fig. 7(b)",
-                   "‖δ(t0 + T)‖ = " + Short(s.delta_final) + " at T = " + Short(s.gains.T) + " s, " +
-                       Short(100 * ratio) + " % of ‖δ(t0)‖ = " + Short(s.delta0) +
-                       (s.schedule23 ? " (schedule (23), T̄ = " + Short(*s.gains.T_bar) + " s)" : "") +
-                       (s.predicted_tail_exponent < 2 / s.gains.h
-                            ? "; the tail rate bλ = " + Short(s.predicted_tail_exponent) +
-                                  " is below 2/h = " + Short(2 / s.gains.h) + ", so ‖δ‖ ~ μ^{−bλ} decays slowly"
-                            : std::string()),
-                   Agreement(s.Holds(analysis::Claim::kConvergedAtT).value_or(false)),
-                   thm + ": (20) is " + ConditionVerdict(c, "gain_20") + ", so convergence is not guaranteed",
-                   "[six_robots report: error_t](six_robots/report.html#fig-error_t)"});
+    out.push_back(
+        {kSix.label, "the target configuration is achieved at 35 s", "§VI, Fig. 7(b)",
+         "‖δ(t0 + T)‖ = " + Short(s.delta_final) + " at T = " + Short(s.gains.T) + " s, " + Short(100 * ratio) +
+             " % of ‖δ(t0)‖ = " + Short(s.delta0) +
+             (s.schedule23 ? " (schedule (23), T̄ = " + Short(*s.gains.T_bar) + " s)" : "") +
+             (s.predicted_tail_exponent < 2 / s.gains.h
+                  ? "; the tail rate bλ = " + Short(s.predicted_tail_exponent) +
+                        " is below 2/h = " + Short(2 / s.gains.h) + ", so ‖δ‖ ~ μ^{−bλ} decays slowly"
+                  : std::string()),
+         Agreement(s.Holds(analysis::Claim::kConvergedAtT).value_or(false)),
+         thm + ": (20) is " + ConditionVerdict(c, ToString(Hypothesis::kGain20)) + ", so convergence is not guaranteed",
+         "[six_robots report: error_t](six_robots/report.html#fig-error_t)"});
     out.push_back({kSix.label, "there is no collision between robots", "§VI, Fig. 7(a)",
                    "minimum distance " + Short(s.min_distance) + " against γ = " + Short(s.gamma),
                    Agreement(s.min_distance > s.gamma),
-                   "(7) with γ = " + Short(s.gamma) + ": " + ConditionVerdict(c, "collision_7") +
+                   "(7) with γ = " + Short(s.gamma) + ": " + ConditionVerdict(c, ToString(Hypothesis::kCollision7)) +
                        " (Theorem 3: every distance stays above γ)",
                    "[six_robots report: min_distance](six_robots/report.html#fig-min_distance)"});
     const auto peak = s.PeakInput();
@@ -138,7 +139,7 @@ Table ConditionsTable(const ReportData& r) {
   for (const auto& k : c.conditions) {
     std::string fig = k.lhs_label + " = " + FormatEnclosure(k.lhs) + " " + k.relation + " " + k.rhs_label + " = " +
                       FormatEnclosure(k.rhs);
-    if (k.name == "gain_9" || k.name == "gain_20")
+    if (k.name == ToString(Hypothesis::kGain9) || k.name == ToString(Hypothesis::kGain20))
       fig = "b = " + Short(b) + " against b_min = " + FormatEnclosure(sc.b_min) +
             (std::isfinite(sc.b_min.upper()) && sc.b_min.lower() > 0
                  ? (b > sc.b_min.upper() ? " (b exceeds it by a factor " + Short(b / sc.b_min.upper()) + ")"

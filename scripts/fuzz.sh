@@ -29,7 +29,7 @@ CXXFLAGS=(-std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-san
   -frounding-math -ffp-contract=off -fno-fast-math
   -I. -isystem /usr/include/eigen3 -isystem /usr/include/suitesparse)
 LDFLAGS=(-fsanitize=fuzzer,address,undefined)
-LIBS=(-lcholmod -lgmpxx -lgmp -lcrypto)
+LIBS=(-lcholmod -lgmpxx -lgmp -lnettle)
 object() { local s="${1%.cc}"; echo "$OUT/obj/${s//\//_}.o"; }
 if [[ ! -x "$BIN" ]] || [[ -n "$(find "${SRC[@]}" "${HEADERS[@]}" -newer "$BIN" 2>/dev/null)" ]]; then
   # One object per source, two compilers at a time; a changed header rebuilds every object.

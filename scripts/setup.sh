@@ -9,7 +9,7 @@ BUILD_DIR="${1:-build}"
 shift || true
 
 PACKAGES=(cmake g++ make libeigen3-dev libspectra-dev libboost-dev libnlopt-cxx-dev catch2
-  librapidcheck-dev libcli11-dev nlohmann-json3-dev libsuitesparse-dev libgmp-dev libssl-dev libbenchmark-dev
+  librapidcheck-dev libcli11-dev nlohmann-json3-dev libsuitesparse-dev libgmp-dev nettle-dev libbenchmark-dev
   gnuplot-nox chromium clang libclang-rt-14-dev clang-format clang-tidy python3-jsonschema)
 missing=()
 for p in "${PACKAGES[@]}"; do

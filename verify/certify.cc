@@ -338,7 +338,8 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
               "p(t) != p* for all t"};
     if (!lf && !r.normalized && !scale_exact)
       return {Verdict::kRefuted, "the scale is invariant under (2) and s(p0) != s* exactly, so p(t) != p* for all t"};
-    if (!lf && !r.normalized && verdict_of("not_reflected") == Verdict::kRefuted)  // p0 = 2p̄* − p* ≠ p*
+    if (!lf && !r.normalized &&
+        verdict_of(ToString(Hypothesis::kNotReflected)) == Verdict::kRefuted)  // p0 = 2p̄* − p* ≠ p*
       return {Verdict::kRefuted,
               "p0 = 2 centroid(p*) - p* is an equilibrium of (2) (every g_ij = -g*_ij, so u = 0) other than p*"};
     return unproven;
@@ -348,7 +349,7 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
       "delta(t0) != 0 never reaches the equilibrium delta = 0 in finite time: ||delta(t0+T)|| is small (envelope "
       "(11)) but not 0",
       th, "p0 = p* exactly: every g_ij = g*_ij, so u = 0 and p(t) = p* for all t", not_reached);
-  const Verdict v7 = verdict_of("collision_7");
+  const Verdict v7 = verdict_of(ToString(Hypothesis::kCollision7));
   const Decision distance = [&]() -> Decision {
     const Interval d0 = r.normalized ? Interval(0.0, kInf) : EncloseMinDistance(d, p0);
     const std::string th13 = lf ? "Theorem 3" : "Theorem 1";
@@ -361,7 +362,8 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
       return {Verdict::kRefuted, "two agents start closer than gamma: min_{i!=j} ||p_i(t0) - p_j(t0)|| in " +
                                      FormatInterval(d0) + " < gamma, and distances are continuous in t"};
     return {Verdict::kInconclusive,
-            "not proven: " + th13 + " needs " + Missing({{"rigidity", r.check.rigidity.verdict}, {"collision_7", v7}})};
+            "not proven: " + th13 + " needs " +
+                Missing({{"rigidity", r.check.rigidity.verdict}, {ToString(Hypothesis::kCollision7), v7}})};
   }();
   const Decision input = from_theorem(
       "schedule (23): mu-dot/mu drops from h/(T_bar - T) to 0 at t0 + T, so u jumps there by b h/(T_bar - T) "

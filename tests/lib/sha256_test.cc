@@ -1,4 +1,4 @@
-// Tests of lib/sha256.h (OpenSSL EVP) against the FIPS 180-4 / NIST example digests.
+// Tests of lib/sha256.h (nettle) against the FIPS 180-4 / NIST example digests.
 #include "lib/sha256.h"
 
 #include <cstdio>
