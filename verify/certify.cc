@@ -321,12 +321,20 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   // is an equilibrium, so by uniqueness of solutions δ(t) = 0 at some t would
   // force δ ≡ 0, contradicting δ(t0) ≠ 0. For the same reason δ(t0+T) is no
   // equilibrium, so F(δ(t0+T)) ≠ 0 while μ̇/μ drops from h/(T̄ − T) to 0.
-  const bool finite_gain_start = gains.T_bar && !at_target && sc.delta0.lower() > 0;
+  // δ(t0) ≠ 0 is exact for the file's p0 (p0 ≠ p* as doubles); for p0' only
+  // when its enclosure excludes 0. The enclosure of ‖δ(t0)‖ alone is not
+  // enough for p0: it reaches 0 when δ underflows (a start 1e-161 off p*).
+  const bool schedule23_moving = gains.T_bar && !at_target;
+  const bool finite_gain_start = schedule23_moving && (!r.normalized || sc.delta0.lower() > 0);
   // The claims Theorem 2/4 gives: refuted by (23) whatever the hypotheses,
   // verified with every hypothesis or at the target, else `otherwise`.
   auto from_theorem = [&](const std::string& why23, const std::string& via, const std::string& at_target_why,
                           const Decision& otherwise) -> Decision {
     if (finite_gain_start) return {Verdict::kRefuted, why23 + for_start};
+    if (schedule23_moving)  // never verified under (23) unless the start is the target
+      return {Verdict::kInconclusive,
+              "schedule (23): not proven, since p0' = p* is not decided (its enclosure "
+              "reaches delta = 0); with delta(t0) != 0 this claim is false"};
     if (all == Verdict::kVerified) return {Verdict::kVerified, via + ": every hypothesis verified" + for_start};
     if (at_target) return {Verdict::kVerified, at_target_why};
     return otherwise;

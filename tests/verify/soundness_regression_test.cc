@@ -202,3 +202,22 @@ TEST_CASE("FormatDirected prints bounds that are bounds", "[verify][soundness][i
     CHECK(std::strtod(FormatDirected(x, true).c_str(), nullptr) >= x);
   }
 }
+
+TEST_CASE("Schedule (23) with a start 1e-161 off the target: convergence and C1 refuted, never verified",
+          "[verify][soundness]") {
+  // Found by the property test (issue 12): ||delta(t0)|| underflows in
+  // interval arithmetic, so its enclosure reached 0, the (23) refutation was
+  // skipped and every hypothesis being verified gave "p(t) reaches p* at
+  // t0 + T" verified, which a finite gain never achieves.
+  const Formation f = LoadFormation(std::string(BC_SOURCE_DIR) + "/tests/bad_inputs/hostile/tbar_tiny_delta.json");
+  REQUIRE(f.gains.T_bar);
+  REQUIRE(*f.initial != f.target);
+  for (bool sparse : {false, true}) {
+    SpectrumOptions so;
+    so.path = sparse ? SpectrumOptions::Path::kSparse : SpectrumOptions::Path::kDense;
+    const CertifyResult r = Certify(f, ComputeSpectrum(f, so));
+    INFO("sparse " << sparse << ", conclusion " << ToString(r.conclusion));
+    CHECK(Claim(r, "convergence_at_t0_plus_T").verdict == Verdict::kRefuted);
+    CHECK(Claim(r, "input_bounded_and_C1").verdict == Verdict::kRefuted);
+  }
+}
