@@ -2,6 +2,8 @@
 add_library(bc_analysis
   baselines.cc
   campaign.cc
+  hardware_validation.cc
+  hardware.cc
   integrate.cc
   judge.cc
   measure.cc
