@@ -18,6 +18,9 @@ if(TARGET bc_analysis)
   target_link_libraries(bc_unit_tests PRIVATE bc_analysis)
 endif()
 target_compile_definitions(bc_unit_tests PRIVATE BC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The ROS 2 parameters file is read back with yaml-cpp (tests/reports/hardware_render_test.cc).
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(bc_unit_tests PRIVATE yaml-cpp)
 add_test(NAME unit_tests COMMAND bc_unit_tests)
 endif()
 

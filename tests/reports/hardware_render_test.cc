@@ -1,0 +1,133 @@
+// `hardware` end to end on the bundled files: the certified cube with a
+// quadrotor profile (every requirement verified, certify agrees, validation
+// stays inside the certified bound), the infeasible six-robot Mona case (not
+// certified, with fixes), and the ROS 2 parameters file read back by yaml-cpp.
+#include <cmath>
+#include <string>
+
+#include <catch2/catch.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "analysis/hardware.h"
+#include "lib/formation_io.h"
+#include "lib/problem.h"
+#include "lib/sha256.h"
+#include "reports/hardware_render.h"
+#include "verify/certify.h"
+
+namespace bc = bearing_cert;
+namespace an = bearing_cert::analysis;
+
+namespace {
+
+std::string Path(const std::string& name) { return std::string(BC_SOURCE_DIR) + "/examples/" + name; }
+
+struct Run {
+  bc::Problem problem;
+  bc::ProfileSource profile;
+  an::HardwareResult result;
+};
+
+Run HardwareOn(const std::string& formation, const std::string& profile, int runs) {
+  Run r{bc::ResolveProblem(bc::LoadSource(Path(formation)), {}, bc::Needs::kTarget),
+        bc::LoadRobotProfile(Path(profile)),
+        {}};
+  an::HardwareOptions o;
+  o.validation.runs = runs;
+  o.validation.threads = 2;
+  r.result = an::RunHardware(r.problem, r.profile.profile, o);
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("hardware: the cube with leaders and a quadrotor profile is fully certified", "[hardware_render]") {
+  const Run run = HardwareOn("cube_leaders_near.json", "quadrotor.profile.json", 16);
+  const an::HardwareResult& r = run.result;
+  REQUIRE(r.searched);
+  CHECK(r.feasible);
+  CHECK(r.relaxed.empty());
+  CHECK(r.certificate.verdict == bc::Verdict::kVerified);
+  for (const bc::HardwareRequirement& q : r.certificate.requirements) {
+    INFO(q.name << ": " << q.note);
+    CHECK(q.verdict == bc::Verdict::kVerified);
+    if (q.relation == "<=" || q.relation == "<") CHECK(q.margin.lower() > 0);
+  }
+  CHECK(r.ExitCode() == 0);
+  REQUIRE(r.gains.T_bar);
+  CHECK(r.gains.T == run.profile.profile.T);
+  CHECK(*r.gains.T_bar > r.gains.T);
+
+  // `certify` with those gains verifies Theorem 4's hypotheses.
+  bc::Formation f = run.problem.formation();
+  f.gains = bc::GainSpec{r.gains.a, r.gains.b, r.gains.h, r.gains.T, r.gains.T_bar};
+  const bc::CertifyResult cert = bc::Certify(f, bc::ComputeSpectrum(f));
+  CHECK(cert.conclusion == bc::Verdict::kVerified);
+
+  // The validation never exceeds a certified bound, and succeeds.
+  REQUIRE(r.validation);
+  const an::ValidationResult& v = *r.validation;
+  CHECK_FALSE(r.falsified);
+  CHECK(v.exceed_model_bound == 0);
+  CHECK(v.exceed_any_state_bound == 0);
+  const bc::HardwareRequirement* peak = r.certificate.Find("peak_speed");
+  REQUIRE(peak);
+  CHECK(v.peak_command <= peak->lhs.upper());
+  CHECK(v.min_distance > r.gamma);
+  CHECK(v.max_final_error <= r.certificate.bounds.final_error_tolerance);
+  CHECK(v.success_rate == 1.0);
+}
+
+TEST_CASE("hardware: the six Mona robots are infeasible, with numbers and fixes", "[hardware_render]") {
+  const Run run = HardwareOn("six_robots.json", "mona.profile.json", 8);
+  const an::HardwareResult& r = run.result;
+  CHECK_FALSE(r.feasible);
+  REQUIRE_FALSE(r.relaxed.empty());
+  CHECK(r.relaxed.front() == "gain_20");
+  CHECK(r.certificate.verdict != bc::Verdict::kVerified);
+  CHECK(r.ExitCode() != 0);
+  bool gain_short = false;
+  for (const an::SearchShortfall& s : r.shortfalls)
+    if (s.requirement == "gain_20") gain_short = s.ratio > 1;
+  CHECK(gain_short);
+  // A longer T is what makes it feasible (the latency fixes the sampled-data
+  // limit per second, so neither the rate, the wheel limit nor the scale does).
+  bool t_fix = false;
+  for (const an::FeasibilityFix& x : r.fixes)
+    if (x.parameter == "T") t_fix = x.found && x.needed > run.profile.profile.T;
+  CHECK(t_fix);
+  // The text says so.
+  const std::string text = bc::HardwareText(run.problem.formation(), run.profile, r);
+  CHECK(text.find("NOT certified") != std::string::npos);
+  CHECK(text.find("fix: T = ") != std::string::npos);
+}
+
+TEST_CASE("hardware: the ROS 2 parameters file parses with the gains and the certificate's hash", "[hardware_render]") {
+  const Run run = HardwareOn("cube_leaders_near.json", "quadrotor.profile.json", 2);
+  const an::HardwareResult& r = run.result;
+  const nlohmann::json j = bc::HardwareJson(run.problem.formation(), run.profile, r);
+  const std::string sha = j.at("certificate_sha256").get<std::string>();
+  CHECK(sha.size() == 64);
+  const std::string text = bc::Ros2ParamsYaml(r, run.profile.profile, "formation_controller", sha,
+                                              run.problem.source.sha256, run.profile.sha256);
+  const YAML::Node root = YAML::Load(text);
+  REQUIRE(root.IsMap());
+  REQUIRE(root.size() == 1);
+  const YAML::Node params = root["formation_controller"]["ros__parameters"];
+  REQUIRE(params.IsMap());
+  CHECK(params["a"].as<double>() == r.gains.a);  // bit for bit: 17 digits
+  CHECK(params["b"].as<double>() == r.gains.b);
+  CHECK(params["h"].as<double>() == r.gains.h);
+  CHECK(params["T"].as<double>() == r.gains.T);
+  CHECK(params["T_bar"].as<double>() == *r.gains.T_bar);
+  CHECK(params["control_rate"].as<double>() == run.profile.profile.control_rate);
+  CHECK(params["certified"].as<bool>());
+  CHECK(params["verdict"].as<std::string>() == "verified");
+  CHECK(params["certificate_sha256"].as<std::string>() == sha);
+  CHECK(params["formation_sha256"].as<std::string>() == run.problem.source.sha256);
+  CHECK(params["profile_sha256"].as<std::string>() == run.profile.sha256);
+  // The hash is of the object without its own key.
+  nlohmann::json without = j;
+  without.erase("certificate_sha256");
+  CHECK(bc::Sha256Hex(without.dump()) == sha);
+}
