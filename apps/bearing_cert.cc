@@ -141,6 +141,7 @@ int main(int argc, char** argv) {
 
   std::vector<bc::apps::Command> analysis = bc::apps::RegisterAnalysisCommands(app);
   for (auto& c : bc::apps::RegisterReportCommands(app)) analysis.push_back(c);
+  for (auto& c : bc::apps::RegisterHardwareCommands(app)) analysis.push_back(c);
 
   try {
     app.parse(argc, argv);

@@ -59,4 +59,7 @@ std::vector<Command> RegisterAnalysisCommands(CLI::App& app);
 /// apps/report_commands.cc.
 std::vector<Command> RegisterReportCommands(CLI::App& app);
 
+/// The `hardware` subcommand, defined in apps/hardware_command.cc.
+std::vector<Command> RegisterHardwareCommands(CLI::App& app);
+
 }  // namespace bearing_cert::apps

@@ -8,6 +8,8 @@ add_library(bc_lib
   formation.cc
   format.cc
   formation_io.cc
+  internal/strict_json.cc
+  robot_profile.cc
   geometry.cc
   problem.cc
   safe_output.cc

@@ -2,6 +2,7 @@
 # figures through gnuplot) and the reproduction of the paper's examples.
 add_library(bc_reports
   render.cc
+  hardware_render.cc
   document.cc
   figures.cc
   gnuplot.cc
@@ -15,3 +16,6 @@ target_link_libraries(bc_reports PUBLIC bc_verify bc_analysis nlohmann_json::nlo
 # The version printed in reports, and the bundled examples `reproduce` uses by default.
 target_compile_definitions(bc_reports PRIVATE BC_VERSION="${PROJECT_VERSION}"
   BC_EXAMPLES_DIR="${PROJECT_SOURCE_DIR}/examples")
+# The ROS 2 parameters file of `hardware --out` (Debian's libyaml-cpp-dev).
+find_package(yaml-cpp REQUIRED)
+target_link_libraries(bc_reports PRIVATE yaml-cpp)

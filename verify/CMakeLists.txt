@@ -2,6 +2,7 @@ add_library(bc_verify
   certify.cc
   enclosures.cc
   exact_rigidity.cc
+  hardware.cc
   interval_selftest.cc
   min_distance.cc
   transcendental.cc

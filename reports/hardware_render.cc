@@ -1,0 +1,210 @@
+#include "reports/hardware_render.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include "analysis/json_contract.h"
+#include "lib/format.h"
+#include "lib/sha256.h"
+#include "reports/render.h"
+
+namespace bearing_cert {
+namespace {
+
+using nlohmann::json;
+
+json Enc(const Interval& x) {
+  const double mid = std::isfinite(x.lower()) && std::isfinite(x.upper()) ? 0.5 * (x.lower() + x.upper()) : x.upper();
+  return Quantity(mid, &x);
+}
+
+std::string Num(double x) { return FormatNumber(x, 6); }
+
+}  // namespace
+
+json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::HardwareResult& r) {
+  const RobotProfile& p = ps.profile;
+  const HardwareCertificate& hc = r.certificate;
+  const HardwareBounds& B = hc.bounds;
+  json j;
+  j["name"] = f.name;
+  j["n"] = f.n();
+  j["d"] = f.d;
+  j["mode"] = f.leader_follower() ? "leader-follower" : "leaderless";
+  j["profile"] = {{"path", ps.path},
+                  {"sha256", ps.sha256},
+                  {"name", p.name},
+                  {"model", ToString(p.model)},
+                  {"control_rate", p.control_rate},
+                  {"latency", p.latency},
+                  {"delay_samples", B.delay_samples},
+                  {"bearing_noise", p.bearing_noise},
+                  {"noise_bound", p.noise_bound},
+                  {"noise_bound_default", !p.noise_bound_given},
+                  {"speed_limit", p.speed_limit()},
+                  {"T", p.T}};
+  j["gains"] = {{"a", r.gains.a}, {"b", r.gains.b}, {"h", r.gains.h}, {"T", r.gains.T}, {"T_bar", *r.gains.T_bar}};
+  j["gamma"] = r.gamma;
+  j["search"] = {{"searched", r.searched},
+                 {"algorithm", r.algorithm},
+                 {"evaluations", r.evaluations},
+                 {"feasible_in_floating_point", r.feasible},
+                 {"relaxed", r.relaxed}};
+  j["certified"] = ToString(hc.verdict);
+  j["theorem"] = hc.certificate.theorem;
+  json reqs = json::array();
+  for (const HardwareRequirement& q : hc.requirements) {
+    reqs.push_back({{"name", q.name},
+                    {"title", q.title},
+                    {"verdict", ToString(q.verdict)},
+                    {"lhs", Enc(q.lhs)},
+                    {"lhs_label", q.lhs_label},
+                    {"relation", q.relation},
+                    {"rhs", Enc(q.rhs)},
+                    {"rhs_label", q.rhs_label},
+                    {"margin", Enc(q.margin)},
+                    {"hypothesis", q.hypothesis},
+                    {"note", q.note}});
+  }
+  j["requirements"] = reqs;
+  const HardwareRequirement* peak = hc.Find(p.unicycle() ? "peak_wheel_speed" : "peak_speed");
+  if (peak) j[p.unicycle() ? "peak_wheel_speed_bound" : "peak_speed_bound"] = Enc(peak->lhs);
+  j["bounds"] = {{"k_max", Enc(B.k_max)},
+                 {"lambda_max_upper", Enc(B.lambda_max)},
+                 {"wheel_factor", Enc(B.wheel_factor)},
+                 {"degree_max", B.degree_max},
+                 {"command_any_state", Enc(B.command_any_state)},
+                 {"command_at_t0", Enc(B.command_at_t0)},
+                 {"final_error", Enc(B.final_error)},
+                 {"final_error_tolerance", B.final_error_tolerance},
+                 {"final_error_tolerance_default", B.final_error_default},
+                 {"noise_command", Enc(B.noise_command)}};
+  if (B.has_peak_input) j["bounds"]["peak_input"] = Enc(B.peak_input);
+  j["sharp_thresholds"] = {{"b_sharp_bounded", contract::Measured(r.b_sharp_bounded)},
+                           {"b_sharp_c1", contract::Measured(r.b_sharp_c1)}};
+  json fixes = json::array();
+  for (const analysis::FeasibilityFix& x : r.fixes)
+    fixes.push_back({{"parameter", x.parameter},
+                     {"current", x.current},
+                     {"needed", Number(x.needed)},
+                     {"found", x.found},
+                     {"estimate", true},
+                     {"text", x.text}});
+  json shortfalls = json::array();
+  for (const analysis::SearchShortfall& s : r.shortfalls)
+    shortfalls.push_back({{"requirement", s.requirement}, {"ratio", Number(s.ratio)}, {"estimate", true}});
+  j["infeasibility"] = {{"shortfalls", shortfalls}, {"fixes", fixes}};
+  if (r.validation) {
+    const analysis::ValidationResult& v = *r.validation;
+    j["validation"] = {{"runs", v.runs},
+                       {"seed", v.seed},
+                       {"success_rate", v.success_rate},
+                       {"max_final_error", Number(v.max_final_error)},
+                       {"min_distance", Number(v.min_distance)},
+                       {"peak_wheel_speed", Number(v.peak_command)},
+                       {"limit_hits", v.runs_hitting_limit},
+                       {"saturated_samples", v.saturated_samples},
+                       {"exceed_certified_bound", v.exceed_model_bound},
+                       {"exceed_any_state_bound", v.exceed_any_state_bound},
+                       {"falsified", r.falsified},
+                       {"judged_by", "simulation of sampled, delayed, noisy robots: measurements, not certificates"}};
+  } else {
+    j["validation"] = nullptr;
+  }
+  j["exit_status"] = r.ExitCode();
+  const std::string sha = Sha256Hex(j.dump());
+  j["certificate_sha256"] = sha;
+  return j;
+}
+
+std::string HardwareText(const Formation& f, const ProfileSource& ps, const analysis::HardwareResult& r) {
+  const RobotProfile& p = ps.profile;
+  const HardwareCertificate& hc = r.certificate;
+  const HardwareBounds& B = hc.bounds;
+  std::ostringstream o;
+  const bool certified = hc.verdict == Verdict::kVerified && !r.falsified;
+  o << "hardware: "
+    << (certified     ? "certified"
+        : r.falsified ? "FALSIFIED by validation"
+                      : "NOT certified")
+    << " (" << ToString(hc.verdict) << ")\n";
+  o << f.name << "\n";
+  o << "profile " << ps.path << ": " << ToString(p.model) << ", limit " << Num(p.speed_limit()) << " m/s, "
+    << Num(p.control_rate) << " Hz, latency " << Num(p.latency) << " s (" << B.delay_samples
+    << " samples), bearing noise " << Num(p.bearing_noise) << " rad, bound " << Num(p.noise_bound) << " rad"
+    << (p.noise_bound_given ? "" : " (default 4 sigma)") << ", T = " << Num(p.T) << " s\n";
+  o << "gains" << (r.searched ? " (chosen by the search" : " (given") << (r.relaxed.empty() ? ")" : ", NOT certified)")
+    << ": a = " << FormatNumber(r.gains.a, 0) << ", b = " << FormatNumber(r.gains.b, 0)
+    << ", h = " << FormatNumber(r.gains.h, 0) << ", T = " << FormatNumber(r.gains.T, 0)
+    << ", T_bar = " << FormatNumber(*r.gains.T_bar, 0) << "\n";
+  if (r.searched) o << "  search: " << r.algorithm << "; " << r.evaluations << " evaluations\n";
+  if (!r.relaxed.empty()) {
+    o << "  no gains meet every requirement (floating-point search); these meet all but:";
+    for (const auto& s : r.relaxed) o << " " << s;
+    o << "\n";
+  }
+  o << "requirements (certified, interval arithmetic):\n";
+  for (const HardwareRequirement& q : hc.requirements) {
+    char head[64];
+    std::snprintf(head, sizeof head, "  %-13s", ToString(q.verdict));
+    o << head << q.name << ": " << q.lhs_label << " = " << FormatEnclosure(q.lhs) << "  " << q.relation << "  "
+      << q.rhs_label << " = " << FormatEnclosure(q.rhs) << "\n";
+    if (q.name != "rigidity" && !q.hypothesis)
+      o << "               margin " << FormatEnclosure(q.margin) << "; " << q.note << "\n";
+    else if (q.verdict != Verdict::kVerified && !q.note.empty())
+      o << "               " << q.note << "\n";
+  }
+  o << "bounds: k_max = " << FormatEnclosure(B.k_max) << ", lambda_max <= " << FormatBound(B.lambda_max.upper(), true)
+    << ", wheel factor = " << FormatEnclosure(B.wheel_factor) << ", deg_max = " << B.degree_max << "\n";
+  o << "sharp thresholds (estimates, docs/theory.md 4): b > " << Num(r.b_sharp_bounded) << " bounded, b > "
+    << Num(r.b_sharp_c1) << " C1 (at h = " << Num(r.gains.h) << ")\n";
+  if (!r.shortfalls.empty()) {
+    o << "infeasibility (floating-point estimates at the offered gains):\n";
+    for (const auto& s : r.shortfalls) o << "  " << s.requirement << " fails by a factor of " << Num(s.ratio) << "\n";
+    for (const auto& x : r.fixes) o << "  fix: " << x.text << "\n";
+  }
+  if (r.validation) {
+    const analysis::ValidationResult& v = *r.validation;
+    o << "validation (simulated " << ToString(p.model) << "s: zero-order hold, latency, truncated Gaussian noise, "
+      << "saturation; measurements, not certificates): " << v.runs << " runs, seed " << v.seed << "\n";
+    o << "  success rate " << Num(v.success_rate) << ", max final error " << Num(v.max_final_error) << " (tolerance "
+      << Num(B.final_error_tolerance) << "), min distance " << Num(v.min_distance) << " (gamma " << Num(r.gamma)
+      << ")\n";
+    o << "  peak " << (p.unicycle() ? "wheel speed " : "speed ") << Num(v.peak_command) << " (limit "
+      << Num(p.speed_limit()) << ", certified bound "
+      << FormatBound(hc.Find(p.unicycle() ? "peak_wheel_speed" : "peak_speed")->lhs.upper(), true)
+      << "), runs hitting the limit " << v.runs_hitting_limit << "\n";
+    if (r.falsified)
+      o << "  FALSIFIED: " << v.exceed_model_bound
+        << " run(s) exceeded a certified bound: the certificate is wrong or its model does not describe these robots\n";
+  }
+  o << "exit status " << r.ExitCode() << "\n";
+  return o.str();
+}
+
+std::string Ros2ParamsYaml(const analysis::HardwareResult& r, const RobotProfile& profile, const std::string& node_name,
+                           const std::string& certificate_sha256, const std::string& input_sha256,
+                           const std::string& profile_sha256) {
+  YAML::Emitter e;
+  e.SetDoublePrecision(17);
+  e << YAML::BeginMap << YAML::Key << node_name << YAML::Value << YAML::BeginMap << YAML::Key << "ros__parameters"
+    << YAML::Value << YAML::BeginMap;
+  e << YAML::Key << "a" << YAML::Value << r.gains.a;
+  e << YAML::Key << "b" << YAML::Value << r.gains.b;
+  e << YAML::Key << "h" << YAML::Value << r.gains.h;
+  e << YAML::Key << "T" << YAML::Value << r.gains.T;
+  e << YAML::Key << "T_bar" << YAML::Value << *r.gains.T_bar;
+  e << YAML::Key << "control_rate" << YAML::Value << profile.control_rate;
+  e << YAML::Key << "certified" << YAML::Value << (r.certificate.verdict == Verdict::kVerified && !r.falsified);
+  e << YAML::Key << "verdict" << YAML::Value << ToString(r.certificate.verdict);
+  e << YAML::Key << "certificate_sha256" << YAML::Value << certificate_sha256;
+  e << YAML::Key << "formation_sha256" << YAML::Value << input_sha256;
+  e << YAML::Key << "profile_sha256" << YAML::Value << profile_sha256;
+  e << YAML::EndMap << YAML::EndMap << YAML::EndMap;
+  return std::string(e.c_str()) + "\n";
+}
+
+}  // namespace bearing_cert
