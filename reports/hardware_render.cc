@@ -23,6 +23,17 @@ json Enc(const Interval& x) {
 
 std::string Num(double x) { return FormatNumber(x, 6); }
 
+// A double as a YAML float scalar that reads back to the same double and that
+// a ROS 2 parameter parser types as a double: the shortest round-trip digits,
+// with a decimal point in the mantissa ("60.0", "1.0e-05").
+std::string YamlDouble(double x) {
+  std::string s = FormatNumber(x, 0);
+  const size_t e = s.find('e');
+  const std::string mantissa = s.substr(0, e);
+  if (mantissa.find('.') == std::string::npos) s.insert(e == std::string::npos ? s.size() : e, ".0");
+  return s;
+}
+
 }  // namespace
 
 json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::HardwareResult& r) {
@@ -189,15 +200,14 @@ std::string Ros2ParamsYaml(const analysis::HardwareResult& r, const RobotProfile
                            const std::string& certificate_sha256, const std::string& input_sha256,
                            const std::string& profile_sha256) {
   YAML::Emitter e;
-  e.SetDoublePrecision(17);
   e << YAML::BeginMap << YAML::Key << node_name << YAML::Value << YAML::BeginMap << YAML::Key << "ros__parameters"
     << YAML::Value << YAML::BeginMap;
-  e << YAML::Key << "a" << YAML::Value << r.gains.a;
-  e << YAML::Key << "b" << YAML::Value << r.gains.b;
-  e << YAML::Key << "h" << YAML::Value << r.gains.h;
-  e << YAML::Key << "T" << YAML::Value << r.gains.T;
-  e << YAML::Key << "T_bar" << YAML::Value << *r.gains.T_bar;
-  e << YAML::Key << "control_rate" << YAML::Value << profile.control_rate;
+  e << YAML::Key << "a" << YAML::Value << YamlDouble(r.gains.a);
+  e << YAML::Key << "b" << YAML::Value << YamlDouble(r.gains.b);
+  e << YAML::Key << "h" << YAML::Value << YamlDouble(r.gains.h);
+  e << YAML::Key << "T" << YAML::Value << YamlDouble(r.gains.T);
+  e << YAML::Key << "T_bar" << YAML::Value << YamlDouble(*r.gains.T_bar);
+  e << YAML::Key << "control_rate" << YAML::Value << YamlDouble(profile.control_rate);
   e << YAML::Key << "certified" << YAML::Value << (r.certificate.verdict == Verdict::kVerified && !r.falsified);
   e << YAML::Key << "verdict" << YAML::Value << ToString(r.certificate.verdict);
   e << YAML::Key << "certificate_sha256" << YAML::Value << certificate_sha256;

@@ -56,7 +56,8 @@ std::vector<std::string> Formations() {
   std::vector<std::string> files;
   for (const char* dir : {"examples", "tests/bad_inputs/hostile"})
     for (const auto& e : fs::directory_iterator(Src(dir)))
-      if (e.path().extension() == ".json") files.push_back(e.path().string());
+      if (e.path().extension() == ".json" && e.path().stem().extension() != ".profile")  // not robot profiles
+        files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
   return files;
 }

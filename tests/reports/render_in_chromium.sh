@@ -47,7 +47,10 @@ printf '<!DOCTYPE html><html><body></body></html>\n' >"$work/blank.html"
 probe_imgs=""
 rendered=()
 examples=()
-for f in "$EXAMPLES"/*.json; do examples+=("$(basename "$f" .json)"); done
+for f in "$EXAMPLES"/*.json; do
+  [[ "$f" == *.profile.json ]] && continue  # robot profiles (hardware --profile), not formations
+  examples+=("$(basename "$f" .json)")
+done
 ((${#examples[@]} >= 3)) || fail "expected the bundled formations in $EXAMPLES"
 for example in "${examples[@]}"; do
   out="$work/$example"
