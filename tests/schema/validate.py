@@ -7,7 +7,10 @@ inputs that still produce JSON, and checks each object:
   * it validates against docs/schema/<command>.json (JSON Schema 2020-12);
   * input_sha256 is the SHA-256 of the file's bytes, version is --version's;
   * no duration outside `timing` (no key naming seconds, elapsed, ms, clock);
-  * seeds are exact decimal strings equal to their `_number` twins.
+  * seeds are exact decimal strings equal to their `_number` twins;
+  * for `hardware` (run with the bundled robot profiles, examples/*.profile.json):
+    profile.sha256, exit_status and certificate_sha256 match the profile file,
+    the exit status and the printed object, and --out's ROS 2 file names them.
 It also checks that the schemas reject objects that break the contract (so
 this test can fail), the files `report` and `reproduce` write, that two
 `report` runs on the same input write byte-identical certificate.json and
@@ -137,12 +140,16 @@ def check_object(obj, schema_name, what, input_path=None, timing=None):
         fail(what + (": no timing" if timing else ": has timing (must not)"))
 
 
-def run(args, ok_codes=(0,)):
+def run(args, ok_codes=(0,), raw=None):
+    """(object, what) of `bearing-cert ARGS`; raw (a dict), if given, gets the
+    printed text under "stdout" and the exit status under "returncode"."""
     p = subprocess.run([BIN] + args, capture_output=True, text=True, timeout=900)
     what = "bearing-cert " + " ".join(args)
     if p.returncode not in ok_codes:
         fail("%s: exit %d (%s)" % (what, p.returncode, p.stderr.strip()[:300]))
         return None, what
+    if raw is not None:
+        raw.update(stdout=p.stdout, returncode=p.returncode)
     try:
         return strict_parse(p.stdout, what), what
     except ValueError as e:
@@ -150,8 +157,8 @@ def run(args, ok_codes=(0,)):
         return None, what
 
 
-def cli(command, path, extra=(), ok_codes=(0,), schema=None):
-    obj, what = run([command, path, "--json"] + list(extra), ok_codes)
+def cli(command, path, extra=(), ok_codes=(0,), schema=None, raw=None):
+    obj, what = run([command, path, "--json"] + list(extra), ok_codes, raw)
     if obj is not None:
         check_object(obj, schema or command, what, input_path=path)
         if obj.get("command") != command:
@@ -203,6 +210,20 @@ def self_test():
         }.items():
             if not contract_errors(mutant_of(sim, change), "simulate"):
                 fail("self-test: the simulate schema accepts " + name)
+    hw, _ = run(["hardware", os.path.join(EXAMPLES, "cube_leaders_near.json"), "--profile",
+                 os.path.join(EXAMPLES, "quadrotor.profile.json"), "--no-validate", "--json"], ok_codes=(0, 1, 3))
+    if hw is not None and not contract_errors(hw, "hardware"):
+        for name, change in {
+            "a requirement verdict spelled maybe": lambda m: m["requirements"][0].__setitem__("verdict", "maybe"),
+            "an overall verdict spelled true": lambda m: m.__setitem__("certified", True),
+            "a requirement side without its enclosure": lambda m: m["requirements"][-1]["lhs"].pop("upper"),
+            "a wheel-speed bound for a single integrator":
+                lambda m: m.__setitem__("peak_wheel_speed_bound", m.pop("peak_speed_bound")),
+            "a short certificate_sha256": lambda m: m.__setitem__("certificate_sha256", "abc"),
+            "an exit status of 2": lambda m: m.__setitem__("exit_status", 2),
+        }.items():
+            if not contract_errors(mutant_of(hw, change), "hardware"):
+                fail("self-test: the hardware schema accepts " + name)
     try:
         strict_parse('{"value": NaN}', "self-test")
         fail("self-test: NaN parsed")
@@ -261,6 +282,77 @@ def check_report(path, tmp):
         direct.pop("timing", None)
         if direct != c:
             fail("report %s: certificate.json is not certify --json without timing" % path)
+
+
+class _Token(str):
+    """A JSON number exactly as it was printed."""
+
+
+def compact_dump(x):
+    """x, parsed with numbers kept as printed (_Token), dumped compactly with
+    keys sorted as the C++ side (nlohmann::json::dump()) dumps it."""
+    if isinstance(x, dict):
+        return "{" + ",".join(json.dumps(k, ensure_ascii=False) + ":" + compact_dump(x[k]) for k in sorted(x)) + "}"
+    if isinstance(x, list):
+        return "[" + ",".join(compact_dump(v) for v in x) + "]"
+    if isinstance(x, _Token):
+        return str(x)
+    return json.dumps(x, ensure_ascii=False)
+
+
+ENVELOPE_KEYS = ("schema", "command", "version", "input_sha256", "timing", "notes")
+
+
+def check_hardware(tmp):
+    """hardware --json on formation/profile pairs, with the options that change
+    the object's shape: each object against hardware.json, the profile's
+    SHA-256, exit_status against the exit status, certificate_sha256 against
+    the printed object, and the ROS 2 parameters file --out writes."""
+    quad = os.path.join(EXAMPLES, "quadrotor.profile.json")
+    mona = os.path.join(EXAMPLES, "mona.profile.json")
+    near = os.path.join(EXAMPLES, "cube_leaders_near.json")
+    six = os.path.join(EXAMPLES, "six_robots.json")
+    cube = os.path.join(EXAMPLES, "cube.json")
+    params = os.path.join(tmp, "hardware-params.yaml")
+    no_validate = ["--no-validate"]
+    validate = ["--runs", "4"] if QUICK else []  # --quick: four validation runs, once
+    given = ["--a", "0.2", "--b", "600", "--h", "2", "--T-bar", "100"]
+    cases = [
+        (near, quad, validate),  # certified, single integrator, validated
+        (six, mona, no_validate if QUICK else []),  # unicycle, infeasible: shortfalls and fixes
+        (near, quad, no_validate),  # validation null
+        (near, quad, given + (no_validate if QUICK else [])),  # given gains: no search
+        (cube, quad, no_validate),  # leaderless: theorem 2
+        (near, quad, no_validate + ["--out", params]),  # ros2_params
+    ]
+    for path, profile, extra in cases:
+        raw = {}
+        obj = cli("hardware", path, ["--profile", profile] + extra, ok_codes=(0, 1, 3), raw=raw)
+        if obj is None:
+            continue
+        what = "bearing-cert hardware %s --profile %s %s" % (path, profile, " ".join(extra))
+        if (obj.get("profile") or {}).get("sha256") != sha256_of(profile):
+            fail(what + ": profile.sha256 is not the SHA-256 of " + profile)
+        if obj.get("exit_status") != raw["returncode"]:
+            fail(what + ": exit_status %r, exit status %d" % (obj.get("exit_status"), raw["returncode"]))
+        printed = json.loads(raw["stdout"], parse_float=_Token, parse_int=_Token)
+        body = {k: v for k, v in printed.items() if k not in ENVELOPE_KEYS + ("certificate_sha256", "ros2_params")}
+        if hashlib.sha256(compact_dump(body).encode()).hexdigest() != obj.get("certificate_sha256"):
+            fail(what + ": certificate_sha256 is not the SHA-256 of the object's compact dump")
+        if "--out" not in extra:
+            if "ros2_params" in obj:
+                fail(what + ": ros2_params without --out")
+            continue
+        if obj.get("ros2_params") != params or not os.path.isfile(params):
+            fail(what + ": ros2_params is %r, not the file written" % obj.get("ros2_params"))
+            continue
+        with open(params) as f:
+            yaml = f.read()
+        for key, want in (("certificate_sha256", obj.get("certificate_sha256")),
+                          ("formation_sha256", sha256_of(path)), ("profile_sha256", sha256_of(profile))):
+            got = re.search(r"^\s*%s:\s*['\"]?([0-9a-f]{64})" % key, yaml, re.M)
+            if not got or got.group(1) != want:
+                fail("%s: %s: %s is not %s" % (what, params, key, want))
 
 
 def readme_samples():
@@ -341,7 +433,8 @@ def check_reproduce(tmp):
 def main():
     self_test()
     check_readme()
-    examples = sorted(glob.glob(os.path.join(EXAMPLES, "*.json")))
+    # Formations; the robot profiles beside them are inputs of `hardware` only.
+    examples = sorted(p for p in glob.glob(os.path.join(EXAMPLES, "*.json")) if not p.endswith(".profile.json"))
     if not examples:
         fail("no examples in " + EXAMPLES)
     with tempfile.TemporaryDirectory(prefix="bc-schema-") as tmp:
@@ -381,6 +474,7 @@ def main():
                 except ValueError as e:
                     fail("%s: not strict JSON: %s" % (what, e))
         check_seeds()
+        check_hardware(tmp)
         check_report(cube, tmp)
         if not QUICK:
             check_report(os.path.join(EXAMPLES, "box_not_rigid.json"), tmp)
