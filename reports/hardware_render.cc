@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include <yaml-cpp/yaml.h>
@@ -100,28 +101,30 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
   for (const analysis::FeasibilityFix& x : r.fixes)
     fixes.push_back({{"parameter", x.parameter},
                      {"current", x.current},
-                     {"needed", Number(x.needed)},
+                     {"needed", contract::Measured(x.found ? std::optional<double>(x.needed) : std::nullopt,
+                                                   "no value in the searched range makes every requirement feasible")},
                      {"found", x.found},
                      {"estimate", true},
                      {"text", x.text}});
   json shortfalls = json::array();
   for (const analysis::SearchShortfall& s : r.shortfalls)
-    shortfalls.push_back({{"requirement", s.requirement}, {"ratio", Number(s.ratio)}, {"estimate", true}});
+    shortfalls.push_back({{"requirement", s.requirement}, {"ratio", contract::Measured(s.ratio)}, {"estimate", true}});
   j["infeasibility"] = {{"shortfalls", shortfalls}, {"fixes", fixes}};
   if (r.validation) {
     const analysis::ValidationResult& v = *r.validation;
-    j["validation"] = {{"runs", v.runs},
-                       {"seed", v.seed},
-                       {"success_rate", v.success_rate},
-                       {"max_final_error", Number(v.max_final_error)},
-                       {"min_distance", Number(v.min_distance)},
-                       {"peak_wheel_speed", Number(v.peak_command)},
-                       {"limit_hits", v.runs_hitting_limit},
-                       {"saturated_samples", v.saturated_samples},
-                       {"exceed_certified_bound", v.exceed_model_bound},
-                       {"exceed_any_state_bound", v.exceed_any_state_bound},
-                       {"falsified", r.falsified},
-                       {"judged_by", "simulation of sampled, delayed, noisy robots: measurements, not certificates"}};
+    json val = {{"runs", v.runs},
+                {"success_rate", contract::Measured(v.success_rate)},
+                {"max_final_error", contract::Measured(v.max_final_error)},
+                {"min_distance_measured", contract::Measured(v.min_distance)},
+                {p.unicycle() ? "peak_wheel_speed" : "peak_speed", contract::Measured(v.peak_command)},
+                {"limit_hits", v.runs_hitting_limit},
+                {"saturated_samples", v.saturated_samples},
+                {"exceed_certified_bound", v.exceed_model_bound},
+                {"exceed_any_state_bound", v.exceed_any_state_bound},
+                {"falsified", r.falsified},
+                {"judged_by", "simulation of sampled, delayed, noisy robots: measurements, not certificates"}};
+    contract::PutSeed(val, "seed", v.seed);
+    j["validation"] = val;
   } else {
     j["validation"] = nullptr;
   }

@@ -103,7 +103,8 @@ bool IsPng(const std::string& bytes, int* width, int* height) {
 std::map<std::string, std::string> BundledFormations() {
   std::map<std::string, std::string> out;
   for (const auto& e : fs::directory_iterator(std::string(BC_SOURCE_DIR) + "/examples"))
-    if (e.path().extension() == ".json") out[e.path().stem().string()] = "";
+    if (e.path().extension() == ".json" && e.path().stem().extension() != ".profile")  // not robot profiles
+      out[e.path().stem().string()] = "";
   out["cube"] = "VERIFIED";
   out["six_robots"] = "FAILS";
   out["box_not_rigid"] = "FAILS";
