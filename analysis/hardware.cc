@@ -32,6 +32,7 @@ enum Req { kGain, kPeak, kSampled, kFinal, kNoise, kNumReq };
 /// the gain condition (9)/(20), i.e. β̄ > 2/h). The same formulas as the
 /// certificate (lib/conditions.h, lib/hardware.h), in double.
 struct Model {
+  DesignResult design;  ///< the design at placeholder gains (K, the scalars, λ_w)
   ConditionScalars<double> cs{};
   double K = 0;  ///< K1 or K2 (gain-independent rate constant)
   double gamma = 0, Phi = 0, deg = 0, lambda_bar = 0, c = 1, dt = 0, q_limit = 2, limit = 0, eta = 0, tol = 0, T = 0;
@@ -263,6 +264,53 @@ double SmallestFeasibleFactor(Make make, const RobotProfile& b, double fmax) {
   return hi;
 }
 
+/// The floating-point model of the requirements for a formation (its p0 and
+/// γ), from the design's formulas at placeholder gains: every scalar it keeps
+/// is gain-independent.
+Model BuildModel(const Formation& file, const SpectrumResult& spectrum, const RobotProfile& profile, double gamma) {
+  Formation f = file;
+  f.gains = GainSpec{1.0, 1.0, 1.0, profile.T, 2 * profile.T};
+  Model m;
+  m.design = ComputeDesign(f, spectrum);
+  m.cs = m.design.scalars;
+  m.K = m.design.K;
+  m.gamma = gamma;
+  m.Phi = PeakFactor(m.design.scalars, gamma);
+  int deg = 0;
+  m.lambda_bar = LambdaMaxUpperBound(file, &deg).upper();
+  m.deg = deg;
+  m.c = hardware::WheelFactor<double>(profile);
+  m.dt = profile.sample_period();
+  m.q_limit = hardware::SampledGainLimit<double>(profile.delay_samples());
+  m.limit = profile.speed_limit();
+  m.eta = profile.noise_bound;
+  m.tol = profile.final_error ? *profile.final_error : 0.01 * m.design.scalars.s_star;
+  m.T = profile.T;
+  return m;
+}
+
+/// The fewest leaders (the file's, then followers promoted in index order,
+/// each placed at its target) that make every requirement feasible; 0 when
+/// none up to n − 1 (or when n is too large to try, > 200 agents).
+int LeadersNeeded(const Formation& file, const RobotProfile& profile, double gamma, const SpectrumOptions& so) {
+  if (file.n() > 200) return 0;
+  Formation g = file;
+  VecX start = RequireInitial(file);
+  std::vector<int> leaders = file.leaders;
+  for (int i = 0; i < file.n() && static_cast<int>(leaders.size()) < file.n() - 1; ++i) {
+    if (std::find(leaders.begin(), leaders.end(), i) != leaders.end()) continue;
+    leaders.push_back(i);
+    std::sort(leaders.begin(), leaders.end());
+    start.segment(i * file.d, file.d) = file.target.segment(i * file.d, file.d);
+    if (leaders.size() < 2) continue;
+    g.leaders = leaders;
+    g.initial = start;
+    const Model m = BuildModel(g, ComputeSpectrum(g, so), profile, gamma);
+    if (m.K > 0 && std::isfinite(m.K) && Feasible(m, profile)) return static_cast<int>(leaders.size());
+  }
+  return 0;
+}
+
 }  // namespace
 
 void HardwareOptions::Validate() const {
@@ -290,24 +338,8 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
   const SpectrumResult spectrum = ComputeSpectrum(file, o.spectrum);
 
   // The gain-independent scalars, from the design's formulas at placeholder gains.
-  Formation f = file;
-  f.gains = GainSpec{1.0, 1.0, 1.0, profile.T, 2 * profile.T};
-  const DesignResult design = ComputeDesign(f, spectrum);
-  Model m;
-  m.cs = design.scalars;
-  m.K = design.K;
-  m.gamma = gamma;
-  m.Phi = PeakFactor(design.scalars, gamma);
-  int deg = 0;
-  m.lambda_bar = LambdaMaxUpperBound(file, &deg).upper();
-  m.deg = deg;
-  m.c = hardware::WheelFactor<double>(profile);
-  m.dt = profile.sample_period();
-  m.q_limit = hardware::SampledGainLimit<double>(profile.delay_samples());
-  m.limit = profile.speed_limit();
-  m.eta = profile.noise_bound;
-  m.tol = profile.final_error ? *profile.final_error : 0.01 * design.scalars.s_star;
-  m.T = profile.T;
+  const Model m = BuildModel(file, spectrum, profile, gamma);
+  const DesignResult& design = m.design;
   (void)p0;
 
   std::array<bool, kNumReq> all{};
@@ -402,6 +434,21 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
                   },
                   profile, 1e4),
               true, " Hz");
+      {
+        const int now = static_cast<int>(file.leaders.size());
+        const int need = LeadersNeeded(file, profile, gamma, o.spectrum);
+        FeasibilityFix fx;
+        fx.parameter = "leaders";
+        fx.current = now;
+        fx.found = need > 0;
+        fx.needed = fx.found ? need : kInf;
+        fx.text = fx.found ? std::to_string(need) + " leaders (now " + std::to_string(now) +
+                                 "; agents promoted in index order, each held at its target) would make every "
+                                 "requirement feasible"
+                           : "no number of leaders (agents promoted in index order, held at their targets) makes "
+                             "every requirement feasible";
+        res.fixes.push_back(fx);
+      }
       add_fix("formation_scale", 1.0,
               SmallestFeasibleFactor([&](double k) { return m.Scaled(1.0 / k, !profile.final_error); }, profile, 1e6),
               false, "x");
