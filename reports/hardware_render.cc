@@ -148,8 +148,9 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
   o << f.name << "\n";
   o << "profile " << ps.path << ": " << ToString(p.model) << ", limit " << Num(p.speed_limit()) << " m/s, "
     << Num(p.control_rate) << " Hz, latency " << Num(p.latency) << " s (" << B.delay_samples
-    << " samples), bearing noise " << Num(p.bearing_noise) << " rad, bound " << Num(p.noise_bound) << " rad"
-    << (p.noise_bound_given ? "" : " (default 4 sigma)") << ", T = " << Num(p.T) << " s\n";
+    << (B.delay_samples == 1 ? " sample" : " samples") << "), bearing noise " << Num(p.bearing_noise) << " rad, bound "
+    << Num(p.noise_bound) << " rad" << (p.noise_bound_given ? "" : " (default 4 sigma)") << ", T = " << Num(p.T)
+    << " s\n";
   o << "gains" << (r.searched ? " (chosen by the search" : " (given") << (r.relaxed.empty() ? ")" : ", NOT certified)")
     << ": a = " << FormatNumber(r.gains.a, 0) << ", b = " << FormatNumber(r.gains.b, 0)
     << ", h = " << FormatNumber(r.gains.h, 0) << ", T = " << FormatNumber(r.gains.T, 0)

@@ -230,7 +230,8 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
     r.title = "sampled-data stability at the control rate with the latency";
     r.lhs_label = "dt k_max lambda_max(B*_w" + std::string(f.leader_follower() ? "_ff)" : ")");
     const int D = B.delay_samples;
-    r.rhs_label = D == 0 ? "2 (no delay)" : "1/D, D = " + std::to_string(D) + " samples of delay";
+    r.rhs_label =
+        D == 0 ? "2 (no delay)" : "1/D, D = " + std::to_string(D) + (D == 1 ? " sample" : " samples") + " of delay";
     r.relation = "<";
     r.lhs = B.sample_period * B.k_max * B.lambda_max;
     r.rhs = hardware::SampledGainLimit<Interval>(D);
