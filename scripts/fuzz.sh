@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer target (tests/fuzz/formation_fuzz.cc: the formation-file
 # parser and, on small valid formations, the check/design/certify path and its
-# JSON/text renderers) with clang (AddressSanitizer + UBSan) and fuzzes it for a
-# bounded time, seeded with the bundled formations and the bad-input catalogue
-# (bad and hostile inputs).
+# JSON/text renderers; every input also goes to the robot-profile parser) with
+# clang (AddressSanitizer + UBSan) and fuzzes it for a bounded time, seeded with
+# the bundled formations and profiles and the bad-input catalogue (bad and
+# hostile formations, bad profiles).
 # Usage: scripts/fuzz.sh [seconds=60] [extra libFuzzer args...]
 # A longer campaign: scripts/fuzz.sh 3600 -jobs=2 -workers=2
 set -euo pipefail
@@ -22,8 +23,8 @@ mkdir -p "$OUT/corpus" "$OUT/obj"
 BIN="$OUT/formation_fuzz"
 # The certify path needs what bc_lib and bc_verify compile, and the renderers;
 # it links what they link (CHOLMOD, GMP).
-SRC=(tests/fuzz/formation_fuzz.cc lib/*.cc verify/*.cc reports/render.cc)
-HEADERS=(lib/*.h lib/internal/* verify/*.h reports/render.h scripts/fuzz.sh)
+SRC=(tests/fuzz/formation_fuzz.cc lib/*.cc lib/internal/*.cc verify/*.cc reports/render.cc)
+HEADERS=(lib/*.h lib/internal/*.h verify/*.h reports/render.h scripts/fuzz.sh)
 # The flags soundness needs, as in CMakeLists.txt (clang 14 accepts all three).
 CXXFLAGS=(-std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
   -frounding-math -ffp-contract=off -fno-fast-math
@@ -51,6 +52,8 @@ if [[ ! -x "$BIN" ]] || [[ -n "$(find "${SRC[@]}" "${HEADERS[@]}" -newer "$BIN" 
 fi
 cp -n examples/*.json tests/bad_inputs/*.json "$OUT/corpus/" 2>/dev/null || true
 for h in tests/bad_inputs/hostile/*.json; do cp -n "$h" "$OUT/corpus/hostile_${h##*/}"; done
+# Robot profiles: the bundled ones (examples/*.profile.json, copied above) and the bad ones.
+for h in examples/*.profile.json tests/bad_inputs/profiles/*.json; do cp -n "$h" "$OUT/corpus/profile_${h##*/}"; done
 # Crashes land in $OUT/artifacts; -max_len bounds the input size.
 mkdir -p "$OUT/artifacts"
 "$BIN" "$OUT/corpus" -artifact_prefix="$OUT/artifacts/" -max_total_time="$SECONDS_TO_RUN" -max_len=65536 \

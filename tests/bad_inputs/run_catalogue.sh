@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs the bad-input catalogue: every case must exit with status 2, print
 # nothing on stdout, exactly one line on stderr containing the expected text,
-# and finish within a bounded time and memory.
+# and finish within a bounded time and memory. Bad robot profiles
+# (profiles/catalogue.tsv) go through `hardware --profile` when the binary has it.
 # Usage: run_catalogue.sh BEARING_CERT_BINARY CATALOGUE_DIR
 set -uo pipefail
 BIN="$1"
@@ -69,6 +70,41 @@ while IFS=$'\t' read -r scope args expected; do
   if [[ "$scope" == ALL ]]; then subs=("${FILE_COMMANDS[@]}"); else subs=("${DESIGN_COMMANDS[@]}"); fi
   for sub in "${subs[@]}"; do run_case "$sub" "$expected" "${argv[@]}"; done
 done <"$DIR/args.tsv"
+
+# Robot profiles (`hardware FILE --profile PROFILE`, profiles/catalogue.tsv), when
+# the binary has the subcommand: the same rules, and the message names the profile.
+profile_count=0
+if grep -qE "^  hardware( |$)" <<<"$HELP"; then
+  profile_case() {  # expected, profile path
+    local before=$fail
+    profile_count=$((profile_count + 1))
+    run_case hardware "$1" "$EX/six_robots.json" --profile "$2"
+    if [[ $fail -eq $before ]] && ! grep -qF -- "$2" "$tmp/err"; then
+      echo "FAIL [hardware --profile $2]: the message does not name the profile:"; cat "$tmp/err"; fail=$((fail + 1))
+    fi
+  }
+  listed=()
+  while IFS=$'\t' read -r file expected; do
+    [[ -z "$file" || "$file" == \#* ]] && continue
+    listed+=("$file")
+    profile_case "$expected" "$DIR/profiles/$file"
+  done <"$DIR/profiles/catalogue.tsv"
+  # Every bad profile in the directory is in the catalogue.
+  for f in "$DIR"/profiles/*.json; do
+    if ! printf '%s\n' "${listed[@]}" | grep -qxF -- "${f##*/}"; then
+      echo "FAIL [profiles/${f##*/}]: not listed in profiles/catalogue.tsv"; fail=$((fail + 1))
+    fi
+  done
+  profile_case "is a directory, not a robot profile" "$DIR/profiles"
+  profile_case "cannot read the robot profile" "$DIR/profiles/does_not_exist.json"
+  profile_case "error while reading the robot profile" /proc/self/mem
+  if [[ $(id -u) -ne 0 ]]; then
+    cp "$EX/mona.profile.json" "$tmp/unreadable.profile.json"; chmod 000 "$tmp/unreadable.profile.json"
+    profile_case "cannot open the robot profile" "$tmp/unreadable.profile.json"
+  fi
+  # A valid profile with a bad formation: the formation's message.
+  run_case hardware "the file is empty" "$DIR/empty.json" --profile "$EX/mona.profile.json"
+fi
 
 # An unreadable file (skipped as root, who can read anything).
 if [[ $(id -u) -ne 0 ]]; then
@@ -174,5 +210,7 @@ for file in "$DIR"/hostile/*.json; do
 done
 echo "hostile formations: $hostile_count runs (${HOSTILE_SUBS[*]}) in $((SECONDS - hostile_start))s"
 
-echo "bad-input catalogue: $count cases over subcommands: ${FILE_COMMANDS[*]}; $fail failed"
+profiles_note=""
+[[ $profile_count -gt 0 ]] && profiles_note=" and $profile_count robot profiles (hardware --profile)"
+echo "bad-input catalogue: $count cases over subcommands: ${FILE_COMMANDS[*]}$profiles_note; $fail failed"
 [[ $fail -eq 0 ]]

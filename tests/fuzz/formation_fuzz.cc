@@ -1,5 +1,6 @@
 // libFuzzer target for the formation-file parser and, on small valid
-// formations, for the check/design/certify path behind it.
+// formations, for the check/design/certify path behind it; every input is also
+// a robot profile for ParseRobotProfile (lib/robot_profile.h).
 //
 // Any input must either parse or throw InputError; a parsed formation must
 // round-trip through FormationToJson. A parsed formation with n <= 12 agents,
@@ -10,11 +11,18 @@
 // escape them: any other exception, a crash, a sanitizer report or a failed
 // consistency check below is a bug (the CLI's exit 4 or worse). Keep the input
 // as a test in tests/bad_inputs/ (or tests/bad_inputs/hostile/ when valid).
+//
+// As a profile, any input must either parse or throw InputError, and a parsed
+// profile must keep the promises of RobotProfile (every number finite, each
+// field within its rule) and give finite values to what lib/hardware.h and the
+// hardware command compute from it (sample period, delay, wheel factor); a bad
+// profile found here belongs in tests/bad_inputs/profiles/.
 #include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -22,6 +30,8 @@
 #include "lib/design.h"
 #include "lib/errors.h"
 #include "lib/formation_io.h"
+#include "lib/hardware.h"
+#include "lib/robot_profile.h"
 #include "lib/spectrum.h"
 #include "reports/render.h"
 #include "verify/certify.h"
@@ -95,10 +105,61 @@ void RunStages(bc::Formation f, size_t variant) {
   CheckRender(bc::CertifyJson(f, s, d, r), bc::CertifyText(f, s, d, r));
 }
 
+bool Finite(double x) { return std::isfinite(x); }
+
+// A range [lo, hi] of the profile's gain search: 0 < lo <= hi, finite.
+void CheckRange(const std::optional<bc::GainRange>& r) {
+  if (r && !(Finite(r->lo) && Finite(r->hi) && r->lo > 0 && r->lo <= r->hi)) Defect("profile: bad gain range");
+}
+
+// The profile side: parse or InputError; a parsed profile keeps its promises.
+void FuzzProfile(const std::string& text) {
+  bc::RobotProfile p;
+  try {
+    p = bc::ParseRobotProfile(text, "fuzz");
+  } catch (const bc::InputError&) {
+    return;
+  }  // any other exception escapes: a crash
+  if (p.unicycle()) {
+    if (!(Finite(p.look_ahead) && p.look_ahead > 0 && Finite(p.wheel_track) && p.wheel_track > 0 &&
+          Finite(p.max_wheel_speed) && p.max_wheel_speed > 0 && p.max_speed == 0))
+      Defect("profile: unicycle fields out of their rules");
+  } else {
+    if (!(Finite(p.max_speed) && p.max_speed > 0 && p.look_ahead == 0 && p.wheel_track == 0 && p.max_wheel_speed == 0))
+      Defect("profile: single-integrator fields out of their rules");
+  }
+  if (!(Finite(p.speed_limit()) && p.speed_limit() > 0)) Defect("profile: speed limit not finite and > 0");
+  if (!(Finite(p.control_rate) && p.control_rate > 0)) Defect("profile: control_rate not finite and > 0");
+  if (!(Finite(p.bearing_noise) && p.bearing_noise >= 0 && p.bearing_noise < M_PI / 8))
+    Defect("profile: bearing_noise outside [0, pi/8)");
+  if (!(Finite(p.noise_bound) && p.noise_bound >= 0 && p.noise_bound < M_PI / 2))
+    Defect("profile: noise_bound outside [0, pi/2)");
+  if (!p.noise_bound_given && p.noise_bound != 4 * p.bearing_noise)
+    Defect("profile: default noise_bound is not 4 sigma");
+  if (!(Finite(p.latency) && p.latency >= 0)) Defect("profile: latency not finite and >= 0");
+  if (!(Finite(p.T) && p.T > 0)) Defect("profile: T not finite and > 0");
+  if (p.final_error && !(Finite(*p.final_error) && *p.final_error > 0)) Defect("profile: final_error not > 0");
+  CheckRange(p.a_bounds);
+  CheckRange(p.b_bounds);
+  CheckRange(p.h_bounds);
+  CheckRange(p.T_bar_bounds);
+  if (p.T_bar_bounds && !(p.T_bar_bounds->hi > p.T)) Defect("profile: T_bar range allows no T_bar > T");
+  // What the hardware command computes from the profile alone.
+  if (!(Finite(p.sample_period()) && p.sample_period() > 0)) Defect("profile: sample period not finite and > 0");
+  const int D = p.delay_samples();
+  if (D < 0 || D > 1000001) Defect("profile: delay_samples out of [0, 10^6 + 1]");
+  if (p.latency == 0 && D != 0) Defect("profile: no latency but a delay");
+  const double q = bc::hardware::SampledGainLimit<double>(D);
+  if (!(Finite(q) && q > 0)) Defect("profile: sampled-data limit not finite and > 0");
+  const double w = bc::hardware::WheelFactor<double>(p);
+  if (!(Finite(w) && w >= 1)) Defect("profile: wheel factor not finite and >= 1");
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
+  FuzzProfile(text);
   bc::Formation f;
   try {
     f = bc::ParseFormation(text, "fuzz");
