@@ -2,6 +2,7 @@
 // analysis/ entry point, print its Result.
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -157,19 +158,25 @@ int RunCampaign(const CampaignArgs& a) {
           "Formation: " + f.name + ", campaign sample seed " + std::to_string(a.sample_seed) + "\n" + r.FullReport());
     return r.status == an::SimulationStatus::kFailed ? 1 : 0;
   }
-  const bool bar = !a.c.json && ::isatty(STDOUT_FILENO);
+  // Progress goes to stderr, and only when it is a terminal: stdout stays the
+  // result (`> out.txt` still shows the bar), with the rate and the time left.
+  const bool bar = ::isatty(STDERR_FILENO) != 0;
   if (bar) {
-    o.progress = [](int done, int total) {
+    const auto start = std::chrono::steady_clock::now();
+    o.progress = [start](int done, int total) {
       if (done != total && done % std::max(1, total / 200) != 0) return;
       const int width = 40;
       const int fill = static_cast<int>(static_cast<long long>(width) * done / total);
-      std::printf("\r  [%s%s] %d/%d", std::string(fill, '#').c_str(), std::string(width - fill, '.').c_str(), done,
-                  total);
-      std::fflush(stdout);
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      const double rate = secs > 0 ? done / secs : 0;
+      const double left = rate > 0 ? (total - done) / rate : 0;
+      std::fprintf(stderr, "\r  [%s%s] %d/%d  %.1f samples/s  %.0f s left ", std::string(fill, '#').c_str(),
+                   std::string(width - fill, '.').c_str(), done, total, rate, left);
+      std::fflush(stderr);
     };
   }
   const an::CampaignResult r = an::RunCampaign(f, s, o);
-  if (bar) std::printf("\r%80s\r", "");
+  if (bar) std::fprintf(stderr, "\r%100s\r", "");
   nlohmann::json j = r.ToJson();
   j["name"] = f.name;
   j["gains"] = contract::GainsJson(problem.gains);

@@ -1,6 +1,10 @@
 // bearing-cert: the command-line front end. Each subcommand parses, calls one
 // library stage and prints its Result; no mathematics lives here.
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
+#include <vector>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -77,6 +81,35 @@ void Print(const Common& c, nlohmann::json j, const std::string& text) {
     std::cout << text;
   }
   std::cout.flush();
+  // A result that did not reach its reader is not a result (e.g. > /dev/full).
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout))
+    throw bc::InputError(std::string("cannot write the result to standard output: ") +
+                         (errno ? std::strerror(errno) : "write error"));
+}
+
+std::string SuggestSubcommand(CLI::App& app, const std::string& word) {
+  // Levenshtein distance, small strings only.
+  auto distance = [](const std::string& a, const std::string& b) {
+    std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+    for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+    for (size_t i = 1; i <= a.size(); ++i) {
+      cur[0] = i;
+      for (size_t j = 1; j <= b.size(); ++j)
+        cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      std::swap(prev, cur);
+    }
+    return prev[b.size()];
+  };
+  std::string best;
+  size_t best_d = 3;  // suggest only within two edits
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+    const size_t d = distance(word, sub->get_name());
+    if (d < best_d) {
+      best_d = d;
+      best = sub->get_name();
+    }
+  }
+  return best;
 }
 
 }  // namespace bearing_cert::apps
@@ -143,6 +176,22 @@ int main(int argc, char** argv) {
   for (auto& c : bc::apps::RegisterReportCommands(app)) analysis.push_back(c);
   for (auto& c : bc::apps::RegisterHardwareCommands(app)) analysis.push_back(c);
 
+  // A first word that is no subcommand: say so, and suggest the nearest one
+  // (CLI11 alone says "A subcommand is required").
+  bool known = false;
+  if (argc > 1)
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      known = known || sub->get_name() == argv[1];
+  if (argc > 1 && argv[1][0] != '-' && !known) {
+    const std::string word = argv[1];
+    const std::string near = SuggestSubcommand(app, word);
+    std::string printable;
+    for (char ch : word.substr(0, 40))
+      printable += (static_cast<unsigned char>(ch) >= 0x20 && static_cast<unsigned char>(ch) < 0x7f) ? ch : '?';
+    std::cerr << "bearing-cert: error: unknown subcommand '" << printable << "'"
+              << (near.empty() ? "" : "; did you mean '" + near + "'?") << " (see bearing-cert --help)\n";
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -351,3 +351,42 @@ TEST_CASE("report on a pipe records the SHA-256 of the bytes it read, not of a s
   const nlohmann::json cert = nlohmann::json::parse(Slurp(s / "r/certificate.json"));
   if (cert.contains("input_sha256")) CHECK(cert["input_sha256"] == expected);
 }
+
+namespace {
+// Exit status and stderr of a command line run through the shell.
+Run ExecStderr(const std::string& args, const std::string& stdout_to = "/dev/null") {
+  const std::string cmd = std::string(BEARING_CERT_BIN) + " " + args + " 2>&1 >" + stdout_to;
+  Run r;
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::array<char, 4096> buf;
+  size_t k;
+  while ((k = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), k);
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+}  // namespace
+
+TEST_CASE("a mistyped subcommand is named, with the nearest one", "[cli][ergonomics]") {
+  const Run typo = ExecStderr("chek " + Ex("cube.json"));
+  CHECK(typo.status == 2);
+  CHECK(typo.out ==
+        "bearing-cert: error: unknown subcommand 'chek'; did you mean 'check'? (see bearing-cert --help)\n");
+  const Run far = ExecStderr("frobnicate " + Ex("cube.json"));
+  CHECK(far.status == 2);
+  CHECK(far.out == "bearing-cert: error: unknown subcommand 'frobnicate' (see bearing-cert --help)\n");
+  CHECK(ExecStderr("hardwre " + Ex("six_robots.json")).out.find("did you mean 'hardware'?") != std::string::npos);
+}
+
+TEST_CASE("a result that cannot be written is an error, not success", "[cli][ergonomics]") {
+  for (const char* args : {"certify --json", "certify", "check"}) {
+    const std::string cmd = std::string(BEARING_CERT_BIN) + " " + args + " " + Ex("cube.json") + " >/dev/full 2>&1";
+    INFO(cmd);
+    const int st = std::system(cmd.c_str());
+    REQUIRE(WIFEXITED(st));
+    CHECK(WEXITSTATUS(st) == 2);
+    const Run err = ExecStderr(std::string(args) + " " + Ex("cube.json"), "/dev/full");
+    CHECK(err.out.find("cannot write the result to standard output") != std::string::npos);
+  }
+}
