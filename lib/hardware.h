@@ -76,7 +76,7 @@ S NoiseFeedbackWorstLower(const S& eta) {
   return eta - eta * eta * eta / S(6);
 }
 
-/// ln of the final-error bound: the envelope (11) at t0+T under (23),
+/// The final-error bound: the envelope (11) at t0+T under (23),
 /// ‖δ(t0+T)‖ ≤ e^{−β̄ s_T − ᾱ T} ‖δ(t0)‖ with s_T = h ln(T̄/(T̄ − T)).
 template <typename S>
 S FinalErrorBound(const S& delta0, const S& alpha, const S& beta, const S& h, const S& T, const S& T_bar) {

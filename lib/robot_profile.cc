@@ -44,6 +44,14 @@ class ProfileParser {
     return x;
   }
 
+  // A positive value within a physical range, so that every derived quantity
+  // (sample period, wheel factor, k_max · Δt) stays a finite double.
+  double InRange(const std::string& key, const json& v, double lo, double hi, const char* unit) const {
+    const double x = Positive(key, v);
+    if (x < lo || x > hi) Fail(key, v, "must be in [" + internal::Num(lo) + ", " + internal::Num(hi) + "] " + unit);
+    return x;
+  }
+
   const json& Required(const json& root, const char* key, const char* why) const {
     if (!root.contains(key)) Fail(key, std::string("is missing: ") + why);
     return root[key];
@@ -51,7 +59,8 @@ class ProfileParser {
 
   GainRange Range(const std::string& key, const json& v) const {
     if (!v.is_array() || v.size() != 2) Fail(key, v, "must be an array [lo, hi] of two numbers");
-    GainRange r{Positive(key + "[0]", v[0]), Positive(key + "[1]", v[1])};
+    GainRange r{InRange(key + "[0]", v[0], 1e-12, 1e12, "(the search works within these)"),
+                InRange(key + "[1]", v[1], 1e-12, 1e12, "(the search works within these)")};
     if (!(r.lo <= r.hi)) Fail(key, v, "must have lo <= hi");
     return r;
   }
@@ -81,20 +90,23 @@ class ProfileParser {
     }
     const char* unicycle_only[] = {"look_ahead", "wheel_track", "max_wheel_speed"};
     if (p.unicycle()) {
-      p.look_ahead =
-          Positive("look_ahead", Required(root, "look_ahead", "a unicycle needs the hand-point distance (m)"));
-      p.wheel_track = Positive("wheel_track", Required(root, "wheel_track", "a unicycle needs the wheel track (m)"));
-      p.max_wheel_speed = Positive("max_wheel_speed",
-                                   Required(root, "max_wheel_speed", "a unicycle needs its wheel speed limit (m/s)"));
+      p.look_ahead = InRange("look_ahead", Required(root, "look_ahead", "a unicycle needs the hand-point distance (m)"),
+                             1e-6, 1e3, "m");
+      p.wheel_track =
+          InRange("wheel_track", Required(root, "wheel_track", "a unicycle needs the wheel track (m)"), 1e-6, 1e3, "m");
+      p.max_wheel_speed =
+          InRange("max_wheel_speed", Required(root, "max_wheel_speed", "a unicycle needs its wheel speed limit (m/s)"),
+                  1e-9, 1e6, "m/s");
       if (root.contains("max_speed"))
         Fail("max_speed", "applies to model \"single-integrator\"; a unicycle gives max_wheel_speed");
     } else {
-      p.max_speed =
-          Positive("max_speed", Required(root, "max_speed", "a single integrator needs its speed limit (m/s)"));
+      p.max_speed = InRange("max_speed", Required(root, "max_speed", "a single integrator needs its speed limit (m/s)"),
+                            1e-9, 1e6, "m/s");
       for (const char* k : unicycle_only)
         if (root.contains(k)) Fail(k, "applies to model \"unicycle\" only");
     }
-    p.control_rate = Positive("control_rate", Required(root, "control_rate", "give the control rate (Hz)"));
+    p.control_rate =
+        InRange("control_rate", Required(root, "control_rate", "give the control rate (Hz)"), 1e-3, 1e6, "Hz");
     p.bearing_noise = NonNegative("bearing_noise",
                                   Required(root, "bearing_noise", "give the bearing noise's standard deviation (rad)"));
     if (p.bearing_noise >= M_PI / 8)
@@ -108,7 +120,7 @@ class ProfileParser {
       p.noise_bound = 4 * p.bearing_noise;
     }
     p.latency = root.contains("latency") ? NonNegative("latency", root["latency"]) : 0.0;
-    p.T = Positive("T", Required(root, "T", "give the required settling time T (s)"));
+    p.T = InRange("T", Required(root, "T", "give the required settling time T (s)"), 1e-6, 1e9, "s");
     if (p.latency * p.control_rate > 1e6)
       Fail("latency", root["latency"], "is more than 10^6 control periods: check its unit (s)");
     if (p.T * p.control_rate > 1e9)
@@ -119,6 +131,8 @@ class ProfileParser {
       if (!b.is_object()) Fail("bounds", b, "must be an object with keys a, b, h, T_bar");
       for (auto it = b.begin(); it != b.end(); ++it) {
         const std::string key = "bounds." + internal::PrintableKey(it.key());
+        if (it.key() != "a" && it.key() != "b" && it.key() != "h" && it.key() != "T_bar")
+          Fail(key, "unknown key: allowed keys are a, b, h, T_bar");
         const GainRange r = Range(key, it.value());
         if (it.key() == "a") {
           p.a_bounds = r;
