@@ -10,7 +10,8 @@ shift || true
 
 PACKAGES=(cmake g++ make libeigen3-dev libspectra-dev libboost-dev libnlopt-cxx-dev catch2
   librapidcheck-dev libcli11-dev nlohmann-json3-dev libsuitesparse-dev libgmp-dev nettle-dev libbenchmark-dev
-  gnuplot-nox chromium clang libclang-rt-14-dev clang-format clang-tidy python3-jsonschema libyaml-cpp-dev python3-yaml)
+  gnuplot-nox chromium clang libclang-rt-14-dev clang-format clang-tidy python3-jsonschema libyaml-cpp-dev python3-yaml
+  pybind11-dev python3-dev python3-numpy python3-pytest libmatio-dev help2man poppler-utils)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
