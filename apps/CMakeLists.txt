@@ -3,3 +3,18 @@ add_executable(bearing-cert bearing_cert.cc analysis_commands.cc hardware_comman
 target_link_libraries(bearing-cert PRIVATE bc_reports CLI11::CLI11 bearing_cert_warnings)
 target_compile_definitions(bearing-cert PRIVATE BEARING_CERT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bearing-cert PRIVATE bc_analysis)
+
+# The installed CLI: the binary, its man page (from the --help texts, help2man)
+# and a bash completion.
+install(TARGETS bearing-cert RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES completion/bearing-cert.bash DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions
+  RENAME bearing-cert)
+find_program(BC_HELP2MAN help2man)
+if(BC_HELP2MAN)
+  add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/bearing-cert.1
+    COMMAND ${PROJECT_SOURCE_DIR}/scripts/manpage.sh $<TARGET_FILE:bearing-cert> ${CMAKE_CURRENT_BINARY_DIR}/bearing-cert.1
+    DEPENDS bearing-cert ${PROJECT_SOURCE_DIR}/scripts/manpage.sh
+    COMMENT "man page bearing-cert(1) from the --help texts")
+  add_custom_target(bearing-cert-man ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/bearing-cert.1)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bearing-cert.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 OPTIONAL)
+endif()

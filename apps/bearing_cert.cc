@@ -151,8 +151,9 @@ int main(int argc, char** argv) {
       "bearing-cert: check, design and certify prescribed-time bearing-only formation control\n"
       "(Li, Tnunay, Zhao, Meng, Xie, Ding). Values are floating-point estimates; [lower, upper]\n"
       "are certified enclosures; verdicts are verified / refuted / inconclusive.\n"
-      "Exit status: 0 success (certify: all verified), 1 certify: something refuted,\n"
-      "2 bad input or usage, 3 certify: nothing refuted but something inconclusive."};
+      "Exit status: 0 success (certify, hardware, report: all verified), 1 something refuted\n"
+      "(hardware: or a validation run exceeded a certified bound), 2 bad input or usage,\n"
+      "3 nothing refuted but something inconclusive, 4 internal error (a bug: please report it)."};
   app.set_version_flag("--version", std::string("bearing-cert ") + BEARING_CERT_VERSION);
   app.require_subcommand(1);
 

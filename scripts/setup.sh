@@ -8,10 +8,15 @@ cd "$(dirname "$0")/.."
 BUILD_DIR="${1:-build}"
 shift || true
 
-PACKAGES=(cmake g++ make libeigen3-dev libspectra-dev libboost-dev libnlopt-cxx-dev catch2
-  librapidcheck-dev libcli11-dev nlohmann-json3-dev libsuitesparse-dev libgmp-dev nettle-dev libbenchmark-dev
-  gnuplot-nox chromium clang libclang-rt-14-dev clang-format clang-tidy python3-jsonschema libyaml-cpp-dev python3-yaml
-  pybind11-dev python3-dev python3-numpy python3-pytest libmatio-dev help2man poppler-utils)
+# What building the CLI needs (BC_MINIMAL=1: scripts/run.sh); the test command
+# also needs the test frameworks, the tools the tests drive and the optional parts.
+MINIMAL_PACKAGES=(cmake g++ make libeigen3-dev libspectra-dev libboost-dev libnlopt-cxx-dev libcli11-dev
+  nlohmann-json3-dev libsuitesparse-dev libgmp-dev nettle-dev libyaml-cpp-dev libmatio-dev)
+PACKAGES=("${MINIMAL_PACKAGES[@]}" catch2 librapidcheck-dev libbenchmark-dev
+  gnuplot-nox chromium clang libclang-rt-14-dev clang-format clang-tidy python3-jsonschema python3-yaml
+  pybind11-dev python3-dev python3-numpy python3-pytest help2man poppler-utils)
+MINIMAL="${BC_MINIMAL:-0}"
+if [[ "$MINIMAL" == 1 ]]; then PACKAGES=("${MINIMAL_PACKAGES[@]}"); fi
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -26,7 +31,12 @@ if ((${#missing[@]})); then
 fi
 
 if [[ ! -f "$BUILD_DIR/CMakeCache.txt" ]]; then
-  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DBEARING_CERT_WERROR=ON "$@" >&2
+  extra=()
+  if [[ "$MINIMAL" == 1 ]]; then extra=(-DBEARING_CERT_TESTS=OFF -DBEARING_CERT_BENCH=OFF); fi
+  cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=Release -DBEARING_CERT_WERROR=ON "${extra[@]}" "$@" >&2
+elif [[ "$MINIMAL" != 1 ]] && grep -q '^BEARING_CERT_TESTS:BOOL=OFF' "$BUILD_DIR/CMakeCache.txt"; then
+  # Configured by scripts/run.sh for the CLI alone: now the tests too.
+  cmake -S . -B "$BUILD_DIR" -DBEARING_CERT_TESTS=ON -DBEARING_CERT_BENCH=ON "$@" >&2
 fi
 targets=()
 for t in ${BC_TARGETS:-}; do targets+=(--target "$t"); done

@@ -76,6 +76,9 @@ set(BC_CONSUMER_FLAGS "")
 if(BEARING_CERT_SANITIZE)
   set(BC_CONSUMER_FLAGS "-fsanitize=address,undefined")
 endif()
+# The installed CLI: bin/bearing-cert, its man page, its bash completion.
+add_test(NAME install_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/install_cli.sh ${PROJECT_BINARY_DIR}
+  ${PROJECT_SOURCE_DIR}/examples)
 add_test(NAME package_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR}
   ${CMAKE_CURRENT_SOURCE_DIR}/package "${BC_CONSUMER_FLAGS}")
 
