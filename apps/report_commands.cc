@@ -2,10 +2,12 @@
 // `reproduce` (the paper's §V and §VI examples and the comparison page).
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 
+#include "analysis/hardware_validation.h"
 #include "apps/commands.h"
 #include "lib/format.h"
 #include "lib/formation_io.h"
@@ -19,6 +21,9 @@ struct ReportArgs {
   Common common;
   std::string out;
   bool force = false;
+  std::string profile;  ///< --profile: adds the hardware section
+  int runs = analysis::ValidationOptions{}.runs;
+  std::uint64_t seed = analysis::ValidationOptions{}.seed;
 };
 
 struct ReproduceArgs {
@@ -43,6 +48,15 @@ struct TerminalProgress {
 // The exact value, so the command line reproduces the same report.
 std::string Arg(double x) { return FormatNumber(x, 0); }
 
+// --profile and the validation flags that differ from their defaults.
+std::string HardwareFlags(const ReportArgs& a) {
+  if (a.profile.empty()) return "";
+  std::string s = " --profile " + a.profile;
+  if (a.runs != analysis::ValidationOptions{}.runs) s += " --runs " + std::to_string(a.runs);
+  if (a.seed != analysis::ValidationOptions{}.seed) s += " --seed " + std::to_string(a.seed);
+  return s;
+}
+
 // The command line that regenerates the report (the options that change it).
 std::string CommandLine(const ReportArgs& a) {
   const Common& c = a.common;
@@ -58,7 +72,17 @@ std::string CommandLine(const ReportArgs& a) {
   add("--gamma", c.overrides.gamma);
   if (c.normalize) s += " --normalize";
   if (c.path != "auto") s += " --spectrum-path " + c.path;
-  return s;
+  return s + HardwareFlags(a);
+}
+
+// The `hardware` command line whose --json output is the report's hardware.json:
+// the same formation, gamma, spectrum path, profile and validation.
+std::string HardwareCommandLine(const ReportArgs& a) {
+  const Common& c = a.common;
+  std::string s = "bearing-cert hardware " + c.file;
+  if (c.overrides.gamma) s += " --gamma " + Arg(*c.overrides.gamma);
+  if (c.path != "auto") s += " --spectrum-path " + c.path;
+  return s + HardwareFlags(a) + " --json";
 }
 
 int RunReport(const ReportArgs& a) {
@@ -71,6 +95,12 @@ int RunReport(const ReportArgs& a) {
   o.input_path = a.common.file;
   o.input_sha256 = problem.source.sha256;
   o.command = CommandLine(a);
+  if (!a.profile.empty()) {
+    o.profile_path = a.profile;
+    o.hardware_validation.runs = a.runs;
+    o.hardware_validation.seed = a.seed;
+    o.hardware_command = HardwareCommandLine(a);
+  }
   const TerminalProgress progress(a.common.json);
   o.progress = progress.callback();
   ReportOutcome r;
@@ -89,9 +119,13 @@ int RunReport(const ReportArgs& a) {
   j["files"] = r.files;
   int figures = 0;
   for (const auto& file : r.files) figures += file.size() > 4 && file.compare(file.size() - 4, 4, ".png") == 0;
-  const std::string text = r.verdict + "\nreport written to " + r.out_dir +
-                           "/: report.html, report.md, certificate.json, " + std::to_string(figures) +
-                           " figures as PNG and SVG\n";
+  std::string text = r.verdict + "\n";
+  if (r.hardware_verdict)
+    text += "hardware (profile " + a.profile + "): " + *r.hardware_verdict + "; `hardware` would exit " +
+            std::to_string(*r.hardware_exit_code) + " (this report exits as certify)\n";
+  text += "report written to " + r.out_dir + "/: report.html, report.md, certificate.json, " +
+          std::string(r.hardware_verdict ? "hardware.json, " : "") + std::to_string(figures) +
+          " figures as PNG and SVG\n";
   Print(a.common, j, text);
   return r.exit_code;
 }
@@ -133,7 +167,8 @@ std::vector<Command> RegisterReportCommands(CLI::App& app) {
   CLI::App* report = app.add_subcommand(
       "report",
       "Certification report of FILE in DIR: report.html, report.md, figures (PNG, SVG), certificate.json; "
-      "exit status as certify (needs gnuplot)");
+      "--profile adds the hardware section and hardware.json; exit status as certify for the formation, also with "
+      "--profile (needs gnuplot)");
   AddFile(report, ra->common);
   AddOverrides(report, ra->common);
   report->add_flag("--normalize", ra->common.normalize,
@@ -142,6 +177,16 @@ std::vector<Command> RegisterReportCommands(CLI::App& app) {
   report->add_flag("--force", ra->force,
                    "Replace DIR when it exists and bearing-cert wrote it (its .bearing-cert-output stamp); never the "
                    "current directory, an ancestor of it, $HOME, / or a directory holding the input");
+  CLI::Option* profile = report->add_option(
+      "--profile", ra->profile,
+      "Robot profile (as for hardware): adds the \"Hardware deployment\" section (gains chosen by the search for "
+      "the profile, exactly as `hardware FILE --profile PROFILE`), a figure of the worst validation run's speeds "
+      "against the limit, and hardware.json; the exit status stays certify's (the hardware verdict is in the section "
+      "and in hardware.json)");
+  report->add_option("--runs", ra->runs, "Validation runs of the hardware stage (default 64; needs --profile)")
+      ->needs(profile);
+  report->add_option("--seed", ra->seed, "Validation seed of the hardware stage (default 1; needs --profile)")
+      ->needs(profile);
 
   auto pa = std::make_shared<ReproduceArgs>();
   CLI::App* reproduce = app.add_subcommand(

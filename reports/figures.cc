@@ -1,6 +1,7 @@
 #include "reports/figures.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -539,8 +540,122 @@ FigureSpec MinDistanceFigure(const FigureContext& c) {
 
 }  // namespace
 
-std::vector<std::string> FigureStems() {
-  return {"formation", "initial", "trajectories", "error_t", "error_s", "inputs", "inputs_s", "min_distance"};
+FigureSpec HardwareSpeedFigure(const RobotProfile& profile, const analysis::HardwareResult& r) {
+  const bool wheels = profile.unicycle();
+  const std::string what = wheels ? "wheel speed" : "speed";
+  const std::string over = wheels ? "the wheels of all robots" : "the robots";
+  FigureSpec fig = NewFigure(kHardwareFigureStem, "",
+                             "Hardware validation, worst run: the largest commanded and applied " + what +
+                                 " against time, with the limit and the certified bound");
+  const double limit = profile.speed_limit();
+  const HardwareRequirement* peak = r.certificate.Find(wheels ? "peak_wheel_speed" : "peak_speed");
+  const double bound = peak ? peak->lhs.upper() : kNaN;
+  const bool has_bound = Positive(bound);
+  // Legend below the plot, in two columns, clear of the data.
+  const int entries = 4 + (has_bound ? 1 : 0);
+  std::string s = "set title " +
+                  GnuplotQuote("simulated robots (measurements): the largest " + what + " over " + over +
+                               ", worst validation run") +
+                  "\nset xlabel 't - t_0 [s]'\nset ylabel " + GnuplotQuote(what + " (m/s)") +
+                  "\nset grid lc rgb '#dddddd'\nset key outside bottom center horizontal maxrows " +
+                  std::to_string((entries + 1) / 2) + " samplen 3 spacing 1.2\n";
+  const analysis::ValidationResult* v = r.validation ? &*r.validation : nullptr;
+  const std::size_t n = v ? std::min({v->worst_t.size(), v->worst_command.size(), v->worst_applied.size()}) : 0;
+  if (n == 0)
+    return EmptyFigure(fig, s, v ? "the worst run recorded no samples" : "no validation was run", false,
+                       "No validation run was sampled, so there is nothing to draw.");
+  // Each point is the largest value over `block` consecutive samples (1 unless there are many).
+  const std::size_t block = (n + kMaxHardwarePoints - 1) / kMaxHardwarePoints;
+  struct Point {
+    double t, command, applied;
+  };
+  std::vector<Point> points;
+  std::size_t peak_at = n;  // the sample of the largest finite command
+  for (std::size_t k0 = 0; k0 < n; k0 += block) {
+    Point p{kNaN, kNaN, kNaN};
+    for (std::size_t k = k0; k < std::min(n, k0 + block); ++k) {
+      const double c = v->worst_command[k], a = v->worst_applied[k];
+      if (Finite(c) && Finite(v->worst_t[k]) && !(c <= p.command)) {
+        p.t = v->worst_t[k];
+        p.command = c;
+      }
+      if (Finite(a) && !(a <= p.applied)) p.applied = a;
+      if (Finite(c) && Finite(v->worst_t[k]) && (peak_at == n || c > v->worst_command[peak_at])) peak_at = k;
+    }
+    if (!Finite(p.t)) p.t = v->worst_t[k0];
+    if (Finite(p.t)) points.push_back(p);
+  }
+  double lo = std::numeric_limits<double>::infinity(), hi = 0;
+  auto span = [&](double x) {
+    if (Positive(x)) {
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  };
+  for (const Point& p : points) {
+    span(p.command);
+    span(p.applied);
+  }
+  if (points.empty() || !(hi > 0))
+    return EmptyFigure(fig, s, "no finite positive " + what + " was recorded", false,
+                       "The worst run recorded no finite positive " + what + ".");
+  const double data_lo = lo;
+  span(limit);
+  if (has_bound) span(bound);
+  // A log axis when the values (with the two lines) span more than two decades.
+  const bool logy = hi / lo > 100;
+  std::ostringstream o;
+  auto cell = [&](double y) { return Finite(y) && (!logy || y > 0) ? Num(y) : std::string("NaN"); };
+  for (const Point& p : points) o << Num(p.t) << " " << cell(p.command) << " " << cell(p.applied) << "\n";
+  fig.plot.data.emplace_back("hardware_speed.dat", o.str());
+  const double peak_value = v->worst_command[peak_at], peak_t = v->worst_t[peak_at];
+  fig.plot.data.emplace_back("hardware_speed_peak.dat", Num(peak_t) + " " + Num(peak_value) + "\n");
+  const double t_end = std::max(points.back().t, profile.T);
+  s += "set xrange [" + Num(-0.01 * t_end) + ":" + Num(1.01 * t_end) + "]\n";
+  s += logy ? LogY() + "set yrange [" + Num(lo / 2) + ":" + Num(hi * 2) + "]\n"
+            : "set yrange [0:" + Num(hi * 1.08) + "]\n";
+  // The two lines first, then the applied value (wide, light) over them, the
+  // commanded one on top: the two coincide except where saturation acted.
+  std::string plot = "plot " + Num(limit) + " with lines lw 2.5 lc rgb '#d62728' title " +
+                     GnuplotQuote("limit " + Short(limit) + " m/s (profile)");
+  if (has_bound)
+    plot += ", " + Num(bound) + " with lines lw 2 dt 4 lc rgb '#2ca02c' title " +
+            GnuplotQuote("certified bound " + Short(bound) + " m/s");
+  plot += ", 'gnuplot/hardware_speed.dat' using 1:3 with lines lw 3.5 lc rgb '#ffbb78' title " +
+          GnuplotQuote("applied (after saturation at the limit)") +
+          ", 'gnuplot/hardware_speed.dat' using 1:2 with lines lw 1 lc rgb '#1f77b4' title " +
+          GnuplotQuote("commanded (largest over " + std::string(wheels ? "wheels" : "robots") + ")");
+  plot += ", 'gnuplot/hardware_speed_peak.dat' using 1:2 with points pt 7 ps 1.5 lc rgb 'black' title " +
+          GnuplotQuote("measured peak " + Short(peak_value) + " m/s");
+  fig.plot.commands = s + plot + "\n";
+  fig.caption =
+      "Measurements of simulated robots, not a certificate: validation run " + std::to_string(v->worst_run) + " of " +
+      std::to_string(v->runs) + " (run seed " + std::to_string(v->worst_seed) +
+      "), the run with the largest commanded " + what + ", replayed at every control sample (" +
+      std::to_string(v->samples) + " samples of " + Short(v->sample_period) + " s, " +
+      std::to_string(v->delay_samples) + " of delay). Blue: the largest commanded " + what + " over " + over +
+      " at each sample, before saturation; light orange underneath: the largest applied one, after it (the two "
+      "coincide unless saturation acted). The black dot is the measured peak " +
+      Short(peak_value) + " m/s at t − t0 = " + Short(peak_t) + " s. The red line is the profile's " +
+      (wheels ? "max_wheel_speed" : "max_speed") + " = " + Short(limit) + " m/s" +
+      (has_bound ? "; the green line the certified peak " + Short(bound) + " m/s of the `" + peak->name +
+                       "` requirement (" + ToString(peak->verdict) +
+                       "), for the continuous-time model plus the bearing-noise term: a run above it falsifies the "
+                       "certificate"
+                 : "; no certified peak bound is drawn (none was proven)") +
+      ". " + std::to_string(v->runs_hitting_limit) + " of " + std::to_string(v->runs) + " runs hit the limit." +
+      (logy ? " Logarithmic y-axis: the values span more than two decades (" + Short(data_lo) + " to " + Short(hi) +
+                  " m/s)."
+            : "") +
+      (block > 1 ? " Each point is the largest value over " + std::to_string(block) + " consecutive samples." : "");
+  return fig;
+}
+
+std::vector<std::string> FigureStems(bool hardware) {
+  std::vector<std::string> stems = {"formation", "initial", "trajectories", "error_t",
+                                    "error_s",   "inputs",  "inputs_s",     "min_distance"};
+  if (hardware) stems.emplace_back(kHardwareFigureStem);
+  return stems;
 }
 
 std::string ProjectionNote(int d) {

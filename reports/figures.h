@@ -5,9 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "analysis/hardware.h"
 #include "analysis/simulate.h"
 #include "lib/design.h"
 #include "lib/formation.h"
+#include "lib/robot_profile.h"
 #include "reports/gnuplot.h"
 #include "verify/certify.h"
 
@@ -35,8 +37,15 @@ constexpr int kMaxCurves = 64;
 /// Most edges drawn in a formation picture.
 constexpr int kMaxEdges = 20000;
 
-/// The stems of every figure, in report order.
-std::vector<std::string> FigureStems();
+/// The stems of every figure, in report order; with `hardware`, the hardware
+/// section's figure (kHardwareFigureStem) last.
+std::vector<std::string> FigureStems(bool hardware = false);
+
+/// The stem of the hardware section's figure.
+inline constexpr const char* kHardwareFigureStem = "hardware_speed";
+/// Most points drawn per curve of the hardware figure; above it each point is
+/// the largest value over a block of consecutive samples.
+constexpr int kMaxHardwarePoints = 4000;
 
 /// How positions are drawn: "the x-y plane" (d = 2) or the stated 3D view.
 std::string ProjectionNote(int d);
@@ -44,5 +53,13 @@ std::string ProjectionNote(int d);
 /// Builds every figure (always all of them: a figure whose data is missing or
 /// not plottable says so inside the plot). No gnuplot is run here.
 std::vector<FigureSpec> BuildFigures(const FigureContext& context);
+
+/// The hardware section's figure: the validation's worst run (the largest
+/// commanded wheel speed, or speed for a single integrator), the largest
+/// commanded and applied value over the robots at each sample against time,
+/// with the profile's limit and the certified bound as horizontal lines; a log
+/// y-axis when the values span more than two decades. Says so inside the plot
+/// when `result` has no validation.
+FigureSpec HardwareSpeedFigure(const RobotProfile& profile, const analysis::HardwareResult& result);
 
 }  // namespace bearing_cert

@@ -12,6 +12,7 @@
 #include "lib/errors.h"
 #include "lib/format.h"
 #include "lib/safe_output.h"
+#include "reports/hardware_render.h"
 #include "reports/render.h"
 #include "reports/versions.h"
 
@@ -76,8 +77,32 @@ std::string Join(const std::vector<std::string>& parts, const std::string& sep) 
   return s;
 }
 
+// The validation flags of `hardware` and `report --profile` that differ from their defaults.
+std::string ValidationFlags(const analysis::ValidationOptions& v) {
+  const analysis::ValidationOptions defaults;
+  std::string s;
+  if (v.runs != defaults.runs) s += " --runs " + std::to_string(v.runs);
+  if (v.seed != defaults.seed) s += " --seed " + std::to_string(v.seed);
+  return s;
+}
+
 std::string DefaultCommand(const ReportData& r) {
-  return "bearing-cert report " + (r.input_path.empty() ? std::string("FILE") : r.input_path) + " --out DIR";
+  std::string s = "bearing-cert report " + (r.input_path.empty() ? std::string("FILE") : r.input_path) + " --out DIR";
+  if (r.hardware) {
+    s += " --profile " + r.hardware->profile.path;
+    if (r.hardware->result.validation) {
+      analysis::ValidationOptions v;
+      v.runs = r.hardware->result.validation->runs;
+      v.seed = r.hardware->result.validation->seed;
+      s += ValidationFlags(v);
+    }
+  }
+  return s;
+}
+
+std::string DefaultHardwareCommand(const ReportOptions& o) {
+  return "bearing-cert hardware " + (o.input_path.empty() ? std::string("FILE") : o.input_path) + " --profile " +
+         o.profile_path + ValidationFlags(o.hardware_validation) + " --json";
 }
 
 const FigureSpec* FindFigure(const std::vector<FigureSpec>& figures, const std::string& stem) {
@@ -394,30 +419,253 @@ Section NotVerifiedSection(const ReportData& r) {
   return s;
 }
 
+// The hardware verdict in a few words, as `hardware` prints it.
+std::string HardwareVerdictWords(const analysis::HardwareResult& h) {
+  const bool certified = h.certificate.verdict == Verdict::kVerified && !h.falsified;
+  return std::string(certified     ? "certified"
+                     : h.falsified ? "FALSIFIED by validation"
+                                   : "NOT certified") +
+         " (" + ToString(h.certificate.verdict) + ")";
+}
+
+std::string Num(double x) { return FormatNumber(x, 0); }
+
+std::string Samples(int n) { return std::to_string(n) + (n == 1 ? " sample" : " samples"); }
+
+Section HardwareSection(const ReportData& r, const std::vector<FigureSpec>& figures) {
+  const HardwareReport& hw = *r.hardware;
+  const analysis::HardwareResult& h = hw.result;
+  const RobotProfile& p = hw.profile.profile;
+  const HardwareCertificate& hc = h.certificate;
+  const HardwareBounds& B = hc.bounds;
+  const std::string file = r.input_path.empty() ? "FILE" : r.input_path;
+  const std::string what = p.unicycle() ? "wheel speed" : "speed";
+  const std::string limit_name = p.unicycle() ? "max_wheel_speed" : "max_speed";
+  const HardwareRequirement* peak = hc.Find(p.unicycle() ? "peak_wheel_speed" : "peak_speed");
+  Section s{"hardware", "Hardware deployment", {}};
+
+  const bool certified = hc.verdict == Verdict::kVerified && !h.falsified;
+  std::string verdict = "**Hardware verdict: " + HardwareVerdictWords(h) + "**";
+  if (certified)
+    verdict +=
+        ": every requirement below is verified for these gains and this profile, and no validation run "
+        "exceeded a certified bound.";
+  else if (h.falsified)
+    verdict +=
+        ": a validation run exceeded a certified bound — the certificate is wrong or its model does not "
+        "describe these robots.";
+  else if (hc.verdict == Verdict::kRefuted)
+    verdict += ": at least one requirement below is refuted for these gains.";
+  else
+    verdict += ": at least one requirement below could not be decided (nothing was refuted).";
+  s.blocks.push_back(Block::Paragraph(verdict));
+  s.blocks.push_back(Block::Paragraph(
+      "For the robot profile `" + Literal(hw.profile.path) + "`" +
+      (p.name.empty() ? std::string() : " (" + Literal(p.name) + ")") + ", the hardware stage ran once, exactly as `" +
+      Literal(hw.command) +
+      "` runs it: it **chooses its own gains** for the profile (T from the profile, schedule (23)), re-certifies "
+      "them in interval arithmetic and validates them on simulated robots (docs/theory.md §7.1). These are not the "
+      "file's gains certified in the sections above. `hardware.json` beside this report is that command's output. "
+      "The report's exit status stays `certify`'s for the formation (" +
+      std::to_string(r.certificate.ExitCode()) + "); `hardware` alone would exit " + std::to_string(h.ExitCode()) +
+      "." +
+      (r.certificate.normalized
+           ? " The hardware stage uses the file's start p0, not the normalised start p0' the certificate above is for."
+           : "")));
+
+  // The profile.
+  Table pt{{"profile", "value", "note"}, {}};
+  pt.rows.push_back(
+      {"model", ToString(p.model),
+       p.unicycle() ? "differential drive through a hand point ℓ ahead of the axle" : "velocity-controlled, ṗ = u"});
+  if (p.unicycle()) {
+    pt.rows.push_back({"look\\_ahead ℓ", Num(p.look_ahead) + " m", ""});
+    pt.rows.push_back(
+        {"wheel\\_track W", Num(p.wheel_track) + " m", "wheel factor sqrt(1 + (W/2ℓ)²) = " + Enc(B.wheel_factor)});
+  }
+  pt.rows.push_back({Literal(limit_name), Num(p.speed_limit()) + " m/s", "the limit the speed requirements use"});
+  pt.rows.push_back({"control\\_rate", Num(p.control_rate) + " Hz", "Δt = " + Num(p.sample_period()) + " s"});
+  pt.rows.push_back({"latency", Num(p.latency) + " s", "D = " + Samples(B.delay_samples) + " of delay"});
+  pt.rows.push_back({"bearing\\_noise σ", Num(p.bearing_noise) + " rad", "standard deviation of each bearing's angle"});
+  pt.rows.push_back({"noise\\_bound η", Num(p.noise_bound) + " rad",
+                     p.noise_bound_given
+                         ? "given by the profile"
+                         : "**default**: 4σ (not in the profile), an assumption; give the sensor's real "
+                           "bound as noise\\_bound"});
+  pt.rows.push_back({"T", Num(p.T) + " s", "settling time: the gains' T"});
+  pt.rows.push_back(
+      {"final\\_error tolerance", Val(B.final_error_tolerance) + " m",
+       B.final_error_default ? "**default**: 1 % of s* (rounded down; not in the profile)" : "given by the profile"});
+  auto range = [&](const char* name, const std::optional<GainRange>& g) {
+    if (g) pt.rows.push_back({std::string("search bounds on ") + name, "[" + Num(g->lo) + ", " + Num(g->hi) + "]", ""});
+  };
+  range("a", p.a_bounds);
+  range("b", p.b_bounds);
+  range("h", p.h_bounds);
+  range("T̄", p.T_bar_bounds);
+  pt.rows.push_back({"SHA-256 of the profile", "`" + hw.profile.sha256 + "`", ""});
+  s.blocks.push_back(Block::Tab(pt));
+
+  // The gains.
+  const Gains& g = h.gains;
+  std::string status;
+  if (!h.relaxed.empty())
+    status = "**NOT certified**";
+  else if (hc.verdict == Verdict::kVerified)
+    status = h.falsified ? "**certified, but FALSIFIED by validation**" : "**certified**";
+  else
+    status = "**not certified** (" + std::string(ToString(hc.verdict)) + ")";
+  std::string gains = std::string("Gains ") + (h.searched ? "chosen by the search" : "given") + ", " + status +
+                      ": a = " + Num(g.a) + ", b = " + Num(g.b) + ", h = " + Num(g.h) + ", T = " + Num(g.T) +
+                      " s, T̄ = " + Num(*g.T_bar) + " s.";
+  if (!h.relaxed.empty()) {
+    std::vector<std::string> names;
+    for (const auto& n : h.relaxed) names.push_back("`" + n + "`");
+    gains += " No gains meet every requirement (floating-point search); these meet all but " + Join(names, ", ") + ".";
+  }
+  if (h.searched) gains += " Search: " + Literal(h.algorithm) + "; " + std::to_string(h.evaluations) + " evaluations.";
+  gains += " `bearing-cert certify " + Literal(file) + " --a " + Num(g.a) + " --b " + Num(g.b) + " --h " + Num(g.h) +
+           " --T " + Num(g.T) + " --T-bar " + Num(*g.T_bar) + "` decides the theorem's hypotheses for the same gains.";
+  s.blocks.push_back(Block::Paragraph(gains));
+
+  // The requirements.
+  s.blocks.push_back(Block::Paragraph(
+      "Each requirement decided in interval arithmetic on the whole enclosure (tri-state, as the hypotheses above); "
+      "the margin is positive when met (rhs − lhs, or lhs − rhs for \">\"; the signed lhs − rhs for \"=\"):"));
+  Table rt{{"requirement", "verdict", "left side", "relation", "right side", "margin", "note"}, {}};
+  for (const HardwareRequirement& q : hc.requirements)
+    rt.rows.push_back({"`" + q.name + "`" + (q.hypothesis ? " (hypothesis)" : ""), Verdicts(q.verdict),
+                       q.lhs_label + " = " + Enc(q.lhs), q.relation, q.rhs_label + " = " + Enc(q.rhs), Enc(q.margin),
+                       q.note});
+  s.blocks.push_back(Block::Tab(rt));
+  std::vector<std::string> bounds;
+  bounds.push_back("k\\_max = a + bh/(T̄ − T) = " + Enc(B.k_max) + "; λ\\_max ≤ " +
+                   FormatBound(B.lambda_max.upper(), true) +
+                   " (block Gershgorin); largest degree of an agent that moves " + std::to_string(B.degree_max) + ".");
+  bounds.push_back(
+      "Certified " + what + " bounds: " + Enc(B.command_any_state) +
+      " at every state and bearing error (c · k\\_max · deg\\_max)" +
+      (B.has_peak_input ? "; " + Enc(B.command_model) + " for the continuous-time model plus the noise term" : "") +
+      "; at t0 with exact bearings the input already takes " + Enc(B.command_at_t0) + ".");
+  bounds.push_back("Sharp thresholds at h = " + Short(g.h) + " (estimates, docs/theory.md §4): b > " +
+                   Short(h.b_sharp_bounded) + " bounded, b > " + Short(h.b_sharp_c1) + " C¹.");
+  s.blocks.push_back(Block::List(bounds));
+
+  // Infeasibility.
+  if (!h.shortfalls.empty() || !h.fixes.empty()) {
+    std::vector<std::string> items;
+    for (const auto& sf : h.shortfalls)
+      items.push_back("`" + sf.requirement + "` fails by a factor of " + Short(sf.ratio) + " at the offered gains");
+    for (const auto& fx : h.fixes) items.push_back("Fix: " + Literal(fx.text) + ".");
+    s.blocks.push_back(Block::Paragraph(
+        "**Infeasibility** (floating-point estimates, not certificates): the requirements the offered gains miss, "
+        "and what single change of the profile or the formation would make every requirement feasible:"));
+    s.blocks.push_back(Block::List(items));
+  }
+
+  // Validation.
+  if (h.validation) {
+    const analysis::ValidationResult& v = *h.validation;
+    s.blocks.push_back(Block::Paragraph(
+        "**Validation — measurements of simulated robots, not certificates**: " + std::to_string(v.runs) +
+        " runs (seed " + std::to_string(v.seed) + ") of simulated " + ToString(p.model) + "s at the file's start" +
+        (p.unicycle() ? " with random headings" : "") + ": zero-order hold at " + Num(p.control_rate) + " Hz, " +
+        Samples(v.delay_samples) + " of latency, Gaussian bearing errors truncated at η on every directed edge, " +
+        what +
+        " saturation at the limit. A run succeeds when its final error is within the tolerance and every distance "
+        "stays above γ."));
+    Table vt{{"measured (simulation)", "value", "compare with"}, {}};
+    vt.rows.push_back({"success rate", Val(v.success_rate), std::to_string(v.runs) + " runs"});
+    vt.rows.push_back(
+        {"max final error ‖p(t0 + T) − p*‖", Val(v.max_final_error),
+         "tolerance " + Val(B.final_error_tolerance) + (B.final_error_default ? " (default 1 % of s*)" : "")});
+    vt.rows.push_back({"min distance between controlled points", Val(v.min_distance), "γ = " + Val(h.gamma)});
+    vt.rows.push_back({"peak commanded " + what, Val(v.peak_command) + " m/s",
+                       "limit " + Val(p.speed_limit()) + " m/s; certified bound " +
+                           (peak ? FormatBound(peak->lhs.upper(), true) + " m/s" : std::string("none"))});
+    vt.rows.push_back({"runs hitting the limit", std::to_string(v.runs_hitting_limit) + " of " + std::to_string(v.runs),
+                       std::to_string(v.saturated_samples) + " saturated (robot, sample) pairs"});
+    vt.rows.push_back({"runs above the certified bound", std::to_string(v.exceed_model_bound),
+                       std::to_string(v.exceed_any_state_bound) + " above the any-state bound; any run above a "
+                                                                  "certified bound falsifies the certificate"});
+    s.blocks.push_back(Block::Tab(vt));
+    if (h.falsified)
+      s.blocks.push_back(Block::Paragraph("**FALSIFIED**: " + std::to_string(v.exceed_model_bound) +
+                                          " run(s) exceeded a certified bound."));
+  } else {
+    s.blocks.push_back(Block::Paragraph("No validation was run."));
+  }
+  s.blocks.push_back(FigureBlock(figures, kHardwareFigureStem));
+
+  std::vector<std::string> limits;
+  if (!p.noise_bound_given)
+    limits.push_back(
+        "η = 4σ is an assumption, not a property of the sensor: Gaussian errors have no hard bound, and "
+        "every noise term above needs one (docs/theory.md §7.1).");
+  limits.push_back(
+      "`sampled_data` is a sufficient condition on the linearisation at p* (local); it is never refuted, and the "
+      "unicycle's rotation within a period is not in it.");
+  limits.push_back(
+      "`final_error` rests on the envelope (11), which is not tight: it is verified or inconclusive, never refuted.");
+  limits.push_back(
+      "The certified peak of the model holds for the continuous-time model along the exact trajectory plus the noise "
+      "term; the sampled, delayed, noisy robots may leave that model, which the validation measures.");
+  s.blocks.push_back(Block::Paragraph("What the hardware certificate does not cover:"));
+  s.blocks.push_back(Block::List(limits));
+  return s;
+}
+
 Section ReproduceSection(const ReportData& r, const std::string& gnuplot_version) {
   Section s{"reproduce", "How to reproduce", {}};
   const std::string cmd = r.command.empty() ? DefaultCommand(r) : r.command;
   const std::string file = r.input_path.empty() ? "FILE" : r.input_path;
   s.blocks.push_back(Block::Paragraph("Regenerate this report, or only its certificate:"));
-  s.blocks.push_back(Block::Code(cmd + "\nbearing-cert certify " + file + " --json   # = certificate.json\n"));
+  std::string code = cmd + "\nbearing-cert certify " + file + " --json   # = certificate.json\n";
+  if (r.hardware) code += r.hardware->command + "   # = hardware.json\n";
+  s.blocks.push_back(Block::Code(code));
   Table t{{"what", "value"}, {}};
   t.rows.push_back({"input file", "`" + file + "`"});
   t.rows.push_back({"SHA-256 of the input file", r.input_sha256.empty() ? "n/a" : "`" + r.input_sha256 + "`"});
+  if (r.hardware) {
+    t.rows.push_back({"robot profile", "`" + r.hardware->profile.path + "`"});
+    t.rows.push_back({"SHA-256 of the robot profile", "`" + r.hardware->profile.sha256 + "`"});
+  }
   t.rows.push_back({"bearing-cert", ToolVersion()});
   t.rows.push_back({"gnuplot (figures)", gnuplot_version});
   for (const auto& [lib, v] : LibraryVersions()) t.rows.push_back({Literal(lib), Literal(v)});
   s.blocks.push_back(Block::Tab(t));
   s.blocks.push_back(Block::Paragraph(
       "Files beside this report: `certificate.json` (the `certify --json` object), `simulation.json` (the simulation's "
-      "measurements and judgements), `trajectory.csv` (the recorded samples), each figure as PNG and SVG, and under "
-      "`gnuplot/` each figure's script and data: `gnuplot gnuplot/error_t.gp` run in this directory redraws "
-      "`error_t.png` and `error_t.svg`."));
+      "measurements and judgements), `trajectory.csv` (the recorded samples), " +
+      std::string(r.hardware ? "`hardware.json` (the `hardware --json` object), " : "") +
+      "each figure as PNG and SVG, and under `gnuplot/` each figure's script and data: `gnuplot gnuplot/error_t.gp` "
+      "run in this directory redraws `error_t.png` and `error_t.svg`."));
   return s;
 }
 
-}  // namespace
+// The hardware stage, as `bearing-cert hardware FILE --profile PROFILE` runs it
+// (apps/hardware_command.cc): the file's gains are not used, the search chooses them.
+HardwareReport ComputeHardware(const Formation& f, const ReportOptions& o, const ProfileSource& profile) {
+  HardwareReport hw;
+  hw.profile = profile;
+  const Problem problem = ResolveProblem(Source{o.input_path, o.input_sha256, f}, {}, Needs::kTarget);
+  analysis::HardwareOptions ho;
+  ho.spectrum = o.spectrum;
+  ho.validate = true;
+  ho.validation = o.hardware_validation;
+  if (o.progress) ho.progress = [&o](const std::string& what) { o.progress("hardware: " + what); };
+  hw.result = analysis::RunHardware(problem, profile.profile, ho);
+  hw.json = HardwareJson(problem.formation(), profile, hw.result);
+  contract::Stamp(hw.json, "hardware", ToolVersion(), o.input_sha256);
+  hw.command = o.hardware_command.empty() ? DefaultHardwareCommand(o) : o.hardware_command;
+  return hw;
+}
 
-ReportData ComputeReport(const Formation& f, const ReportOptions& o) {
+ReportData Compute(const Formation& f, const ReportOptions& o, const ProfileSource* profile) {
+  // The hardware stage first: its input errors (a unicycle profile for a
+  // formation in 3D, ...) come before the long work.
+  std::optional<HardwareReport> hardware;
+  if (profile) hardware = ComputeHardware(f, o, *profile);
   // The one pipeline (analysis/pipeline.h): design, certificate and simulation.
   const Problem problem = ResolveProblem(Source{o.input_path, o.input_sha256, f}, {}, Needs::kControl);
   AssessOptions ao;
@@ -442,7 +690,19 @@ ReportData ComputeReport(const Formation& f, const ReportOptions& o) {
   r.simulation = std::move(*a.simulation);
   r.simulated_start = std::move(a.start);
   r.simulated_normalized = a.start_normalized;
+  r.hardware = std::move(hardware);
   return r;
+}
+
+}  // namespace
+
+ReportData ComputeReport(const Formation& f, const ReportOptions& o) {
+  std::optional<ProfileSource> profile;
+  if (!o.profile_path.empty()) {
+    profile = LoadRobotProfile(o.profile_path);
+    o.hardware_validation.Validate();
+  }
+  return Compute(f, o, profile ? &*profile : nullptr);
 }
 
 std::string VerdictLine(const ReportData& r) {
@@ -483,8 +743,18 @@ std::string VerdictLine(const ReportData& r) {
   return "NOT CERTIFIED";
 }
 
-std::vector<std::string> ReportSectionIds() {
-  return {"formation", "rigidity", "hypotheses", "gains", "simulation", "not-verified", "reproduce"};
+std::vector<std::string> ReportSectionIds(bool hardware) {
+  std::vector<std::string> ids = {"formation", "rigidity", "hypotheses", "gains", "simulation", "not-verified"};
+  if (hardware) ids.emplace_back("hardware");
+  ids.emplace_back("reproduce");
+  return ids;
+}
+
+std::vector<FigureSpec> ReportFigures(const ReportData& r) {
+  const FigureContext ctx{r.formation, r.design, r.certificate, r.simulation, r.simulated_start};
+  std::vector<FigureSpec> figures = BuildFigures(ctx);
+  if (r.hardware) figures.push_back(HardwareSpeedFigure(r.hardware->profile.profile, r.hardware->result));
+  return figures;
 }
 
 Document BuildReportDocument(const ReportData& r, const std::vector<FigureSpec>& figures,
@@ -499,16 +769,17 @@ Document BuildReportDocument(const ReportData& r, const std::vector<FigureSpec>&
   doc.sections.push_back(GainsSection(r));
   doc.sections.push_back(SimulationSection(r, figures));
   doc.sections.push_back(NotVerifiedSection(r));
+  if (r.hardware) doc.sections.push_back(HardwareSection(r, figures));
   doc.sections.push_back(ReproduceSection(r, gnuplot_version));
   return doc;
 }
 
 std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g, const std::string& dir,
                                           const Progress& progress) {
-  const std::vector<std::string> inputs =
+  std::vector<std::string> inputs =
       r.input_path.empty() ? std::vector<std::string>{} : std::vector<std::string>{r.input_path};
-  const FigureContext ctx{r.formation, r.design, r.certificate, r.simulation, r.simulated_start};
-  const std::vector<FigureSpec> figures = BuildFigures(ctx);
+  if (r.hardware) inputs.push_back(r.hardware->profile.path);
+  const std::vector<FigureSpec> figures = ReportFigures(r);
   std::vector<std::string> files;
   int k = 0;
   for (const FigureSpec& fig : figures) {
@@ -528,7 +799,12 @@ std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g,
   analysis::WriteTrajectoryCsv(r.simulation, r.formation.d, dir, r.input_path);
   WriteFileAtomic(dir + "/report.md", ToMarkdown(doc), inputs);
   WriteFileAtomic(dir + "/report.html", ToHtml(doc), inputs);
-  files.insert(files.begin(), {"report.html", "report.md", "certificate.json", "simulation.json", "trajectory.csv"});
+  std::vector<std::string> head = {"report.html", "report.md", "certificate.json", "simulation.json", "trajectory.csv"};
+  if (r.hardware) {
+    WriteFileAtomic(dir + "/hardware.json", r.hardware->json.dump(2) + "\n", inputs);
+    head.emplace_back("hardware.json");
+  }
+  files.insert(files.begin(), head.begin(), head.end());
   return files;
 }
 
@@ -536,11 +812,18 @@ ReportOutcome MakeReport(const Formation& f, const ReportOptions& o, const std::
   // Input errors and a missing gnuplot first, before any long computation.
   ValidateCertifyInput(f, o.certify);
   o.simulate.Validate();
+  // The profile is read once, here, and checked before anything is created.
+  std::optional<ProfileSource> profile;
+  if (!o.profile_path.empty()) {
+    profile = LoadRobotProfile(o.profile_path);
+    o.hardware_validation.Validate();
+  }
   const Gnuplot g = FindGnuplot(o.gnuplot);
-  const std::vector<std::string> inputs =
+  std::vector<std::string> inputs =
       o.input_path.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.input_path};
+  if (!o.profile_path.empty()) inputs.push_back(o.profile_path);
   StagedDirectory staged(out, force, inputs, "report");
-  const ReportData r = ComputeReport(f, o);
+  const ReportData r = Compute(f, o, profile ? &*profile : nullptr);
   ReportOutcome outcome;
   outcome.files = WriteReportFiles(r, g, staged.path(), o.progress);
   staged.Commit();
@@ -548,6 +831,10 @@ ReportOutcome MakeReport(const Formation& f, const ReportOptions& o, const std::
   outcome.verdict = VerdictLine(r);
   outcome.conclusion = r.certificate.conclusion;
   outcome.exit_code = r.certificate.ExitCode();
+  if (r.hardware) {
+    outcome.hardware_verdict = HardwareVerdictWords(r.hardware->result);
+    outcome.hardware_exit_code = r.hardware->result.ExitCode();
+  }
   return outcome;
 }
 

@@ -1,16 +1,21 @@
 // The certification report: one directory with report.html, report.md, the
-// figures as PNG and SVG, and certificate.json (the `certify --json` object).
+// figures as PNG and SVG, and certificate.json (the `certify --json` object);
+// with a robot profile also the "Hardware deployment" section, its figure and
+// hardware.json (the `hardware --json` object).
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/hardware.h"
 #include "analysis/simulate.h"
 #include "lib/design.h"
 #include "lib/formation.h"
+#include "lib/robot_profile.h"
 #include "lib/spectrum.h"
 #include "reports/document.h"
 #include "reports/figures.h"
@@ -37,7 +42,28 @@ struct ReportOptions {
   std::string input_sha256;
   /// The command line that regenerates the report; empty: built from input_path.
   std::string command;
+  /// A robot profile file: the report then runs the hardware stage once, as
+  /// `bearing-cert hardware FILE --profile PROFILE` does (gains chosen by the
+  /// search for the profile, certified, validated), and adds its section, its
+  /// figure and hardware.json. Empty: no hardware stage, the report as without it.
+  std::string profile_path;
+  /// The hardware stage's validation (`hardware --runs --seed --threads`); the
+  /// defaults are `hardware`'s.
+  analysis::ValidationOptions hardware_validation;
+  /// The `hardware ... --json` command line that prints hardware.json; empty:
+  /// built from input_path, profile_path and hardware_validation.
+  std::string hardware_command;
   Progress progress;
+};
+
+/// The hardware stage of a report (ReportOptions::profile_path).
+struct HardwareReport {
+  ProfileSource profile;
+  analysis::HardwareResult result;
+  /// What `bearing-cert hardware FILE --profile PROFILE --json` prints (same
+  /// options): HardwareJson in the envelope of the output contract.
+  nlohmann::json json;
+  std::string command;  ///< the `hardware` command line that prints `json`
 };
 
 /// Everything a report shows, computed once.
@@ -54,18 +80,28 @@ struct ReportData {
   bool simulated_normalized = false;  ///< simulated_start is the normalised p0' of the certificate
   analysis::SimulateOptions simulate_options;
   std::string input_path, input_sha256, command;
+  /// Present when ReportOptions::profile_path was given.
+  std::optional<HardwareReport> hardware;
 };
 
-/// Runs the stages: spectrum, design, certificate, simulation.
-/// @throws InputError when gains, gamma or the initial condition are missing
-///   or an option is invalid. Numerical outcomes are in the data.
+/// Runs the stages: the hardware stage first when a profile is given (its
+/// input errors are immediate), then spectrum, design, certificate, simulation.
+/// @throws InputError when gains, gamma or the initial condition are missing,
+///   an option is invalid, or the profile is unreadable or invalid or does not
+///   fit the formation (the same message as `hardware`). Numerical outcomes are
+///   in the data.
 ReportData ComputeReport(const Formation& f, const ReportOptions& options);
 
 /// The verdict in one line; a failing formation says so in its first word.
 std::string VerdictLine(const ReportData& r);
 
-/// Section ids of a report, in order (the verdict precedes them).
-std::vector<std::string> ReportSectionIds();
+/// Section ids of a report, in order (the verdict precedes them); with
+/// `hardware`, "hardware" before "reproduce".
+std::vector<std::string> ReportSectionIds(bool hardware = false);
+
+/// Every figure of the report: BuildFigures, then HardwareSpeedFigure when
+/// r.hardware is present.
+std::vector<FigureSpec> ReportFigures(const ReportData& r);
 
 /// The report as a document (sections in the order of ReportSectionIds()).
 Document BuildReportDocument(const ReportData& r, const std::vector<FigureSpec>& figures,
@@ -73,8 +109,8 @@ Document BuildReportDocument(const ReportData& r, const std::vector<FigureSpec>&
 
 /// Writes into the existing directory `dir`: every figure (PNG, SVG, and its
 /// gnuplot script and data under gnuplot/), report.md, report.html,
-/// certificate.json, simulation.json, trajectory.csv. Returns the file names
-/// written, relative to dir.
+/// certificate.json, simulation.json, trajectory.csv, and hardware.json when
+/// r.hardware is present. Returns the file names written, relative to dir.
 /// @throws std::runtime_error when gnuplot fails; InputError on a refused write.
 std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g, const std::string& dir,
                                           const Progress& progress = {});
@@ -86,10 +122,15 @@ struct ReportOutcome {
   Verdict conclusion = Verdict::kInconclusive;
   int exit_code = 3;               ///< as `certify`: 0 verified, 1 refuted, 3 inconclusive
   std::vector<std::string> files;  ///< relative to out_dir
+  /// With a profile: the hardware verdict in one line (e.g. "certified
+  /// (verified)"), and `hardware`'s exit status (not the report's).
+  std::optional<std::string> hardware_verdict;
+  std::optional<int> hardware_exit_code;
 };
 
-/// The whole stage: checks the input and finds gnuplot first (so a missing
-/// tool or a bad file fails before any work and leaves nothing behind), then
+/// The whole stage: checks the input, loads and checks the profile (when
+/// given) and finds gnuplot first (so a missing tool, a bad file or a bad
+/// profile fails before any work and leaves nothing behind), then
 /// computes, builds the report in a staging directory beside `out` and renames
 /// it into place.
 /// @param force replace an existing `out`
