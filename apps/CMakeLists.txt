@@ -18,3 +18,11 @@ if(BC_HELP2MAN)
   add_custom_target(bearing-cert-man ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/bearing-cert.1)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bearing-cert.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 OPTIONAL)
 endif()
+
+# The optional Python module bearing_cert (apps/python; pybind11 from Debian),
+# not under the sanitizers. apps/python finds the interpreter itself.
+set(PYBIND11_NOPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+if(pybind11_FOUND AND NOT BEARING_CERT_SANITIZE)
+  add_subdirectory(python)
+endif()

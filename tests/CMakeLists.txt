@@ -86,3 +86,13 @@ add_test(NAME package_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pack
 add_test(NAME report_render_chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reports/render_in_chromium.sh
   $<TARGET_FILE:bearing-cert> ${PROJECT_SOURCE_DIR}/examples)
 set_tests_properties(report_render_chromium PROPERTIES TIMEOUT 180)
+
+# The Python module (apps/python): pytest on the bundled examples; each
+# result's to_dict() against the CLI's --json, each InputError against its message.
+if(TARGET bc_python)
+  get_target_property(BC_PYTHONPATH bc_python BC_PYTHONPATH)
+  add_test(NAME python_module COMMAND ${BC_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${BC_PYTHONPATH};PYTHONDONTWRITEBYTECODE=1;BEARING_CERT_BIN=$<TARGET_FILE:bearing-cert>")
+endif()

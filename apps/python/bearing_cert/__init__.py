@@ -1,0 +1,271 @@
+"""bearing_cert: bearing rigidity and certificates of prescribed-time bearing-only formation control.
+
+The Python face of the bearing-cert CLI. Each function runs what the
+subcommand of the same name runs (the same C++ library calls and renderers)
+and returns a result whose ``to_dict()`` is the object ``bearing-cert
+SUBCOMMAND --json FILE`` prints, ``text`` the report it prints without
+``--json`` and ``exit_code`` its exit status::
+
+    import bearing_cert as bc
+    f = bc.Formation.load("examples/cube.json")
+    r = bc.certify(f)
+    r.verdict                      # "verified"
+    r.lambda_w.lower, r.lambda_w.upper
+
+Bad input raises :class:`InputError` (a ValueError) with the CLI's one-line message.
+"""
+
+import json as _json
+import os as _os
+
+import numpy as _np
+
+from . import _core
+from ._results import (
+    CampaignResult,
+    CertifyResult,
+    CheckResult,
+    DesignResult,
+    HardwareResult,
+    Node,
+    Quantity,
+    Result,
+    SimulationResult,
+    Trajectory,
+)
+
+InputError = _core.InputError
+InputError.__doc__ = "Bad input (a formation, a profile, an option): the message is the CLI's."
+InputError.__module__ = __name__
+
+__version__ = _core.version()
+
+__all__ = [
+    "Formation",
+    "InputError",
+    "check",
+    "design",
+    "certify",
+    "simulate",
+    "campaign",
+    "hardware",
+    "Quantity",
+    "Node",
+    "Result",
+    "CheckResult",
+    "DesignResult",
+    "CertifyResult",
+    "SimulationResult",
+    "CampaignResult",
+    "HardwareResult",
+    "Trajectory",
+]
+
+
+def _plain(x):
+    """numpy arrays and scalars as lists and Python numbers, for the formation's JSON."""
+    if isinstance(x, _np.ndarray):
+        return x.tolist()
+    if isinstance(x, _np.generic):
+        return x.item()
+    if isinstance(x, dict):
+        return {str(k): _plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [_plain(v) for v in x]
+    return x
+
+
+class Formation:
+    """A formation problem: target p* (n x d), edges, optional leaders, start p0, gains and gamma.
+
+    The arguments are written as the JSON formation file the CLI reads (README,
+    "Formation file") and parsed by the same parser, so the same rules and the
+    same messages apply. ``gains`` is a dict with any of a, b, h, T, T_bar.
+    ``dimension`` defaults to the length of the target's rows when they agree.
+    """
+
+    def __init__(self, target, edges, leaders=None, initial=None, gains=None, gamma=None, dimension=None, name=""):
+        doc = {}
+        if name:
+            doc["name"] = name
+        target = _plain(target)
+        if dimension is None and isinstance(target, list) and target:
+            lengths = {len(row) if isinstance(row, list) else None for row in target}
+            if len(lengths) == 1 and None not in lengths:
+                dimension = lengths.pop()
+        if dimension is not None:
+            doc["dimension"] = _plain(dimension)
+        doc["target"] = target
+        doc["edges"] = _plain(edges)
+        if leaders is not None:
+            doc["leaders"] = _plain(leaders)
+        if initial is not None:
+            doc["initial"] = _plain(initial)
+        if gains is not None:
+            doc["gains"] = _plain(gains)
+        if gamma is not None:
+            doc["gamma"] = _plain(gamma)
+        try:
+            text = _json.dumps(doc, allow_nan=False)
+        except ValueError as e:  # NaN or infinity: the file format has neither
+            raise InputError("Formation: " + str(e)) from None
+        except TypeError as e:
+            raise InputError("Formation: " + str(e)) from None
+        self._src = _core.parse_source(text, "Formation")
+
+    @classmethod
+    def _of(cls, src):
+        f = cls.__new__(cls)
+        f._src = src
+        return f
+
+    @classmethod
+    def load(cls, path):
+        """Reads a formation file (as every CLI subcommand does: the same parser, messages and SHA-256)."""
+        return cls._of(_core.load_source(_os.fspath(path)))
+
+    @classmethod
+    def loads(cls, text, source="<string>"):
+        """Parses formation JSON text; ``source`` names it in messages."""
+        return cls._of(_core.parse_source(text, source))
+
+    # The parsed formation --------------------------------------------------
+
+    name = property(lambda self: self._src.name)
+    dimension = property(lambda self: self._src.dimension, doc="d")
+    n = property(lambda self: self._src.n, doc="number of agents")
+    m = property(lambda self: self._src.m, doc="number of edges")
+    target = property(lambda self: self._src.target, doc="p* as an n x d array")
+    edges = property(lambda self: self._src.edges, doc="the edges as an m x 2 integer array")
+    leaders = property(lambda self: list(self._src.leaders))
+    initial = property(lambda self: self._src.initial, doc="p0 as an n x d array, or None")
+    gains = property(lambda self: dict(self._src.gains), doc="the gains given (a, b, h, T, T_bar)")
+    gamma = property(lambda self: self._src.gamma)
+    path = property(lambda self: self._src.path, doc="the file read, or the name used in messages")
+    sha256 = property(lambda self: self._src.sha256, doc="SHA-256 of the bytes parsed (input_sha256 of results)")
+
+    def to_json(self):
+        """The formation as a JSON formation file."""
+        return self._src.to_json()
+
+    def replace(self, **changes):
+        """A copy with some arguments replaced, e.g. ``f.replace(gains={...})``."""
+        args = dict(
+            target=self.target,
+            edges=self.edges,
+            leaders=self.leaders or None,
+            initial=self.initial,
+            gains=self.gains or None,
+            gamma=self.gamma,
+            dimension=self.dimension,
+            name=self.name,
+        )
+        args.update(changes)
+        return Formation(**args)
+
+    def __repr__(self):
+        mode = "%d leaders" % len(self.leaders) if self.leaders else "leaderless"
+        return "<Formation %r: n = %d in R^%d, m = %d, %s>" % (self.name, self.n, self.dimension, self.m, mode)
+
+
+def _source(f):
+    if isinstance(f, Formation):
+        return f._src
+    if isinstance(f, (str, bytes, _os.PathLike)):
+        return Formation.load(_os.fsdecode(f))._src
+    raise TypeError("expected a bearing_cert.Formation or a path, got %s" % type(f).__name__)
+
+
+def _result(cls, out, **extra):
+    return cls(_json.loads(out["json"]), out["text"], out["exit_code"], **extra)
+
+
+def _trajectory(out, src, d):
+    t = out.get("trajectory")
+    if t is None:
+        return None
+    n = t["u_agent"].shape[1] if t["u_agent"].ndim == 2 else src.n
+    return Trajectory(t, n, d)
+
+
+def check(f, *, spectrum_path="auto"):
+    """``bearing-cert check``: exact bearing rigidity, the rank and the certified spectra."""
+    return _result(CheckResult, _core.check(_source(f), spectrum_path))
+
+
+def _gain_overrides(a, b, h, T, T_bar, gamma):
+    return dict(a=a, b=b, h=h, T=T, T_bar=T_bar, gamma=gamma)
+
+
+def design(f, *, normalize=False, a=None, b=None, h=None, T=None, T_bar=None, gamma=None, spectrum_path="auto"):
+    """``bearing-cert design``: conditions (7), (9)/(20), b_min and the sharp thresholds.
+
+    a, b, h, T, T_bar, gamma override the formation's values (the CLI's --a ... --gamma).
+    """
+    out = _core.design_or_certify(_source(f), False, normalize=normalize, spectrum_path=spectrum_path,
+                                  **_gain_overrides(a, b, h, T, T_bar, gamma))
+    return _result(DesignResult, out)
+
+
+def certify(f, normalize=False, *, a=None, b=None, h=None, T=None, T_bar=None, gamma=None, spectrum_path="auto"):
+    """``bearing-cert certify``: every hypothesis of Theorem 2 (leaderless) or 4 (leaders).
+
+    ``verdict`` is "verified", "refuted" or "inconclusive" (exit_code 0, 1, 3).
+    ``normalize=True`` certifies the normalised start p0' (the CLI's --normalize).
+    """
+    out = _core.design_or_certify(_source(f), True, normalize=normalize, spectrum_path=spectrum_path,
+                                  **_gain_overrides(a, b, h, T, T_bar, gamma))
+    return _result(CertifyResult, out)
+
+
+def simulate(f, *, method="fehlberg78", coordinates="polar", rtol=None, tolerance=None, post_time=None, s_max=None,
+             grid=None, project=True, a=None, b=None, h=None, T=None, T_bar=None, gamma=None, spectrum_path="auto"):
+    """``bearing-cert simulate``: the law simulated up to and past t0 + T, the claims judged empirically.
+
+    Options are the CLI's (None: its default). ``result.trajectory`` holds the
+    sampled trajectory as numpy arrays (the rows ``simulate --out`` writes).
+    """
+    src = _source(f)
+    out = _core.simulate(src, method=method, coordinates=coordinates, rtol=rtol, tolerance=tolerance,
+                         post_time=post_time, s_max=s_max, grid=grid, project=project, spectrum_path=spectrum_path,
+                         **_gain_overrides(a, b, h, T, T_bar, gamma))
+    return _result(SimulationResult, out, trajectory=_trajectory(out, src, src.dimension))
+
+
+def campaign(f, samples=None, seed=None, threads=None, *, radius=None, falsify=True, falsify_evals=None, rtol=None,
+             sample_seed=None, a=None, b=None, h=None, T=None, T_bar=None, gamma=None, spectrum_path="auto"):
+    """``bearing-cert campaign``: Monte Carlo over admissible starts, plus the falsifier of the peak-input bound.
+
+    Defaults are the CLI's (100 samples, seed 1, all cores). With
+    ``sample_seed`` only that sample is simulated and a SimulationResult (with
+    its trajectory) is returned, as ``campaign --sample-seed`` does.
+    """
+    src = _source(f)
+    out = _core.campaign(src, samples=samples, seed=seed, threads=threads, radius=radius, falsify=falsify,
+                         falsify_evals=falsify_evals, rtol=rtol, sample_seed=sample_seed, spectrum_path=spectrum_path,
+                         **_gain_overrides(a, b, h, T, T_bar, gamma))
+    if sample_seed is not None:
+        return _result(SimulationResult, out, trajectory=_trajectory(out, src, src.dimension))
+    return _result(CampaignResult, out)
+
+
+def _profile(profile):
+    if isinstance(profile, dict):
+        return _core.parse_profile(_json.dumps(_plain(profile), allow_nan=False), "profile")
+    if isinstance(profile, (str, bytes, _os.PathLike)):
+        return _core.load_profile(_os.fsdecode(profile))
+    raise TypeError("expected a robot profile path or dict, got %s" % type(profile).__name__)
+
+
+def hardware(f, profile, *, runs=None, seed=None, threads=None, validate=True, a=None, b=None, h=None, T_bar=None,
+             gamma=None, node_name="bearing_formation_controller", spectrum_path="auto"):
+    """``bearing-cert hardware FILE --profile PROFILE``: gains for a robot profile, every requirement certified.
+
+    ``profile`` is a profile file's path or a dict with its keys. Give all of
+    a, b, h, T_bar to certify fixed gains (T is the profile's). ``ros2_params``
+    of the result is the file ``--out FILE.yaml --node-name NODE`` writes.
+    """
+    out = _core.hardware(_source(f), _profile(profile), a=a, b=b, h=h, T_bar=T_bar, gamma=gamma, runs=runs,
+                         seed=seed, threads=threads, validate=validate, node_name=node_name,
+                         spectrum_path=spectrum_path)
+    return _result(HardwareResult, out, ros2_params=out["ros2_params"])

@@ -1,0 +1,397 @@
+"""Tests of the Python module bearing_cert (apps/python).
+
+Every result's to_dict() must be the object the CLI prints with --json (the
+binary named by BEARING_CERT_BIN, run on the same file), except the wall-clock
+`timing`; every InputError must carry the CLI's one-line message. Run by ctest
+(`python_module`, tests/CMakeLists.txt) with PYTHONPATH set to the build tree's
+package.
+"""
+
+import json
+import math
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import bearing_cert as bc
+
+REPO = Path(__file__).resolve().parents[2]
+EXAMPLES = REPO / "examples"
+BAD = REPO / "tests" / "bad_inputs"
+CUBE = str(EXAMPLES / "cube.json")
+SIX = str(EXAMPLES / "six_robots.json")
+MONA = str(EXAMPLES / "mona.profile.json")
+BIN = os.environ.get("BEARING_CERT_BIN", "")
+
+needs_cli = pytest.mark.skipif(not BIN or not os.access(BIN, os.X_OK), reason="BEARING_CERT_BIN is not set")
+
+
+def cli(*args):
+    """(stdout, stderr, exit status) of the CLI."""
+    p = subprocess.run([BIN, *args], capture_output=True, text=True, errors="replace", timeout=120)
+    return p.stdout, p.stderr, p.returncode
+
+
+def cli_json(*args):
+    out, err, rc = cli(*args, "--json")
+    assert out, err
+    return json.loads(out), rc
+
+
+def cli_error(*args):
+    """The CLI's one-line message for bad input (exit status 2), without the program's prefix."""
+    out, err, rc = cli(*args)
+    assert rc == 2 and out == "", (rc, out, err)
+    prefix = "bearing-cert: error: "
+    assert err.startswith(prefix) and err.endswith("\n") and err.count("\n") == 1, err
+    return err[len(prefix) : -1]
+
+
+def without_timing(d):
+    d = dict(d)
+    d.pop("timing", None)
+    return d
+
+
+def assert_same_as_cli(result, *args):
+    j, rc = cli_json(*args)
+    assert without_timing(result.to_dict()) == without_timing(j)
+    assert result.exit_code == rc
+    return j
+
+
+def walk_quantities(x, path=""):
+    """Every quantity object (docs/schema/README.md rule 3) in a JSON object, with its path."""
+    if isinstance(x, dict):
+        if "certified" in x and "value" in x:
+            yield path, x
+            return
+        for k, v in x.items():
+            yield from walk_quantities(v, path + "." + k)
+    elif isinstance(x, list):
+        for i, v in enumerate(x):
+            yield from walk_quantities(v, "%s[%d]" % (path, i))
+
+
+def assert_values_enclosed(result):
+    count = 0
+    for path, d in walk_quantities(result.to_dict()):
+        q = bc.Quantity(d)
+        if not q.certified:
+            assert q.lower is None and q.upper is None, path
+            continue
+        count += 1
+        assert q.lower <= q.upper, path
+        if q.value is not None:
+            assert q.lower <= q.value <= q.upper, (path, d)
+            assert q.value in q, path
+    assert count > 0
+
+
+@pytest.fixture(scope="module")
+def cube():
+    return bc.Formation.load(CUBE)
+
+
+@pytest.fixture(scope="module")
+def six():
+    return bc.Formation.load(SIX)
+
+
+# --- formations -------------------------------------------------------------
+
+
+def test_load_reads_the_file(cube, six):
+    assert (cube.n, cube.dimension, cube.m) == (8, 3, 28)
+    assert cube.target.shape == (8, 3) and cube.initial.shape == (8, 3)
+    assert cube.edges.shape == (28, 2) and cube.edges.dtype.kind == "i"
+    assert cube.leaders == [] and cube.gamma == 0.5
+    assert cube.gains == {"a": 0.2, "b": 5.0, "h": 5.0, "T": 4.0}
+    assert six.leaders == [0, 1] and six.gains["T_bar"] == 35.4
+    assert len(cube.sha256) == 64 and cube.path == CUBE
+
+
+def test_formation_from_numpy_equals_the_file(cube):
+    f = bc.Formation(
+        np.asarray(cube.target),
+        cube.edges,
+        initial=cube.initial,
+        gains=cube.gains,
+        gamma=np.float64(cube.gamma),
+        name=cube.name,
+    )
+    assert f.dimension == 3  # from the rows
+    a, b = bc.certify(f).to_dict(), bc.certify(cube).to_dict()
+    assert a["input_sha256"] == f.sha256 != b["input_sha256"]
+    for d in (a, b):
+        del d["input_sha256"], d["timing"]
+    assert a == b
+    assert bc.Formation.loads(f.to_json()).to_json() == f.to_json()
+
+
+def test_replace(six):
+    g = six.replace(gains=dict(six.gains, b=0.5))
+    assert g.gains["b"] == 0.5 and g.leaders == [0, 1]
+    assert bc.certify(g).gains.b == 0.5
+
+
+# --- to_dict() is the CLI's --json, verdicts and enclosures --------------------
+
+
+@needs_cli
+def test_certify_cube(cube):
+    r = bc.certify(cube)
+    assert r.verdict == "verified" and r.exit_code == 0
+    assert r.theorem == "2" and r.rigidity.verdict == "verified"
+    assert all(c.verdict == "verified" for _, c in r.conditions.items())
+    assert all(c.verdict == "verified" for _, c in r.claims.items())
+    assert r.lambda_w.certified and r.lambda_w.lower <= r.lambda_w.value <= r.lambda_w.upper
+    assert r.b_min.upper < r.gains.b
+    assert_values_enclosed(r)
+    assert_same_as_cli(r, "certify", CUBE)
+    assert r.text == cli("certify", CUBE)[0]
+
+
+@needs_cli
+def test_certify_six_robots_refuted(six):
+    r = bc.certify(six)
+    assert r.verdict == "refuted" and r.exit_code == 1 and r.theorem == "4"
+    assert r.conditions.gain_20.verdict == "refuted"
+    assert r.conditions.gain_20.lhs.upper < r.conditions.gain_20.rhs.lower
+    assert r.lambda_min_ff.certified
+    assert_values_enclosed(r)
+    assert_same_as_cli(r, "certify", SIX)
+
+
+@needs_cli
+def test_certify_normalize(cube):
+    assert_same_as_cli(bc.certify(cube, normalize=True), "certify", "--normalize", CUBE)
+
+
+@needs_cli
+@pytest.mark.parametrize("path", [CUBE, SIX])
+def test_check(path):
+    r = bc.check(bc.Formation.load(path))
+    assert r.verdict == "verified" and r.rank.value == r.expected_rank
+    assert_values_enclosed(r)
+    assert_same_as_cli(r, "check", path)
+
+
+@needs_cli
+@pytest.mark.parametrize("path", [CUBE, SIX])
+def test_design(path):
+    r = bc.design(path)
+    assert r.verdict is None and "conditions" in r
+    assert_values_enclosed(r)
+    assert_same_as_cli(r, "design", path)
+
+
+@needs_cli
+def test_overrides_are_the_cli_flags(six):
+    r = bc.certify(six, b=0.5, gamma=0.1)
+    assert r.gains.b == 0.5 and r.gamma == 0.1
+    assert_same_as_cli(r, "certify", "--b", "0.5", "--gamma", "0.1", SIX)
+
+
+@needs_cli
+@pytest.mark.parametrize("path", [CUBE, SIX])
+def test_simulate(path):
+    f = bc.Formation.load(path)
+    r = bc.simulate(f)
+    assert r.status == "ok" and r.exit_code == 0
+    if path == CUBE:  # Theorem 2 verified; six_robots refutes Theorem 4's (20)
+        assert all(v is True for v in r.judgements().values()), r.judgements()
+    tr = r.trajectory
+    rows = len(tr)
+    assert rows > 100
+    assert tr.t.shape == tr.s.shape == tr.delta_norm.shape == tr.u_norm.shape == tr.min_distance.shape == (rows,)
+    assert tr.p.shape == (rows, f.n * f.dimension)
+    assert tr.positions.shape == (rows, f.n, f.dimension)
+    assert tr.u_agent.shape == (rows, f.n)
+    assert len(tr.phase) == rows and set(tr.phase) <= {"s", "t"}
+    assert np.all(np.diff(tr.t) >= 0)
+    assert np.array_equal(tr.positions[0], f.initial)
+    assert tr.delta_norm[-1] < tr.delta_norm[0]
+    assert not r.min_distance_measured.certified
+    assert_same_as_cli(r, "simulate", path)
+
+
+@needs_cli
+def test_simulate_options(six):
+    r = bc.simulate(six, method="dopri5", coordinates="deviation", rtol=1e-8, grid=50)
+    assert r.coordinates == "deviation" and r.rtol == 1e-8
+    assert_same_as_cli(r, "simulate", "--method", "dopri5", "--coordinates", "deviation", "--rtol", "1e-8", "--grid",
+                       "50", SIX)
+
+
+@needs_cli
+def test_campaign(cube):
+    r = bc.campaign(cube, samples=6, seed=3, threads=2, falsify_evals=10)
+    assert r.status == "ok" and r.samples == 6
+    assert_same_as_cli(r, "campaign", "--samples", "6", "--seed", "3", "--threads", "2", "--falsify-evals", "10",
+                       CUBE)
+
+
+@needs_cli
+def test_campaign_without_initial_as_the_cli():
+    """Both accept a file without `initial` (the campaign draws its starts), or both refuse it alike."""
+    path = str(BAD / "no_initial.json")
+    out, err, rc = cli("campaign", "--samples", "4", "--threads", "1", "--falsify-evals", "5", path)
+    if rc == 2:
+        with pytest.raises(bc.InputError) as e:
+            bc.campaign(path, samples=4, threads=1, falsify_evals=5)
+        assert str(e.value) == cli_error("campaign", "--samples", "4", "--threads", "1", "--falsify-evals", "5", path)
+    else:
+        r = bc.campaign(path, samples=4, threads=1, falsify_evals=5)
+        assert_same_as_cli(r, "campaign", "--samples", "4", "--threads", "1", "--falsify-evals", "5", path)
+
+
+@needs_cli
+def test_campaign_sample_seed(six):
+    seed = 12345678901234567890  # above 2^63: exact as a decimal string
+    r = bc.campaign(six, sample_seed=seed)
+    assert isinstance(r, bc.SimulationResult) and r.sample_seed == str(seed)
+    assert r.trajectory.p.shape[1] == 12
+    assert_same_as_cli(r, "campaign", "--sample-seed", str(seed), SIX)
+
+
+@needs_cli
+def test_hardware(six):
+    r = bc.hardware(six, MONA, runs=8, seed=2)
+    assert r.verdict in ("verified", "refuted", "inconclusive")
+    assert "ros__parameters" in r.ros2_params and r.to_dict()["certificate_sha256"] in r.ros2_params
+    assert_same_as_cli(r, "hardware", "--profile", MONA, "--runs", "8", "--seed", "2", SIX)
+    # A profile given as a dict: the same certificate of the same requirements.
+    d = bc.hardware(six, json.loads(Path(MONA).read_text()), runs=8, seed=2)
+    assert d.verdict == r.verdict and d.to_dict()["gains"] == r.to_dict()["gains"]
+    assert d.to_dict()["requirements"] == r.to_dict()["requirements"]
+
+
+@needs_cli
+def test_hardware_fixed_gains(cube):
+    profile = str(EXAMPLES / "quadrotor.profile.json")
+    r = bc.hardware(cube, profile, a=0.2, b=5, h=5, T_bar=70, validate=False)
+    assert r.gains.T_bar == 70 and r.gains.T == 60 and r.search.searched is False
+    assert_same_as_cli(r, "hardware", "--profile", profile, "--a", "0.2", "--b", "5", "--h", "5", "--T-bar", "70",
+                       "--no-validate", CUBE)
+
+
+# --- errors: InputError with the CLI's message -----------------------------------
+
+
+def catalogue():
+    cases = []
+    for line in (BAD / "catalogue.tsv").read_text().splitlines():
+        if line and not line.startswith("#"):
+            cases.append(line.split("\t")[0])
+    return cases
+
+
+@needs_cli
+@pytest.mark.parametrize("name", catalogue())
+def test_bad_file_message_is_the_cli_s(name):
+    path = str(BAD / name)
+    out, err, rc = cli("certify", path)
+    if rc != 2:  # the CLI accepts it now (the catalogue is run_catalogue.sh's business): so does the module
+        assert bc.certify(bc.Formation.load(path)).exit_code == rc
+        return
+    with pytest.raises(bc.InputError) as e:
+        bc.certify(bc.Formation.load(path))
+    assert isinstance(e.value, ValueError)
+    assert str(e.value) == cli_error("certify", path)
+
+
+@needs_cli
+def test_missing_file():
+    with pytest.raises(bc.InputError) as e:
+        bc.Formation.load("/nonexistent/formation.json")
+    assert str(e.value) == cli_error("check", "/nonexistent/formation.json")
+
+
+@needs_cli
+@pytest.mark.parametrize("name", ["no_gains.json", "no_gamma.json", "no_initial.json"])
+def test_missing_value_message_is_the_cli_s(name):
+    path = str(BAD / name)
+    f = bc.Formation.load(path)
+    bc.check(f)  # check needs neither gains nor gamma nor p0
+    for fn in (bc.design, bc.certify, bc.simulate):
+        with pytest.raises(bc.InputError) as e:
+            fn(f)
+        assert str(e.value) == cli_error(fn.__name__, path)
+
+
+def test_missing_gain_in_memory():
+    f = bc.Formation([[0, 0], [1, 0], [0, 1]], [[0, 1], [1, 2], [0, 2]], initial=[[0, 0.1], [1, 0], [0, 1]],
+                     gains={"a": 1, "h": 2, "T": 3}, gamma=0.2)
+    with pytest.raises(bc.InputError, match=r"^gains\.b is missing: give it in the file's \"gains\" object or with --b$"):
+        bc.certify(f)
+
+
+def test_bad_formation_in_memory():
+    with pytest.raises(bc.InputError, match="edges"):
+        bc.Formation([[0, 0], [1, 0]], [[0, 2]])
+    with pytest.raises(bc.InputError):
+        bc.Formation([[0, 0], [1, math.nan]], [[0, 1]])
+    with pytest.raises(bc.InputError, match="spectrum_path"):
+        bc.check(CUBE, spectrum_path="fast")
+    with pytest.raises(bc.InputError, match="method"):
+        bc.simulate(CUBE, method="euler")
+
+
+@needs_cli
+def test_bad_option_message_is_the_cli_s(cube):
+    with pytest.raises(bc.InputError) as e:
+        bc.simulate(cube, rtol=-1)
+    assert str(e.value) == cli_error("simulate", "--rtol", "-1", CUBE)
+    with pytest.raises(bc.InputError) as e:
+        bc.hardware(cube, MONA, a=1)
+    assert str(e.value) == cli_error("hardware", "--profile", MONA, "--a", "1", CUBE)
+
+
+def profile_catalogue():
+    cases = []
+    for line in (BAD / "profiles" / "catalogue.tsv").read_text().splitlines():
+        if line and not line.startswith("#"):
+            cases.append(line.split("\t")[0])
+    return cases
+
+
+@needs_cli
+@pytest.mark.parametrize("name", profile_catalogue())
+def test_bad_profile_message_is_the_cli_s(six, name):
+    path = str(BAD / "profiles" / name)
+    with pytest.raises(bc.InputError) as e:
+        bc.hardware(six, path)
+    assert str(e.value) == cli_error("hardware", SIX, "--profile", path)
+
+
+# --- Jupyter, printing ---------------------------------------------------------
+
+
+def test_repr_html(cube, six):
+    for r, verdict in ((bc.certify(cube), "verified"), (bc.certify(six), "refuted"), (bc.check(cube), "verified")):
+        h = r._repr_html_()
+        assert isinstance(h, str) and verdict in h and "<table>" in h
+    assert "certified" in bc.certify(cube).lambda_w._repr_html_()
+    assert "ok" in bc.simulate(six)._repr_html_()
+    assert "verified" in repr(bc.certify(cube)) and str(bc.certify(cube)).startswith("Theorem 2 hypotheses: verified")
+
+
+def test_quantity_formatting_is_outward(cube):
+    q = bc.certify(cube).lambda_w
+    lo, hi = repr(q).split("[")[1].rstrip("])").split(", ")
+    assert float(lo) <= q.lower and float(hi) >= q.upper
+
+
+def test_example_script(tmp_path):
+    """examples/python/certify_cube.py runs and prints the verdict."""
+    env = dict(os.environ, MPLBACKEND="Agg")
+    p = subprocess.run([sys.executable, str(REPO / "examples" / "python" / "certify_cube.py"),
+                        str(tmp_path / "cube.png")], capture_output=True, text=True, cwd=tmp_path, env=env,
+                       timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert "certify: verified" in p.stdout
