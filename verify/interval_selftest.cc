@@ -1,10 +1,12 @@
 #include "verify/interval_selftest.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <random>
+#include <string>
 
 #include <gmpxx.h>
 
@@ -13,29 +15,95 @@
 
 namespace bearing_cert {
 
+namespace {
+
+// The exact rational value of a decimal printed by printf ("%g"/"%e":
+// [-]digits[.digits][e[+-]digits]). Comparing it with the exact double decides
+// whether a printed bound is a bound; strtod would round the decimal back to
+// the double (0.1 reads as the double above 1/10, 4.940656458e-324 as 5e-324)
+// and accept a printed upper bound below the value.
+mpq_class ExactDecimal(const char* s) {
+  bool negative = false;
+  if (*s == '-' || *s == '+') negative = *s++ == '-';
+  std::string digits;
+  long exponent = 0;
+  for (; std::isdigit(static_cast<unsigned char>(*s)); ++s) digits += *s;
+  if (*s == '.') {
+    for (++s; std::isdigit(static_cast<unsigned char>(*s)); ++s) {
+      digits += *s;
+      --exponent;
+    }
+  }
+  if (*s == 'e' || *s == 'E') exponent += std::strtol(s + 1, nullptr, 10);
+  mpz_class m(digits.empty() ? "0" : digits, 10), p10;
+  mpz_ui_pow_ui(p10.get_mpz_t(), 10, static_cast<unsigned long>(std::labs(exponent)));
+  mpq_class q = exponent >= 0 ? mpq_class(m * p10) : mpq_class(m, p10);
+  q.canonicalize();
+  return negative ? mpq_class(-q) : q;
+}
+
+// 10 significant digits d0.d1...d9 × 10^e as printf's %g would spell them:
+// fixed notation for -4 <= e < 10, else d.ddde±XX; trailing zeros dropped.
+std::string GFormat(const std::string& digits, int e) {
+  std::string d = digits;
+  while (d.size() > 1 && d.back() == '0') d.pop_back();
+  if (e >= -4 && e < 10) {
+    if (e < 0) return "0." + std::string(static_cast<size_t>(-e - 1), '0') + d;
+    if (static_cast<int>(d.size()) <= e + 1) return d + std::string(static_cast<size_t>(e + 1 - d.size()), '0');
+    return d.substr(0, static_cast<size_t>(e + 1)) + "." + d.substr(static_cast<size_t>(e + 1));
+  }
+  char ex[16];
+  std::snprintf(ex, sizeof ex, "e%c%02d", e < 0 ? '-' : '+', std::abs(e));
+  return d.substr(0, 1) + (d.size() > 1 ? "." + d.substr(1) : "") + ex;
+}
+
+// The decimal in buf is an upper (up) or lower bound of x, exactly.
+bool Bounds(const char* buf, double x, bool up) {
+  const mpq_class d = ExactDecimal(buf), v(x);
+  return up ? d >= v : d <= v;
+}
+
+}  // namespace
+
 std::string FormatDirected(double x, bool up) {
   if (!std::isfinite(x)) return FormatNumber(x);  // the one spelling of NaN and the infinities
   if (x == 0) return "0";
   char buf[48];
   std::snprintf(buf, sizeof buf, "%.10g", x);
-  double printed = std::strtod(buf, nullptr);
-  if ((up && printed >= x) || (!up && printed <= x)) return buf;
-  // Step the 10th significant digit outward, then check again.
-  std::snprintf(buf, sizeof buf, "%.9e", x);
+  if (Bounds(buf, x, up)) return buf;
+  // Step the 10th significant digit outward in decimal (a double step would
+  // underflow for subnormals), then check again.
+  std::snprintf(buf, sizeof buf, "%.9e", std::fabs(x));
   int e10 = 0;
   std::sscanf(std::strchr(buf, 'e') + 1, "%d", &e10);
-  const double step = std::pow(10.0, e10 - 9);
+  std::string digits = std::string(1, buf[0]) + std::string(buf + 2, 9);  // 10 significant digits
+  const bool away = up == (x > 0);  // outward = away from zero for an upper bound of a positive x
   for (int k = 1; k <= 2; ++k) {
-    std::snprintf(buf, sizeof buf, "%.10g", std::strtod(buf, nullptr) + (up ? step : -step));
-    printed = std::strtod(buf, nullptr);
-    if ((up && printed >= x) || (!up && printed <= x)) return buf;
+    long long m = std::stoll(digits) + (away ? 1 : -1);
+    int e = e10;
+    if (m >= 10000000000LL) {
+      m /= 10;
+      ++e;
+    } else if (m < 1000000000LL) {
+      m = m * 10;  // the same value with 10 digits
+      --e;
+    }
+    const std::string candidate = (x < 0 ? "-" : "") + GFormat(std::to_string(m), e);
+    if (Bounds(candidate.c_str(), x, up)) return candidate;
+    digits = std::to_string(m);
+    e10 = e;
   }
-  // Fallback: the shortest round-trip decimal of x itself, exact.
-  for (int prec = 11; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
+  // Fallback: the exact decimal of x (a double is a dyadic rational, so at most
+  // 767 significant digits; %.*e with that many digits is exact).
+  static char exact[1100];
+  std::snprintf(exact, sizeof exact, "%.767e", x);
+  // Trim trailing zeros of the mantissa (the value stays exact).
+  std::string e = exact;
+  const size_t epos = e.find('e');
+  std::string mant = e.substr(0, epos), ex = e.substr(epos);
+  while (!mant.empty() && mant.back() == '0') mant.pop_back();
+  if (!mant.empty() && mant.back() == '.') mant.pop_back();
+  return mant + ex;
 }
 
 std::string FormatInterval(const Interval& x) {

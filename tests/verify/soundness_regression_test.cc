@@ -3,12 +3,18 @@
 // a start off the target's centroid by 12 ulps silently normalised; claims
 // copied from the conclusion; an internal error on all agents at one point;
 // and the siblings found on the way.
+#include <cctype>
 #include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
 
 #include <catch2/catch.hpp>
+#include <gmpxx.h>
 
 #include "lib/design.h"
 #include "lib/errors.h"
+#include "lib/format.h"
 #include "lib/formation_io.h"
 #include "lib/geometry.h"
 #include "tests/support/certify_check.h"
@@ -196,10 +202,65 @@ TEST_CASE("all agents at one point with no edges: a valid file, refuted, no inte
   CHECK(Claim(r, "distance_above_gamma").verdict == Verdict::kRefuted);  // distance 0 < γ at t0
 }
 
-TEST_CASE("FormatDirected prints bounds that are bounds", "[verify][soundness][interval]") {
-  for (double x : {1.0 / 3, -1.0 / 3, 2.0 / 3, 1e-300 / 3, 5e-324, 1.7976931348623157e308, 0.1, 123456789.987654321}) {
-    CHECK(std::strtod(FormatDirected(x, false).c_str(), nullptr) <= x);
-    CHECK(std::strtod(FormatDirected(x, true).c_str(), nullptr) >= x);
+namespace {
+// The exact rational value of a printed decimal ([-]d[.d][e[+-]d]), by hand:
+// strtod would round it back to the nearest double and hide a bound that is
+// below the value (0.1 reads as the double above 1/10).
+mpq_class ExactDecimalValue(const std::string& text) {
+  size_t k = 0;
+  const bool negative = !text.empty() && text[0] == '-';
+  if (negative) ++k;
+  std::string digits;
+  long exponent = 0;
+  for (; k < text.size() && std::isdigit(static_cast<unsigned char>(text[k])); ++k) digits += text[k];
+  if (k < text.size() && text[k] == '.')
+    for (++k; k < text.size() && std::isdigit(static_cast<unsigned char>(text[k])); ++k, --exponent) digits += text[k];
+  if (k < text.size() && (text[k] == 'e' || text[k] == 'E')) exponent += std::stol(text.substr(k + 1));
+  mpz_class m(digits, 10), p10;
+  mpz_ui_pow_ui(p10.get_mpz_t(), 10, static_cast<unsigned long>(std::labs(exponent)));
+  mpq_class q = exponent >= 0 ? mpq_class(m * p10) : mpq_class(m, p10);
+  q.canonicalize();
+  return negative ? mpq_class(-q) : q;
+}
+}  // namespace
+
+TEST_CASE("FormatDirected prints bounds that are bounds, exactly", "[verify][soundness][interval]") {
+  // 0.1 and 5e-324 were printed as "0.1" and "4.940656458e-324" for upper
+  // bounds: both below the double (found by the Python module's tests, which
+  // print with outward rounding). The check compares the decimal exactly.
+  std::vector<double> xs{1.0 / 3,
+                         -1.0 / 3,
+                         2.0 / 3,
+                         1e-300 / 3,
+                         5e-324,
+                         -5e-324,
+                         1.7976931348623157e308,
+                         0.1,
+                         -0.1,
+                         0.3,
+                         123456789.987654321,
+                         4.940656458412465e-324 * 3,
+                         2.2250738585072014e-308,
+                         9.9999999995e9,
+                         999999999.95,
+                         1e-5,
+                         0.00012345678915};
+  std::mt19937_64 rng(20261217);
+  std::uniform_int_distribution<std::uint64_t> bits;
+  for (int i = 0; i < 20000; ++i) {
+    double x;
+    const std::uint64_t b = bits(rng);
+    std::memcpy(&x, &b, sizeof x);
+    if (std::isfinite(x)) xs.push_back(x);
+  }
+  for (double x : xs) {
+    INFO(std::to_string(x) << " = " << FormatNumber(x, 17));
+    const std::string lo = FormatDirected(x, false), hi = FormatDirected(x, true);
+    INFO(lo << " .. " << hi);
+    CHECK(ExactDecimalValue(lo) <= mpq_class(x));
+    CHECK(ExactDecimalValue(hi) >= mpq_class(x));
+    CHECK(lo.size() <= 24);  // 10 significant digits, not the exact expansion
+    CHECK(hi.size() <= 24);
   }
 }
 
