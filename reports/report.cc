@@ -159,7 +159,6 @@ Section RigiditySection(const ReportData& r) {
   witness.push_back("Floating-point estimate: rank " + std::to_string(sp.rank) + " of " +
                     std::to_string(sp.expected_rank) + " (tolerance " + Val(sp.rank_tolerance) + ", " + sp.path +
                     " path) — an estimate only; the verdict above is exact.");
-  witness.push_back("Decided in " + Short(rig.seconds) + " s.");
   s.blocks.push_back(Block::List(witness));
   if (!rig.flex.empty()) {
     std::ostringstream o;
@@ -299,6 +298,24 @@ Section GainsSection(const ReportData& r) {
   return s;
 }
 
+// The integrator and the coordinates the run actually used (SimulationResult::method,
+// ::coordinates, ::rtol), in words: never the options' defaults.
+std::string IntegratorWords(const SimulationResult& sim) {
+  std::string method = sim.method.empty() ? std::string("an unrecorded Runge–Kutta pair") : sim.method;
+  // The result spells the pair with ASCII hyphens ("Dormand-Prince 5(4)"); the report uses the en dash.
+  for (std::size_t at = method.find("Dormand-Prince"); at != std::string::npos; at = method.find("Dormand-Prince"))
+    method.replace(at, 14, "Dormand–Prince");
+  std::string where;
+  if (sim.coordinates == "polar")
+    where = " in polar coordinates δ = e^z·y, ‖y‖ = 1";
+  else if (sim.coordinates == "deviation")
+    where = " on the deviation δ";
+  else if (!sim.coordinates.empty())
+    where = " in " + Literal(sim.coordinates) + " coordinates";
+  return "a controlled " + Literal(method) + " step" + where + " (relative tolerance " + Short(sim.rtol) +
+         "; docs/theory.md §5)";
+}
+
 Section SimulationSection(const ReportData& r, const std::vector<FigureSpec>& figures) {
   const SimulationResult& sim = r.simulation;
   Section s{"simulation", "Simulation: the paper's figures", {}};
@@ -306,11 +323,10 @@ Section SimulationSection(const ReportData& r, const std::vector<FigureSpec>& fi
       std::string("The law ") + (sim.leader_follower ? "(18) with fixed leaders" : "(2)") + " simulated from p(t0)" +
       (r.simulated_normalized ? "' (the normalised start the certificate is for)" : "") + " with schedule " +
       (sim.schedule23 ? "(23), T̄ = " + Short(*sim.gains.T_bar) + " s" : std::string("(3)")) +
-      ", integrated in s = ln μ with a controlled Dormand–Prince 5(4) step on the deviation δ "
-      "(docs/theory.md §5), then " +
-      Short(sim.post_time) + " s after t0 + T with μ̇ = 0. Status: **" + analysis::ToString(sim.status) +
+      ", integrated in s = ln μ with " + IntegratorWords(sim) + ", then " + Short(sim.post_time) +
+      " s after t0 + T with μ̇ = 0. Status: **" + analysis::ToString(sim.status) +
       "** (s-phase ended: " + analysis::ToString(sim.stop) + " at s = " + Short(sim.s_end) + "; " +
-      std::to_string(sim.steps) + " steps, " + Short(sim.elapsed_ms) + " ms)." +
+      std::to_string(sim.steps) + " accepted steps, " + std::to_string(sim.rejected_steps) + " rejected)." +
       (sim.message.empty() ? "" : " " + Literal(sim.message) + ".") +
       " Everything in this section is a floating-point measurement, not a certificate.";
   s.blocks.push_back(Block::Paragraph(intro));
@@ -392,7 +408,7 @@ Section NotVerifiedSection(const ReportData& r) {
   items.push_back(
       "The simulation (figures, measured values, judgements) is floating-point integration with relative "
       "tolerance " +
-      Short(r.simulate_options.rtol) + ", not a certificate; it covers this one start p(t0) only.");
+      Short(r.simulation.rtol) + ", not a certificate; it covers this one start p(t0) only.");
   items.push_back(
       "The tail exponent and the sharp thresholds b > 1/(hλ_w), b > 2/(hλ_w) are asymptotic statements about "
       "the linearised tail near p* (docs/theory.md §4) for generic starts; they are compared with the simulation, "
@@ -615,9 +631,18 @@ Section HardwareSection(const ReportData& r, const std::vector<FigureSpec>& figu
   return s;
 }
 
+// The report command with --force: rerunning it replaces this report's directory
+// (which a report refuses to overwrite without it).
+std::string WithForce(const std::string& cmd) {
+  const std::string flag = " --force";
+  for (std::size_t at = cmd.find(flag); at != std::string::npos; at = cmd.find(flag, at + 1))
+    if (at + flag.size() == cmd.size() || cmd[at + flag.size()] == ' ') return cmd;
+  return cmd + flag;
+}
+
 Section ReproduceSection(const ReportData& r, const std::string& gnuplot_version) {
   Section s{"reproduce", "How to reproduce", {}};
-  const std::string cmd = r.command.empty() ? DefaultCommand(r) : r.command;
+  const std::string cmd = WithForce(r.command.empty() ? DefaultCommand(r) : r.command);
   const std::string file = r.input_path.empty() ? "FILE" : r.input_path;
   s.blocks.push_back(Block::Paragraph("Regenerate this report, or only its certificate:"));
   std::string code = cmd + "\nbearing-cert certify " + file + " --json   # = certificate.json\n";

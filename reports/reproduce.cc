@@ -269,7 +269,7 @@ ReproduceOutcome Reproduce(const ReproduceOptions& o, const std::string& out, bo
     ro.gnuplot = o.gnuplot;
     ro.input_path = inputs[k];
     ro.input_sha256 = sources[k].sha256;
-    ro.command = "bearing-cert report " + inputs[k] + " --out " + out + "/" + e->key;
+    ro.command = "bearing-cert report " + inputs[k] + " --out " + out + "/" + e->key + " --force";
     const std::string label = e->key;
     if (o.progress) ro.progress = [&o, label](const std::string& what) { o.progress(label + ": " + what); };
     data.push_back(ComputeReport(sources[k].formation, ro));
@@ -277,6 +277,9 @@ ReproduceOutcome Reproduce(const ReproduceOptions& o, const std::string& out, bo
     std::error_code ec;
     fs::create_directory(sub, ec);
     if (ec) throw InputError(sub + ": cannot create: " + ec.message());
+    // Stamped like a `report` directory, so the command in its "How to
+    // reproduce" (`report ... --out <sub> --force`) may replace it.
+    WriteFileAtomic(sub + "/" + kOutputStamp, "bearing-cert report\n", inputs);
     for (const std::string& f : WriteReportFiles(data.back(), g, sub, ro.progress))
       outcome.files.push_back(e->key + "/" + f);
     ++k;
@@ -285,7 +288,9 @@ ReproduceOutcome Reproduce(const ReproduceOptions& o, const std::string& out, bo
   for (const ReportData& d : data) outcome.inputs.emplace_back(d.input_path, d.input_sha256);
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   outcome.out_dir = out;
-  const std::string command = o.command.empty() ? "bearing-cert reproduce --out " + out : o.command;
+  // With --force: rerunning the command replaces this directory, which it refuses without it.
+  std::string command = o.command.empty() ? "bearing-cert reproduce --out " + out : o.command;
+  if (command.find(" --force") == std::string::npos) command += " --force";
   const Document doc = BuildReproduceDocument(data[0], data[1], outcome.claims, command, g.version, outcome.seconds);
   if (o.progress) o.progress("writing reproduce.html, reproduce.md");
   WriteFileAtomic(staged.File("reproduce.md"), ToMarkdown(doc), inputs);

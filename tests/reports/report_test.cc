@@ -287,3 +287,43 @@ TEST_CASE("Reproduce: both examples, the comparison page states each claim", "[r
   bad.examples_dir = tmp.path + "/nowhere";
   CHECK_THROWS_WITH(Reproduce(bad, tmp.path + "/other", false), Contains("--examples"));
 }
+
+TEST_CASE("Report text: the integrator the run used, no wall-clock time, a rerunnable command",
+          "[reports][report][gnuplot]") {
+  TempDir tmp;
+  const Formation f = LoadFormation(Example("cube"));
+  SECTION("two runs on the same input write byte-identical report.md and report.html") {
+    MakeReport(f, Options("cube"), tmp.path + "/a", false);
+    MakeReport(f, Options("cube"), tmp.path + "/b", false);
+    const std::string md = Slurp(tmp.path + "/a/report.md");
+    CHECK(md == Slurp(tmp.path + "/b/report.md"));
+    CHECK(Slurp(tmp.path + "/a/report.html") == Slurp(tmp.path + "/b/report.html"));
+    CHECK_THAT(md, !Contains("Decided in"));
+    CHECK_THAT(md, !Contains(" ms)"));
+    // "How to reproduce" replaces the existing directory when rerun.
+    CHECK_THAT(md, Contains("bearing-cert report " + Example("cube") + " --out DIR --force\n"));
+  }
+  SECTION("the default run: the sentence names the pair and the coordinates it used") {
+    const ReportData r = ComputeReport(f, Options("cube"));
+    REQUIRE(r.simulation.method == "Fehlberg 7(8)");
+    REQUIRE(r.simulation.coordinates == "polar");
+    const std::string md = ToMarkdown(BuildReportDocument(r, ReportFigures(r), "gnuplot (test)"));
+    CHECK_THAT(md, Contains("a controlled Fehlberg 7(8) step in polar coordinates"));
+    CHECK_THAT(md, !Contains("Dormand"));
+    CHECK_THAT(md, !Contains("on the deviation"));
+  }
+  SECTION("another pair and coordinates: the sentence follows them") {
+    ReportOptions o = Options("cube");
+    o.simulate.method = analysis::SimulateOptions::Method::kDopri5;
+    o.simulate.coordinates = analysis::SimulateOptions::Coordinates::kDeviation;
+    o.simulate.rtol = 1e-9;
+    const ReportData r = ComputeReport(f, o);
+    const std::string md = ToMarkdown(BuildReportDocument(r, ReportFigures(r), "gnuplot (test)"));
+    CHECK_THAT(
+        md,
+        Contains(
+            "a controlled Dormand–Prince 5(4) step on the deviation δ (relative tolerance 1e-09; docs/theory.md §5)"));
+    CHECK_THAT(md, !Contains("Fehlberg"));
+    CHECK_THAT(md, !Contains("polar"));
+  }
+}
