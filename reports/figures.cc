@@ -20,6 +20,7 @@ using analysis::TrajectoryRow;
 // The 3D view: gnuplot's orthographic `set view ROT_X, ROT_Z`. Not the exact
 // isometric view (54.74, 45), which draws opposite cube corners on one point.
 constexpr double kRotX = 62, kRotZ = 28;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 std::string Num(double x) { return FormatNumber(x, 10); }
 
@@ -49,8 +50,38 @@ std::string AxisName(int d, int c) {
   return "x_" + std::to_string(c + 1);
 }
 
-// Axis labels, aspect and view shared by every picture of positions.
-std::string PositionSetup(int d) {
+// The bounding box of the drawn points (first Dims(d) coordinates).
+struct Box {
+  std::array<double, 3> lo{{kInf, kInf, kInf}}, hi{{-kInf, -kInf, -kInf}};
+  void Add(const VecX& p, int d) {
+    if (d <= 0 || p.size() % d != 0) return;
+    for (Eigen::Index i = 0; i < p.size() / d; ++i)
+      for (int c = 0; c < Dims(d); ++c) {
+        const double x = p[d * i + c];
+        if (!std::isfinite(x)) continue;
+        lo[c] = std::min(lo[c], x);
+        hi[c] = std::max(hi[c], x);
+      }
+  }
+  bool Valid(int d) const {
+    for (int c = 0; c < Dims(d); ++c)
+      if (!(lo[c] <= hi[c])) return false;
+    return true;
+  }
+  double Span(int d) const {
+    double w = 0;
+    for (int c = 0; c < Dims(d); ++c) w = std::max(w, hi[c] - lo[c]);
+    return w;
+  }
+};
+
+// Legend below the plot, clear of the data, its entries side by side.
+std::string KeyBelow() { return "set key outside below center horizontal Left reverse samplen 2 spacing 1.1\n"; }
+
+// Axis labels, aspect and view shared by every picture of positions. In 3D the
+// ranges are padded by 15 % of the largest extent so the agents' labels stay
+// clear of the tick labels on the box's edges (`set offsets` does not apply to splot).
+std::string PositionSetup(int d, const Box& box) {
   std::string s;
   // In 3D long axis labels collide with the tick labels: the caption states the unit.
   const std::string unit = Dims(d) == 3 ? "" : " (length unit of the file)";
@@ -60,10 +91,18 @@ std::string PositionSetup(int d) {
     s += "set zlabel " + GnuplotQuote(AxisName(d, 2)) + " rotate parallel\n";
     s += "set view " + Num(kRotX) + ", " + Num(kRotZ) + "\n";
     s += "set view equal xyz\nset xyplane relative 0\nset grid x y z lc rgb '#dddddd'\n";
+    if (box.Valid(d)) {
+      const double pad = std::max(0.15 * box.Span(d), 1e-9 * (1 + std::abs(box.hi[0])));
+      for (int c = 0; c < 3; ++c)
+        s += std::string("set ") + "xyz"[c] + "range [" + Num(box.lo[c] - pad) + ":" + Num(box.hi[c] + pad) + "]\n";
+    }
   } else {
     s += "set size ratio -1\nset grid lc rgb '#dddddd'\n";
+    s += "set offsets graph 0.1, graph 0.1, graph 0.1, graph 0.1\n";
   }
-  s += "set key outside right top\nset offsets graph 0.06, graph 0.06, graph 0.06, graph 0.06\n";
+  // Agent labels on an opaque box: legible over the edges behind them.
+  s += "set style textbox opaque noborder margins 0.5, 0.5\n";
+  s += KeyBelow();
   return s;
 }
 
@@ -159,7 +198,7 @@ void AddAgents(const Formation& f, const VecX& p, const std::string& stem, const
   if (labels && f.n() <= 100) {
     pic->data.emplace_back(stem + "_labels.dat", la.str());
     pic->clauses.push_back("'gnuplot/" + stem + "_labels.dat' using " + XYL(f.d) +
-                           " with labels offset char 1.2, 1.0 font ',10' tc rgb '#333333' notitle");
+                           " with labels boxed offset char 1.2, 1.0 font ',10' tc rgb '#333333' notitle");
   }
 }
 
@@ -219,6 +258,28 @@ FigureSpec NewFigure(const std::string& stem, const std::string& paper, const st
   return fig;
 }
 
+// An exact rational "p/q" or "p" of the certificate as a double (long double
+// in between, so numerators and denominators up to 1e4932 divide correctly).
+double RationalToDouble(const std::string& q) {
+  const std::size_t slash = q.find('/');
+  const long double num = std::strtold(q.substr(0, slash).c_str(), nullptr);
+  const long double den = slash == std::string::npos ? 1.0L : std::strtold(q.substr(slash + 1).c_str(), nullptr);
+  return static_cast<double>(num / den);
+}
+
+// The agent with the largest peak ‖u_i‖ among `agents` (-1 when none is finite).
+int WorstAgent(const SimulationResult& sim, const std::vector<int>& agents) {
+  int worst = -1;
+  double peak = -1;
+  for (int i : agents)
+    for (const TrajectoryRow& row : sim.rows)
+      if (static_cast<int>(row.u_agent.size()) > i && Finite(row.u_agent[i]) && row.u_agent[i] > peak) {
+        peak = row.u_agent[i];
+        worst = i;
+      }
+  return worst;
+}
+
 FigureSpec FormationFigure(const FigureContext& c) {
   const Formation& f = c.formation;
   Picture pic;
@@ -226,17 +287,54 @@ FigureSpec FormationFigure(const FigureContext& c) {
   AddAgents(f, f.target, "formation", "pt 7 ps 1.8 lc rgb '#1f77b4'", f.leader_follower() ? "follower" : "agent", true,
             &pic);
   FigureSpec fig = NewFigure("formation", "", "Target formation p* with the graph's edges");
-  DrawPicture(pic,
-              "set title " +
-                  GnuplotQuote("target formation p*: n = " + std::to_string(f.n()) + ", m = " + std::to_string(f.m()) +
-                               " edges") +
-                  "\n" + PositionSetup(f.d),
-              f.d, &fig);
+  Box box;
+  box.Add(f.target, f.d);
+  // A refuted rigidity: the exact flex v as arrows from p*_i, scaled to 30 % of the formation's extent.
+  const std::vector<std::string>& flex = c.certificate.check.rigidity.flex;
+  std::string flex_note;
+  if (c.certificate.check.rigidity.verdict == Verdict::kRefuted &&
+      flex.size() == static_cast<std::size_t>(f.target.size())) {
+    VecX v(f.target.size());
+    for (Eigen::Index q = 0; q < v.size(); ++q) v[q] = RationalToDouble(flex[static_cast<std::size_t>(q)]);
+    double longest = 0;
+    for (int i = 0; i < f.n(); ++i) longest = std::max(longest, v.segment(f.d * i, Dims(f.d)).norm());
+    const double extent = box.Span(f.d);
+    if (v.allFinite() && longest > 0 && extent > 0) {
+      const double scale = 0.3 * extent / longest;
+      std::ostringstream o;
+      int drawn = 0;
+      for (int i = 0; i < f.n(); ++i) {
+        const VecX vi = v.segment(f.d * i, Dims(f.d)) * scale;
+        if (vi.norm() <= 1e-9 * extent) continue;  // this agent does not move along v
+        o << Coords(f.target, f.d, i);
+        for (int k = 0; k < Dims(f.d); ++k) o << " " << Num(vi[k]);
+        o << "\n";
+        ++drawn;
+      }
+      VecX tips = f.target;
+      for (int i = 0; i < f.n(); ++i) tips.segment(f.d * i, Dims(f.d)) += v.segment(f.d * i, Dims(f.d)) * scale;
+      box.Add(tips, f.d);
+      pic.data.emplace_back("formation_flex.dat", o.str());
+      pic.clauses.push_back("'gnuplot/formation_flex.dat' using " +
+                            std::string(Dims(f.d) == 3 ? "1:2:3:4:5:6" : "1:2:3:4") +
+                            " with vectors head filled size screen 0.015, 25 lw 2.5 lc rgb '#d62728' title " +
+                            GnuplotQuote("exact flex v (B* v = 0), scaled"));
+      flex_note =
+          " Red arrows: the exact infinitesimal flex v of the certificate (B* v = 0, rational, here rounded "
+          "to double), drawn from p*_i and scaled by " +
+          Short(scale) + " so the longest is 30 % of the formation's extent (" + std::to_string(drawn) + " of " +
+          std::to_string(f.n()) +
+          " agents move): moving the agents along v keeps every bearing to first order, so the bearings "
+          "do not determine p*" +
+          (f.d > 3 ? "; only the flex's first three coordinates are drawn" : "") + ".";
+    }
+  }
+  DrawPicture(pic, PositionSetup(f.d, box), f.d, &fig);
   fig.caption =
       "Target positions p* (agent index as in the file, 0-based) and the " + std::to_string(f.m()) +
-      " edges of the graph." +
+      " edges of the graph; n = " + std::to_string(f.n()) + "." +
       (f.leader_follower() ? " Leaders are the red squares, labelled L1, L2, ... in the paper's notation." : "") +
-      " View: " + ProjectionNote(f.d) + "." +
+      flex_note + " View: " + ProjectionNote(f.d) + "." +
       (f.m() > kMaxEdges ? " Only the first " + std::to_string(kMaxEdges) + " edges are drawn." : "");
   return fig;
 }
@@ -249,7 +347,10 @@ FigureSpec InitialFigure(const FigureContext& c) {
   AddEdges(f, c.start, "initial_edges.dat", "lc rgb '#7f7f7f' dt 2 lw 1.2", "bearing p_j - p_i at t0", &pic);
   AddAgents(f, c.start, "initial", "pt 7 ps 1.8 lc rgb '#1f77b4'", "p_i(t0)", true, &pic);
   if (!f.leader_follower()) AddCentroid(f, c.start, "initial_centroid.dat", &pic);
-  DrawPicture(pic, "set title 'initial positions p(t_0)'\n" + PositionSetup(f.d), f.d, &fig);
+  Box box;
+  box.Add(f.target, f.d);
+  box.Add(c.start, f.d);
+  DrawPicture(pic, PositionSetup(f.d, box), f.d, &fig);
   fig.caption =
       "The start p(t0) the simulation uses, with the graph's edges drawn between the agents (dashed) and "
       "the target p* faintly behind." +
@@ -262,7 +363,11 @@ FigureSpec TrajectoryFigure(const FigureContext& c) {
   const Formation& f = c.formation;
   const SimulationResult& sim = c.simulation;
   FigureSpec fig = NewFigure("trajectories", "Fig. 3(b), 7(a)", "Trajectories p_i(t) with start and end positions");
-  const std::string header = "set title 'trajectories'\n" + PositionSetup(f.d);
+  Box box;
+  box.Add(f.target, f.d);
+  box.Add(c.start, f.d);
+  for (const TrajectoryRow& row : sim.rows) box.Add(row.p, f.d);
+  const std::string header = PositionSetup(f.d, box);
   if (sim.rows.empty()) {
     fig.plot.commands = EmptyPlot("the simulation recorded no rows (" + sim.message + ")", false);
     fig.caption = "No trajectory: the simulation recorded no samples.";
@@ -270,25 +375,38 @@ FigureSpec TrajectoryFigure(const FigureContext& c) {
   }
   const VecX& end = sim.rows.back().p;
   const std::vector<int> agents = CurveAgents(f, false);
-  const bool legend = agents.size() <= 12;
+  // One colour per agent only for a few agents; otherwise grey paths and the worst agent in red.
+  const bool coloured = agents.size() <= static_cast<std::size_t>(kMaxColouredAgents);
+  const int worst = coloured ? -1 : WorstAgent(sim, agents);
   Picture pic;
   std::ostringstream traj;
   std::vector<std::string> curves;
-  for (std::size_t k = 0; k < agents.size(); ++k) {
-    const int i = agents[k];
+  auto path = [&](int i, std::ostringstream* o) {
     for (const TrajectoryRow& row : sim.rows) {
       bool ok = row.p.size() == f.target.size();
       for (int q = 0; ok && q < Dims(f.d); ++q) ok = Finite(row.p[f.d * i + q]);
-      if (ok) traj << Coords(row.p, f.d, i) << "\n";
+      if (ok) *o << Coords(row.p, f.d, i) << "\n";
     }
-    traj << "\n\n";
+    *o << "\n\n";
+  };
+  for (std::size_t k = 0; k < agents.size(); ++k) {
+    const int i = agents[k];
+    path(i, &traj);
     curves.push_back("'gnuplot/trajectories.dat' index " + std::to_string(k) + " using " + XY(f.d) +
-                     " with lines lw 2 " + Color(k) + " " +
-                     (legend ? "title " + GnuplotQuote("agent " + std::to_string(i)) : std::string("notitle")));
+                     (coloured ? " with lines lw 2 " + Color(k) + " title " + GnuplotQuote("agent " + std::to_string(i))
+                               : std::string(" with lines lw 1 lc rgb '#b0b0b0' notitle")));
   }
   pic.data.emplace_back("trajectories.dat", traj.str());
-  if (!legend) OneTitle(&curves, "trajectories (" + std::to_string(agents.size()) + " agents)");
+  if (!coloured) OneTitle(&curves, "paths (" + std::to_string(agents.size()) + " agents)");
   pic.clauses = curves;
+  if (worst >= 0) {
+    std::ostringstream w;
+    path(worst, &w);
+    pic.data.emplace_back("trajectories_worst.dat", w.str());
+    pic.clauses.push_back("'gnuplot/trajectories_worst.dat' using " + XY(f.d) +
+                          " with lines lw 2.5 lc rgb '#d62728' title " +
+                          GnuplotQuote("agent " + std::to_string(worst) + " (largest peak ‖u_i‖)"));
+  }
   AddEdges(f, end, "trajectories_end_edges.dat", "lc rgb '#7f7f7f' dt 2 lw 1", "edges at the end", &pic);
   {
     std::ostringstream so;
@@ -303,6 +421,9 @@ FigureSpec TrajectoryFigure(const FigureContext& c) {
   fig.caption = "Solid lines: the agents' paths from the start (open circles) to the last sample at t - t0 = " +
                 Short(sim.rows.back().t) + " s (filled; t0 + T = " + Short(sim.gains.T) +
                 " s), with the edges drawn dashed between the end positions." +
+                (coloured ? std::string(" One colour per agent.")
+                          : " Grey: every drawn agent's path; red: agent " + std::to_string(worst) +
+                                ", the one with the largest peak ‖u_i‖.") +
                 (f.leader_follower() ? " Leaders (red squares) do not move."
                                      : " The plus sign is the centroid, which the law keeps fixed.") +
                 " View: " + ProjectionNote(f.d) + "." + SubsetNote(f, agents, false);
@@ -327,9 +448,7 @@ FigureSpec ErrorTimeFigure(const FigureContext& c) {
   const int points = XYRows(sim.rows, &o, [](const TrajectoryRow& row) {
     return std::make_pair(row.t, Positive(row.delta_norm) ? row.delta_norm : kNaN);  // a log axis: ‖δ‖ > 0
   });
-  std::string s =
-      "set title 'position error'\nset xlabel 't - t_0 [s]'\nset ylabel '‖p(t) - p*‖ (log scale)'\n"
-      "set key top right opaque box\n";
+  std::string s = "set xlabel 't - t_0 [s]'\nset ylabel '‖p(t) - p*‖ (log scale)'\n" + KeyBelow();
   if (points == 0) return EmptyFigure(fig, s, "no sample with ‖δ‖ > 0", true, "No positive ‖δ‖ was recorded.");
   fig.plot.data.emplace_back("error_t.dat", o.str());
   s += LogY() + MarkT(sim.gains.T);
@@ -376,9 +495,7 @@ FigureSpec ErrorSFigure(const FigureContext& c) {
       s_last = row.s;
       d_last = row.delta_norm;
     }
-  std::string s =
-      "set title 'position error against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
-      "set ylabel '‖p - p*‖ (log scale)'\nset key top right opaque box\n";
+  std::string s = "set xlabel 's = ln μ(t) (dimensionless)'\nset ylabel '‖p - p*‖ (log scale)'\n" + KeyBelow();
   if (points == 0)
     return EmptyFigure(fig, s, "no sample before t0 + T with ‖δ‖ > 0", true,
                        "No positive ‖δ‖ was recorded before t0 + T.");
@@ -405,62 +522,181 @@ FigureSpec ErrorSFigure(const FigureContext& c) {
   return fig;
 }
 
-// One data block per agent of ‖u_i‖ against t (all samples with finite
-// values) or against s (samples before t0+T with positive values, for a log
-// axis), the plot clause of each block (one legend entry above 12 agents),
-// and the number of points.
+// ‖u_i‖ of the drawn agents against t (every sample) or against s (the
+// samples before t0 + T), positive values only (the y-axes are logarithmic):
+// one curve per agent for at most kMaxColouredAgents agents, otherwise the
+// min–max band over the agents, their median and the worst agent (largest
+// peak ‖u_i‖). The data go into the figure under `stem`.
 struct AgentCurves {
   std::vector<int> agents;
-  std::string data;  ///< also added to the figure's data when there are points
   std::vector<std::string> clauses;
   int points = 0;
+  bool banded = false;
+  int worst = -1;            ///< banded only
+  double lo = kInf, hi = 0;  ///< range of the values drawn
 };
-AgentCurves AgentInputCurves(const Formation& f, const SimulationResult& sim, bool against_s, const std::string& file,
+AgentCurves AgentInputCurves(const Formation& f, const SimulationResult& sim, bool against_s, const std::string& stem,
                              FigureSpec* fig) {
   AgentCurves out;
   out.agents = CurveAgents(f, true);
-  const bool legend = out.agents.size() <= 12;
-  std::ostringstream o;
-  for (std::size_t k = 0; k < out.agents.size(); ++k) {
-    const int i = out.agents[k];
-    for (const TrajectoryRow& row : sim.rows) {
-      const double x = against_s ? row.s : row.t;
-      if (static_cast<int>(row.u_agent.size()) <= i || !Finite(x)) continue;
-      const double u = row.u_agent[i];
-      if (against_s ? row.phase == "s" && Positive(u) : Finite(u)) {
-        o << Num(x) << " " << Num(u) << "\n";
+  out.banded = out.agents.size() > static_cast<std::size_t>(kMaxColouredAgents);
+  auto x_of = [&](const TrajectoryRow& row) { return against_s ? row.s : row.t; };
+  auto use = [&](const TrajectoryRow& row) { return Finite(x_of(row)) && (!against_s || row.phase == "s"); };
+  auto value = [&](const TrajectoryRow& row, int i) {
+    return static_cast<int>(row.u_agent.size()) > i && Positive(row.u_agent[i]) ? row.u_agent[i] : kNaN;
+  };
+  auto span = [&](double u) {
+    out.lo = std::min(out.lo, u);
+    out.hi = std::max(out.hi, u);
+  };
+  if (!out.banded) {
+    std::ostringstream o;
+    for (std::size_t k = 0; k < out.agents.size(); ++k) {
+      const int i = out.agents[k];
+      for (const TrajectoryRow& row : sim.rows) {
+        const double u = use(row) ? value(row, i) : kNaN;
+        if (!Finite(u)) continue;
+        o << Num(x_of(row)) << " " << Num(u) << "\n";
+        span(u);
         ++out.points;
       }
+      o << "\n\n";
+      out.clauses.push_back("'gnuplot/" + stem + ".dat' index " + std::to_string(k) + " using 1:2 with lines lw 1.5 " +
+                            Color(k) + " title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖"));
     }
-    o << "\n\n";
-    out.clauses.push_back(
-        "'gnuplot/" + file + "' index " + std::to_string(k) + " using 1:2 with lines lw 2 " + Color(k) + " " +
-        (legend ? "title " + GnuplotQuote("‖u_{" + std::to_string(i) + "}‖") : std::string("notitle")));
+    if (out.points > 0) fig->plot.data.emplace_back(stem + ".dat", o.str());
+    return out;
   }
-  if (!legend) OneTitle(&out.clauses, "‖u_i‖ (" + std::to_string(out.agents.size()) + " agents)");
-  out.data = o.str();
-  if (out.points > 0) fig->plot.data.emplace_back(file, out.data);
+  out.worst = WorstAgent(sim, out.agents);
+  std::ostringstream band, worst;
+  std::vector<double> v;
+  for (const TrajectoryRow& row : sim.rows) {
+    if (!use(row)) continue;
+    v.clear();
+    for (int i : out.agents)
+      if (Finite(value(row, i))) v.push_back(value(row, i));
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    const std::size_t m = v.size() / 2;
+    const double median = v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+    band << Num(x_of(row)) << " " << Num(v.front()) << " " << Num(median) << " " << Num(v.back()) << "\n";
+    span(v.front());
+    span(v.back());
+    ++out.points;
+    if (out.worst >= 0 && Finite(value(row, out.worst)))
+      worst << Num(x_of(row)) << " " << Num(value(row, out.worst)) << "\n";
+  }
+  if (out.points == 0) return out;
+  fig->plot.data.emplace_back(stem + "_band.dat", band.str());
+  const std::string n = std::to_string(out.agents.size());
+  out.clauses.push_back("'gnuplot/" + stem + "_band.dat' using 1:2:4 with filledcurves fc rgb '#c6dbef' " +
+                        "fill solid 1.0 noborder title " + GnuplotQuote("min–max of ‖u_i‖ over " + n + " agents"));
+  out.clauses.push_back("'gnuplot/" + stem + "_band.dat' using 1:3 with lines lw 1.5 lc rgb '#1f77b4' title " +
+                        GnuplotQuote("median ‖u_i‖"));
+  if (out.worst >= 0) {
+    fig->plot.data.emplace_back(stem + "_worst.dat", worst.str());
+    out.clauses.push_back("'gnuplot/" + stem + "_worst.dat' using 1:2 with lines lw 1.5 lc rgb '#d62728' title " +
+                          GnuplotQuote("‖u_{" + std::to_string(out.worst) + "}‖ (largest peak)"));
+  }
   return out;
+}
+
+// The peak-input bound (12)–(14): the certificate's upper end when it proved
+// one, else the design's estimate (not certified); NaN when there is none.
+struct PeakBound {
+  double value = kNaN;
+  bool certified = false;
+};
+PeakBound PeakInputBound(const FigureContext& c) {
+  PeakBound b;
+  if (c.certificate.scalars.peak_input_bound && Positive(c.certificate.scalars.peak_input_bound->upper())) {
+    b.value = c.certificate.scalars.peak_input_bound->upper();
+    b.certified = c.certificate.conclusion == Verdict::kVerified;
+  } else if (c.simulation.peak_input_bound && Positive(*c.simulation.peak_input_bound)) {
+    b.value = *c.simulation.peak_input_bound;
+  }
+  return b;
+}
+
+std::string BoundClause(const PeakBound& b) {
+  return Num(b.value) + " with lines dt 4 lw 2 lc rgb '#2ca02c' title " +
+         GnuplotQuote(std::string(b.certified ? "certified" : "uncertified") + " bound ‖u‖ ≤ " + Short(b.value));
+}
+
+std::string BoundCaption(const PeakBound& b) {
+  if (!Finite(b.value)) return " No peak-input bound (12)–(14) exists for these gains, so none is drawn.";
+  return " The green dashed line is the bound (12)–(14) on ‖u‖, " + Short(b.value) +
+         (b.certified ? ", certified (the certificate's upper end)"
+                      : ", not certified (the theorem's hypotheses are not all verified)") +
+         ".";
 }
 
 FigureSpec InputFigure(const FigureContext& c) {
   const Formation& f = c.formation;
   const SimulationResult& sim = c.simulation;
-  const std::string s =
-      "set title 'control inputs'\nset xlabel 't - t_0 [s]'\nset ylabel '‖u_i‖ (length unit / s)'\n"
-      "set key outside right top\nset grid lc rgb '#dddddd'\nset yrange [0:*]\n";
-  FigureSpec fig = NewFigure("inputs", "Fig. 4(b), 7(c)", "Control input ‖u_i(t)‖ of each agent against time");
-  const AgentCurves curves = AgentInputCurves(f, sim, false, "inputs.dat", &fig);
-  if (curves.points == 0)
-    return EmptyFigure(fig, s, "no finite ‖u_i‖ was recorded", false, "No finite input was recorded.");
-  fig.plot.commands = s + MarkT(sim.gains.T) + "plot " + Join(curves.clauses) + "\n";
+  std::string s = "set xlabel 't - t_0 [s]'\nset ylabel '‖u‖, ‖u_i‖ (length unit / s, log scale)'\n" + KeyBelow();
+  FigureSpec fig = NewFigure("inputs", "Fig. 4(b), 7(c)", "Control inputs ‖u(t)‖ and ‖u_i(t)‖ against time");
+  AgentCurves curves = AgentInputCurves(f, sim, false, "inputs", &fig);
+  // ‖u‖ of the whole formation: the quantity the bound (12)–(14) bounds.
+  std::ostringstream total;
+  double total_hi = 0;
+  int total_points = 0;
+  std::vector<std::pair<double, double>> total_rows;
+  for (const TrajectoryRow& row : sim.rows)
+    if (Finite(row.t) && Positive(row.u_norm)) {
+      total << Num(row.t) << " " << Num(row.u_norm) << "\n";
+      total_rows.emplace_back(row.t, row.u_norm);
+      total_hi = std::max(total_hi, row.u_norm);
+      ++total_points;
+    }
+  if (curves.points == 0 && total_points == 0)
+    return EmptyFigure(fig, s, "no finite positive ‖u‖ was recorded", true, "No finite input was recorded.");
+  std::vector<std::string> clauses;
+  if (total_points > 0) {
+    fig.plot.data.emplace_back("inputs_total.dat", total.str());
+    clauses.push_back("'gnuplot/inputs_total.dat' using 1:2 with lines lw 2.5 lc rgb 'black' title '‖u‖ (all agents)'");
+  }
+  clauses.insert(clauses.end(), curves.clauses.begin(), curves.clauses.end());
+  const PeakBound bound = PeakInputBound(c);
+  if (Finite(bound.value)) clauses.push_back(BoundClause(bound));
   const auto peak = sim.PeakInput();
-  fig.caption = std::string("‖u_i‖ = ‖ṗ_i‖ at the recorded samples (linear scale)") +
-                (f.leader_follower() ? ", followers only (the leaders do not move, u = 0)" : "") + "." +
-                (peak ? " Measured peak ‖u‖ = " + Short(*peak) + " at t - t0 = " + Short(sim.peak_input_t) + " s."
-                      : " The measured ‖u‖ grows without bound or overflows (non-finite samples are left out).") +
-                (sim.peak_input_bound ? " The bound (12)–(14) is " + Short(*sim.peak_input_bound) + "." : "") +
-                SubsetNote(f, curves.agents, true);
+  if (peak && Positive(*peak) && Finite(sim.peak_input_t)) {
+    fig.plot.data.emplace_back("inputs_peak.dat", Num(sim.peak_input_t) + " " + Num(*peak) + "\n");
+    clauses.push_back("'gnuplot/inputs_peak.dat' using 1:2 with points pt 7 ps 1.2 lc rgb 'black' title " +
+                      GnuplotQuote("measured peak " + Short(*peak)));
+  }
+  // The inputs decay exponentially in t: a log y-axis over ten decades below
+  // the largest of the data and the bound, and a t-axis that ends where ‖u‖
+  // leaves it (the tail is the next figure, against s).
+  double hi = std::max({total_hi, curves.hi, Finite(bound.value) ? bound.value : 0.0, peak ? *peak : 0.0});
+  const double lo = std::max(std::min(curves.lo, total_hi > 0 ? total_hi : kInf), hi * 1e-10);
+  double t_last = 0;
+  for (const auto& [t, u] : total_rows)
+    if (u >= lo) t_last = std::max(t_last, t);
+  const double t_end = sim.rows.empty() ? 0 : sim.rows.back().t;
+  double t_max = t_end;
+  if (Finite(t_last) && t_last > 0 && 1.15 * t_last < 0.8 * t_end) t_max = 1.15 * t_last;
+  s += LogY() + "set yrange [" + Num(lo) + ":" + Num(3 * hi) + "]\n";
+  if (t_max > 0) s += "set xrange [0:" + Num(t_max) + "]\n";
+  if (sim.gains.T <= t_max) s += MarkT(sim.gains.T);
+  fig.plot.commands = s + "plot " + Join(clauses) + "\n";
+  fig.caption =
+      std::string("‖u_i‖ = ‖ṗ_i‖ at the recorded samples on a log scale (they decay exponentially in t)") +
+      (f.leader_follower() ? ", followers only (the leaders do not move, u = 0)" : "") +
+      "; black: ‖u‖ of the whole formation, the quantity the bound (12)–(14) is for." +
+      (curves.banded ? " The blue band is the range of ‖u_i‖ over the " + std::to_string(curves.agents.size()) +
+                           " drawn agents at each sample, the blue line their median, the red line agent " +
+                           std::to_string(curves.worst) + ", the one with the largest peak ‖u_i‖."
+                     : std::string(" One colour per agent.")) +
+      (peak ? " Measured peak ‖u‖ = " + Short(*peak) + " at t - t0 = " + Short(sim.peak_input_t) + " s (black dot)."
+            : " The measured ‖u‖ grows without bound or overflows (non-finite samples are left out).") +
+      BoundCaption(bound) +
+      (t_max < t_end ? " The t-axis ends at " + Short(t_max) +
+                           " s, once ‖u‖ is ten decades below the top of the plot; "
+                           "it keeps decaying to t0 + T = " +
+                           Short(sim.gains.T) + " s (see the next figure, against s)."
+                     : "") +
+      SubsetNote(f, curves.agents, true);
   return fig;
 }
 
@@ -477,9 +713,8 @@ FigureSpec InputTailFigure(const FigureContext& c) {
   FigureSpec fig = NewFigure("inputs_s", "Fig. 4(b), 7(c) against s",
                              "Control input ‖u_i‖ against s = ln μ(t) (log scale): bounded and smooth in the tail");
   std::string s =
-      "set title 'control inputs against s = ln μ'\nset xlabel 's = ln μ(t) (dimensionless)'\n"
-      "set ylabel '‖u_i‖ (length unit / s, log scale)'\nset key top right opaque box\n";
-  const AgentCurves curves = AgentInputCurves(f, sim, true, "inputs_s.dat", &fig);
+      "set xlabel 's = ln μ(t) (dimensionless)'\nset ylabel '‖u_i‖ (length unit / s, log scale)'\n" + KeyBelow();
+  const AgentCurves curves = AgentInputCurves(f, sim, true, "inputs_s", &fig);
   if (curves.points == 0)
     return EmptyFigure(fig, s, "no positive finite ‖u_i‖ before t0 + T", true,
                        "No positive finite input was recorded before t0 + T.");
@@ -488,9 +723,11 @@ FigureSpec InputTailFigure(const FigureContext& c) {
   const double slope = sim.predicted_u_slope;
   if (Finite(slope) && u_last > 0) {
     s += "set samples 1000\npred(s) = " + Num(u_last) + " * exp(" + Num(slope) + " * (s - " + Num(s_last) + "))\n";
-    clauses.push_back("pred(x) with lines dt 2 lw 1.5 lc rgb '#d62728' title " +
+    clauses.push_back("pred(x) with lines dt 2 lw 1.5 lc rgb '#7f7f7f' title " +
                       GnuplotQuote("predicted slope 1/h - bλ_w = " + Short(slope) + " (of ‖u‖)"));
   }
+  const PeakBound bound = PeakInputBound(c);
+  if (Finite(bound.value)) clauses.push_back(BoundClause(bound));
   fig.plot.commands = s + "plot " + Join(clauses) + "\n";
   fig.caption =
       "In the tail ‖u‖ ~ μ^{1/h − bλ} and ‖du/dt‖ ~ μ^{2/h − bλ} (docs/theory.md §4): u is bounded when the slope "
@@ -501,7 +738,11 @@ FigureSpec InputTailFigure(const FigureContext& c) {
       (sim.tail_du_slope ? " Fitted d ln‖du/dt‖/ds = " + Short(*sim.tail_du_slope) + ", predicted " +
                                Short(sim.predicted_du_slope) + "."
                          : "") +
-      SubsetNote(f, curves.agents, true);
+      (curves.banded ? " The blue band is the range of ‖u_i‖ over the " + std::to_string(curves.agents.size()) +
+                           " drawn agents, the blue line their median, the red line agent " +
+                           std::to_string(curves.worst) + " (largest peak ‖u_i‖)."
+                     : std::string(" One colour per agent.")) +
+      (Finite(bound.value) ? BoundCaption(bound) : "") + SubsetNote(f, curves.agents, true);
   return fig;
 }
 
@@ -509,11 +750,8 @@ FigureSpec MinDistanceFigure(const FigureContext& c) {
   const SimulationResult& sim = c.simulation;
   FigureSpec fig =
       NewFigure("min_distance", "Fig. 3(c)", "Minimum inter-agent distance min_{i≠j} ‖p_i − p_j‖ against time, with γ");
-  std::string s =
-      "set title 'minimum distance between agents'\nset xlabel 't - t_0 [s]'\n"
-      "set ylabel 'min_{i≠j} ‖p_i - p_j‖ (length unit of the file)'\nset key bottom right opaque box\n"
-      "set offsets 0, 0, graph 0.08, 0\n"
-      "set grid lc rgb '#dddddd'\n";
+  std::string s = "set xlabel 't - t_0 [s]'\nset ylabel 'min_{i≠j} ‖p_i - p_j‖ (length unit)'\n" + KeyBelow() +
+                  "set offsets 0, 0, graph 0.08, 0\nset grid lc rgb '#dddddd'\n";
   std::ostringstream o;
   const int points =
       XYRows(sim.rows, &o, [](const TrajectoryRow& row) { return std::make_pair(row.t, row.min_distance); });
@@ -553,10 +791,7 @@ FigureSpec HardwareSpeedFigure(const RobotProfile& profile, const analysis::Hard
   const bool has_bound = Positive(bound);
   // Legend below the plot, in two columns, clear of the data.
   const int entries = 4 + (has_bound ? 1 : 0);
-  std::string s = "set title " +
-                  GnuplotQuote("simulated robots (measurements): the largest " + what + " over " + over +
-                               ", worst validation run") +
-                  "\nset xlabel 't - t_0 [s]'\nset ylabel " + GnuplotQuote(what + " (m/s)") +
+  std::string s = "set xlabel 't - t_0 [s]'\nset ylabel " + GnuplotQuote(what + " (m/s)") +
                   "\nset grid lc rgb '#dddddd'\nset key outside bottom center horizontal maxrows " +
                   std::to_string((entries + 1) / 2) + " samplen 3 spacing 1.2\n";
   const analysis::ValidationResult* v = r.validation ? &*r.validation : nullptr;

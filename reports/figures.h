@@ -34,6 +34,10 @@ struct FigureSpec {
 
 /// Most agents drawn one curve each; above it an evenly spaced subset is drawn.
 constexpr int kMaxCurves = 64;
+/// Most agents drawn one colour each (with a legend entry each); above it the
+/// time plots show the min–median–max band over the agents and the worst agent
+/// (largest peak ‖u_i‖), the trajectories grey paths and the worst agent in red.
+constexpr int kMaxColouredAgents = 8;
 /// Most edges drawn in a formation picture.
 constexpr int kMaxEdges = 20000;
 
