@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "analysis/baselines.h"
 #include "analysis/campaign.h"
@@ -13,6 +16,7 @@
 #include "analysis/simulate.h"
 #include "apps/commands.h"
 #include "lib/errors.h"
+#include "reports/export.h"
 
 namespace bearing_cert::apps {
 
@@ -23,6 +27,9 @@ namespace {
 struct SimulateArgs {
   Common c;
   std::string out;
+  std::string export_dir;
+  bool has_out = false, has_export = false;
+  bool force = false;
   std::string method = "fehlberg78";
   std::string coordinates = "polar";
   double rtol = an::SimulateOptions{}.rtol;
@@ -34,8 +41,28 @@ struct SimulateArgs {
 };
 
 void AddSimulateOptions(CLI::App* cmd, SimulateArgs& a, bool with_out) {
-  if (with_out)
-    cmd->add_option("--out", a.out, "Directory for trajectory.csv (written to a temporary file, then renamed)");
+  if (with_out) {
+    // Given at all (even as an empty string, which OutputDirectory refuses).
+    cmd->add_option_function<std::string>(
+           "--out",
+           [&a](const std::string& v) {
+             a.out = v;
+             a.has_out = true;
+           },
+           "Write trajectory.csv to the new directory DIR (made beside it, then renamed into place)")
+        ->type_name("DIR");
+    cmd->add_option_function<std::string>(
+           "--export",
+           [&a](const std::string& v) {
+             a.export_dir = v;
+             a.has_export = true;
+           },
+           "Write the trajectory and the inputs u to the new directory DIR: trajectory.csv, inputs.csv and "
+           "one MATLAB file trajectory.mat")
+        ->type_name("DIR");
+    cmd->add_flag("--force", a.force,
+                  "Replace an existing --out/--export DIR, only one bearing-cert wrote (stamped .bearing-cert-output)");
+  }
   cmd->add_option("--method", a.method, "Embedded Runge-Kutta pair: fehlberg78 (default) or dopri5")
       ->check(CLI::IsMember({"fehlberg78", "dopri5"}));
   cmd->add_option("--coordinates", a.coordinates,
@@ -61,7 +88,7 @@ an::SimulateOptions SimOptions(const SimulateArgs& a) {
   o.s_max = a.s_max;
   o.grid = a.grid;
   o.project = !a.no_project;
-  o.record = !a.out.empty();
+  o.record = a.has_out || a.has_export;
   o.Validate();
   return o;
 }
@@ -73,15 +100,30 @@ int RunSimulate(const SimulateArgs& a) {
   ao.simulation = true;
   const Problem p = LoadProblem(a.c, Needs::kControl);
   const Formation& f = p.formation();
+  // The output directories are checked (and staged) before the simulation runs.
+  RequireSeparateOutputs("--out", a.out, "--export", a.export_dir);
+  const std::vector<std::string> inputs = {a.c.file};
+  std::optional<OutputDirectory> out, ex;
+  if (a.has_out) out.emplace("--out", a.out, a.force, inputs, "simulate");
+  if (a.has_export) ex.emplace("--export", a.export_dir, a.force, inputs, "simulate");
   const Assessment as = Assess(p, ao);
   const an::SimulationResult& r = *as.simulation;
   nlohmann::json j = r.ToJson();
   j["name"] = f.name;
   std::string text = "Formation: " + f.name + "\n" + r.FullReport();
-  if (!a.out.empty()) {
-    const std::string path = an::WriteTrajectoryCsv(r, f.d, a.out, a.c.file);
+  if (out) {
+    an::WriteTrajectoryCsv(r, f.d, out->staging(), a.c.file);
+    out->Commit();
+    const std::string path = out->dir() + "/trajectory.csv";
     j["trajectory_csv"] = path;
     text += "  Trajectory: " + path + " (" + std::to_string(r.rows.size()) + " rows)\n";
+  }
+  if (ex) {
+    const std::vector<std::string> files = WriteSimulationExport(f, r, ex->staging(), a.c.file);
+    ex->Commit();
+    std::string names;
+    for (const std::string& n : files) names += (names.empty() ? "" : ", ") + n;
+    text += "  Exported to " + ex->dir() + ": " + names + " (" + std::to_string(r.rows.size()) + " rows)\n";
   }
   Print(a.c, j, text);
   return r.status == an::SimulationStatus::kFailed ? 1 : 0;
@@ -126,9 +168,12 @@ struct CampaignArgs {
 };
 
 int RunCampaign(const CampaignArgs& a) {
-  // Needs::kControl: the falsifier may start from the file's p0, as design/simulate use it.
-  const Problem problem = LoadProblem(a.c, Needs::kControl);
+  // The campaign draws its own starts: the gains and gamma are required, the
+  // file's p0 is not (the falsifier also tries it when the file gives one).
+  const Problem problem = LoadProblem(a.c, Needs::kTarget);
   const Formation& f = problem.formation();
+  const Gains gains = ResolveGains(f);
+  const double gamma = RequireGamma(f);
   an::CampaignOptions o;
   o.samples = a.samples;
   o.seed = a.seed;
@@ -179,8 +224,8 @@ int RunCampaign(const CampaignArgs& a) {
   if (bar) std::fprintf(stderr, "\r%100s\r", "");
   nlohmann::json j = r.ToJson();
   j["name"] = f.name;
-  j["gains"] = contract::GainsJson(problem.gains);
-  j["gamma"] = problem.gamma;
+  j["gains"] = contract::GainsJson(gains);
+  j["gamma"] = gamma;
   Print(a.c, j, "Formation: " + f.name + "\n" + r.FullReport());
   return r.falsifier.exceeded ? 1 : 0;
 }

@@ -17,6 +17,7 @@
 #include "lib/errors.h"
 #include "lib/formation_io.h"
 #include "lib/spectrum.h"
+#include "reports/export.h"
 #include "reports/render.h"
 #include "reports/versions.h"
 #include "verify/certify.h"
@@ -118,12 +119,34 @@ namespace {
 
 using namespace bearing_cert::apps;
 
-int RunCheck(const Common& c) {
+// check --export DIR [--force]: the matrices of the check (reports/export.h).
+struct CheckExport {
+  std::string dir;
+  bool given = false;  ///< --export was given (an empty DIR is then an error)
+  bool force = false;
+};
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+int RunCheck(const Common& c, const CheckExport& x) {
   const bc::Problem p = LoadProblem(c, bc::Needs::kTarget);
+  // The directory is checked (and its staging directory made) before the computation.
+  std::optional<bc::OutputDirectory> out;
+  if (x.given) out.emplace("--export", x.dir, x.force, std::vector<std::string>{c.file}, "check");
   bc::AssessOptions o = AssessOpts(c);
   o.check = true;
   const bc::Assessment a = bc::Assess(p, o);
-  Print(c, bc::CheckJson(p.formation(), a.spectrum, *a.check), bc::CheckText(p.formation(), a.spectrum, *a.check));
+  std::string text = bc::CheckText(p.formation(), a.spectrum, *a.check);
+  if (out) {
+    const std::vector<std::string> files = bc::WriteCheckExport(p.formation(), *a.check, out->staging());
+    out->Commit();
+    text += "exported to " + out->dir() + ": " + JoinNames(files) + "\n";
+  }
+  Print(c, bc::CheckJson(p.formation(), a.spectrum, *a.check), text);
   return 0;
 }
 
@@ -160,6 +183,19 @@ int main(int argc, char** argv) {
   Common check_c, design_c, certify_c;
   CLI::App* check = app.add_subcommand("check", "Bearing rigidity (exact), rank and the spectral quantities");
   AddFile(check, check_c);
+  CheckExport check_x;
+  check
+      ->add_option_function<std::string>(
+          "--export",
+          [&check_x](const std::string& v) {
+            check_x.dir = v;
+            check_x.given = true;
+          },
+          "Write B*, B*_w, the follower blocks (leaders) and the exact flex (rigidity refuted) to the new "
+          "directory DIR: Matrix Market (.mtx), flex.csv and one MATLAB file matrices.mat")
+      ->type_name("DIR");
+  check->add_flag("--force", check_x.force,
+                  "Replace an existing --export DIR, only one bearing-cert wrote (stamped .bearing-cert-output)");
   CLI::App* design = app.add_subcommand(
       "design", "The paper's conditions (7), (9)/(20), b_min and the sharp gain thresholds for the file's gains");
   AddFile(design, design_c);
@@ -209,7 +245,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    if (check->parsed()) return RunCheck(check_c);
+    if (check->parsed()) return RunCheck(check_c, check_x);
     if (design->parsed()) return RunDesignOrCertify(design_c, false);
     if (certify->parsed()) return RunDesignOrCertify(certify_c, true);
     for (auto& cmd : analysis)

@@ -186,7 +186,7 @@ void StagedDirectory::Commit() {
   fs::rename(staging_, target_, ec);
   if (ec) {
     if (!old.empty()) fs::rename(old, target_, ec);
-    throw InputError(target_ + ": cannot rename the report into place: " + ec.message());
+    throw InputError(target_ + ": cannot rename the output directory into place: " + ec.message());
   }
   committed_ = true;
   if (!old.empty()) fs::remove_all(old, ec);

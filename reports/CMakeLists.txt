@@ -4,6 +4,7 @@ add_library(bc_reports
   render.cc
   hardware_render.cc
   document.cc
+  export.cc
   figures.cc
   gnuplot.cc
   internal/process.cc
@@ -19,3 +20,10 @@ target_compile_definitions(bc_reports PRIVATE BC_VERSION="${PROJECT_VERSION}"
 # The ROS 2 parameters file of `hardware --out` (Debian's libyaml-cpp-dev).
 find_package(yaml-cpp REQUIRED)
 target_link_libraries(bc_reports PRIVATE yaml-cpp)
+# Matrices out (`check --export`, `simulate --export`): MATLAB MAT 5 files
+# through Debian's libmatio-dev. Linked by path, so the exported static
+# bearing_cert::reports carries the link and its config needs no find_dependency.
+find_path(MATIO_INCLUDE_DIR matio.h REQUIRED)
+find_library(MATIO_LIBRARY matio REQUIRED)
+target_include_directories(bc_reports PRIVATE ${MATIO_INCLUDE_DIR})
+target_link_libraries(bc_reports PRIVATE ${MATIO_LIBRARY})

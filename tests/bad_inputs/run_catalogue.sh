@@ -67,7 +67,13 @@ while IFS=$'\t' read -r scope args expected; do
   args="${args//@EX@/$EX}"
   args="${args//@BAD@/$DIR}"
   read -r -a argv <<<"$args"
-  if [[ "$scope" == ALL ]]; then subs=("${FILE_COMMANDS[@]}"); else subs=("${DESIGN_COMMANDS[@]}"); fi
+  if [[ "$scope" == ALL ]]; then subs=("${FILE_COMMANDS[@]}")
+  elif [[ "$scope" == DESIGN ]]; then subs=("${DESIGN_COMMANDS[@]}")
+  else  # a comma-separated list: those of its subcommands the binary has
+    subs=()
+    IFS=, read -r -a listed <<<"$scope"
+    for c in "${listed[@]}"; do grep -qE "^  $c( |$)" <<<"$HELP" && subs+=("$c"); done
+  fi
   for sub in "${subs[@]}"; do run_case "$sub" "$expected" "${argv[@]}"; done
 done <"$DIR/args.tsv"
 

@@ -284,22 +284,31 @@ TEST_CASE("reproduce --force replaces only a directory bearing-cert wrote", "[cl
   CHECK(fs::is_regular_file(s / "repro/reproduce.html"));
 }
 
-TEST_CASE("simulate --out replaces only a trajectory.csv bearing-cert wrote", "[cli][force]") {
+TEST_CASE("simulate --out creates its directory; --force replaces only one bearing-cert wrote", "[cli][force]") {
   Scratch s;
   const std::string mine = s / "mine";
   fs::create_directory(mine);
   std::ofstream(mine + "/trajectory.csv") << "my,own,data\n";
   const std::string sim = "simulate " + Ex("cube.json") + " --grid 10 --out ";
-  RequireRefused(ExecIn(s, s.dir, sim + "mine"), "mine/trajectory.csv", "was not written by bearing-cert");
+  // An existing directory: refused without --force, and with it unless bearing-cert wrote it.
+  RequireRefused(ExecIn(s, s.dir, sim + "mine"), "--out mine", "already exists: pass --force to replace it");
+  RequireRefused(ExecIn(s, s.dir, sim + "mine --force"), "--out mine", "was not written by bearing-cert");
   CHECK(Slurp(mine + "/trajectory.csv") == "my,own,data\n");
-  // Into an existing directory, twice: the second run replaces its own file.
-  fs::create_directory(s / "runs");
-  for (int k = 0; k < 2; ++k) {
-    const RunErr r = ExecIn(s, s.dir, sim + "runs");
-    INFO(r.err);
-    CHECK(r.status == 0);
-    CHECK(Slurp(s / "runs/trajectory.csv").rfind("phase,t,t_remaining,s,", 0) == 0);
-  }
+  // A new directory, stamped; rerun: refused, then replaced with --force.
+  const RunErr first = ExecIn(s, s.dir, sim + "runs --json");
+  INFO(first.err);
+  REQUIRE(first.status == 0);
+  CHECK(Json(first)["trajectory_csv"] == "runs/trajectory.csv");
+  CHECK(Slurp(s / "runs/trajectory.csv").rfind("phase,t,t_remaining,s,", 0) == 0);
+  CHECK(Slurp(s / "runs/.bearing-cert-output") == "bearing-cert simulate\n");
+  std::ofstream(s / "runs/marker") << "from the first run";
+  RequireRefused(ExecIn(s, s.dir, sim + "runs"), "--out runs", "already exists");
+  CHECK(fs::exists(s / "runs/marker"));
+  const RunErr second = ExecIn(s, s.dir, sim + "runs --force");
+  INFO(second.err);
+  CHECK(second.status == 0);
+  CHECK(!fs::exists(s / "runs/marker"));
+  CHECK(Slurp(s / "runs/trajectory.csv").rfind("phase,t,t_remaining,s,", 0) == 0);
 }
 
 namespace {
@@ -388,5 +397,137 @@ TEST_CASE("a result that cannot be written is an error, not success", "[cli][erg
     CHECK(WEXITSTATUS(st) == 2);
     const Run err = ExecStderr(std::string(args) + " " + Ex("cube.json"), "/dev/full");
     CHECK(err.out.find("cannot write the result to standard output") != std::string::npos);
+  }
+}
+
+namespace {
+
+// The names in `dir`, sorted (hidden ones included).
+std::vector<std::string> Entries(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// `cube.json` without its `initial` (and otherwise the same), in the scratch directory.
+std::string WithoutInitial(const Scratch& s, const char* example) {
+  nlohmann::json j = nlohmann::json::parse(Slurp(Ex(example)));
+  REQUIRE(j.contains("initial"));
+  j.erase("initial");
+  const std::string path = s / (std::string("no_initial_") + example);
+  std::ofstream(path) << j.dump(2) << "\n";
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("check --export writes B*, B*_w, the follower blocks and the flex as .mtx and matrices.mat",
+          "[cli][export]") {
+  Scratch s;
+  const RunErr cube = ExecIn(s, s.dir, "check " + Ex("cube.json") + " --export cube");
+  INFO(cube.err);
+  REQUIRE(cube.status == 0);
+  CHECK(Entries(s / "cube") == std::vector<std::string>{".bearing-cert-output", "B.mtx", "B_w.mtx", "matrices.mat"});
+  CHECK(Slurp(s / "cube/.bearing-cert-output") == "bearing-cert check\n");
+  CHECK(Slurp(s / "cube/B.mtx").rfind("%%MatrixMarket matrix coordinate", 0) == 0);
+  CHECK(Slurp(s / "cube/matrices.mat").rfind("MATLAB 5.0 MAT-file", 0) == 0);
+  CHECK(cube.out.find("exported to cube: B.mtx, B_w.mtx, matrices.mat") != std::string::npos);
+  // Leaders: the follower blocks; --json still prints exactly one object.
+  const RunErr six = ExecIn(s, s.dir, "check " + Ex("six_robots.json") + " --export six --json");
+  INFO(six.err);
+  REQUIRE(six.status == 0);
+  CHECK(Json(six)["mode"] == "leader-follower");
+  CHECK(Entries(s / "six") ==
+        std::vector<std::string>{".bearing-cert-output", "B.mtx", "B_ff.mtx", "B_w.mtx", "B_w_ff.mtx", "matrices.mat"});
+  // Rigidity refuted: the exact flex.
+  const RunErr box = ExecIn(s, s.dir, "check " + Ex("box_not_rigid.json") + " --export box");
+  INFO(box.err);
+  REQUIRE(box.status == 0);
+  CHECK(Slurp(s / "box/flex.csv").rfind("coordinate,agent,axis,exact,value\n0,0,x,", 0) == 0);
+  CHECK(fs::is_regular_file(s / "box/matrices.mat"));
+}
+
+TEST_CASE("check --export: the one --out rule (exists, --force, a file in the way, unwritable parent)",
+          "[cli][export][force]") {
+  Scratch s;
+  const std::string check = "check " + Ex("cube.json") + " --export ";
+  REQUIRE(ExecIn(s, s.dir, check + "m").status == 0);
+  std::ofstream(s / "m/marker") << "first run";
+  RequireRefused(ExecIn(s, s.dir, check + "m"), "--export m", "already exists: pass --force to replace it");
+  CHECK(fs::exists(s / "m/marker"));
+  const RunErr forced = ExecIn(s, s.dir, check + "m --force");
+  INFO(forced.err);
+  CHECK(forced.status == 0);
+  CHECK(forced.err.empty());
+  CHECK(!fs::exists(s / "m/marker"));
+  CHECK(fs::is_regular_file(s / "m/B.mtx"));
+  // A directory bearing-cert did not write: never replaced.
+  Thesis(s / "mine");
+  RequireRefused(ExecIn(s, s.dir, check + "mine --force"), "--export mine", "was not written by bearing-cert");
+  CHECK(ThesisIntact(s / "mine"));
+  // A file in the way, with or without --force.
+  std::ofstream(s / "file.txt") << "mine\n";
+  RequireRefused(ExecIn(s, s.dir, check + "file.txt"), "--export file.txt", "exists and is not a directory");
+  RequireRefused(ExecIn(s, s.dir, check + "file.txt --force"), "--export file.txt", "exists and is not a directory");
+  CHECK(Slurp(s / "file.txt") == "mine\n");
+  // No parent, an unwritable parent (/sys refuses even root), an empty path, the input's directory.
+  RequireRefused(ExecIn(s, s.dir, check + "no/such/dir"), "--export no/such/dir", "does not exist");
+  RequireRefused(ExecIn(s, s.dir, check + "/sys/bc_cli_test_export"), "--export /sys/bc_cli_test_export",
+                 "cannot create the output directory");
+  CHECK(!fs::exists("/sys/bc_cli_test_export"));
+  RequireRefused(ExecIn(s, s.dir, check + "''"), "--export", "an empty path is not an output directory");
+  fs::create_directory(s / "in");
+  fs::copy_file(Ex("cube.json"), s / "in/cube.json");
+  std::ofstream(s / "in/.bearing-cert-output") << "bearing-cert check\n";
+  RequireRefused(ExecIn(s, s.dir, "check in/cube.json --export in --force"), "in", "refusing to write over the input");
+  CHECK(fs::is_regular_file(s / "in/cube.json"));
+  // Nothing left behind by the refusals: no staging directory, no partial output.
+  CHECK(Entries(s.dir) == std::vector<std::string>{"file.txt", "in", "m", "mine"});
+}
+
+TEST_CASE("simulate --export writes trajectory.csv, inputs.csv and trajectory.mat", "[cli][export]") {
+  Scratch s;
+  const std::string sim = "simulate " + Ex("cube.json") + " --grid 10 ";
+  const RunErr r = ExecIn(s, s.dir, sim + "--export x --out o");
+  INFO(r.err);
+  REQUIRE(r.status == 0);
+  CHECK(Entries(s / "x") ==
+        std::vector<std::string>{".bearing-cert-output", "inputs.csv", "trajectory.csv", "trajectory.mat"});
+  CHECK(Entries(s / "o") == std::vector<std::string>{".bearing-cert-output", "trajectory.csv"});
+  CHECK(Slurp(s / "x/trajectory.csv") == Slurp(s / "o/trajectory.csv"));
+  CHECK(Slurp(s / "x/inputs.csv").rfind("phase,t,t_remaining,s,u0_x,u0_y,u0_z,", 0) == 0);
+  CHECK(Slurp(s / "x/trajectory.mat").rfind("MATLAB 5.0 MAT-file", 0) == 0);
+  CHECK(r.out.find("Exported to x: trajectory.csv, inputs.csv, trajectory.mat") != std::string::npos);
+  // The rule: exists without --force; --out and --export the same or nested; then --force.
+  RequireRefused(ExecIn(s, s.dir, sim + "--export x"), "--export x", "already exists: pass --force");
+  RequireRefused(ExecIn(s, s.dir, sim + "--export y --out y"), "--out y and --export y", "same directory");
+  RequireRefused(ExecIn(s, s.dir, sim + "--export y/z --out y"), "--out y and --export y/z", "one inside the other");
+  RequireRefused(ExecIn(s, s.dir, sim + "--export /sys/bc_cli_test_export"), "--export /sys/bc_cli_test_export",
+                 "cannot create the output directory");
+  const RunErr forced = ExecIn(s, s.dir, sim + "--export x --force");
+  INFO(forced.err);
+  CHECK(forced.status == 0);
+  CHECK(Entries(s.dir) == std::vector<std::string>{"o", "x"});
+}
+
+TEST_CASE("campaign draws its own starts: a file without initial is enough", "[cli][ergonomics]") {
+  Scratch s;
+  for (const char* example : {"cube.json", "six_robots.json"}) {
+    INFO(example);
+    const std::string file = WithoutInitial(s, example);
+    const RunErr r = ExecIn(s, s.dir, "campaign " + file + " --samples 4 --seed 3 --falsify-evals 4 --json");
+    INFO(r.err);
+    CHECK((r.status == 0 || r.status == 1));  // 1 only if the falsifier beat the bound
+    const nlohmann::json j = Json(r);
+    CHECK(j["samples"] == 4);
+    CHECK(j.contains("falsifier"));
+    // One sample alone, from its seed.
+    const RunErr one = ExecIn(s, s.dir, "campaign " + file + " --sample-seed 12345 --json");
+    INFO(one.err);
+    CHECK((one.status == 0 || one.status == 1));
+    CHECK(Json(one)["initial"].size() == Json(ExecIn(s, s.dir, "check " + file + " --json"))["n"]);
+    // The commands that start from the file's p0 still require it.
+    RequireRefused(ExecIn(s, s.dir, "design " + file), "initial", "initial is missing");
   }
 }

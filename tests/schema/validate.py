@@ -453,7 +453,7 @@ def main():
         cli("certify", cube, ["--spectrum-path", "sparse"], ok_codes=(0, 1, 3))
         cli("design", cube, ["--T-bar", "5", "--b", "0.01"])
         cli("certify", six, ["--h", "0.1"], ok_codes=(0, 1, 3))  # no finite peak bound
-        cli("simulate", cube, ["--out", tmp], ok_codes=(0, 1))
+        cli("simulate", cube, ["--out", os.path.join(tmp, "simulate-out")], ok_codes=(0, 1))  # a new directory
         cli("simulate", cube, ["--no-project", "--coordinates", "deviation", "--method", "dopri5"], ok_codes=(0, 1))
         cli("simulate", six, ["--b", "0.01"], ok_codes=(0, 1))
         # Hostile formations: each either fails as an input error with nothing
