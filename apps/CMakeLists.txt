@@ -1,5 +1,5 @@
 find_package(CLI11 REQUIRED)
-add_executable(bearing-cert bearing_cert.cc analysis_commands.cc hardware_command.cc report_commands.cc)
+add_executable(bearing-cert bearing_cert.cc analysis_commands.cc hardware_command.cc progress.cc report_commands.cc)
 target_link_libraries(bearing-cert PRIVATE bc_reports CLI11::CLI11 bearing_cert_warnings)
 target_compile_definitions(bearing-cert PRIVATE BEARING_CERT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bearing-cert PRIVATE bc_analysis)

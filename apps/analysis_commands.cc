@@ -106,7 +106,10 @@ int RunSimulate(const SimulateArgs& a) {
   std::optional<OutputDirectory> out, ex;
   if (a.has_out) out.emplace("--out", a.out, a.force, inputs, "simulate");
   if (a.has_export) ex.emplace("--export", a.export_dir, a.force, inputs, "simulate");
+  ProgressLine progress(a.c.command, ProgressLine::Wanted(a.c.quiet));
+  ao.progress = progress.PhaseCallback();
   const Assessment as = Assess(p, ao);
+  progress.Done();
   const an::SimulationResult& r = *as.simulation;
   nlohmann::json j = r.ToJson();
   j["name"] = f.name;
@@ -203,25 +206,16 @@ int RunCampaign(const CampaignArgs& a) {
           "Formation: " + f.name + ", campaign sample seed " + std::to_string(a.sample_seed) + "\n" + r.FullReport());
     return r.status == an::SimulationStatus::kFailed ? 1 : 0;
   }
-  // Progress goes to stderr, and only when it is a terminal: stdout stays the
-  // result (`> out.txt` still shows the bar), with the rate and the time left.
-  const bool bar = ::isatty(STDERR_FILENO) != 0;
-  if (bar) {
-    const auto start = std::chrono::steady_clock::now();
-    o.progress = [start](int done, int total) {
-      if (done != total && done % std::max(1, total / 200) != 0) return;
-      const int width = 40;
-      const int fill = static_cast<int>(static_cast<long long>(width) * done / total);
-      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      const double rate = secs > 0 ? done / secs : 0;
-      const double left = rate > 0 ? (total - done) / rate : 0;
-      std::fprintf(stderr, "\r  [%s%s] %d/%d  %.1f samples/s  %.0f s left ", std::string(fill, '#').c_str(),
-                   std::string(width - fill, '.').c_str(), done, total, rate, left);
-      std::fflush(stderr);
-    };
-  }
+  // Progress on stderr when it is a terminal (apps/progress.h): the samples
+  // with their rate and the time left, then the falsifier.
+  ProgressLine progress(a.c.command, ProgressLine::Wanted(a.c.quiet));
+  progress.Phase("Monte Carlo samples");
+  o.progress = [&progress, falsify = o.falsify](int done, int total) {
+    progress.Count(done, total, "samples");
+    if (done == total && falsify) progress.Phase("NLopt falsifier of the peak-input bound");
+  };
   const an::CampaignResult r = an::RunCampaign(f, s, o);
-  if (bar) std::fprintf(stderr, "\r%100s\r", "");
+  progress.Done();
   nlohmann::json j = r.ToJson();
   j["name"] = f.name;
   j["gains"] = contract::GainsJson(gains);

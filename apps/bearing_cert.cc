@@ -36,6 +36,8 @@ void AddFile(CLI::App* cmd, Common& c) {
   c.command = cmd->get_name();
   cmd->add_option("FILE", c.file, "Formation file (JSON; see README for the format)")->required();
   cmd->add_flag("--json", c.json, "Print exactly one JSON object on stdout");
+  cmd->add_flag("--quiet", c.quiet,
+                "No progress on stderr (shown only when stderr is a terminal, for phases that last a second)");
   cmd->add_option("--spectrum-path", c.path, "Eigenvalue path: auto (dense up to dn = 600), dense, sparse")
       ->check(CLI::IsMember({"auto", "dense", "sparse"}));
 }
@@ -139,7 +141,10 @@ int RunCheck(const Common& c, const CheckExport& x) {
   if (x.given) out.emplace("--export", x.dir, x.force, std::vector<std::string>{c.file}, "check");
   bc::AssessOptions o = AssessOpts(c);
   o.check = true;
+  ProgressLine progress(c.command, ProgressLine::Wanted(c.quiet));
+  o.progress = progress.PhaseCallback();
   const bc::Assessment a = bc::Assess(p, o);
+  progress.Done();
   std::string text = bc::CheckText(p.formation(), a.spectrum, *a.check);
   if (out) {
     const std::vector<std::string> files = bc::WriteCheckExport(p.formation(), *a.check, out->staging());
@@ -155,7 +160,10 @@ int RunDesignOrCertify(const Common& c, bool certify) {
   bc::AssessOptions o = AssessOpts(c);
   o.design = true;
   o.certificate = true;  // design prints the enclosures beside its estimates
+  ProgressLine progress(c.command, ProgressLine::Wanted(c.quiet));
+  o.progress = progress.PhaseCallback();
   const bc::Assessment a = bc::Assess(p, o);
+  progress.Done();
   const bc::Formation& f = p.formation();
   if (certify) {
     Print(c, bc::CertifyJson(f, a.spectrum, *a.design, *a.certificate),

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/pipeline.h"
+#include "apps/progress.h"
 #include "lib/formation.h"
 #include "lib/problem.h"
 #include "lib/spectrum.h"
@@ -22,6 +23,8 @@ struct Common {
   std::string path = "auto";
   Overrides overrides;
   bool normalize = false;
+  /// --quiet: no progress on stderr (apps/progress.h).
+  bool quiet = false;
   /// The subcommand's name (set by AddFile): the `command` key of its JSON.
   std::string command;
   /// SHA-256 of the bytes Load() parsed: the `input_sha256` key (set by Load).

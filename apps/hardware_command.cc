@@ -77,9 +77,10 @@ int RunHardwareCommand(const HardwareArgs& a) {
   o.validation.runs = a.runs;
   o.validation.seed = a.seed;
   o.validation.threads = a.threads;
-  if (!c.json && isatty(STDERR_FILENO))
-    o.progress = [](const std::string& what) { std::cerr << "hardware: " << what << "...\n"; };
+  ProgressLine progress(c.command, ProgressLine::Wanted(c.quiet));
+  o.progress = progress.PhaseCallback();
   const an::HardwareResult r = an::RunHardware(p, ps.profile, o);
+  progress.Done();
   nlohmann::json j = HardwareJson(p.formation(), ps, r);
   std::string text = HardwareText(p.formation(), ps, r);
   if (!a.out.empty()) {

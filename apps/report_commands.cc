@@ -28,21 +28,7 @@ struct ReportArgs {
 
 struct ReproduceArgs {
   std::string out, examples;
-  bool force = false, json = false;
-};
-
-// Progress goes to a terminal only: quiet when stdout is a file or a pipe, or
-// when --json asks for exactly one JSON object.
-struct TerminalProgress {
-  bool on = false;
-  explicit TerminalProgress(bool json) : on(!json && ::isatty(STDOUT_FILENO)) {}
-  Progress callback() const {
-    if (!on) return {};
-    return [](const std::string& what) { std::cout << "\r\033[Kbearing-cert: " << what << " ..." << std::flush; };
-  }
-  void Clear() const {
-    if (on) std::cout << "\r\033[K" << std::flush;
-  }
+  bool force = false, json = false, quiet = false;
 };
 
 // The exact value, so the command line reproduces the same report.
@@ -101,16 +87,16 @@ int RunReport(const ReportArgs& a) {
     o.hardware_validation.seed = a.seed;
     o.hardware_command = HardwareCommandLine(a);
   }
-  const TerminalProgress progress(a.common.json);
-  o.progress = progress.callback();
+  ProgressLine progress(a.common.command, ProgressLine::Wanted(a.common.quiet));
+  o.progress = progress.PhaseCallback();
   ReportOutcome r;
   try {
     r = MakeReport(f, o, a.out, a.force);
   } catch (...) {
-    progress.Clear();
+    progress.Done();
     throw;
   }
-  progress.Clear();
+  progress.Done();
   nlohmann::json j;
   j["name"] = f.name;
   j["out"] = r.out_dir;
@@ -134,16 +120,16 @@ int RunReproduce(const ReproduceArgs& a) {
   ReproduceOptions o;
   o.examples_dir = a.examples;
   o.command = "bearing-cert reproduce --out " + a.out + (a.examples.empty() ? "" : " --examples " + a.examples);
-  const TerminalProgress progress(a.json);
-  o.progress = progress.callback();
+  ProgressLine progress("reproduce", ProgressLine::Wanted(a.quiet));
+  o.progress = progress.PhaseCallback();
   ReproduceOutcome r;
   try {
     r = Reproduce(o, a.out, a.force);
   } catch (...) {
-    progress.Clear();
+    progress.Done();
     throw;
   }
-  progress.Clear();
+  progress.Done();
   if (a.json) {
     std::cout << r.ToJson().dump(2) << "\n";
   } else {
@@ -200,6 +186,8 @@ std::vector<Command> RegisterReportCommands(CLI::App& app) {
   reproduce->add_option("--examples", pa->examples,
                         "Directory holding cube.json and six_robots.json (default: " + DefaultExamplesDir() + ")");
   reproduce->add_flag("--json", pa->json, "Print exactly one JSON object on stdout");
+  reproduce->add_flag("--quiet", pa->quiet,
+                      "No progress on stderr (shown only when stderr is a terminal, for phases that last a second)");
 
   return {Command{report, [ra] { return RunReport(*ra); }}, Command{reproduce, [pa] { return RunReproduce(*pa); }}};
 }

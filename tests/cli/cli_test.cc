@@ -1,6 +1,7 @@
 // End-to-end tests of the bearing-cert CLI on the bundled formations.
 #include <stdlib.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
@@ -530,4 +531,50 @@ TEST_CASE("campaign draws its own starts: a file without initial is enough", "[c
     // The commands that start from the file's p0 still require it.
     RequireRefused(ExecIn(s, s.dir, "design " + file), "initial", "initial is missing");
   }
+}
+
+TEST_CASE("progress goes to stderr on a terminal only, with the rate; --quiet silences it", "[cli][ergonomics]") {
+  // `script` gives the command a terminal; stdout goes to a file as in `> out.txt`.
+  if (std::system("command -v script >/dev/null 2>&1") != 0) {
+    WARN("script(1) is not installed: skipped");
+    return;
+  }
+  const fs::path dir = fs::temp_directory_path() / ("bc-progress-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  auto terminal = [&](const std::string& extra) {
+    const std::string inner = "BC_PROGRESS_AFTER=0 " + std::string(BEARING_CERT_BIN) + " campaign " + Ex("cube.json") +
+                              " --samples 1500 " + extra + " > " + (dir / "out.txt").string();
+    const std::string cmd = "script -qec '" + inner + "' /dev/null 2>&1";
+    Run r;
+    FILE* p = popen(cmd.c_str(), "r");
+    REQUIRE(p != nullptr);
+    std::array<char, 4096> buf;
+    size_t k;
+    while ((k = fread(buf.data(), 1, buf.size(), p)) > 0) r.out.append(buf.data(), k);
+    const int st = pclose(p);
+    r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return r;
+  };
+  auto file = [&] {
+    std::ifstream in(dir / "out.txt");
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const Run shown = terminal("");
+  CHECK(shown.status == 0);
+  CHECK(shown.out.find("bearing-cert campaign: Monte Carlo samples") != std::string::npos);
+  CHECK(shown.out.find("samples/s") != std::string::npos);
+  CHECK(shown.out.find("left") != std::string::npos);
+  const std::string result = file();
+  CHECK(result.find("Campaign:") != std::string::npos);
+  CHECK(result.find("samples/s") == std::string::npos);  // the result file has no progress
+  CHECK(result.find('\033') == std::string::npos);
+  const Run quiet = terminal("--quiet");
+  CHECK(quiet.status == 0);
+  CHECK(quiet.out.find("bearing-cert campaign:") == std::string::npos);
+  // Not a terminal: nothing on stderr.
+  const std::string plain = std::string("BC_PROGRESS_AFTER=0 ") + BEARING_CERT_BIN + " campaign " + Ex("cube.json") +
+                            " --samples 1500 2>" + (dir / "err.txt").string() + " >/dev/null";
+  CHECK(std::system(plain.c_str()) == 0);
+  CHECK(fs::file_size(dir / "err.txt") == 0);
+  fs::remove_all(dir);
 }
