@@ -11,10 +11,11 @@ shift || true
 # What building the CLI needs (BC_MINIMAL=1: scripts/run.sh); the test command
 # also needs the test frameworks, the tools the tests drive and the optional parts.
 MINIMAL_PACKAGES=(cmake g++ make libeigen3-dev libspectra-dev libboost-dev libnlopt-cxx-dev libcli11-dev
-  nlohmann-json3-dev libsuitesparse-dev libgmp-dev nettle-dev libyaml-cpp-dev libmatio-dev)
+  nlohmann-json3-dev libsuitesparse-dev libgmp-dev nettle-dev libyaml-cpp-dev libmatio-dev
+  pybind11-dev python3-dev python3-numpy)
 PACKAGES=("${MINIMAL_PACKAGES[@]}" catch2 librapidcheck-dev libbenchmark-dev
   gnuplot-nox chromium clang libclang-rt-14-dev clang-format clang-tidy python3-jsonschema python3-yaml
-  pybind11-dev python3-dev python3-numpy python3-pytest help2man poppler-utils)
+  python3-pytest help2man poppler-utils)
 MINIMAL="${BC_MINIMAL:-0}"
 if [[ "$MINIMAL" == 1 ]]; then PACKAGES=("${MINIMAL_PACKAGES[@]}"); fi
 missing=()

@@ -9,10 +9,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh build
 (cd build && ctest --output-on-failure -j"$(nproc)" "$@")
-# Install what passed (the CLI, its man page, the Python module when built), as run.sh does.
-SUDO=""
-if [[ $(id -u) -ne 0 && -z "${BC_PREFIX:-}" ]]; then SUDO="sudo"; fi
-$SUDO cmake --install build ${BC_PREFIX:+--prefix "$BC_PREFIX"} >/dev/null
+# Install what passed (the CLI, its man page, the Python module), as run.sh does.
+scripts/install.sh build
 echo "== house style: clang-format and clang-tidy (scripts/lint.sh) ==" >&2
 scripts/lint.sh build
 if [[ "${BC_QUICK:-0}" == 1 ]]; then exit 0; fi

@@ -18,7 +18,10 @@ Bad input raises :class:`InputError` (a ValueError) with the CLI's one-line mess
 import json as _json
 import os as _os
 
-import numpy as _np
+try:  # numpy is needed for arrays (trajectories, matrices), not to certify
+    import numpy as _np
+except ImportError:  # pragma: no cover - an interpreter without numpy
+    _np = None
 
 from . import _core
 from ._results import (
@@ -64,9 +67,9 @@ __all__ = [
 
 def _plain(x):
     """numpy arrays and scalars as lists and Python numbers, for the formation's JSON."""
-    if isinstance(x, _np.ndarray):
+    if _np is not None and isinstance(x, _np.ndarray):
         return x.tolist()
-    if isinstance(x, _np.generic):
+    if _np is not None and isinstance(x, _np.generic):
         return x.item()
     if isinstance(x, dict):
         return {str(k): _plain(v) for k, v in x.items()}
