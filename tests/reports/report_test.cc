@@ -187,6 +187,14 @@ TEST_CASE("Report directory: files, figures, certificate.json = certify --json",
         CHECK_THAT(svg, Contains("<svg"));
         CHECK_THAT(svg, Contains("</svg>"));
         CHECK(fs::is_regular_file(out + "/gnuplot/" + stem + ".gp"));
+        // The print versions: PDF and LaTeX (with its graphics) at both column widths.
+        for (const std::string& print : PrintOutputs(stem)) {
+          INFO(print);
+          const std::string bytes = Slurp(out + "/" + print);
+          const bool tex = print.size() > 4 && print.compare(print.size() - 4, 4, ".tex") == 0;
+          CHECK_THAT(bytes, StartsWith(tex ? "% GNUPLOT: LaTeX picture" : "%PDF-"));
+          if (tex) CHECK_THAT(bytes, Contains("\\begin{picture}"));
+        }
       }
       // report.md: the verdict is its first line.
       const std::string md = Slurp(out + "/report.md");
