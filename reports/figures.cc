@@ -102,7 +102,8 @@ std::string PositionSetup(int d, const Box& box) {
   }
   // Agent labels on an opaque box: legible over the edges behind them.
   s += "set style textbox opaque noborder margins 0.5, 0.5\n";
-  s += KeyBelow();
+  // Beside the picture (below it, gnuplot spaces a 3D plot's key wider than the canvas).
+  s += "set key outside right top vertical Left reverse samplen 2\n";
   return s;
 }
 

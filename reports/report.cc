@@ -2,6 +2,8 @@
 
 #include "lib/geometry.h"
 
+#include <stdlib.h>
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +15,7 @@
 #include "lib/format.h"
 #include "lib/safe_output.h"
 #include "reports/hardware_render.h"
+#include "reports/internal/process.h"
 #include "reports/render.h"
 #include "reports/versions.h"
 
@@ -640,7 +643,7 @@ std::string WithForce(const std::string& cmd) {
   return cmd + flag;
 }
 
-Section ReproduceSection(const ReportData& r, const std::string& gnuplot_version) {
+Section ReproduceSection(const ReportData& r, const std::string& gnuplot_version, const std::string& pdf_note) {
   Section s{"reproduce", "How to reproduce", {}};
   const std::string cmd = WithForce(r.command.empty() ? DefaultCommand(r) : r.command);
   const std::string file = r.input_path.empty() ? "FILE" : r.input_path;
@@ -663,8 +666,11 @@ Section ReproduceSection(const ReportData& r, const std::string& gnuplot_version
       "Files beside this report: `certificate.json` (the `certify --json` object), `simulation.json` (the simulation's "
       "measurements and judgements), `trajectory.csv` (the recorded samples), " +
       std::string(r.hardware ? "`hardware.json` (the `hardware --json` object), " : "") +
-      "each figure as PNG and SVG, and under `gnuplot/` each figure's script and data: `gnuplot gnuplot/error_t.gp` "
-      "run in this directory redraws `error_t.png` and `error_t.svg`."));
+      "each figure as PNG and SVG, for print as PDF under `pdf/` (3.5 in wide, the IEEE column, and `_wide`, 7.16 "
+      "in) and as LaTeX under `latex/` (`\\input{latex/error_t.tex}`, text typeset by the document; needs graphicx "
+      "and color), and under `gnuplot/` each figure's script and data: `gnuplot gnuplot/error_t.gp` run in this "
+      "directory redraws every version of `error_t`."));
+  if (!pdf_note.empty()) s.blocks.push_back(Block::Paragraph(pdf_note));
   return s;
 }
 
@@ -783,7 +789,7 @@ std::vector<FigureSpec> ReportFigures(const ReportData& r) {
 }
 
 Document BuildReportDocument(const ReportData& r, const std::vector<FigureSpec>& figures,
-                             const std::string& gnuplot_version) {
+                             const std::string& gnuplot_version, const std::string& pdf_note) {
   Document doc;
   doc.verdict = VerdictLine(r);
   doc.verdict_class = ToString(r.certificate.conclusion);
@@ -795,12 +801,12 @@ Document BuildReportDocument(const ReportData& r, const std::vector<FigureSpec>&
   doc.sections.push_back(SimulationSection(r, figures));
   doc.sections.push_back(NotVerifiedSection(r));
   if (r.hardware) doc.sections.push_back(HardwareSection(r, figures));
-  doc.sections.push_back(ReproduceSection(r, gnuplot_version));
+  doc.sections.push_back(ReproduceSection(r, gnuplot_version, pdf_note));
   return doc;
 }
 
 std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g, const std::string& dir,
-                                          const Progress& progress) {
+                                          const Progress& progress, const std::string& pdf_note) {
   std::vector<std::string> inputs =
       r.input_path.empty() ? std::vector<std::string>{} : std::vector<std::string>{r.input_path};
   if (r.hardware) inputs.push_back(r.hardware->profile.path);
@@ -813,9 +819,11 @@ std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g,
     RenderFigure(g, fig.plot, dir);
     files.push_back(fig.plot.stem + ".png");
     files.push_back(fig.plot.stem + ".svg");
+    if (g.options.print)
+      for (const std::string& print : PrintOutputs(fig.plot.stem)) files.push_back(print);
   }
   if (progress) progress("writing report.html, report.md, certificate.json");
-  const Document doc = BuildReportDocument(r, figures, g.version);
+  const Document doc = BuildReportDocument(r, figures, g.version, pdf_note);
   WriteFileAtomic(dir + "/certificate.json", r.certificate_json.dump(2) + "\n", inputs);
   nlohmann::json sim = contract::WithoutTiming(r.simulation.ToJson());
   sim["name"] = r.formation.name;
@@ -833,6 +841,56 @@ std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g,
   return files;
 }
 
+std::string FindChromium(const PdfOptions& o) {
+  if (!o.enabled) return "";
+  std::vector<std::string> candidates;
+  if (!o.executable.empty()) {
+    candidates.push_back(o.executable);
+  } else if (const char* env = std::getenv("BEARING_CERT_CHROMIUM"); env != nullptr) {
+    candidates.emplace_back(env);  // set but empty: no Chromium
+  } else {
+    candidates = {"chromium", "chromium-browser"};
+  }
+  for (const std::string& c : candidates) {
+    if (c.empty()) continue;
+    std::string path = internal::FindExecutable(c);
+    if (!path.empty()) return path[0] == '/' ? path : std::filesystem::absolute(path).string();
+  }
+  return "";
+}
+
+std::string PrintReportPdf(const std::string& chromium, const std::string& dir, const PdfOptions& o) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path abs = fs::absolute(dir, ec);
+  if (ec) return dir + ": " + ec.message();
+  const std::string pdf = (abs / "report.pdf").string();
+  // A fresh profile outside the report, removed afterwards.
+  std::string profile = (fs::temp_directory_path(ec) / "bearing-cert-chromium.XXXXXX").string();
+  if (ec || ::mkdtemp(profile.data()) == nullptr) return "cannot create a temporary Chromium profile";
+  std::vector<std::string> argv;
+  const std::string timeout = internal::FindExecutable("timeout");
+  if (!timeout.empty()) argv = {timeout, "--kill-after=5", std::to_string(o.timeout_seconds)};
+  for (const std::string& a :
+       {chromium, std::string("--headless"), std::string("--no-sandbox"), std::string("--disable-gpu"),
+        std::string("--disable-quic"), std::string("--no-first-run"), std::string("--disable-background-networking"),
+        std::string("--disable-component-update"), std::string("--disable-sync"), std::string("--no-pdf-header-footer"),
+        std::string("--print-to-pdf-no-header"), "--user-data-dir=" + profile, "--print-to-pdf=" + pdf,
+        "file://" + (abs / "report.html").string()})
+    argv.push_back(a);
+  const internal::ProcessResult r = internal::RunProcess(argv);
+  fs::remove_all(profile, ec);
+  std::string why;
+  if (!r.started)
+    why = r.output;
+  else if (r.exit_code != 0)
+    why = "exit " + std::to_string(r.exit_code) + (r.exit_code == 124 ? ", timed out" : "");
+  else if (fs::file_size(pdf, ec) < 100 || ec)
+    why = "no PDF written";
+  if (!why.empty()) fs::remove(pdf, ec);
+  return why;
+}
+
 ReportOutcome MakeReport(const Formation& f, const ReportOptions& o, const std::string& out, bool force) {
   // Input errors and a missing gnuplot first, before any long computation.
   ValidateCertifyInput(f, o.certify);
@@ -847,10 +905,35 @@ ReportOutcome MakeReport(const Formation& f, const ReportOptions& o, const std::
   std::vector<std::string> inputs =
       o.input_path.empty() ? std::vector<std::string>{} : std::vector<std::string>{o.input_path};
   if (!o.profile_path.empty()) inputs.push_back(o.profile_path);
+  // Chromium is optional: without it the report says so and has no PDF.
+  const std::string chromium = FindChromium(o.pdf);
   StagedDirectory staged(out, force, inputs, "report");
   const ReportData r = Compute(f, o, profile ? &*profile : nullptr);
   ReportOutcome outcome;
-  outcome.files = WriteReportFiles(r, g, staged.path(), o.progress);
+  const std::string missing =
+      "No `report.pdf`: headless Chromium was not found (set $BEARING_CERT_CHROMIUM or install the Debian package "
+      "chromium).";
+  std::string note = !o.pdf.enabled     ? ""
+                     : chromium.empty() ? missing
+                                        : "`report.pdf` is this page printed by headless Chromium (`" +
+                                              Literal(chromium) + " --headless --print-to-pdf`).";
+  outcome.files = WriteReportFiles(r, g, staged.path(), o.progress, note);
+  if (!chromium.empty()) {
+    if (o.progress) o.progress("printing report.pdf with headless Chromium");
+    const std::string why = PrintReportPdf(chromium, staged.path(), o.pdf);
+    if (why.empty()) {
+      outcome.files.insert(outcome.files.begin() + 2, "report.pdf");
+    } else {
+      // Say so in the report instead (report.html was printed as it was; there is no PDF of it).
+      outcome.pdf_missing = why;
+      note = "No `report.pdf`: headless Chromium failed (" + Literal(why) + ").";
+      const Document doc = BuildReportDocument(r, ReportFigures(r), g.version, note);
+      WriteFileAtomic(staged.File("report.md"), ToMarkdown(doc), inputs);
+      WriteFileAtomic(staged.File("report.html"), ToHtml(doc), inputs);
+    }
+  } else if (o.pdf.enabled) {
+    outcome.pdf_missing = "headless Chromium was not found";
+  }
   staged.Commit();
   outcome.out_dir = out;
   outcome.verdict = VerdictLine(r);

@@ -27,12 +27,32 @@ namespace bearing_cert {
 /// Called with a short description before each long step (may be empty).
 using Progress = std::function<void(const std::string&)>;
 
+/// report.pdf, printed from report.html by headless Chromium. Optional: when
+/// Chromium is missing or fails, the report says so and has no PDF.
+struct PdfOptions {
+  bool enabled = true;
+  /// Program name or path; empty: $BEARING_CERT_CHROMIUM when set, else
+  /// "chromium" (then "chromium-browser") on $PATH.
+  std::string executable;
+  int timeout_seconds = 120;  ///< Chromium is killed after this (via timeout(1) when installed)
+};
+
+/// The Chromium report.pdf would be printed with: its absolute path, or empty
+/// when PDFs are disabled or it is not found.
+std::string FindChromium(const PdfOptions& options);
+
+/// Prints `dir`/report.html to `dir`/report.pdf with headless Chromium. Never
+/// throws: returns "" on success, else why no PDF was written (and removes a
+/// partial one).
+std::string PrintReportPdf(const std::string& chromium, const std::string& dir, const PdfOptions& options);
+
 /// Options of the report stage.
 struct ReportOptions {
   SpectrumOptions spectrum;
   CertifyOptions certify;
   analysis::SimulateOptions simulate;
   GnuplotOptions gnuplot;
+  PdfOptions pdf;
   /// The formation file: named in "how to reproduce"; never written over.
   /// Empty: the formation did not come from a file.
   std::string input_path;
@@ -104,8 +124,10 @@ std::vector<std::string> ReportSectionIds(bool hardware = false);
 std::vector<FigureSpec> ReportFigures(const ReportData& r);
 
 /// The report as a document (sections in the order of ReportSectionIds()).
+/// `pdf_note`: what became of report.pdf, one sentence for "How to reproduce"
+/// (empty: not mentioned).
 Document BuildReportDocument(const ReportData& r, const std::vector<FigureSpec>& figures,
-                             const std::string& gnuplot_version);
+                             const std::string& gnuplot_version, const std::string& pdf_note = "");
 
 /// Writes into the existing directory `dir`: every figure (PNG, SVG, and its
 /// gnuplot script and data under gnuplot/), report.md, report.html,
@@ -113,7 +135,7 @@ Document BuildReportDocument(const ReportData& r, const std::vector<FigureSpec>&
 /// r.hardware is present. Returns the file names written, relative to dir.
 /// @throws std::runtime_error when gnuplot fails; InputError on a refused write.
 std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g, const std::string& dir,
-                                          const Progress& progress = {});
+                                          const Progress& progress = {}, const std::string& pdf_note = "");
 
 /// What `report` did.
 struct ReportOutcome {
@@ -122,6 +144,9 @@ struct ReportOutcome {
   Verdict conclusion = Verdict::kInconclusive;
   int exit_code = 3;               ///< as `certify`: 0 verified, 1 refuted, 3 inconclusive
   std::vector<std::string> files;  ///< relative to out_dir
+  /// Why there is no report.pdf (Chromium missing or failed); empty when it
+  /// was printed or PDFs were disabled.
+  std::string pdf_missing;
   /// With a profile: the hardware verdict in one line (e.g. "certified
   /// (verified)"), and `hardware`'s exit status (not the report's).
   std::optional<std::string> hardware_verdict;

@@ -65,6 +65,7 @@ ReportOptions Options(const std::string& formation, const std::string& profile) 
   o.profile_path = profile.empty() ? "" : Example(profile);
   o.hardware_validation.runs = kRuns;
   o.hardware_validation.threads = 2;
+  o.pdf.enabled = false;  // report.pdf is tested in render_in_chromium.sh
   return o;
 }
 

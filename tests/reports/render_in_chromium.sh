@@ -4,6 +4,10 @@
 # SVG document, Chromium decodes all of them (a probe page reads naturalWidth
 # through --dump-dom), and the 1200x3000 screenshot of each report is not blank
 # (several times the size of a blank page's screenshot, and different from it).
+# report.pdf (printed by `report` with headless Chromium): pdftoppm renders
+# every page, none is blank (pixel variance), and pdftotext finds the verdict
+# on page 1 (for cube and box_not_rigid); without Chromium (the other
+# formations) the report says so and has no PDF.
 # Also: a missing gnuplot makes `report` fail with one line and exit 2, leaving
 # no directory behind.
 # Usage: render_in_chromium.sh BEARING_CERT_BIN EXAMPLES_DIR
@@ -54,8 +58,15 @@ done
 ((${#examples[@]} >= 3)) || fail "expected the bundled formations in $EXAMPLES"
 for example in "${examples[@]}"; do
   out="$work/$example"
+  # report.pdf for a verified and a failing formation (Chromium is slow to
+  # start); the others are written as without Chromium (BEARING_CERT_CHROMIUM empty).
+  case $example in
+    cube | box_not_rigid) chromium_env=() ;;
+    *) chromium_env=(BEARING_CERT_CHROMIUM=) ;;
+  esac
   set +e
-  "$BIN" report "$EXAMPLES/$example.json" --out "$out" >"$work/$example.stdout" 2>"$work/$example.stderr"
+  env "${chromium_env[@]}" "$BIN" report "$EXAMPLES/$example.json" --out "$out" >"$work/$example.stdout" \
+    2>"$work/$example.stderr"
   rc=$?
   set -e
   # Exit status as certify (0 verified, 1 refuted, 3 inconclusive); the paper's
@@ -155,6 +166,57 @@ case $result in
   *DECODED*) echo "chromium decoded every image: ${result#*>}" ;;
   *) fail "chromium could not decode every image: ${result:-no result from --dump-dom}" ;;
 esac
+
+# report.pdf: every page rendered (pdftoppm, 24 dpi grey) and not blank, the
+# verdict (report.md's first line) in the text of page 1.
+pdfs=0
+for example in "${rendered[@]}"; do
+  pdf="$work/$example/report.pdf"
+  if [[ $example != cube && $example != box_not_rigid ]]; then
+    # Without Chromium: the report is written as usual, says so, and has no PDF.
+    [[ ! -e $pdf ]] || fail "$example: a report.pdf was written without Chromium"
+    grep -q 'No `report.pdf`: headless Chromium was not found' "$work/$example/report.md" ||
+      fail "$example: without Chromium, report.md does not say why there is no PDF"
+    continue
+  fi
+  pdfs=$((pdfs + 1))
+  if [[ ! -s $pdf ]] || [[ $(head -c 5 "$pdf") != "%PDF-" ]]; then
+    fail "$example: no report.pdf"
+    continue
+  fi
+  rm -f "$work/page"-*.pgm
+  pdftoppm -r 24 -gray "$pdf" "$work/page" || fail "$example: pdftoppm cannot render report.pdf"
+  pages=$(python3 - "$work"/page-*.pgm <<'PY'
+import sys
+blank = []
+for path in sys.argv[1:]:
+    data = open(path, "rb").read()
+    # Binary PGM: "P5", width, height, maxval, then one byte per pixel.
+    fields, at = [], 0
+    while len(fields) < 4:
+        while data[at:at + 1].isspace():
+            at += 1
+        start = at
+        while not data[at:at + 1].isspace():
+            at += 1
+        fields.append(data[start:at])
+    pixels = data[at + 1:]
+    mean = sum(pixels) / len(pixels)
+    variance = sum((p - mean) ** 2 for p in pixels) / len(pixels)
+    if variance < 50:
+        blank.append("%s (variance %.1f)" % (path.rsplit("/", 1)[-1], variance))
+print(len(sys.argv) - 1, " ".join(blank))
+PY
+  )
+  read -r count blank <<<"$pages"
+  ((count >= 1)) || fail "$example: report.pdf has no page"
+  [[ -z $blank ]] || fail "$example: blank page(s) in report.pdf: $blank"
+  verdict=$(head -n 1 "$work/$example/report.md" | sed 's/^# //; s/\\//g' | tr -s ' ')
+  page1=$(pdftotext -f 1 -l 1 "$pdf" - | tr '\n' ' ' | tr -s ' ')
+  [[ $page1 == *"${verdict:0:60}"* ]] || fail "$example: page 1 of report.pdf lacks the verdict '${verdict:0:60}'"
+  echo "$example: report.pdf, $count pages, none blank, the verdict on page 1"
+done
+((pdfs == 2)) || fail "expected report.pdf of cube and box_not_rigid, checked $pdfs"
 
 # A missing gnuplot: one line on stderr, exit 2, no directory.
 set +e

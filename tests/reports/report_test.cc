@@ -61,6 +61,7 @@ ReportOptions Options(const std::string& name) {
   ReportOptions o;
   o.input_path = Example(name);
   o.input_sha256 = Sha256File(o.input_path);
+  o.pdf.enabled = false;  // report.pdf is tested in render_in_chromium.sh (Chromium is slow to start)
   return o;
 }
 
@@ -310,6 +311,7 @@ TEST_CASE("Report text: the integrator the run used, no wall-clock time, a rerun
     CHECK_THAT(md, !Contains(" ms)"));
     // "How to reproduce" replaces the existing directory when rerun.
     CHECK_THAT(md, Contains("bearing-cert report " + Example("cube") + " --out DIR --force\n"));
+    CHECK_THAT(md, !Contains("report.pdf"));  // disabled here
   }
   SECTION("the default run: the sentence names the pair and the coordinates it used") {
     const ReportData r = ComputeReport(f, Options("cube"));
