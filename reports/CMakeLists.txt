@@ -2,6 +2,7 @@
 # figures through gnuplot) and the reproduction of the paper's examples.
 add_library(bc_reports
   render.cc
+  animation.cc
   hardware_render.cc
   document.cc
   export.cc

@@ -187,6 +187,13 @@ Block Block::Code(std::string text) {
   return b;
 }
 
+Block Block::Animation(FigureRef figure) {
+  Block b;
+  b.kind = Kind::kAnimation;
+  b.figure = std::move(figure);
+  return b;
+}
+
 std::string Literal(const std::string& text) {
   std::string out;
   for (char c : text) {
@@ -227,6 +234,10 @@ std::string ToMarkdown(const Document& doc) {
             << InlineMd(f.title) << ".* " << InlineMd(f.caption) << " [SVG](" << f.stem << ".svg)\n\n";
           break;
         }
+        case Block::Kind::kAnimation:
+          o << "*Animation [`" << b.figure.stem << ".svg`](" << b.figure.stem << ".svg): " << InlineMd(b.figure.title)
+            << ".* " << InlineMd(b.figure.caption) << "\n\n";
+          break;
         case Block::Kind::kCode:
           o << "```\n" << b.text << (b.text.empty() || b.text.back() == '\n' ? "" : "\n") << "```\n\n";
           break;
@@ -275,6 +286,14 @@ std::string ToHtml(const Document& doc) {
             << "\"></a>\n<figcaption><strong>" << InlineHtml(f.title) << "</strong>"
             << (f.paper.empty() ? "" : " (paper: " + EscapeHtml(f.paper) + ")") << ". " << InlineHtml(f.caption)
             << " <a href=\"" << EscapeHtml(f.stem) << ".svg\">SVG</a></figcaption>\n</figure>\n";
+          break;
+        }
+        case Block::Kind::kAnimation: {
+          const FigureRef& f = b.figure;
+          o << "<figure id=\"fig-" << EscapeHtml(f.stem) << "\">\n<object data=\"" << EscapeHtml(f.stem)
+            << ".svg\" type=\"image/svg+xml\" width=\"480\" height=\"360\">" << EscapeHtml(InlinePlain(f.title))
+            << "</object>\n<figcaption><strong>" << InlineHtml(f.title) << "</strong>. " << InlineHtml(f.caption)
+            << "</figcaption>\n</figure>\n";
           break;
         }
         case Block::Kind::kCode: o << "<pre>" << EscapeHtml(b.text) << "</pre>\n"; break;

@@ -21,7 +21,7 @@ struct FigureRef {
 /// One block of a section. Text uses a tiny inline markup: `code`, **bold**,
 /// [text](url), and a backslash before a character to take it literally.
 struct Block {
-  enum class Kind { kParagraph, kList, kTable, kFigure, kCode };
+  enum class Kind { kParagraph, kList, kTable, kFigure, kCode, kAnimation };
   Kind kind = Kind::kParagraph;
   std::string text;                ///< paragraph or code
   std::vector<std::string> items;  ///< list items
@@ -33,6 +33,9 @@ struct Block {
   static Block Tab(Table table);
   static Block Figure(FigureRef figure);
   static Block Code(std::string text);
+  /// An animated SVG (stem.svg beside the document), shown with <object> in
+  /// HTML and linked from Markdown.
+  static Block Animation(FigureRef figure);
 };
 
 struct Section {

@@ -14,6 +14,7 @@
 #include "lib/errors.h"
 #include "lib/format.h"
 #include "lib/safe_output.h"
+#include "reports/animation.h"
 #include "reports/hardware_render.h"
 #include "reports/internal/process.h"
 #include "reports/render.h"
@@ -333,8 +334,17 @@ Section SimulationSection(const ReportData& r, const std::vector<FigureSpec>& fi
       (sim.message.empty() ? "" : " " + Literal(sim.message) + ".") +
       " Everything in this section is a floating-point measurement, not a certificate.";
   s.blocks.push_back(Block::Paragraph(intro));
-  for (const char* stem : {"initial", "trajectories", "error_t", "error_s", "inputs", "inputs_s", "min_distance"})
+  for (const char* stem : {"initial", "trajectories", "error_t", "error_s", "inputs", "inputs_s", "min_distance"}) {
     s.blocks.push_back(FigureBlock(figures, stem));
+    if (std::string(stem) == "trajectories")
+      s.blocks.push_back(Block::Animation(
+          {kAnimationStem, "The trajectories, animated", "",
+           "Each agent moves along its simulated path from p(t0) to the target (crosses), at instants uniform in t "
+           "over "
+           "the simulated time" +
+               std::string(r.formation.d > 2 ? ", in an oblique view of the first three coordinates" : "") +
+               "; a measurement of the simulation, not a certificate."}));
+  }
 
   Table t{{"measured", "value", "compare with"}, {}};
   t.rows.push_back({"‖δ(t0)‖", Val(sim.delta0), ""});
@@ -830,9 +840,11 @@ std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g,
   contract::Stamp(sim, "simulate", ToolVersion(), r.input_sha256);
   WriteFileAtomic(dir + "/simulation.json", sim.dump(2) + "\n", inputs);
   analysis::WriteTrajectoryCsv(r.simulation, r.formation.d, dir, r.input_path);
+  WriteFileAtomic(dir + "/" + kAnimationStem + ".svg", TrajectoryAnimationSvg(r.formation, r.simulation), inputs);
   WriteFileAtomic(dir + "/report.md", ToMarkdown(doc), inputs);
   WriteFileAtomic(dir + "/report.html", ToHtml(doc), inputs);
-  std::vector<std::string> head = {"report.html", "report.md", "certificate.json", "simulation.json", "trajectory.csv"};
+  std::vector<std::string> head = {"report.html",     "report.md",      "certificate.json",
+                                   "simulation.json", "trajectory.csv", std::string(kAnimationStem) + ".svg"};
   if (r.hardware) {
     WriteFileAtomic(dir + "/hardware.json", r.hardware->json.dump(2) + "\n", inputs);
     head.emplace_back("hardware.json");
