@@ -1,6 +1,9 @@
 # SHA-256 of the inputs through nettle (lib/sha256.h).
 find_path(NETTLE_INCLUDE_DIR nettle/sha2.h REQUIRED)
 find_library(NETTLE_LIBRARY nettle REQUIRED)
+# YAML formation files (lib/internal/yaml_to_json.cc, Debian's libyaml-cpp-dev);
+# the exported package finds it again (cmake/bearing_certConfig.cmake.in).
+find_package(yaml-cpp REQUIRED)
 add_library(bc_lib
   bearing_laplacian.cc
   control_law.cc
@@ -9,6 +12,7 @@ add_library(bc_lib
   format.cc
   formation_io.cc
   internal/strict_json.cc
+  internal/yaml_to_json.cc
   robot_profile.cc
   geometry.cc
   problem.cc
@@ -25,4 +29,4 @@ target_compile_features(bc_lib PUBLIC cxx_std_17)
 target_compile_options(bc_lib PUBLIC ${BC_FP_SOUNDNESS_FLAGS})
 target_link_libraries(bc_lib
   PUBLIC Eigen3::Eigen Spectra::Spectra
-  PRIVATE nlohmann_json::nlohmann_json ${NETTLE_LIBRARY} ${CHOLMOD_LIBRARY} bearing_cert_warnings)
+  PRIVATE nlohmann_json::nlohmann_json yaml-cpp ${NETTLE_LIBRARY} ${CHOLMOD_LIBRARY} bearing_cert_warnings)

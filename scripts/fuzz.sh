@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer target (tests/fuzz/formation_fuzz.cc: the formation-file
 # parser and, on small valid formations, the check/design/certify path and its
-# JSON/text renderers; every input also goes to the robot-profile parser) with
-# clang (AddressSanitizer + UBSan) and fuzzes it for a bounded time, seeded with
-# the bundled formations and profiles and the bad-input catalogue (bad and
-# hostile formations, bad profiles).
-# Usage: scripts/fuzz.sh [seconds=60] [extra libFuzzer args...]
+# JSON/text renderers; every input also goes to the YAML formation parser and
+# the robot-profile parser) with clang (AddressSanitizer + UBSan) and fuzzes it
+# for a bounded time, seeded with the bundled formations (JSON and YAML) and
+# profiles and the bad-input catalogue (bad and hostile formations, bad YAML
+# formations, bad profiles). yaml-cpp (Debian's libyaml-cpp-dev) is linked as
+# installed, not instrumented.
+# Usage: [BC_FUZZ_OUT=DIR] scripts/fuzz.sh [seconds=60] [extra libFuzzer args...]
 # A longer campaign: scripts/fuzz.sh 3600 -jobs=2 -workers=2
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -18,7 +20,7 @@ for p in clang libclang-rt-14-dev; do
     break
   fi
 done
-OUT=build-fuzz
+OUT="${BC_FUZZ_OUT:-build-fuzz}"  # BC_FUZZ_OUT: another directory (e.g. a second checkout's)
 mkdir -p "$OUT/corpus" "$OUT/obj"
 BIN="$OUT/formation_fuzz"
 # The certify path needs what bc_lib and bc_verify compile, and the renderers;
@@ -30,7 +32,7 @@ CXXFLAGS=(-std=c++17 -O1 -g -fsanitize=fuzzer-no-link,address,undefined -fno-san
   -frounding-math -ffp-contract=off -fno-fast-math
   -I. -isystem /usr/include/eigen3 -isystem /usr/include/suitesparse)
 LDFLAGS=(-fsanitize=fuzzer,address,undefined)
-LIBS=(-lcholmod -lgmpxx -lgmp -lnettle)
+LIBS=(-lcholmod -lgmpxx -lgmp -lnettle -lyaml-cpp)
 object() { local s="${1%.cc}"; echo "$OUT/obj/${s//\//_}.o"; }
 if [[ ! -x "$BIN" ]] || [[ -n "$(find "${SRC[@]}" "${HEADERS[@]}" -newer "$BIN" 2>/dev/null)" ]]; then
   # One object per source, two compilers at a time; a changed header rebuilds every object.
@@ -54,6 +56,10 @@ cp -n examples/*.json tests/bad_inputs/*.json "$OUT/corpus/" 2>/dev/null || true
 for h in tests/bad_inputs/hostile/*.json; do cp -n "$h" "$OUT/corpus/hostile_${h##*/}"; done
 # Robot profiles: the bundled ones (examples/*.profile.json, copied above) and the bad ones.
 for h in examples/*.profile.json tests/bad_inputs/profiles/*.json; do cp -n "$h" "$OUT/corpus/profile_${h##*/}"; done
+# YAML formations: the bundled ones and the bad ones.
+for h in examples/*.yaml tests/bad_inputs/yaml/*.yaml tests/bad_inputs/yaml/*.yml; do
+  if [[ -e "$h" ]]; then cp -n "$h" "$OUT/corpus/yaml_${h##*/}" || true; fi
+done
 # Crashes land in $OUT/artifacts; -max_len bounds the input size.
 mkdir -p "$OUT/artifacts"
 "$BIN" "$OUT/corpus" -artifact_prefix="$OUT/artifacts/" -max_total_time="$SECONDS_TO_RUN" -max_len=65536 \

@@ -2,7 +2,8 @@
 # Runs the bad-input catalogue: every case must exit with status 2, print
 # nothing on stdout, exactly one line on stderr containing the expected text,
 # and finish within a bounded time and memory. Bad robot profiles
-# (profiles/catalogue.tsv) go through `hardware --profile` when the binary has it.
+# (profiles/catalogue.tsv) go through `hardware --profile` when the binary has it;
+# bad YAML formation files (yaml/catalogue.tsv) through every subcommand.
 # Usage: run_catalogue.sh BEARING_CERT_BINARY CATALOGUE_DIR
 set -uo pipefail
 BIN="$1"
@@ -111,6 +112,57 @@ if grep -qE "^  hardware( |$)" <<<"$HELP"; then
   # A valid profile with a bad formation: the formation's message.
   run_case hardware "the file is empty" "$DIR/empty.json" --profile "$EX/mona.profile.json"
 fi
+
+# YAML formation files (yaml/catalogue.tsv; a name ending in .yaml or .yml is
+# read as YAML): the JSON rules with the key's line:column, and what YAML adds
+# (anchors, aliases, merge keys, tags, non-string or repeated keys, a second
+# document, deep nesting, non-finite numbers) refused, through every subcommand.
+yaml_start=$SECONDS
+yaml_count=0
+yaml_case() {  # subcommand, expected, args...
+  yaml_count=$((yaml_count + 1))
+  run_case "$@"
+}
+yaml_listed=()
+while IFS=$'\t' read -r file scope expected; do
+  [[ -z "$file" || "$file" == \#* ]] && continue
+  yaml_listed+=("$file")
+  case "$scope" in
+    ALL) yaml_subs=("${FILE_COMMANDS[@]}") ;;
+    DESIGN) yaml_subs=("${DESIGN_COMMANDS[@]}") ;;
+    *)  # a comma-separated list: those of its subcommands the binary has
+      yaml_subs=()
+      IFS=, read -r -a yaml_scope <<<"$scope"
+      for c in "${yaml_scope[@]}"; do grep -qE "^  $c( |$)" <<<"$HELP" && yaml_subs+=("$c"); done ;;
+  esac
+  for sub in "${yaml_subs[@]}"; do yaml_case "$sub" "$expected" "$DIR/yaml/$file"; done
+done <"$DIR/yaml/catalogue.tsv"
+# Every YAML file in the directory is in the catalogue.
+for f in "$DIR"/yaml/*.yaml "$DIR"/yaml/*.yml; do
+  [[ -e "$f" ]] || continue
+  if ! printf '%s\n' "${yaml_listed[@]}" | grep -qxF -- "${f##*/}"; then
+    echo "FAIL [yaml/${f##*/}]: not listed in yaml/catalogue.tsv"; fail=$((fail + 1))
+  fi
+done
+# Generated (not committed): the limits hold for YAML too.
+{
+  printf 'edges: [[0, 1]]\ntarget:\n'
+  awk 'BEGIN { for (i = 0; i < 200001; ++i) printf("  - [%d, 0]\n", i) }'
+} >"$tmp/too_many_agents.yaml"
+head -c 1000000 /dev/zero | tr '\0' '[' >"$tmp/brackets.yaml"  # flow nesting a million deep
+{ printf 'name: "'; head -c 9000000 /dev/zero | tr '\0' 'a'; printf '"\n'; } >"$tmp/too_large.yaml"
+mkdir -p "$tmp/directory.yaml"
+for sub in "${FILE_COMMANDS[@]}"; do
+  yaml_case "$sub" "too_many_agents.yaml:2:1: target: has 200001 rows: at most 200000 agents are supported" \
+    "$tmp/too_many_agents.yaml"
+  yaml_case "$sub" "brackets.yaml:1:33: YAML nested deeper than 32 levels: not a formation file" "$tmp/brackets.yaml"
+  yaml_case "$sub" "too_large.yaml: is 9000009 bytes: YAML formation files are limited to 8388608 bytes" \
+    "$tmp/too_large.yaml"
+  yaml_case "$sub" "directory.yaml: is a directory, not a YAML formation file" "$tmp/directory.yaml"
+  yaml_case "$sub" "cannot read the YAML formation file" "$DIR/yaml/does_not_exist.yml"
+done
+rm -rf "$tmp/too_many_agents.yaml" "$tmp/brackets.yaml" "$tmp/too_large.yaml" "$tmp/directory.yaml"
+echo "YAML formation files: $yaml_count runs (${#yaml_listed[@]} catalogue lines) in $((SECONDS - yaml_start))s"
 
 # An unreadable file (skipped as root, who can read anything).
 if [[ $(id -u) -ne 0 ]]; then

@@ -12,6 +12,12 @@
 // consistency check below is a bug (the CLI's exit 4 or worse). Keep the input
 // as a test in tests/bad_inputs/ (or tests/bad_inputs/hostile/ when valid).
 //
+// Every input is also a YAML formation file (ParseFormationYaml): it must parse
+// or throw InputError, in one line; a parsed formation must round-trip through
+// FormationToJson as the JSON one does, and when the input is also valid JSON
+// both must give the same formation (JSON is YAML 1.2 flow style). A YAML
+// input found here belongs in tests/bad_inputs/yaml/.
+//
 // As a profile, any input must either parse or throw InputError, and a parsed
 // profile must keep the promises of RobotProfile (every number finite, each
 // field within its rule) and give finite values to what lib/hardware.h and the
@@ -155,17 +161,8 @@ void FuzzProfile(const std::string& text) {
   if (!(Finite(w) && w >= 1)) Defect("profile: wheel factor not finite and >= 1");
 }
 
-}  // namespace
-
-extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string text(reinterpret_cast<const char*>(data), size);
-  FuzzProfile(text);
-  bc::Formation f;
-  try {
-    f = bc::ParseFormation(text, "fuzz");
-  } catch (const bc::InputError&) {
-    return 0;
-  }
+// A parsed formation survives FormationToJson and ParseFormation unchanged.
+void CheckRoundTrip(const bc::Formation& f) {
   const std::string again = bc::FormationToJson(f);
   bc::Formation g;
   try {
@@ -175,6 +172,38 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   if (g.target != f.target || g.m() != f.m() || g.leaders != f.leaders || g.d != f.d)
     Defect("round trip changed the formation");
+  if (bc::FormationToJson(g) != again) Defect("round trip changed the formation's JSON");
+}
+
+// The YAML side: parse or a one-line InputError; what parses round-trips.
+std::optional<bc::Formation> FuzzYaml(const std::string& text) {
+  try {
+    bc::Formation f = bc::ParseFormationYaml(text, "fuzz.yaml");
+    CheckRoundTrip(f);
+    return f;
+  } catch (const bc::InputError& e) {
+    if (std::string(e.what()).find('\n') != std::string::npos) Defect("YAML error message on more than one line");
+    return std::nullopt;
+  }  // any other exception escapes: a crash
+}
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  FuzzProfile(text);
+  const std::optional<bc::Formation> from_yaml = FuzzYaml(text);
+  bc::Formation f;
+  try {
+    f = bc::ParseFormation(text, "fuzz");
+  } catch (const bc::InputError&) {
+    return 0;
+  }
+  CheckRoundTrip(f);
+  // Valid JSON is the same formation read as YAML (unless YAML refuses what
+  // JSON allows: a key like "<<"; or its tabs as indentation, a "\/" escape).
+  if (from_yaml && bc::FormationToJson(*from_yaml) != bc::FormationToJson(f))
+    Defect("the same text is another formation as YAML than as JSON");
 
   // Small formations only, so that an execution stays in milliseconds.
   // The options derive from the input's size, so that a crash reproduces from the file alone.

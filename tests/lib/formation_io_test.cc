@@ -24,6 +24,9 @@ using bearing_cert::FormationToJson;
 using bearing_cert::InputError;
 using bearing_cert::ParseFormation;
 using Catch::Matchers::Contains;
+using Catch::Matchers::EndsWith;
+using Catch::Matchers::Equals;
+using Catch::Matchers::StartsWith;
 using nlohmann::json;
 
 namespace {
@@ -208,7 +211,7 @@ TEST_CASE("wrong types name the key", "[lib][formation_io][bad_input]") {
 }
 
 TEST_CASE("missing required keys are named", "[lib][formation_io][bad_input]") {
-  for (const char* key : {"dimension", "target", "edges"}) {
+  for (const char* key : {"target", "edges"}) {
     json j = Base();
     j.erase(key);
     CHECK_THAT(ErrorOfJson(j), Contains(std::string(key) + ": is missing"));
@@ -500,5 +503,173 @@ TEST_CASE("a key repeated in an object is refused at every depth, with its posit
     CHECK_THAT(ErrorOf(R"({"dimension": 2, "target": [[0, 0], [1, 0]], "edges": [[0, 1]], "name": "edges",
                            "leaders": ["edges", "edges"]})"),
                Contains("leaders[0]") && Contains("integer"));
+  }
+}
+
+// Issue 13: "dimension" may be omitted; it is then the length of target's rows.
+TEST_CASE("dimension is inferred from target's rows when it is absent", "[lib][formation_io]") {
+  SECTION("planar and spatial") {
+    json j = Base();
+    j.erase("dimension");
+    const Formation f = Parse(j);
+    CHECK(f.d == 2);
+    CHECK(f.n() == 4);
+    CHECK(FormationToJson(f) == FormationToJson(Parse(Base())));
+    const Formation cube = ParseFormation(R"({"target": [[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]],
+                                             "edges": [[0, 1], [0, 2], [0, 3], [1, 2], [1, 3], [2, 3]]})",
+                                          "in.json");
+    CHECK(cube.d == 3);
+    CHECK(cube.n() == 4);
+    CHECK(cube.m() == 6);
+    // The serialisation states the dimension.
+    CHECK(json::parse(FormationToJson(cube))["dimension"] == 3);
+  }
+  SECTION("only target and edges is a valid file for check") {
+    const Formation f =
+        ParseFormation(R"({"target": [[0, 0], [1, 0], [0, 1]], "edges": [[0, 1], [1, 2], [0, 2]]})", "in.json");
+    CHECK(f.d == 2);
+    CHECK(!f.initial);
+    CHECK(!f.gains.a);
+  }
+  SECTION("rows that disagree: the first one that differs is named") {
+    json j = Base();
+    j.erase("dimension");
+    j["target"][2] = {0, 2, 1};
+    j["target"][3] = {2};
+    const std::string m = ErrorOfJson(j);
+    CHECK(m.rfind("in.json: target[2]: [0,2,1]: has 3 numbers but target[0] has 2: give \"dimension\" or make the rows "
+                  "agree",
+                  0) == 0);
+    CHECK_THAT(m, Contains("; and 1 more: target[3]: has 1 numbers but target[0] has 2"));
+  }
+  SECTION("a given dimension keeps its own message") {
+    json j = Base();
+    j["target"][1] = {2, 0, 0};
+    CHECK_THAT(ErrorOfJson(j), Contains("in.json: target[1]: [2,0,0]: has 3 numbers: must have dimension = 2"));
+  }
+  SECTION("the dimension comes from the first row that is an array") {
+    json j = Base();
+    j.erase("dimension");
+    j["target"][0] = 5;
+    CHECK_THAT(ErrorOfJson(j), StartsWith("in.json: target[0]: 5: must be an array of 2 numbers"));
+  }
+  SECTION("initial rows are checked against the inferred dimension") {
+    json j = Base();
+    j.erase("dimension");
+    j["initial"][2] = {0.25, 2, 0};
+    CHECK_THAT(ErrorOfJson(j), StartsWith("in.json: initial[2]: [0.25,2,0]: has 3 numbers: must have dimension = 2"));
+  }
+  SECTION("an inferred dimension obeys the dimension's rules") {
+    CHECK_THAT(ErrorOf(R"({"target": [[0], [1]], "edges": [[0, 1]]})"),
+               StartsWith("in.json: dimension: is missing and target[0] has 1 numbers: must be an integer >= 2"));
+    json j = json::parse(R"({"edges": [[0, 1]]})");
+    j["target"] = {std::vector<double>(65, 0.0), std::vector<double>(65, 1.0)};
+    CHECK_THAT(ErrorOfJson(j),
+               StartsWith("in.json: dimension: is missing and target[0] has 65 numbers: must be <= 64"));
+  }
+  SECTION("nothing to infer from: target's own errors") {
+    CHECK_THAT(ErrorOf(R"({"target": [], "edges": []})"),
+               StartsWith("in.json: target: []: must have at least 2 agents"));
+    CHECK_THAT(ErrorOf(R"({"edges": [[0, 1]]})"), StartsWith("in.json: target: is missing"));
+    CHECK_THAT(ErrorOf(R"({"target": {"a": 1}, "edges": [[0, 1]]})"),
+               StartsWith("in.json: target: {\"a\":1}: must be an array of rows, each of d numbers"));
+  }
+}
+
+// Issue 13: all the errors of a file at once, on one line.
+TEST_CASE("independent errors are reported together on one line", "[lib][formation_io][bad_input]") {
+  SECTION("the first in full, then '; and N more: KEY: RULE; ...'") {
+    json j = Base();
+    j["target"][1] = {2, "x"};
+    j["edges"][1] = {0, 9};
+    j["edges"][3] = {2, 2};
+    j["leaders"] = {0, 0};
+    j["gains"]["a"] = -1;
+    j["gains"]["h"] = "5";
+    j["gamma"] = 0;
+    const std::string m = ErrorOfJson(j);
+    CHECK(m ==
+          "in.json: target[1][1]: \"x\": must be a number; and 6 more: "
+          "edges[1]: agent index 9 is out of range: indices are 0-based, 0 <= i < 4; "
+          "edges[3]: is a self edge: an edge must join two different agents; "
+          "leaders[1]: is listed twice; gains.a: must be > 0; gains.h: must be a number; gamma: must be > 0");
+    CHECK(m.find('\n') == std::string::npos);
+  }
+  SECTION("a file with one error reads as before") {
+    json j = Base();
+    j["gamma"] = -0.5;
+    CHECK(ErrorOfJson(j) == "in.json: gamma: -0.5: must be > 0");
+  }
+  SECTION("every unknown key, every bad row, every bad edge") {
+    json j = Base();
+    j["x"] = 1;
+    j["y"] = 2;
+    j["initial"][0] = {0, 0, 0};
+    j["initial"][3] = "far";
+    j["edges"].push_back({0, 1});
+    j["edges"].push_back({3, 0});
+    const std::string m = ErrorOfJson(j);
+    CHECK_THAT(m, StartsWith("in.json: x: unknown key"));
+    CHECK_THAT(m, Contains("; and 5 more: y: unknown key"));
+    CHECK_THAT(m, Contains("; edges[5]: duplicates an earlier edge: list each undirected edge once; edges[6]: "
+                           "duplicates an earlier edge"));
+    CHECK_THAT(m, Contains("; initial[0]: has 3 numbers: must have dimension = 2; initial[3]: must be an array of 2 "
+                           "numbers"));
+  }
+  SECTION("errors that follow from an earlier one are not reported") {
+    json j = Base();
+    j["dimension"] = "2";  // rows cannot be checked against it: no row errors
+    CHECK(ErrorOfJson(j) == "in.json: dimension: \"2\": must be an integer");
+    j = Base();
+    j["target"] = "square";  // no number of agents: no index is out of range
+    CHECK(ErrorOfJson(j) == "in.json: target: \"square\": must be an array of rows, each of 2 numbers");
+    j = Base();
+    j["edges"][0] = {1.5, 9};  // one error per edge: the first rule it breaks
+    CHECK(ErrorOfJson(j) == "in.json: edges[0][0]: 1.5: must be an integer");
+    j = Base();
+    j["gains"]["T"] = -1;  // T_bar > T is not checked against a bad T
+    CHECK(ErrorOfJson(j) == "in.json: gains.T: -1: must be > 0");
+  }
+  SECTION("an edge is checked against the rows of target that are valid") {
+    json j = Base();
+    j["target"][0] = {0, "x"};
+    j["target"][3] = {0, 2};  // agent 3 on top of agent 2, edge [2, 3]
+    const std::string m = ErrorOfJson(j);
+    CHECK_THAT(m, StartsWith("in.json: target[0][1]: \"x\": must be a number; and 1 more: edges[3]: joins agents 2 "
+                             "and 3 that coincide in target"));
+  }
+  SECTION("at most max_errors, then '...'") {
+    json j = Base();
+    j.erase("leaders");
+    j.erase("initial");
+    for (int k = 0; k < 30; ++k) j["edges"].push_back({0, 10 + k});
+    bearing_cert::FormationLimits limits;
+    std::string m;
+    try {
+      ParseFormation(j.dump(), "in.json", limits);
+    } catch (const InputError& e) {
+      m = e.what();
+    }
+    CHECK_THAT(m, StartsWith("in.json: edges[5]: [0,10]: agent index 10 is out of range"));
+    CHECK_THAT(m, Contains("; and 19 more: edges[6]: agent index 11 is out of range"));
+    CHECK_THAT(m, EndsWith("edges[24]: agent index 29 is out of range: indices are 0-based, 0 <= i < 4; ..."));
+    limits.max_errors = 2;
+    CHECK_THROWS_WITH(ParseFormation(j.dump(), "in.json", limits),
+                      EndsWith("; and 1 more: edges[6]: agent index 11 is out of range: indices are 0-based, "
+                               "0 <= i < 4; ..."));
+    limits.max_errors = 1;
+    CHECK_THROWS_WITH(ParseFormation(j.dump(), "in.json", limits),
+                      Equals("in.json: edges[5]: [0,10]: agent index 10 is out of range: indices are 0-based, "
+                             "0 <= i < 4; ..."));
+  }
+  SECTION("a size limit stops at once, with the errors before it") {
+    bearing_cert::FormationLimits limits;
+    limits.max_edges = 2;
+    json j = Base();
+    j["gamma"] = "wide";  // reported after the edges: not reached
+    j["name"] = 1;
+    CHECK_THROWS_WITH(ParseFormation(j.dump(), "in.json", limits),
+                      Equals("in.json: name: 1: must be a string; and 1 more: edges: has 5 entries: at most 2 are "
+                             "supported"));
   }
 }

@@ -1,0 +1,4 @@
+dimension: 2
+gains:
+  a: 0.2
+ b: 5

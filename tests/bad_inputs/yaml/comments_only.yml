@@ -1,0 +1,2 @@
+# a formation file
+# with nothing in it

@@ -1,0 +1,2 @@
+dimension: 2
+{a: 1}: 2

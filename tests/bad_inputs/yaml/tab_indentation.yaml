@@ -1,0 +1,3 @@
+dimension: 2
+gains:
+	a: 0.2
