@@ -173,10 +173,10 @@ struct CampaignArgs {
 int RunCampaign(const CampaignArgs& a) {
   // The campaign draws its own starts: the gains and gamma are required, the
   // file's p0 is not (the falsifier also tries it when the file gives one).
-  const Problem problem = LoadProblem(a.c, Needs::kTarget);
+  const Problem problem = LoadProblem(a.c, Needs::kGains);
   const Formation& f = problem.formation();
-  const Gains gains = ResolveGains(f);
-  const double gamma = RequireGamma(f);
+  const Gains gains = problem.gains;
+  const double gamma = problem.gamma;
   an::CampaignOptions o;
   o.samples = a.samples;
   o.seed = a.seed;

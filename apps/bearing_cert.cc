@@ -34,7 +34,8 @@ namespace bearing_cert::apps {
 
 void AddFile(CLI::App* cmd, Common& c) {
   c.command = cmd->get_name();
-  cmd->add_option("FILE", c.file, "Formation file (JSON; see README for the format)")->required();
+  cmd->add_option("FILE", c.file, "Formation file: JSON, or YAML when the name ends in .yaml or .yml (see README)")
+      ->required();
   cmd->add_flag("--json", c.json, "Print exactly one JSON object on stdout");
   cmd->add_flag("--quiet", c.quiet,
                 "No progress on stderr (shown only when stderr is a terminal, for phases that last a second)");

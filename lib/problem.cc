@@ -22,7 +22,7 @@ std::string JoinAnd(const std::vector<std::string>& items) {
 // gives, in one message when it is more than one thing (issue 13: not one
 // missing gain per run). One thing alone keeps its own message (ResolveGains,
 // RequireGamma, RequireInitial).
-void RequireAllAtOnce(const Formation& f) {
+void RequireAllAtOnce(const Formation& f, bool initial) {
   std::vector<std::string> missing, flags;
   auto gain = [&](const std::optional<double>& v, const char* name) {
     if (v) return;
@@ -37,14 +37,14 @@ void RequireAllAtOnce(const Formation& f) {
     missing.push_back("gamma");
     flags.push_back("--gamma");
   }
-  if (!f.initial) missing.push_back("initial");
+  if (initial && !f.initial) missing.push_back("initial");
   if (missing.size() < 2) return;
   std::string msg = JoinAnd(missing) + " are missing: give them in the file";
   if (!flags.empty()) {
     msg += " or with";
     for (const std::string& flag : flags) msg += " " + flag;
   }
-  if (!f.initial) msg += " (initial, the start p(t0) as n rows of d numbers, only in the file)";
+  if (initial && !f.initial) msg += " (initial, the start p(t0) as n rows of d numbers, only in the file)";
   throw InputError(msg);
 }
 
@@ -55,12 +55,12 @@ Problem ResolveProblem(Source source, const Overrides& overrides, Needs needs) {
   ApplyOverrides(overrides, &source.formation);
   p.source = std::move(source);
   p.needs = needs;
-  if (needs == Needs::kControl) {
+  if (needs == Needs::kControl || needs == Needs::kGains) {
     const Formation& f = p.formation();
-    RequireAllAtOnce(f);
+    RequireAllAtOnce(f, needs == Needs::kControl);
     p.gains = ResolveGains(f);
     p.gamma = RequireGamma(f);
-    p.initial = RequireInitial(f);
+    if (needs == Needs::kControl) p.initial = RequireInitial(f);
   }
   return p;
 }

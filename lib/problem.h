@@ -15,6 +15,7 @@ namespace bearing_cert {
 enum class Needs {
   kTarget,   ///< p* and the edges (check)
   kControl,  ///< also gains, γ and p0 (design, certify, simulate, report, ...)
+  kGains,    ///< gains and γ, not p0 (campaign, which draws its own starts)
 };
 
 struct Problem {

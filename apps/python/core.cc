@@ -218,10 +218,10 @@ std::pair<Outcome, std::optional<an::SimulationResult>> Campaign(const bc::Sourc
   ao.spectrum = SpectrumOpts(spectrum_path);
   // The campaign draws its own starts: the gains and gamma are required, the
   // file's p0 is not (the falsifier also tries it when the file gives one).
-  const bc::Problem problem = bc::ResolveProblem(src, ov, bc::Needs::kTarget);
+  const bc::Problem problem = bc::ResolveProblem(src, ov, bc::Needs::kGains);
   const bc::Formation& f = problem.formation();
-  const bc::Gains gains = bc::ResolveGains(f);
-  const double gamma = bc::RequireGamma(f);
+  const bc::Gains gains = problem.gains;
+  const double gamma = problem.gamma;
   an::CampaignOptions o;
   o.samples = a.samples.value_or(100);
   o.seed = a.seed.value_or(1);
