@@ -39,6 +39,7 @@ void ProgressLine::Phase(const std::string& what) {
   done_ = total_ = 0;
   unit_ = "";
   start_ = std::chrono::steady_clock::now();
+  if (after_ <= 0) Draw(true);  // BC_PROGRESS_AFTER=0: every phase at once (the tests)
 }
 
 void ProgressLine::Count(long done, long total, const char* unit) {

@@ -564,6 +564,7 @@ TEST_CASE("progress goes to stderr on a terminal only, with the rate; --quiet si
   CHECK(shown.out.find("bearing-cert campaign: Monte Carlo samples") != std::string::npos);
   CHECK(shown.out.find("samples/s") != std::string::npos);
   CHECK(shown.out.find("left") != std::string::npos);
+  CHECK(shown.out.find("bearing-cert campaign: NLopt falsifier of the peak-input bound") != std::string::npos);
   const std::string result = file();
   CHECK(result.find("Campaign:") != std::string::npos);
   CHECK(result.find("samples/s") == std::string::npos);  // the result file has no progress
