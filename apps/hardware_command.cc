@@ -100,7 +100,8 @@ int RunHardwareCommand(const HardwareArgs& a) {
 }  // namespace
 
 std::vector<Command> RegisterHardwareCommands(CLI::App& app) {
-  auto* a = new HardwareArgs();  // lives for the process, as CLI11's callbacks need
+  // Shared with the run() callback, which keeps it alive while CLI11 parses into it.
+  auto a = std::make_shared<HardwareArgs>();
   CLI::App* cmd = app.add_subcommand(
       "hardware",
       "Gains for a robot profile, every requirement certified (theorem, wheel speed, sampling, final error, noise), "
