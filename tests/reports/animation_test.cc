@@ -1,6 +1,6 @@
 // reports/animation.h: the animated trajectories of the HTML report.
-#include <regex>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -44,24 +44,34 @@ TEST_CASE("animation: one moving agent per robot, frames uniform in t, inside th
   CHECK(Count(svg, "fill=\"#d62728\"") == 2);  // the two leaders
   CHECK(svg.find("leaders red") != std::string::npos);
   // Each animation has 40 values and 40 key times from 0 to 1, every coordinate in the 480 x 360 view.
-  const std::regex values("values=\"([^\"]*)\""), times("keyTimes=\"([^\"]*)\"");
-  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), values); it != std::sregex_iterator(); ++it) {
-    const std::string v = (*it)[1];
+  // (Plain string search: std::regex trips GCC 12's -Wmaybe-uninitialized under the sanitizer build.)
+  auto attributes = [&](const std::string& name) {
+    std::vector<std::string> out;
+    const std::string key = name + "=\"";
+    for (size_t p = svg.find(key); p != std::string::npos; p = svg.find(key, p + 1)) {
+      const size_t b = p + key.size(), e = svg.find('"', b);
+      out.push_back(svg.substr(b, e - b));
+    }
+    return out;
+  };
+  const std::vector<std::string> values = attributes("values");
+  CHECK(values.size() == static_cast<size_t>(2 * f.n()));
+  for (const std::string& v : values) {
     CHECK(Count(v, ";") == 39);
     size_t p = 0;
     while (p < v.size()) {
       const size_t q = v.find(';', p);
-      const double x = std::stod(v.substr(p, q - p));
+      const double x = std::stod(v.substr(p, q == std::string::npos ? std::string::npos : q - p));
       CHECK(x >= 0);
       CHECK(x <= 480);
       if (q == std::string::npos) break;
       p = q + 1;
     }
   }
-  std::smatch m;
-  REQUIRE(std::regex_search(svg, m, times));
-  CHECK(std::string(m[1]).rfind("0.00;", 0) == 0);
-  CHECK(std::string(m[1]).substr(std::string(m[1]).size() - 4) == "1.00");
+  const std::vector<std::string> times = attributes("keyTimes");
+  REQUIRE_FALSE(times.empty());
+  CHECK(times.front().rfind("0.00;", 0) == 0);
+  CHECK(times.front().substr(times.front().size() - 4) == "1.00");
   // Deterministic bytes; a leaderless 3D formation has no red agent.
   CHECK(bc::TrajectoryAnimationSvg(f, sim, 40, 6.0) == svg);
   const bc::Formation cube = bc::LoadFormation(std::string(BC_SOURCE_DIR) + "/examples/cube.json");
