@@ -30,6 +30,18 @@ find_package(NLopt REQUIRED)
 find_package(Threads REQUIRED)
 find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+# An optimised BLAS for CHOLMOD's supernodal factorisation (libraries.md: 1.7x
+# on a whole check at n = 2e4). Debian's CHOLMOD links libblas.so.3, which is
+# the reference BLAS unless an alternative is installed; linking OpenBLAS
+# directly puts its dgemm/dsyrk first in the symbol search order either way.
+# Optional: without it the reference BLAS is used, with the same results.
+find_library(BC_OPENBLAS_LIBRARY NAMES openblas)
+if(BC_OPENBLAS_LIBRARY)
+  message(STATUS "bearing-cert: OpenBLAS ${BC_OPENBLAS_LIBRARY}")
+else()
+  message(STATUS "bearing-cert: OpenBLAS not found; CHOLMOD uses the system libblas.so.3")
+  set(BC_OPENBLAS_LIBRARY "")
+endif()
 find_library(GMP_LIBRARY gmp REQUIRED)
 find_library(GMPXX_LIBRARY gmpxx REQUIRED)
 
