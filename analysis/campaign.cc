@@ -8,6 +8,8 @@
 #include <mutex>
 #include <random>
 #include <sstream>
+#include <stdexcept>
+#include <cstring>
 #include <thread>
 
 #include <nlopt.hpp>
@@ -96,6 +98,20 @@ SimulationResult RunSample(const Formation& f, const SpectrumResult& spectrum, d
   return Simulate(fs, spectrum, options);
 }
 
+nlohmann::json SampleJson(const Formation& f, const SimulationResult& r, const VecX& start, std::uint64_t sample_seed) {
+  nlohmann::json j = r.ToJson();
+  j["name"] = f.name;
+  contract::PutSeed(j, "sample_seed", sample_seed);
+  nlohmann::json initial = nlohmann::json::array();
+  for (Eigen::Index i = 0; i < f.n(); ++i) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int c = 0; c < f.d; ++c) row.push_back(start[i * f.d + c]);
+    initial.push_back(row);
+  }
+  j["initial"] = initial;
+  return j;
+}
+
 namespace {
 
 /// The claims a sample is judged on: every Claim but the leaderless or the leader one.
@@ -125,6 +141,8 @@ SampleOutcome Outcome(const SimulationResult& r, const std::vector<Claim>& claim
   o.status = ToString(r.status);
   return o;
 }
+
+int HardwareThreads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
 void Falsify(const Formation& f, const SpectrumResult& spectrum, const CampaignOptions& o, CampaignResult* res) {
   FalsifierResult& fr = res->falsifier;
@@ -243,29 +261,34 @@ void Falsify(const Formation& f, const SpectrumResult& spectrum, const CampaignO
 
 }  // namespace
 
-CampaignResult RunCampaign(const Formation& f, const SpectrumResult& spectrum, const CampaignOptions& o) {
+void ValidateCampaign(const Formation& f, const CampaignOptions& o) {
   o.Validate();
-  const Gains g = ResolveGains(f);
+  ResolveGains(f);
   RequireGamma(f);
-  CampaignResult res;
-  res.samples = o.samples;
-  res.seed = o.seed;
-  res.threads = o.threads > 0 ? o.threads : std::max(1u, std::thread::hardware_concurrency());
-  const std::vector<Claim> claims = Claims(f.leader_follower());
-  for (const Claim c : claims) res.claims.push_back(ToString(c));
-  res.b = g.b;
-  // Validate the sampler (throws InputError when (7) admits nothing).
+  // The sampler (throws InputError when (7) admits nothing).
   DrawStart(f, o.radius_fraction, SampleSeed(o.seed, 0));
+}
 
-  res.outcomes.resize(o.samples);
+std::vector<int> SampleShare(int samples, int rank, int ranks) {
+  std::vector<int> out;
+  for (int i = rank; i < samples; i += ranks) out.push_back(i);
+  return out;
+}
+
+std::vector<SampleOutcome> RunSamples(const Formation& f, const SpectrumResult& spectrum, const CampaignOptions& o,
+                                      const std::vector<int>& indices) {
+  const std::vector<Claim> claims = Claims(f.leader_follower());
+  const int total = static_cast<int>(indices.size());
+  const int threads = std::min(std::max(total, 1), o.threads > 0 ? o.threads : HardwareThreads());
+  std::vector<SampleOutcome> outcomes(indices.size());
   std::atomic<int> next{0};
   std::atomic<int> done{0};
   std::mutex progress_mutex;
-  const auto t_start = std::chrono::steady_clock::now();
   auto worker = [&]() {
     for (;;) {
-      const int i = next.fetch_add(1);
-      if (i >= o.samples) return;
+      const int k = next.fetch_add(1);
+      if (k >= total) return;
+      const int i = indices[k];
       SampleOutcome out;
       const std::uint64_t seed = SampleSeed(o.seed, i);
       try {
@@ -276,23 +299,55 @@ CampaignResult RunCampaign(const Formation& f, const SpectrumResult& spectrum, c
         out = Outcome(r, claims);
       } catch (const std::exception& e) {
         out.status = std::string("error: ") + e.what();
-        out.holds.assign(res.claims.size(), std::nullopt);
+        out.holds.assign(claims.size(), std::nullopt);
       }
       out.index = i;
       out.seed = seed;
-      res.outcomes[i] = std::move(out);
+      outcomes[k] = std::move(out);
       const int d = ++done;
       if (o.progress) {
         std::lock_guard<std::mutex> lock(progress_mutex);
-        o.progress(d, o.samples);
+        o.progress(d, total);
       }
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 0; t < res.threads; ++t) pool.emplace_back(worker);
+  for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
-  res.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
-  res.sims_per_second = res.elapsed_s > 0 ? o.samples / res.elapsed_s : 0;
+  return outcomes;
+}
+
+CampaignResult RunCampaign(const Formation& f, const SpectrumResult& spectrum, const CampaignOptions& o) {
+  ValidateCampaign(f, o);
+  const auto t_start = std::chrono::steady_clock::now();
+  std::vector<SampleOutcome> outcomes = RunSamples(f, spectrum, o, SampleShare(o.samples, 0, 1));
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  CampaignResult res = FinishCampaign(f, spectrum, o, std::move(outcomes));
+  res.threads = o.threads > 0 ? o.threads : HardwareThreads();
+  res.elapsed_s = elapsed;
+  res.sims_per_second = elapsed > 0 ? o.samples / elapsed : 0;
+  return res;
+}
+
+CampaignResult FinishCampaign(const Formation& f, const SpectrumResult& spectrum, const CampaignOptions& o,
+                              std::vector<SampleOutcome> outcomes) {
+  const Gains g = ResolveGains(f);
+  CampaignResult res;
+  res.samples = o.samples;
+  res.seed = o.seed;
+  res.threads = o.threads;
+  for (const Claim c : Claims(f.leader_follower())) res.claims.push_back(ToString(c));
+  res.b = g.b;
+  // Merge by index: the reduction below sees samples 0, 1, ... whatever the split.
+  std::sort(outcomes.begin(), outcomes.end(),
+            [](const SampleOutcome& x, const SampleOutcome& y) { return x.index < y.index; });
+  if (static_cast<int>(outcomes.size()) != o.samples)
+    throw std::logic_error("campaign: " + std::to_string(outcomes.size()) + " outcomes for " +
+                           std::to_string(o.samples) + " samples");
+  for (int i = 0; i < o.samples; ++i)
+    if (outcomes[i].index != i || outcomes[i].holds.size() != res.claims.size())
+      throw std::logic_error("campaign: sample " + std::to_string(i) + " is missing or repeated");
+  res.outcomes = std::move(outcomes);
 
   // Statistics.
   res.stats.resize(res.claims.size());
@@ -329,8 +384,10 @@ CampaignResult RunCampaign(const Formation& f, const SpectrumResult& spectrum, c
       const std::optional<double> x = value(s);
       if (x) v.push_back({*x, s.index});
     }
-    std::sort(v.begin(), v.end(),
-              [&](const auto& p, const auto& q) { return largest ? p.first > q.first : p.first < q.first; });
+    std::sort(v.begin(), v.end(), [&](const auto& p, const auto& q) {
+      if (p.first != q.first) return largest ? p.first > q.first : p.first < q.first;
+      return p.second < q.second;
+    });
     for (int k = 0; k < o.worst && k < static_cast<int>(v.size()); ++k)
       res.worst.push_back({name, v[k].second, res.outcomes[v[k].second].seed, v[k].first});
   };
@@ -367,8 +424,7 @@ std::string CampaignResult::FullReport() const {
        << "!!! FALSIFIED: " << message << "\n"
        << "!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!!\n";
   }
-  os << "Campaign: " << samples << " admissible starts (seed " << seed << "), " << threads << " threads, "
-     << Fmt(elapsed_s, 4) << " s (" << Fmt(sims_per_second, 4) << " simulations/s)\n";
+  os << "Campaign: " << samples << " admissible starts (seed " << seed << ")\n";
   os << "  starts meet (7) (radius uniform, direction uniform) and, leaderless, centroid and scale of p*;\n"
      << "  " << hypotheses_count << " of " << samples
      << " also meet every hypothesis of the theorem (design, estimate)\n";
@@ -407,9 +463,6 @@ nlohmann::json CampaignResult::ToJson() const {
   if (!message.empty()) j["message"] = message;
   j["samples"] = samples;
   contract::PutSeed(j, "seed", seed);
-  j["threads"] = threads;
-  j["timing"]["campaign_s"] = contract::Number(elapsed_s);
-  j["timing"]["simulations_per_s"] = contract::Number(sims_per_second);
   j["hypotheses_count"] = hypotheses_count;
   j["b_sharp_bounded"] = Measured(b_sharp_bounded);
   j["b_sharp_c1"] = Measured(b_sharp_c1);
@@ -448,6 +501,136 @@ nlohmann::json CampaignResult::ToJson() const {
     j["falsifier"]["start"] = p;
   }
   return j;
+}
+
+std::string CampaignResult::TimingLine() const {
+  std::string s = std::to_string(samples) + " samples in " + Fmt(elapsed_s, 4) + " s (" + Fmt(sims_per_second, 4) +
+                  " simulations/s), " + std::to_string(threads) + (threads == 1 ? " thread" : " threads");
+  if (ranks > 1) s += (threads == 1 ? "" : " each") + std::string(" on ") + std::to_string(ranks) + " MPI processes";
+  return s;
+}
+
+// The bytes of SerializeOutcomes: per outcome its fields in declaration order;
+// integers and doubles as their 8 bytes (the machines of one MPI job share
+// the byte order), optionals and tri-states as a tag byte, strings and
+// vectors behind their length.
+namespace {
+
+class Writer {
+ public:
+  template <typename T>
+  void Raw(T v) {
+    char b[sizeof(T)];
+    std::memcpy(b, &v, sizeof(T));
+    out_.append(b, sizeof(T));
+  }
+  void U64(std::uint64_t v) { Raw(v); }
+  void F64(double v) { Raw(v); }
+  void Byte(int v) { out_.push_back(static_cast<char>(v)); }
+  void Str(const std::string& v) {
+    U64(v.size());
+    out_ += v;
+  }
+  void Opt(const std::optional<double>& v) {
+    Byte(v ? 1 : 0);
+    if (v) F64(*v);
+  }
+  std::string Take() { return std::move(out_); }
+
+ private:
+  std::string out_;
+};
+
+class Reader {
+ public:
+  explicit Reader(const std::string& in) : in_(in) {}
+  template <typename T>
+  T Raw() {
+    Need(sizeof(T));
+    T v;
+    std::memcpy(&v, in_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    return v;
+  }
+  std::uint64_t U64() { return Raw<std::uint64_t>(); }
+  double F64() { return Raw<double>(); }
+  int Byte() {
+    Need(1);
+    return static_cast<unsigned char>(in_[pos_++]);
+  }
+  std::string Str() {
+    const std::uint64_t k = U64();
+    Need(k);
+    std::string v = in_.substr(pos_, k);
+    pos_ += k;
+    return v;
+  }
+  std::optional<double> Opt() {
+    if (Byte() == 0) return std::nullopt;
+    return F64();
+  }
+  bool AtEnd() const { return pos_ == in_.size(); }
+
+ private:
+  void Need(std::uint64_t k) const {
+    if (k > in_.size() - pos_) throw std::runtime_error("campaign: truncated sample outcomes");
+  }
+  const std::string& in_;
+  size_t pos_ = 0;
+};
+
+}  // namespace
+
+std::string SerializeOutcomes(const std::vector<SampleOutcome>& outcomes) {
+  Writer w;
+  w.U64(outcomes.size());
+  for (const SampleOutcome& o : outcomes) {
+    w.U64(static_cast<std::uint64_t>(o.index));
+    w.U64(o.seed);
+    w.F64(o.delta0);
+    w.Byte(o.hypotheses_hold ? 1 : 0);
+    w.U64(o.holds.size());
+    for (const std::optional<bool>& h : o.holds) w.Byte(h ? (*h ? 1 : 0) : 2);
+    w.F64(o.delta_final);
+    w.F64(o.min_distance);
+    w.Opt(o.peak_ratio);
+    w.Opt(o.tail_rel_error);
+    w.F64(o.envelope_ratio);
+    w.F64(o.elapsed_ms);
+    w.Str(o.status);
+  }
+  return w.Take();
+}
+
+std::vector<SampleOutcome> ParseOutcomes(const std::string& bytes) {
+  Reader r(bytes);
+  const std::uint64_t count = r.U64();
+  if (count > bytes.size()) throw std::runtime_error("campaign: malformed sample outcomes");
+  std::vector<SampleOutcome> out(count);
+  for (SampleOutcome& o : out) {
+    const std::uint64_t index = r.U64();
+    if (index > static_cast<std::uint64_t>(std::numeric_limits<int>::max()))
+      throw std::runtime_error("campaign: malformed sample index");
+    o.index = static_cast<int>(index);
+    o.seed = r.U64();
+    o.delta0 = r.F64();
+    o.hypotheses_hold = r.Byte() != 0;
+    const std::uint64_t claims = r.U64();
+    if (claims > bytes.size()) throw std::runtime_error("campaign: malformed sample outcomes");
+    for (std::uint64_t c = 0; c < claims; ++c) {
+      const int h = r.Byte();
+      o.holds.push_back(h == 2 ? std::nullopt : std::optional<bool>(h == 1));
+    }
+    o.delta_final = r.F64();
+    o.min_distance = r.F64();
+    o.peak_ratio = r.Opt();
+    o.tail_rel_error = r.Opt();
+    o.envelope_ratio = r.F64();
+    o.elapsed_ms = r.F64();
+    o.status = r.Str();
+  }
+  if (!r.AtEnd()) throw std::runtime_error("campaign: trailing bytes after the sample outcomes");
+  return out;
 }
 
 }  // namespace bearing_cert::analysis

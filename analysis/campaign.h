@@ -102,10 +102,16 @@ struct CampaignResult {
   std::optional<double> max_peak_ratio, mean_peak_ratio;
   double b = 0, b_sharp_bounded = 0, b_sharp_c1 = 0;
   FalsifierResult falsifier;
+  /// Wall-clock time of the samples and the processes (MPI ranks) that ran
+  /// them: not in FullReport() nor ToJson(), whose bytes depend only on the
+  /// input and the options (not on threads, ranks or time); TimingLine() says them.
   double elapsed_s = 0, sims_per_second = 0;
+  int ranks = 1;
 
   std::string FullReport() const;
   nlohmann::json ToJson() const;
+  /// "N samples in X s (Y simulations/s), T threads[ x K processes]", for stderr.
+  std::string TimingLine() const;
 };
 
 /// The start of sample `sample_seed` (deterministic). @throws InputError when
@@ -115,8 +121,46 @@ VecX DrawStart(const Formation& f, double radius_fraction, std::uint64_t sample_
 /// The seed of sample `index` of a campaign with `seed`.
 std::uint64_t SampleSeed(std::uint64_t seed, int index);
 
+/// The object of one sample alone (`campaign --sample-seed`): the
+/// simulation's ToJson() plus name, sample_seed and initial (the start, one
+/// row per agent).
+nlohmann::json SampleJson(const Formation& f, const SimulationResult& r, const VecX& start, std::uint64_t sample_seed);
+
 /// Runs the campaign. @throws InputError for missing gains/gamma or bad options.
+/// The same as FinishCampaign(f, spectrum, o, RunSamples(f, spectrum, o, all indices)).
 CampaignResult RunCampaign(const Formation& f, const SpectrumResult& spectrum, const CampaignOptions& options);
+
+// A campaign split across processes (apps/mpi_campaign.cc; MPI stays out of
+// the libraries): every process validates with ValidateCampaign, runs its
+// share SampleShare(...) with RunSamples, the outcomes travel as
+// SerializeOutcomes bytes, and one process calls FinishCampaign on all of
+// them. Each sample's start comes from SampleSeed(seed, index) alone, and
+// FinishCampaign sorts by index before reducing, so the result is the same
+// bytes whatever the split.
+
+/// What RunCampaign checks before any sample: the options, the gains, γ and
+/// that (7) admits a start. @throws InputError.
+void ValidateCampaign(const Formation& f, const CampaignOptions& options);
+
+/// The sample indices of process `rank` of `ranks`: rank, rank + ranks, ...
+std::vector<int> SampleShare(int samples, int rank, int ranks);
+
+/// Simulates the samples `indices` on options.threads threads (progress
+/// counts them: done of indices.size()); the outcomes in the order of `indices`.
+std::vector<SampleOutcome> RunSamples(const Formation& f, const SpectrumResult& spectrum,
+                                      const CampaignOptions& options, const std::vector<int>& indices);
+
+/// Statistics, worst cases and the falsifier from the outcomes of samples
+/// 0 .. options.samples - 1 given in any order (merged by index first).
+/// threads, ranks and elapsed_s are left for the caller.
+/// @throws std::logic_error when an index is missing, repeated or out of range.
+CampaignResult FinishCampaign(const Formation& f, const SpectrumResult& spectrum, const CampaignOptions& options,
+                              std::vector<SampleOutcome> outcomes);
+
+/// Outcomes as bytes (doubles bit for bit) and back, to send them between
+/// processes. ParseOutcomes @throws std::runtime_error on malformed bytes.
+std::string SerializeOutcomes(const std::vector<SampleOutcome>& outcomes);
+std::vector<SampleOutcome> ParseOutcomes(const std::string& bytes);
 
 /// Simulates one sample alone (reproduces a worst case), with full options.
 SimulationResult RunSample(const Formation& f, const SpectrumResult& spectrum, double radius_fraction,

@@ -1,8 +1,33 @@
 find_package(CLI11 REQUIRED)
-add_executable(bearing-cert bearing_cert.cc analysis_commands.cc hardware_command.cc progress.cc report_commands.cc)
+add_executable(bearing-cert bearing_cert.cc analysis_commands.cc hardware_command.cc mpi_campaign.cc progress.cc
+  report_commands.cc)
 target_link_libraries(bearing-cert PRIVATE bc_reports CLI11::CLI11 bearing_cert_warnings)
 target_compile_definitions(bearing-cert PRIVATE BEARING_CERT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bearing-cert PRIVATE bc_analysis)
+
+# Campaigns across processes, `mpirun -np K bearing-cert campaign ...`
+# (apps/mpi_campaign.h): MPI (Debian's libopenmpi-dev) is optional, found
+# automatically, and linked into the CLI only, never into the libraries (the
+# Python module links bc_analysis). Off by default under the sanitizers
+# (OpenMPI trips LeakSanitizer). Without it the same command uses all local cores.
+if(BEARING_CERT_SANITIZE)
+  set(BC_MPI_DEFAULT OFF)
+else()
+  set(BC_MPI_DEFAULT ON)
+endif()
+option(BEARING_CERT_MPI "Campaigns across processes with MPI, when it is found" ${BC_MPI_DEFAULT})
+if(BEARING_CERT_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+endif()
+if(BEARING_CERT_MPI AND MPI_CXX_FOUND)
+  message(STATUS "bearing-cert campaign: MPI found (${MPIEXEC_EXECUTABLE})")
+  target_link_libraries(bearing-cert PRIVATE MPI::MPI_CXX)
+  # The C API only: no deprecated C++ bindings.
+  target_compile_definitions(bearing-cert PRIVATE BEARING_CERT_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  set_target_properties(bearing-cert PROPERTIES BC_MPIEXEC "${MPIEXEC_EXECUTABLE}")
+else()
+  message(STATUS "bearing-cert campaign: without MPI (all local cores)")
+endif()
 
 # The installed CLI: the binary, its man page (from the --help texts, help2man)
 # and a bash completion.

@@ -15,6 +15,7 @@
 #include "analysis/json_contract.h"
 #include "analysis/simulate.h"
 #include "apps/commands.h"
+#include "apps/mpi_campaign.h"
 #include "lib/errors.h"
 #include "reports/export.h"
 
@@ -168,60 +169,82 @@ struct CampaignArgs {
   bool no_falsify = false;
   int falsify_evals = an::CampaignOptions{}.falsify_maxeval;
   double rtol = an::CampaignOptions::DefaultSimulate().rtol;
+  bool timing = false;
 };
 
-int RunCampaign(const CampaignArgs& a) {
-  // The campaign draws its own starts: the gains and gamma are required, the
-  // file's p0 is not (the falsifier also tries it when the file gives one).
-  const Problem problem = LoadProblem(a.c, Needs::kGains);
+int RunSampleAlone(const CampaignArgs& a, const Problem& problem, const SpectrumResult& s,
+                   const an::CampaignOptions& o) {
+  // One sample alone, full report (the same options as inside the campaign).
   const Formation& f = problem.formation();
-  const Gains gains = problem.gains;
-  const double gamma = problem.gamma;
+  Formation fs = f;
+  fs.initial = an::DrawStart(f, o.radius_fraction, a.sample_seed);
+  const an::SimulationResult r = an::Simulate(fs, s, o.simulate);
+  Print(a.c, an::SampleJson(f, r, *fs.initial, a.sample_seed),
+        "Formation: " + f.name + ", campaign sample seed " + std::to_string(a.sample_seed) + "\n" + r.FullReport());
+  return r.status == an::SimulationStatus::kFailed ? 1 : 0;
+}
+
+int RunCampaign(const CampaignArgs& a) {
+  // One World: this process alone, or every process of `mpirun -np K`
+  // (apps/mpi_campaign.h). Each validates the input itself, before any split,
+  // so all fail alike and rank 0 alone says why; each runs its share of the
+  // sample indices; rank 0 merges the outcomes by index, runs the falsifier
+  // and alone prints. The printed result is the same bytes for any K and
+  // threads: the time, threads and processes go to stderr (TimingLine).
+  World world;
+  std::optional<Problem> problem;
+  SpectrumResult s;
   an::CampaignOptions o;
-  o.samples = a.samples;
-  o.seed = a.seed;
-  o.threads = a.threads;
-  o.radius_fraction = a.radius;
-  o.falsify = !a.no_falsify;
-  o.falsify_maxeval = a.falsify_evals;
-  o.simulate.rtol = a.rtol;
-  o.Validate();
-  const SpectrumResult s = Assess(problem, AssessOpts(a.c)).spectrum;
-  if (a.has_sample_seed) {
-    // One sample alone, full report (the same options as inside the campaign).
-    Formation fs = f;
-    fs.initial = an::DrawStart(f, o.radius_fraction, a.sample_seed);
-    const an::SimulationResult r = an::Simulate(fs, s, o.simulate);
+  world.Agree([&] {
+    // The campaign draws its own starts: the gains and gamma are required, the
+    // file's p0 is not (the falsifier also tries it when the file gives one).
+    problem.emplace(LoadProblem(a.c, Needs::kGains));
+    o.samples = a.samples;
+    o.seed = a.seed;
+    o.threads = a.threads;
+    o.radius_fraction = a.radius;
+    o.falsify = !a.no_falsify;
+    o.falsify_maxeval = a.falsify_evals;
+    o.simulate.rtol = a.rtol;
+    o.Validate();
+    s = Assess(*problem, AssessOpts(a.c)).spectrum;
+    if (!a.has_sample_seed) an::ValidateCampaign(problem->formation(), o);
+  });
+  if (a.has_sample_seed) return world.OnRankZero([&] { return RunSampleAlone(a, *problem, s, o); });
+  const Formation& f = problem->formation();
+  if (o.threads == 0) o.threads = DefaultThreads(Launch::FromEnvironment());
+  // Progress on stderr when it is a terminal (apps/progress.h), on rank 0:
+  // its samples with their rate and the time left, then the falsifier.
+  const bool show = world.rank() == 0 && ProgressLine::Wanted(a.c.quiet);
+  ProgressLine progress(a.c.command, show);
+  progress.Phase("Monte Carlo samples");
+  o.progress = [&progress](int done, int total) { progress.Count(done, total, "samples"); };
+  const auto t_start = std::chrono::steady_clock::now();
+  std::string mine;
+  world.Agree([&] {
+    mine = an::SerializeOutcomes(an::RunSamples(f, s, o, an::SampleShare(o.samples, world.rank(), world.size())));
+  });
+  const std::vector<std::string> parts = world.Gather(mine);
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return world.OnRankZero([&] {
+    std::vector<an::SampleOutcome> all;
+    for (const std::string& part : parts)
+      for (an::SampleOutcome& x : an::ParseOutcomes(part)) all.push_back(std::move(x));
+    if (o.falsify) progress.Phase("NLopt falsifier of the peak-input bound");
+    an::CampaignResult r = an::FinishCampaign(f, s, o, std::move(all));
+    progress.Done();
+    r.threads = o.threads;
+    r.ranks = world.size();
+    r.elapsed_s = elapsed;
+    r.sims_per_second = elapsed > 0 ? o.samples / elapsed : 0;
     nlohmann::json j = r.ToJson();
     j["name"] = f.name;
-    contract::PutSeed(j, "sample_seed", a.sample_seed);
-    nlohmann::json initial = nlohmann::json::array();
-    for (Eigen::Index i = 0; i < f.n(); ++i) {
-      nlohmann::json row = nlohmann::json::array();
-      for (int c = 0; c < f.d; ++c) row.push_back((*fs.initial)[i * f.d + c]);
-      initial.push_back(row);
-    }
-    j["initial"] = initial;
-    Print(a.c, j,
-          "Formation: " + f.name + ", campaign sample seed " + std::to_string(a.sample_seed) + "\n" + r.FullReport());
-    return r.status == an::SimulationStatus::kFailed ? 1 : 0;
-  }
-  // Progress on stderr when it is a terminal (apps/progress.h): the samples
-  // with their rate and the time left, then the falsifier.
-  ProgressLine progress(a.c.command, ProgressLine::Wanted(a.c.quiet));
-  progress.Phase("Monte Carlo samples");
-  o.progress = [&progress, falsify = o.falsify](int done, int total) {
-    progress.Count(done, total, "samples");
-    if (done == total && falsify) progress.Phase("NLopt falsifier of the peak-input bound");
-  };
-  const an::CampaignResult r = an::RunCampaign(f, s, o);
-  progress.Done();
-  nlohmann::json j = r.ToJson();
-  j["name"] = f.name;
-  j["gains"] = contract::GainsJson(gains);
-  j["gamma"] = gamma;
-  Print(a.c, j, "Formation: " + f.name + "\n" + r.FullReport());
-  return r.falsifier.exceeded ? 1 : 0;
+    j["gains"] = contract::GainsJson(problem->gains);
+    j["gamma"] = problem->gamma;
+    Print(a.c, j, "Formation: " + f.name + "\n" + r.FullReport());
+    if (a.timing || show) std::cerr << "bearing-cert campaign: " << r.TimingLine() << "\n";
+    return r.falsifier.exceeded ? 1 : 0;
+  });
 }
 
 }  // namespace
@@ -257,12 +280,16 @@ std::vector<Command> RegisterAnalysisCommands(CLI::App& app) {
 
   auto cam = std::make_shared<CampaignArgs>();
   CLI::App* campaign = app.add_subcommand(
-      "campaign", "Monte Carlo over admissible starts on all cores, plus an NLopt falsifier of the peak-input bound");
+      "campaign",
+      "Monte Carlo over admissible starts on all cores, plus an NLopt falsifier of the peak-input bound; under "
+      "`mpirun -np K` (when built with MPI) the samples are split across the K processes and rank 0 prints");
   AddFile(campaign, cam->c);
   AddOverrides(campaign, cam->c);
   campaign->add_option("--samples", cam->samples, "Number of starts (default 100)");
   campaign->add_option("--seed", cam->seed, "Campaign seed (default 1)");
-  campaign->add_option("--threads", cam->threads, "Worker threads (default: all cores)");
+  campaign->add_option("--threads", cam->threads,
+                       "Worker threads (default: all cores; under mpirun, per process: the cores it is bound to, "
+                       "or its share of the machine's). The result does not depend on it");
   campaign->add_option("--radius", cam->radius,
                        "Starts within this fraction of the radius allowed by (7) (default 0.999)");
   campaign->add_option_function<std::uint64_t>(
@@ -275,6 +302,10 @@ std::vector<Command> RegisterAnalysisCommands(CLI::App& app) {
   campaign->add_flag("--no-falsify", cam->no_falsify, "Skip the NLopt falsifier");
   campaign->add_option("--falsify-evals", cam->falsify_evals, "Evaluations of the falsifier (default 200)");
   campaign->add_option("--rtol", cam->rtol, "Relative error per step of each sample (default 1e-9)");
+  campaign->add_flag("--timing", cam->timing,
+                     "Print the wall-clock time, simulations/s, threads and MPI processes on stderr (also shown "
+                     "with the progress on a terminal); they are never in the result, which is the same bytes "
+                     "(text and --json) for any --threads and any mpirun -np K");
   out.push_back({campaign, [cam]() { return RunCampaign(*cam); }});
   return out;
 }

@@ -27,6 +27,7 @@
 #endif
 
 #include "apps/commands.h"
+#include "apps/mpi_campaign.h"
 
 namespace bc = bearing_cert;
 
@@ -121,6 +122,13 @@ std::string SuggestSubcommand(CLI::App& app, const std::string& word) {
 namespace {
 
 using namespace bearing_cert::apps;
+
+/// Where error messages go: stderr, but nowhere on the ranks of an mpirun job
+/// other than 0 (every rank fails alike; rank 0 says it once).
+std::ostream& Err() {
+  static std::ostream nowhere(nullptr);
+  return ReportsErrors() ? std::cerr : nowhere;
+}
 
 // check --export DIR [--force]: the matrices of the check (reports/export.h).
 struct CheckExport {
@@ -234,8 +242,8 @@ int main(int argc, char** argv) {
     std::string printable;
     for (char ch : word.substr(0, 40))
       printable += (static_cast<unsigned char>(ch) >= 0x20 && static_cast<unsigned char>(ch) < 0x7f) ? ch : '?';
-    std::cerr << "bearing-cert: error: unknown subcommand '" << printable << "'"
-              << (near.empty() ? "" : "; did you mean '" + near + "'?") << " (see bearing-cert --help)\n";
+    Err() << "bearing-cert: error: unknown subcommand '" << printable << "'"
+          << (near.empty() ? "" : "; did you mean '" + near + "'?") << " (see bearing-cert --help)\n";
     return 2;
   }
   try {
@@ -247,10 +255,10 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "bearing-cert: error: " << e.what() << " (see bearing-cert --help)\n";
+    Err() << "bearing-cert: error: " << e.what() << " (see bearing-cert --help)\n";
     return 2;
   } catch (const bc::InputError& e) {
-    std::cerr << "bearing-cert: error: " << e.what() << "\n";
+    Err() << "bearing-cert: error: " << e.what() << "\n";
     return 2;
   }
   try {
@@ -260,13 +268,13 @@ int main(int argc, char** argv) {
     for (auto& cmd : analysis)
       if (cmd.app->parsed()) return cmd.run();
   } catch (const bc::InputError& e) {
-    std::cerr << "bearing-cert: error: " << e.what() << "\n";
+    Err() << "bearing-cert: error: " << e.what() << "\n";
     return 2;
   } catch (const std::bad_alloc&) {
-    std::cerr << "bearing-cert: error: out of memory: the formation is too large for this machine\n";
+    Err() << "bearing-cert: error: out of memory: the formation is too large for this machine\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "bearing-cert: internal error: " << e.what() << "\n";
+    Err() << "bearing-cert: internal error: " << e.what() << "\n";
     return 4;
   }
   return 2;

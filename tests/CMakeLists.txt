@@ -96,3 +96,14 @@ if(TARGET bc_python)
   set_tests_properties(python_module PROPERTIES TIMEOUT 300 ENVIRONMENT
     "PYTHONPATH=${BC_PYTHONPATH};PYTHONDONTWRITEBYTECODE=1;BEARING_CERT_BIN=$<TARGET_FILE:bearing-cert>")
 endif()
+
+# Campaigns across MPI processes (apps/mpi_campaign.h): the same bytes, text
+# and --json, for mpirun -np 1, 2, 4 and threads only; bad input exits 2 once.
+# Only when the CLI was built with MPI, never under the sanitizers (OpenMPI
+# trips LeakSanitizer; BEARING_CERT_MPI is off there by default).
+get_target_property(BC_MPIEXEC bearing-cert BC_MPIEXEC)
+if(BC_MPIEXEC AND NOT BEARING_CERT_SANITIZE)
+  add_test(NAME mpi_campaign_ranks COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/campaign_ranks.sh
+    $<TARGET_FILE:bearing-cert> ${BC_MPIEXEC} ${PROJECT_SOURCE_DIR}/examples/cube.json)
+  set_tests_properties(mpi_campaign_ranks PROPERTIES TIMEOUT 300)
+endif()

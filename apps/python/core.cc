@@ -238,18 +238,8 @@ std::pair<Outcome, std::optional<an::SimulationResult>> Campaign(const bc::Sourc
     an::SimulateOptions so = o.simulate;
     so.record = true;  // the trajectory arrays; the figures do not depend on it
     an::SimulationResult r = an::Simulate(fs, s, so);
-    nlohmann::json j = r.ToJson();
-    j["name"] = f.name;
-    bc::contract::PutSeed(j, "sample_seed", *a.sample_seed);
-    nlohmann::json initial = nlohmann::json::array();
-    for (Eigen::Index i = 0; i < f.n(); ++i) {
-      nlohmann::json row = nlohmann::json::array();
-      for (int c = 0; c < f.d; ++c) row.push_back((*fs.initial)[i * f.d + c]);
-      initial.push_back(row);
-    }
-    j["initial"] = initial;
     Outcome out = Finish(
-        std::move(j), "campaign", problem.source.sha256,
+        an::SampleJson(f, r, *fs.initial, *a.sample_seed), "campaign", problem.source.sha256,
         "Formation: " + f.name + ", campaign sample seed " + std::to_string(*a.sample_seed) + "\n" + r.FullReport(),
         r.status == an::SimulationStatus::kFailed ? 1 : 0);
     return {std::move(out), std::move(r)};

@@ -1,6 +1,9 @@
 // analysis/campaign.h: admissible draws, determinism across threads, claim
 // statistics on the cube, and the falsifier.
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -127,4 +130,55 @@ TEST_CASE("Campaign never calls design's floating-point bound certified (issue 1
   CHECK(text.find("certified") == std::string::npos);
   CHECK(text.find("floating-point estimate") != std::string::npos);
   CHECK(r.ToJson().dump().find("certified bound") == std::string::npos);
+}
+
+TEST_CASE("Campaign split into shares (as across MPI processes): the same result, byte for byte",
+          "[analysis][campaign]") {
+  // apps/mpi_campaign.cc: each process runs SampleShare(rank, ranks), the
+  // outcomes travel as bytes, FinishCampaign merges them by sample index.
+  for (const char* example : {"cube.json", "cube_leaders.json"}) {
+    INFO(example);
+    const bc::Formation f = Example(example);
+    const bc::SpectrumResult s = bc::ComputeSpectrum(f);
+    an::CampaignOptions o;
+    o.samples = 13;
+    o.seed = 9;
+    o.threads = 2;
+    o.falsify_maxeval = 15;
+    const an::CampaignResult whole = an::RunCampaign(f, s, o);
+    for (int ranks : {1, 2, 3, 5, 20}) {
+      INFO(ranks);
+      std::vector<an::SampleOutcome> all;
+      int count = 0;
+      for (int rank = ranks - 1; rank >= 0; --rank) {  // any order of arrival
+        const std::vector<int> share = an::SampleShare(o.samples, rank, ranks);
+        count += static_cast<int>(share.size());
+        an::CampaignOptions one = o;
+        one.threads = 1 + rank % 2;
+        const std::string bytes = an::SerializeOutcomes(an::RunSamples(f, s, one, share));
+        for (an::SampleOutcome& x : an::ParseOutcomes(bytes)) all.push_back(std::move(x));
+      }
+      CHECK(count == o.samples);
+      const an::CampaignResult split = an::FinishCampaign(f, s, o, all);
+      CHECK(split.FullReport() == whole.FullReport());
+      CHECK(split.ToJson().dump() == whole.ToJson().dump());
+    }
+    // The printed result has no time, thread or process count.
+    CHECK(whole.FullReport().find("threads") == std::string::npos);
+    CHECK(!whole.ToJson().contains("timing"));
+    CHECK(!whole.ToJson().contains("threads"));
+    CHECK(whole.TimingLine().find("13 samples in ") == 0);
+    // A missing or repeated sample is a bug, never a silent statistic.
+    std::vector<an::SampleOutcome> missing = an::RunSamples(f, s, o, an::SampleShare(o.samples, 0, 2));
+    CHECK_THROWS_AS(an::FinishCampaign(f, s, o, missing), std::logic_error);
+    std::vector<an::SampleOutcome> repeated = an::RunSamples(f, s, o, an::SampleShare(o.samples, 0, 1));
+    repeated.back() = repeated.front();
+    CHECK_THROWS_AS(an::FinishCampaign(f, s, o, repeated), std::logic_error);
+  }
+  // Bytes that are not outcomes are refused.
+  CHECK_THROWS_AS(an::ParseOutcomes("xyz"), std::runtime_error);
+  std::string bytes = an::SerializeOutcomes({an::SampleOutcome{}});
+  CHECK(an::ParseOutcomes(bytes).size() == 1);
+  CHECK_THROWS_AS(an::ParseOutcomes(bytes + "!"), std::runtime_error);
+  CHECK_THROWS_AS(an::ParseOutcomes(bytes.substr(0, bytes.size() - 1)), std::runtime_error);
 }

@@ -122,8 +122,10 @@ def contract_errors(obj, schema_name):
     return errors
 
 
-# The CLI objects that report wall-clock durations (under timing).
-TIMED = {"check", "design", "certify", "simulate", "campaign", "reproduce"}
+# The CLI objects that report wall-clock durations (under timing). Not
+# `campaign`: its object is the same bytes for any threads and MPI processes
+# (`campaign --sample-seed` is a simulate object, timed like it).
+TIMED = {"check", "design", "certify", "simulate", "reproduce"}
 
 
 def check_object(obj, schema_name, what, input_path=None, timing=None):
@@ -135,7 +137,7 @@ def check_object(obj, schema_name, what, input_path=None, timing=None):
     if obj.get("version") != VERSION:
         fail(what + ": version %r is not --version's %r" % (obj.get("version"), VERSION))
     if timing is None:
-        timing = obj.get("command") in TIMED
+        timing = obj.get("command") in TIMED or (obj.get("command") == "campaign" and "sample_seed" in obj)
     if timing != ("timing" in obj):
         fail(what + (": no timing" if timing else ": has timing (must not)"))
 
