@@ -19,10 +19,20 @@ Assessment Assess(const Problem& problem, const AssessOptions& o) {
 
   Assessment a;
   progress("spectrum of B*");
-  a.spectrum = ComputeSpectrum(f, o.spectrum);
+  // `check` alone needs no weighted spectrum for a decision: on the sparse
+  // path its λ_w enclosure comes from λ_{d+2}'s and ‖B*‖ is bounded by ‖H‖²,
+  // which saves three of its five factorisations (docs/theory.md §6.5).
+  SpectrumOptions spectrum_options = o.spectrum;
+  CertifyOptions check_options = o.certify;
+  if (!control) {
+    spectrum_options.solve_weighted = false;
+    check_options.enclosures.tight_weighted = false;
+    check_options.enclosures.tight_norm = false;
+  }
+  a.spectrum = ComputeSpectrum(f, spectrum_options);
   if (o.check && !o.certificate) {
     progress("check (exact rigidity, interval enclosures)");
-    a.check = CertifyCheck(f, a.spectrum, o.certify);
+    a.check = CertifyCheck(f, a.spectrum, check_options);
   }
   if (!control) return a;
 

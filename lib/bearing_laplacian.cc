@@ -26,19 +26,4 @@ Eigen::SparseMatrix<double> GraphLaplacian(int n, const std::vector<Edge>& edges
   return L;
 }
 
-Eigen::SparseMatrix<double> PrincipalSubmatrix(const Eigen::SparseMatrix<double>& B, const std::vector<int>& idx) {
-  std::vector<int> map(static_cast<size_t>(B.rows()), -1);
-  for (size_t k = 0; k < idx.size(); ++k) map[idx[k]] = static_cast<int>(k);
-  std::vector<Eigen::Triplet<double>> t;
-  for (int c = 0; c < B.outerSize(); ++c) {
-    if (map[c] < 0) continue;
-    for (Eigen::SparseMatrix<double>::InnerIterator it(B, c); it; ++it)
-      if (map[it.row()] >= 0) t.emplace_back(map[it.row()], map[c], it.value());
-  }
-  const int k = static_cast<int>(idx.size());
-  Eigen::SparseMatrix<double> out(k, k);
-  out.setFromTriplets(t.begin(), t.end());
-  return out;
-}
-
 }  // namespace bearing_cert

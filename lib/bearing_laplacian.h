@@ -100,6 +100,20 @@ Mat<S> PrincipalSubmatrix(const Mat<S>& B, const std::vector<int>& idx) {
 }
 
 /// Sparse principal submatrix on the given (ascending) coordinate indices.
-Eigen::SparseMatrix<double> PrincipalSubmatrix(const Eigen::SparseMatrix<double>& B, const std::vector<int>& idx);
+template <typename S>
+Eigen::SparseMatrix<S> PrincipalSubmatrix(const Eigen::SparseMatrix<S>& B, const std::vector<int>& idx) {
+  std::vector<int> map(static_cast<size_t>(B.rows()), -1);
+  for (size_t k = 0; k < idx.size(); ++k) map[idx[k]] = static_cast<int>(k);
+  std::vector<Eigen::Triplet<S>> t;
+  for (int c = 0; c < B.outerSize(); ++c) {
+    if (map[c] < 0) continue;
+    for (typename Eigen::SparseMatrix<S>::InnerIterator it(B, c); it; ++it)
+      if (map[it.row()] >= 0) t.emplace_back(map[it.row()], map[c], it.value());
+  }
+  const int k = static_cast<int>(idx.size());
+  Eigen::SparseMatrix<S> out(k, k);
+  out.setFromTriplets(t.begin(), t.end());
+  return out;
+}
 
 }  // namespace bearing_cert

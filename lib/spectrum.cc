@@ -155,6 +155,19 @@ EigenEstimate SmallestDeflatedSparse(const SpMat& A, const MatX& Q, double norm,
   return CheckedSparse(A, v, norm, o.residual_tol, Q.cols() > 0 ? &Q : nullptr);
 }
 
+// The Rayleigh quotient of A at v, with its residual: an upper bound on the
+// smallest eigenvalue of A on any subspace containing v, not an eigenpair.
+EigenEstimate RayleighAt(const SpMat& A, const VecX& v) {
+  EigenEstimate e;
+  if (v.size() != A.rows() || !v.allFinite() || !(v.norm() > 0)) return e;
+  e.vector = v.normalized();
+  const VecX Av = A * e.vector;
+  e.value = e.vector.dot(Av);
+  e.residual = (Av - e.value * e.vector).norm();
+  e.ok = std::isfinite(e.value);
+  return e;
+}
+
 struct DenseEig {
   VecX values;
   MatX vectors;
@@ -228,13 +241,18 @@ SpectrumResult ComputeSpectrum(const Formation& f, const SpectrumOptions& o) {
     res.B_norm = LargestSparse(B, o);
     if (!res.B_norm.ok) fail("Lanczos for ||B*|| did not converge");
     const double bmax = res.B_norm.value;
-    const EigenEstimate bw_norm = LargestSparse(Bw, o);
     std::string why;
     res.lambda_d2 = SmallestDeflatedSparse(B, Q, bmax, o, &why);
     if (!why.empty()) fail("lambda_d2: " + why);
     why.clear();
-    res.lambda_w = SmallestDeflatedSparse(Bw, Q, bw_norm.value, o, &why);
-    if (!why.empty()) fail("lambda_w: " + why);
+    res.weighted_from_unweighted = !o.solve_weighted;
+    const EigenEstimate bw_norm = o.solve_weighted ? LargestSparse(Bw, o) : EigenEstimate{};
+    if (o.solve_weighted) {
+      res.lambda_w = SmallestDeflatedSparse(Bw, Q, bw_norm.value, o, &why);
+      if (!why.empty()) fail("lambda_w: " + why);
+    } else {
+      res.lambda_w = RayleighAt(Bw, res.lambda_d2.vector);
+    }
     res.rank_tolerance = res.dn * kEps * bmax;
     res.rank_is_count = false;
     res.rank = res.lambda_d2.value > res.rank_tolerance ? res.expected_rank : res.expected_rank - 1;
@@ -244,8 +262,12 @@ SpectrumResult ComputeSpectrum(const Formation& f, const SpectrumOptions& o) {
       res.lambda_ff = SmallestDeflatedSparse(PrincipalSubmatrix(B, ff), none, bmax, o, &why);
       if (!why.empty()) fail("lambda_min_ff: " + why);
       why.clear();
-      res.lambda_w_ff = SmallestDeflatedSparse(PrincipalSubmatrix(Bw, ff), none, bw_norm.value, o, &why);
-      if (!why.empty()) fail("lambda_w_ff: " + why);
+      if (o.solve_weighted) {
+        res.lambda_w_ff = SmallestDeflatedSparse(PrincipalSubmatrix(Bw, ff), none, bw_norm.value, o, &why);
+        if (!why.empty()) fail("lambda_w_ff: " + why);
+      } else {
+        res.lambda_w_ff = RayleighAt(PrincipalSubmatrix(Bw, ff), res.lambda_ff.vector);
+      }
     }
     res.H_norm2 = LargestSparse(GraphLaplacian(n, f.edges), o);
   }
@@ -253,12 +275,12 @@ SpectrumResult ComputeSpectrum(const Formation& f, const SpectrumOptions& o) {
     if (!e.ok) fail(std::string(name) + ": residual check failed (residual " + std::to_string(e.residual) + ")");
   };
   check(res.lambda_d2, "lambda_d2");
-  check(res.lambda_w, "lambda_w");
+  if (!res.weighted_from_unweighted) check(res.lambda_w, "lambda_w");
   check(res.B_norm, "B_norm");
   check(res.H_norm2, "H_norm2");
   if (res.has_ff) {
     check(res.lambda_ff, "lambda_min_ff");
-    check(res.lambda_w_ff, "lambda_w_ff");
+    if (!res.weighted_from_unweighted) check(res.lambda_w_ff, "lambda_w_ff");
   }
   return res;
 }

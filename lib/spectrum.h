@@ -18,6 +18,11 @@ struct SpectrumOptions {
   double residual_tol = 1e-8;
   int max_iterations = 3000;
   double lanczos_tol = 1e-12;
+  /// Sparse path: solve for λ_{d+2}(B*_w) (and λ_min((B*_w)_ff)) too. When
+  /// false, the weighted estimates are the Rayleigh quotients of B*_w at the
+  /// unweighted eigenvectors (upper bounds, not eigenvalues: residual large),
+  /// which saves one factorisation and one Lanczos run each (`check` alone).
+  bool solve_weighted = true;
 };
 
 /// One eigenvalue estimate, checked by its residual. A floating-point
@@ -47,6 +52,9 @@ struct SpectrumResult {
   int rank = 0;
   bool rank_is_count = true;
   double rank_tolerance = 0;
+  /// λ_w and λ_w_ff are Rayleigh quotients at the unweighted eigenvectors
+  /// (SpectrumOptions::solve_weighted = false), not solved eigenpairs.
+  bool weighted_from_unweighted = false;
   bool ok = true;       ///< every eigenpair passed its residual check
   std::string message;  ///< what failed, when !ok
 

@@ -1,5 +1,6 @@
 #include "verify/certify.h"
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <utility>
@@ -75,8 +76,27 @@ int CertifyResult::ExitCode() const {
 CheckCertificate CertifyCheck(const Formation& f, const SpectrumResult& estimate, const CertifyOptions& o) {
   CheckCertificate c;
   c.selftest = IntervalSelfTestOnce();
-  c.rigidity = CertifyRigidity(f, o.rigidity);
+  const auto start = std::chrono::steady_clock::now();
   c.spectrum = EncloseSpectrum(f, estimate, o.enclosures);
+  const double enclosure_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const int dn = f.d * f.n();
+  const double lambda_lower = c.spectrum.lambda_d2.lower();
+  if (dn > o.spectral_rigidity_min_dim && lambda_lower > 0) {
+    // B* ⪰ 0 has the d+1 independent trivial null vectors 1⊗e_c and p* − p̄*
+    // (p* is not a single point, or no lower bound is proven), so exactly d+1
+    // eigenvalues are 0 when λ_{d+2} > 0: rank B* = dn − d − 1 exactly.
+    RigidityCertificate& r = c.rigidity;
+    r.verdict = Verdict::kVerified;
+    r.method = "certified lambda_d2(B*) > 0";
+    r.seconds = enclosure_seconds;  // the enclosures' time: the proof is their lower bound
+    r.expected_rank = r.rank_lower = r.rank_upper = dn - f.d - 1;
+    r.reason = "lambda_d2(B*) >= " + FormatDirected(lambda_lower, false) + " > 0 is certified (" +
+               c.spectrum.lambda_d2.method +
+               "), so B* has exactly d+1 zero eigenvalues (its trivial null space) and rank B* = dn - d - 1 = " +
+               std::to_string(r.expected_rank);
+  } else {
+    c.rigidity = CertifyRigidity(f, o.rigidity);
+  }
   c.dmin = EncloseMinDistance(f.d, f.target);
   c.s_star = Scale<Interval>(f.d, ToInterval(f.target));
   return c;

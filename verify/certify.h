@@ -25,6 +25,10 @@ struct CertifyOptions {
   bool normalize = false;
   RigidityOptions rigidity;
   EnclosureOptions enclosures;
+  /// Above this dn a certified λ_{d+2}(B*) > 0 decides rigidity (verified)
+  /// before the exact modular rank is tried; at or below it the modular rank
+  /// (milliseconds there) decides first.
+  int spectral_rigidity_min_dim = 600;
 };
 
 /// A condition decided in interval arithmetic: `lhs relation rhs`.

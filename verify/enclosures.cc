@@ -4,7 +4,9 @@
 #include <limits>
 
 #include "lib/bearing_laplacian.h"
+#include "lib/format.h"
 #include "lib/geometry.h"
+#include "verify/inertia.h"
 #include "verify/verified_cholesky.h"
 
 namespace bearing_cert {
@@ -145,6 +147,63 @@ double GershgorinEdges(int d, const IVec& p, const std::vector<Edge>& edges, Wei
   return best;
 }
 
+bool UseDense(Eigen::Index dim, const EnclosureOptions& o) {
+  switch (o.path) {
+    case EnclosureOptions::Path::kDense: return true;
+    case EnclosureOptions::Path::kSparse: return false;
+    case EnclosureOptions::Path::kAuto: break;
+  }
+  return dim <= o.max_dense_dim;
+}
+
+std::string Shift(const InertiaCertificate& c) {
+  return "sigma = " + FormatNumber(c.sigma, 12) + ", eps = " + FormatNumber(c.epsilon, 3) + ", " +
+         std::to_string(c.negative) + " pivots <= 0";
+}
+
+// λ_{allowed+1}(A) ≥ σ − ε by the inertia of LDLᵀ(A − σI), σ just below the
+// estimate, moved down when the count fails (docs/theory.md §6.5).
+double InertiaLowerBound(const SparseIMat& A, double est, int allowed, std::string* method) {
+  if (!(est > 0) || !std::isfinite(est)) {
+    *method = "trivial lower bound 0 (no positive estimate to place the LDL^T shift)";
+    return 0;
+  }
+  std::string why;
+  for (double rel : {1e-8, 1e-5, 1e-2}) {
+    const InertiaCertificate c = ProveEigenvaluesAbove(A, est * (1 - rel), allowed);
+    if (c.proven && c.bound > 0) {
+      *method = "LDL^T inertia (Sylvester + Weyl), " + Shift(c);
+      return c.bound;
+    }
+    if (c.proven) {  // ε ≥ σ: a lower shift cannot help
+      why = "the backward-error bound exceeds the shift, " + Shift(c);
+      break;
+    }
+    why = c.reason + " at sigma = " + FormatNumber(c.sigma, 12);
+  }
+  *method = "trivial lower bound 0 (LDL^T inertia not proven: " + why + ")";
+  return 0;
+}
+
+// λ_max(A) ≤ σ + ε by the inertia of LDLᵀ(σI − A), σ just above the estimate;
+// `fallback` (a proven bound) when that fails or is no better.
+double InertiaUpperBound(const SparseIMat& A, double est, double fallback, const std::string& fallback_name,
+                         std::string* method) {
+  *method = fallback_name;
+  if (!(est > 0) || !std::isfinite(est)) return fallback;
+  for (double rel : {1e-9, 1e-6, 1e-3}) {
+    const InertiaCertificate c = ProveLargestBelow(A, est * (1 + rel));
+    if (c.proven) {
+      if (c.bound < fallback) {
+        *method = "LDL^T inertia of sigma*I - A, " + Shift(c);
+        return c.bound;
+      }
+      return fallback;
+    }
+  }
+  return fallback;
+}
+
 // [lo, hi] for bounds proven separately; NaN (never expected) widens to the trivial end.
 Interval Hull(double lo, double hi) {
   if (std::isnan(lo)) lo = 0;
@@ -153,8 +212,9 @@ Interval Hull(double lo, double hi) {
 }
 
 // λ_{d+2} of the (weighted) bearing Laplacian.
+// `sparse`: B (or B_w) assembled in intervals for the sparse path; null: dense path.
 Enclosure EncloseLambdaD2(const Formation& f, const IVec& P, const IVec& r, Weighting w, const EigenEstimate& est,
-                          double norm_est, const EnclosureOptions& o) {
+                          double norm_est, const SparseIMat* sparse) {
   Enclosure e;
   const int d = f.d;
   const Eigen::Index dn = P.size();
@@ -173,11 +233,15 @@ Enclosure EncloseLambdaD2(const Formation& f, const IVec& P, const IVec& r, Weig
     up_method = "Gershgorin";
   }
   double lower = 0;
-  std::string lo_method = "trivial lower bound 0 (dn above the verified Cholesky limit)";
+  std::string lo_method;
   const Interval rr = r.squaredNorm();
   if (!(rr.lower() > 0)) {
     lo_method = "trivial lower bound 0 (the target is a single point: no deflation)";
-  } else if (dn <= o.max_dense_dim) {
+  } else if (sparse) {
+    // Exactly d+1 eigenvalues are 0 (the trivial null space, whatever the
+    // rigidity); every other one is ≥ σ − ε when D̃ has ≤ d+1 pivots ≤ 0.
+    lower = InertiaLowerBound(*sparse, std::min(Finite(est.value), upper), d + 1, &lo_method);
+  } else {
     IMat B = BearingLaplacianDense<Interval>(d, P, f.edges, w);
     // B + cN with N = (1/n)(11ᵀ⊗I) + r rᵀ/‖r‖², c ≈ ‖B‖ > σ.
     const Interval c(std::max(Finite(norm_est), Finite(est.value)) * 1.5 + 1e-300);
@@ -198,7 +262,7 @@ Enclosure EncloseLambdaD2(const Formation& f, const IVec& P, const IVec& r, Weig
 
 // λ_min of the follower block (no deflation needed: B_ff ≻ 0 when rigid).
 Enclosure EncloseLambdaFF(const Formation& f, const IVec& P, Weighting w, const EigenEstimate& est,
-                          const EnclosureOptions& o) {
+                          const SparseIMat* sparse) {
   Enclosure e;
   const int d = f.d;
   const Eigen::Index dn = P.size();
@@ -215,8 +279,10 @@ Enclosure EncloseLambdaFF(const Formation& f, const IVec& P, Weighting w, const 
   }
   if (!std::isfinite(upper)) upper = GershgorinEdges(d, P, f.edges, w, f.n());
   double lower = 0;
-  std::string lo_method = "trivial lower bound 0 (size above the verified Cholesky limit)";
-  if (static_cast<int>(ff.size()) <= o.max_dense_dim) {
+  std::string lo_method;
+  if (sparse) {
+    lower = InertiaLowerBound(PrincipalSubmatrix(*sparse, ff), std::min(Finite(est.value), upper), 0, &lo_method);
+  } else {
     const IMat B = BearingLaplacianDense<Interval>(d, P, f.edges, w);
     lower = ProveLowerBound(PrincipalSubmatrix<Interval>(B, ff), std::min(Finite(est.value), upper), &lo_method);
   }
@@ -256,6 +322,46 @@ Enclosure EncloseLargest(const IMat& A, const EigenEstimate& est, const Enclosur
   return e;
 }
 
+// λ_{d+2}(B*_w) (or λ_min((B*_w)_ff)) from the unweighted enclosure:
+// B*_w = H̄ᵀ diag(P_k/‖e_k‖) H̄ ⪰ B*/max‖e_k‖ with the same null space, so by
+// Courant–Fischer λ(B*_w) ≥ λ(B*)/max‖e_k‖; above, the Rayleigh quotient of
+// B*_w at the estimate's vector (orthogonal to the null space, or supported
+// on the followers).
+Enclosure LoewnerWeighted(const Formation& f, const IVec& P, const IVec& r, const EigenEstimate& est,
+                          const Enclosure& unweighted, bool ff) {
+  const int d = f.d;
+  const Eigen::Index dn = P.size();
+  double max_len = 0;
+  for (const Edge& e : f.edges) {
+    const IVec dv = P.segment(e.j * d, d) - P.segment(e.i * d, d);
+    max_len = std::max(max_len, sqrt(dv.squaredNorm()).upper());
+  }
+  Enclosure e;
+  double lower = 0;
+  std::string lo_method = "trivial lower bound 0";
+  if (unweighted.lower() > 0 && max_len > 0 && std::isfinite(max_len)) {
+    lower = (Interval(unweighted.lower()) / Interval(max_len)).lower();
+    lo_method = "the unweighted lower bound / max ||e*_k|| (B*_w >= B*/max ||e*_k||)";
+  }
+  double upper = kInf;
+  std::string up_method = "Gershgorin";
+  const std::vector<int> idx = f.follower_coordinates();
+  const bool have = ff ? est.vector.size() == static_cast<Eigen::Index>(idx.size()) : est.vector.size() == dn;
+  if (have && est.vector.allFinite()) {
+    const VecX x = ff ? Embed(est.vector, idx, dn) : est.vector;
+    const Interval den = ff ? SquaredNorm(x) : DeflatedSquaredNorm(d, r, x);
+    if (den.lower() > 0) {
+      upper = (QuadraticForm(d, P, f.edges, Weighting::kInverseLength, x) / den).upper();
+      up_method = "Rayleigh quotient";
+    }
+  }
+  if (!std::isfinite(upper)) upper = GershgorinEdges(d, P, f.edges, Weighting::kInverseLength, f.n());
+  e.range = Hull(lower, upper);
+  e.tight = lower > 0;
+  e.method = "lower: " + lo_method + "; upper: " + up_method;
+  return e;
+}
+
 }  // namespace
 
 SpectralEnclosures EncloseSpectrum(const Formation& f, const SpectrumResult& s, const EnclosureOptions& o) {
@@ -265,37 +371,74 @@ SpectralEnclosures EncloseSpectrum(const Formation& f, const SpectrumResult& s, 
   const IVec P = ToInterval(f.target);
   const IVec r = Centered<Interval>(d, P);
   const Eigen::Index dn = P.size();
-  out.lambda_d2 = EncloseLambdaD2(f, P, r, Weighting::kUnit, s.lambda_d2, s.B_norm.value, o);
-  // ‖B_w‖ estimate for the deflation constant: Gershgorin is cheap and safe.
-  const double bw_norm = GershgorinEdges(d, P, f.edges, Weighting::kInverseLength, n);
-  out.lambda_w = EncloseLambdaD2(f, P, r, Weighting::kInverseLength, s.lambda_w, bw_norm, o);
-  if (out.has_ff) {
-    out.lambda_ff = EncloseLambdaFF(f, P, Weighting::kUnit, s.lambda_ff, o);
-    out.lambda_w_ff = EncloseLambdaFF(f, P, Weighting::kInverseLength, s.lambda_w_ff, o);
-  }
-  if (dn <= o.max_dense_dim) {
-    out.B_norm = EncloseLargest(BearingLaplacianDense<Interval>(d, P, f.edges), s.B_norm, o);
+  const bool dense = UseDense(dn, o);
+  // The sparse path assembles B* and B*_w once, entrywise enclosed, in O(m).
+  const bool loewner = !dense && (!o.tight_weighted || s.weighted_from_unweighted);
+  SparseIMat B, Bw;
+  if (!dense) B = BearingLaplacianEnclosure(d, f.target, f.edges, Weighting::kUnit);
+  if (!dense && !loewner) Bw = BearingLaplacianEnclosure(d, f.target, f.edges, Weighting::kInverseLength);
+  out.lambda_d2 = EncloseLambdaD2(f, P, r, Weighting::kUnit, s.lambda_d2, s.B_norm.value, dense ? nullptr : &B);
+  if (out.has_ff) out.lambda_ff = EncloseLambdaFF(f, P, Weighting::kUnit, s.lambda_ff, dense ? nullptr : &B);
+  if (loewner) {
+    out.lambda_w = LoewnerWeighted(f, P, r, s.lambda_w, out.lambda_d2, false);
+    if (out.has_ff) out.lambda_w_ff = LoewnerWeighted(f, P, r, s.lambda_w_ff, out.lambda_ff, true);
   } else {
-    out.B_norm.range = Hull(0.0, GershgorinEdges(d, P, f.edges, Weighting::kUnit, n));
-    const Interval den =
-        s.B_norm.vector.size() == dn && s.B_norm.vector.allFinite() ? SquaredNorm(s.B_norm.vector) : Interval(0.0);
-    if (den.lower() > 0) {
-      const Interval q = QuadraticForm(d, P, f.edges, Weighting::kUnit, s.B_norm.vector) / den;
-      out.B_norm.range = Hull(std::max(0.0, q.lower()), out.B_norm.upper());
-      out.B_norm.tight = q.lower() > 0;
-    }
-    out.B_norm.method = "lower: Rayleigh quotient; upper: Gershgorin bound";
+    // ‖B_w‖ estimate for the deflation constant: Gershgorin is cheap and safe.
+    const double bw_norm = GershgorinEdges(d, P, f.edges, Weighting::kInverseLength, n);
+    out.lambda_w = EncloseLambdaD2(f, P, r, Weighting::kInverseLength, s.lambda_w, bw_norm, dense ? nullptr : &Bw);
+    if (out.has_ff)
+      out.lambda_w_ff = EncloseLambdaFF(f, P, Weighting::kInverseLength, s.lambda_w_ff, dense ? nullptr : &Bw);
   }
   // ‖H‖² = λ_max(HᵀH), an integer matrix.
   const Eigen::SparseMatrix<double> L = GraphLaplacian(n, f.edges);
-  if (n <= o.max_dense_dim) {
+  if (UseDense(n, o)) {
     IMat IL = MatX(L).cast<Interval>();
     out.H_norm2 = EncloseLargest(IL, s.H_norm2, o);
   } else {
     double maxdeg = 0;
     for (int i = 0; i < n; ++i) maxdeg = std::max(maxdeg, L.coeff(i, i));
-    out.H_norm2.range = Hull(0.0, 2 * maxdeg);  // the trivial lower bound
-    out.H_norm2.method = "upper: 2 * max degree";
+    double lower = 0;
+    std::string lo_method = "trivial lower bound 0", up_method;
+    const VecX& x = s.H_norm2.vector;
+    if (x.size() == n && x.allFinite()) {
+      Interval num(0.0);  // xᵀ(HᵀH)x = Σ_k (x_j − x_i)²
+      for (const Edge& e : f.edges) num += boost::numeric::square(Interval(x[e.j]) - Interval(x[e.i]));
+      const Interval den = SquaredNorm(x);
+      if (den.lower() > 0) {
+        lower = std::max(0.0, (num / den).lower());
+        lo_method = "Rayleigh quotient";
+      }
+    }
+    const SparseIMat IL = L.cast<Interval>();
+    const double upper = InertiaUpperBound(IL, Finite(s.H_norm2.value), 2 * maxdeg, "2 * max degree", &up_method);
+    out.H_norm2.range = Hull(lower, upper);
+    out.H_norm2.tight = lower > 0;
+    out.H_norm2.method = "lower: " + lo_method + "; upper: " + up_method;
+  }
+  if (dense) {
+    out.B_norm = EncloseLargest(BearingLaplacianDense<Interval>(d, P, f.edges), s.B_norm, o);
+  } else {
+    // B* = H̄ᵀ diag(P_k) H̄ ⪯ H̄ᵀH̄ = HᵀH ⊗ I_d, so ‖B*‖ ≤ ‖H‖² as well as Gershgorin.
+    const double gers = GershgorinEdges(d, P, f.edges, Weighting::kUnit, n);
+    double upper = gers;
+    std::string up_method = "Gershgorin bound";
+    if (out.H_norm2.upper() < upper) {
+      upper = out.H_norm2.upper();
+      up_method = "||H||^2 (B* <= H^T H (x) I_d)";
+    }
+    if (o.tight_norm) upper = InertiaUpperBound(B, Finite(s.B_norm.value), upper, up_method, &up_method);
+    double lower = 0;
+    std::string lo_method = "trivial lower bound 0";
+    const Interval den =
+        s.B_norm.vector.size() == dn && s.B_norm.vector.allFinite() ? SquaredNorm(s.B_norm.vector) : Interval(0.0);
+    if (den.lower() > 0) {
+      const Interval q = QuadraticForm(d, P, f.edges, Weighting::kUnit, s.B_norm.vector) / den;
+      lower = std::max(0.0, q.lower());
+      lo_method = "Rayleigh quotient";
+    }
+    out.B_norm.range = Hull(lower, upper);
+    out.B_norm.tight = lower > 0;
+    out.B_norm.method = "lower: " + lo_method + "; upper: " + up_method;
   }
   return out;
 }

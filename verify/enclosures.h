@@ -11,9 +11,20 @@ namespace bearing_cert {
 
 /// Limits of the enclosure computation.
 struct EnclosureOptions {
-  /// Largest dn for the verified dense Cholesky (O(dn³)); above it the lower
-  /// bounds of λ_{d+2} and λ_min(B_ff) fall back to the trivial 0.
+  enum class Path { kAuto, kDense, kSparse };
+  /// kDense: verified dense Cholesky (Rump's bound, O(dn³)); kSparse: sparse
+  /// LDLᵀ inertia (verify/inertia.h, O(nnz(L))); kAuto: dense up to
+  /// max_dense_dim, sparse above.
+  Path path = Path::kAuto;
   int max_dense_dim = 1800;
+  /// Also bound ‖B*‖ from above by an inertia test of σI − B* (one more
+  /// factorisation); otherwise by min(Gershgorin, ‖H‖²), since B* ⪯ HᵀH ⊗ I_d.
+  bool tight_norm = true;
+  /// Sparse path: λ_{d+2}(B*_w) and λ_min((B*_w)_ff) by their own LDLᵀ
+  /// inertia test; otherwise (and always when the estimate was not solved
+  /// for, SpectrumResult::weighted_from_unweighted) by B*_w ⪰ B*/max‖e*_k‖
+  /// below and a Rayleigh quotient above: certified, but wider.
+  bool tight_weighted = true;
 };
 
 /// A certified enclosure: the exact value lies in [lower, upper].
@@ -31,9 +42,11 @@ struct SpectralEnclosures {
   bool has_ff = false;
 };
 
-/// Lower bounds by verified positive definiteness of the exactly deflated
-/// matrix B* + cN − σI (docs/theory.md §6.2, Rump's bound), upper bounds by Rayleigh
-/// quotients in interval arithmetic. `estimate` supplies the floating-point
+/// Dense path: lower bounds by verified positive definiteness of the exactly
+/// deflated matrix B* + cN − σI (docs/theory.md §6.2, Rump's bound). Sparse
+/// path: lower bounds by the inertia of one LDLᵀ of B* − σI (§6.5), with the
+/// d+1 trivial zero eigenvalues allowed below σ. Upper bounds by Rayleigh
+/// quotients in interval arithmetic (λ_max: by inertia). `estimate` supplies the floating-point
 /// eigenpairs the bounds start from; it need not be accurate for soundness.
 SpectralEnclosures EncloseSpectrum(const Formation& f, const SpectrumResult& estimate,
                                    const EnclosureOptions& options = {});

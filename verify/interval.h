@@ -43,12 +43,29 @@ using Interval = boost::numeric::interval<
 
 }  // namespace bearing_cert
 
+namespace bearing_cert {
+
+/// Interval with the rounding mode left alone: Boost.Interval's documented
+/// "unprotected" form of Interval. Every operation assumes the mode that
+/// IntervalRoundingScope sets (upward, for the opposite trick), so each one
+/// costs no fesetround; outside such a scope its results are wrong. The same
+/// operations in the same order give bit-identical enclosures to Interval's
+/// (tests/verify/inertia_test.cc).
+using FastInterval = boost::numeric::interval_lib::unprotect<Interval>::type;
+/// Sets the rounding mode FastInterval needs for its lifetime and restores
+/// the caller's on exit (Boost.Interval's save_state rounding object).
+using IntervalRoundingScope = Interval::traits_type::rounding;
+
+}  // namespace bearing_cert
+
 namespace Eigen {
-template <>
-struct NumTraits<bearing_cert::Interval> : GenericNumTraits<bearing_cert::Interval> {
-  using Real = bearing_cert::Interval;
-  using NonInteger = bearing_cert::Interval;
-  using Nested = bearing_cert::Interval;
+// Interval and FastInterval as Eigen scalars.
+template <class Policies>
+struct NumTraits<boost::numeric::interval<double, Policies>>
+    : GenericNumTraits<boost::numeric::interval<double, Policies>> {
+  using Real = boost::numeric::interval<double, Policies>;
+  using NonInteger = Real;
+  using Nested = Real;
   using Literal = double;
   enum {
     IsComplex = 0,
@@ -85,6 +102,11 @@ inline IVec ToInterval(const VecX& x) {
   for (Eigen::Index i = 0; i < x.size(); ++i) out[i] = Interval(x[i]);
   return out;
 }
+
+/// The same enclosure as an Interval (no arithmetic).
+inline Interval Protect(const FastInterval& x) { return Interval(x.lower(), x.upper()); }
+/// The same enclosure as a FastInterval (no arithmetic).
+inline FastInterval Unprotect(const Interval& x) { return FastInterval(x.lower(), x.upper()); }
 
 /// Midpoints (rounded to nearest) of an interval vector.
 inline VecX Mid(const IVec& x) {

@@ -162,14 +162,18 @@ TEST_CASE("a wrong floating-point estimate gives a wider but sound enclosure", "
   CheckAll(f, EncloseSpectrum(f, empty), hp);
 }
 
-TEST_CASE("above the dense limit the bounds stay sound (trivial lower ends)", "[verify][enclosures]") {
+TEST_CASE("above the dense limit the sparse inertia path proves λ_{d+2}(K8 cube) = 4", "[verify][enclosures]") {
   const Formation f = bc_test::Example("cube.json");
   EnclosureOptions o;
   o.max_dense_dim = 10;
   const SpectralEnclosures e = EncloseSpectrum(f, ComputeSpectrum(f), o);
   CheckAll(f, e, bc_test::ComputeHpSpectrum(f));
-  CHECK(e.lambda_d2.lower() == 0.0);
-  CHECK_FALSE(e.lambda_d2.tight);
+  INFO(e.lambda_d2.method);
+  CHECK(e.lambda_d2.tight);
+  CHECK(e.lambda_d2.lower() <= 4.0);
+  CHECK(4.0 <= e.lambda_d2.upper());
+  CHECK(RelativeWidth(e.lambda_d2.range) <= 1e-6);
+  CHECK(e.lambda_d2.method.find("LDL^T inertia") != std::string::npos);
 }
 
 TEST_CASE("random well-conditioned 3D formations: contained, ≤ 1e-8 wide up to n = 100", "[verify][enclosures]") {
