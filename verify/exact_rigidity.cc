@@ -10,55 +10,17 @@
 
 #include "lib/bearing_laplacian.h"
 #include "lib/internal/format.h"
+#include "verify/flex_search.h"
+#include "verify/internal/modular.h"
 
 namespace bearing_cert {
 namespace {
 
-using u64 = std::uint64_t;
-__extension__ typedef unsigned __int128 u128;  // GCC extension; silences -Wpedantic
-
-u64 MulMod(u64 a, u64 b, u64 p) { return static_cast<u64>(static_cast<u128>(a) * b % p); }
-
-u64 PowMod(u64 a, u64 e, u64 p) {
-  u64 r = 1 % p;
-  a %= p;
-  while (e) {
-    if (e & 1) r = MulMod(r, a, p);
-    a = MulMod(a, a, p);
-    e >>= 1;
-  }
-  return r;
-}
-
-u64 InvMod(u64 a, u64 p) { return PowMod(a, p - 2, p); }  // p prime
-
-bool IsPrime(u64 x) {
-  if (x < 2) return false;
-  for (u64 q = 2; q * q <= x; ++q)
-    if (x % q == 0) return false;
-  return true;
-}
-
-// The k-th prime below 2^bits.
-u64 PrimeBelow(int bits, int k) {
-  u64 x = (u64{1} << bits) - 1;
-  for (int found = -1;; --x)
-    if (IsPrime(x) && ++found == k) return x;
-}
-
-// A double x = m·2^e as an element of F_p (p odd).
-u64 DoubleModP(double x, u64 p) {
-  if (x == 0) return 0;
-  int e;
-  const double fr = std::frexp(x, &e);                             // x = fr·2^e, 0.5 ≤ |fr| < 1
-  const long long m = static_cast<long long>(std::ldexp(fr, 53));  // exact
-  e -= 53;
-  u64 mm = static_cast<u64>(m < 0 ? -m : m) % p;
-  if (m < 0) mm = (p - mm) % p;
-  const u64 two = 2 % p;
-  const u64 scale = e >= 0 ? PowMod(two, static_cast<u64>(e), p) : InvMod(PowMod(two, static_cast<u64>(-e), p), p);
-  return MulMod(mm, scale, p);
-}
+using modular::DoubleModP;
+using modular::InvMod;
+using modular::MulMod;
+using modular::PrimeBelow;
+using modular::u64;
 
 // Dense K mod p, row-major, entries in [0, p).
 std::vector<u64> ScaledLaplacianModP(const Formation& f, u64 p) {
@@ -75,7 +37,7 @@ std::vector<u64> ScaledLaplacianModP(const Formation& f, u64 p) {
     }
     for (int r = 0; r < d; ++r)
       for (int c = 0; c < d; ++c) {
-        const u64 w = ((r == c ? ee : 0) + p - MulMod(e[r], e[c], p)) % p;  // (eᵀe)δ_rc − e_r e_c
+        const u64 w = modular::ScaledBlockEntry(e, ee, r, c, p);  // (eᵀe)δ_rc − e_r e_c
         const int ir = k.i * d + r, jr = k.j * d + r, ic = k.i * d + c, jc = k.j * d + c;
         auto add = [&](int row, int col, u64 v) {
           u64& x = K[static_cast<size_t>(row) * dn + col];
@@ -136,118 +98,9 @@ int RankModPDouble(std::vector<u64> entries, int N, u64 p) {
   return rank;
 }
 
-// Reduced row echelon form over F_p (p < 2^31); returns the pivot columns.
-std::vector<int> RrefModP(std::vector<u64>& a, int N, u64 p) {
-  std::vector<int> pivots;
-  int rank = 0;
-  for (int col = 0; col < N && rank < N; ++col) {
-    int piv = -1;
-    for (int r = rank; r < N; ++r)
-      if (a[static_cast<size_t>(r) * N + col] != 0) {
-        piv = r;
-        break;
-      }
-    if (piv < 0) continue;
-    if (piv != rank)
-      for (int c = 0; c < N; ++c) std::swap(a[static_cast<size_t>(piv) * N + c], a[static_cast<size_t>(rank) * N + c]);
-    u64* prow = &a[static_cast<size_t>(rank) * N];
-    const u64 inv = InvMod(prow[col], p);
-    for (int c = col; c < N; ++c) prow[c] = prow[c] * inv % p;
-    for (int r = 0; r < N; ++r) {
-      if (r == rank) continue;
-      u64* row = &a[static_cast<size_t>(r) * N];
-      const u64 fct = row[col];
-      if (fct == 0) continue;
-      const u64 neg = p - fct;
-      for (int c = col; c < N; ++c) row[c] = (row[c] + neg * prow[c]) % p;
-    }
-    pivots.push_back(col);
-    ++rank;
-  }
-  return pivots;
+bool IsExactFlex(const Formation& f, const std::vector<mpq_class>& v) {
+  return modular::InKernel(f, v) && modular::OutsideTrivial(f, v);
 }
-
-// Rational reconstruction of x mod M with |num|, den ≤ sqrt(M/2).
-std::optional<mpq_class> Reconstruct(const mpz_class& x, const mpz_class& M) {
-  mpz_class bound = sqrt(mpz_class(M / 2));
-  mpz_class r0 = M, r1 = x, t0 = 0, t1 = 1;
-  while (r1 > bound) {
-    mpz_class q = r0 / r1;
-    mpz_class r2 = r0 - q * r1, t2 = t0 - q * t1;
-    r0 = r1;
-    r1 = r2;
-    t0 = t1;
-    t1 = t2;
-  }
-  if (t1 == 0 || abs(t1) > bound) return std::nullopt;
-  mpq_class out(r1, t1);
-  out.canonicalize();
-  return out;
-}
-
-// Exact rank of a small dense rational matrix (rows × cols).
-int RationalRank(std::vector<std::vector<mpq_class>> a) {
-  const int rows = static_cast<int>(a.size());
-  if (rows == 0) return 0;
-  const int cols = static_cast<int>(a[0].size());
-  int rank = 0;
-  for (int c = 0; c < cols && rank < rows; ++c) {
-    int piv = -1;
-    for (int r = rank; r < rows; ++r)
-      if (a[r][c] != 0) {
-        piv = r;
-        break;
-      }
-    if (piv < 0) continue;
-    std::swap(a[piv], a[rank]);
-    for (int r = rank + 1; r < rows; ++r) {
-      if (a[r][c] == 0) continue;
-      const mpq_class fct = a[r][c] / a[rank][c];
-      for (int k = c; k < cols; ++k) a[r][k] -= fct * a[rank][k];
-    }
-    ++rank;
-  }
-  return rank;
-}
-
-// Exact check K v = 0 (K: edge blocks (eᵀe)I − eeᵀ, the same kernel as B*).
-bool InKernel(const Formation& f, const std::vector<mpq_class>& v) {
-  const int d = f.d, n = f.n();
-  std::vector<mpq_class> Kv(static_cast<size_t>(d) * n, 0);
-  std::vector<mpq_class> e(d), dv(d);
-  for (const Edge& k : f.edges) {
-    mpq_class ee = 0, edv = 0;
-    for (int c = 0; c < d; ++c) {
-      e[c] = mpq_class(f.target[k.j * d + c]) - mpq_class(f.target[k.i * d + c]);
-      dv[c] = v[k.j * d + c] - v[k.i * d + c];
-      ee += e[c] * e[c];
-      edv += e[c] * dv[c];
-    }
-    for (int c = 0; c < d; ++c) {
-      const mpq_class w = ee * dv[c] - e[c] * edv;
-      Kv[k.i * d + c] -= w;
-      Kv[k.j * d + c] += w;
-    }
-  }
-  for (const auto& x : Kv)
-    if (x != 0) return false;
-  return true;
-}
-
-// Exact check v ∉ span{1⊗e_1, ..., 1⊗e_d, p*}.
-bool OutsideTrivial(const Formation& f, const std::vector<mpq_class>& v) {
-  const int d = f.d, n = f.n();
-  std::vector<std::vector<mpq_class>> rows(d + 2, std::vector<mpq_class>(static_cast<size_t>(d) * n, 0));
-  for (int c = 0; c < d; ++c)
-    for (int i = 0; i < n; ++i) rows[c][i * d + c] = 1;
-  for (int i = 0; i < d * n; ++i) rows[d][i] = mpq_class(f.target[i]);
-  std::vector<std::vector<mpq_class>> base(rows.begin(), rows.begin() + d + 1);
-  const int base_rank = RationalRank(base);
-  rows[d + 1] = v;
-  return RationalRank(rows) == base_rank + 1;
-}
-
-bool IsExactFlex(const Formation& f, const std::vector<mpq_class>& v) { return InKernel(f, v) && OutsideTrivial(f, v); }
 
 int Components(const Formation& f, std::vector<int>* label) {
   const int n = f.n();
@@ -306,9 +159,40 @@ RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& o
       return c;
     }
   }
+  // The sparse flex search (verify/flex_search.h): local candidates, then a
+  // floating-point null vector outside the trivial span, rationalised on its
+  // support and checked exactly. Run where the modular rank has not verified
+  // rigidity: beyond max_dim, or after a rank deficient modulo a prime.
+  std::string sparse_why;
+  auto sparse_flex = [&](bool float_search) {
+    if (!o.sparse_flex) return false;
+    FlexSearchOptions so;
+    so.float_search = float_search;
+    so.time_limit_s = std::max(0.0, o.time_limit_s - elapsed());
+    const FlexSearchResult r = SearchSparseFlex(f, so);
+    if (!r.found) {
+      if (float_search) sparse_why = r.reason;
+      return false;
+    }
+    c.verdict = Verdict::kRefuted;
+    c.method = "exact rational flex";
+    c.rank_upper = c.expected_rank - 1;
+    c.reason = "an exact rational v with B* v = 0 outside span{1 (x) I_d, p*} exists, supported on " +
+               std::to_string(r.support.size()) + " agent(s) (" + r.support_summary +
+               "), so rank B* <= dn - d - 2 = " + std::to_string(c.rank_upper) +
+               " < dn - d - 1 = " + std::to_string(c.expected_rank) + " (candidate: " + r.source +
+               "; kernel of K on its columns modulo " + std::to_string(r.primes_used) +
+               " primes, checked exactly on the whole matrix)";
+    c.flex = r.flex;
+    c.seconds = elapsed();
+    return true;
+  };
+  if (sparse_flex(false)) return c;  // O(m): agents whose edges are all parallel
   if (dn > o.max_dim) {
     c.method = "none";
     c.reason = "dn = " + std::to_string(dn) + " exceeds the exact-rigidity limit of " + std::to_string(o.max_dim);
+    if (sparse_flex(true)) return c;
+    if (!sparse_why.empty()) c.reason += "; sparse flex search: " + sparse_why;
     c.seconds = elapsed();
     return c;
   }
@@ -328,98 +212,52 @@ RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& o
       c.seconds = elapsed();
       return c;
     }
+    if (k == 0 && sparse_flex(true)) {
+      c.rank_lower = std::min(c.rank_lower, c.rank_upper);
+      return c;
+    }
     if (elapsed() > o.time_limit_s) break;
   }
   // Rank deficient modulo every prime tried: look for an exact rational flex by
-  // reduced row echelon forms modulo 31-bit primes, CRT and rational
-  // reconstruction. Primes are added until a reconstructed kernel vector checks
-  // exactly: dyadic coordinates with 53-bit mantissas give flexes whose
-  // rationals need far more than the 62 bits of two primes (e.g. agents on a
-  // line through (0.1, 0.3)).
+  // reduced row echelon forms of the whole K modulo 31-bit primes, CRT and
+  // rational reconstruction. Primes are added until a reconstructed kernel
+  // vector checks exactly: dyadic coordinates with 53-bit mantissas give flexes
+  // whose rationals need far more than the 62 bits of two primes (e.g. agents
+  // on a line through (0.1, 0.3)).
   if (dn > o.max_flex_dim || elapsed() > o.time_limit_s) {
     c.method = "modular rank";
     c.reason = "rank modulo primes is " + std::to_string(c.rank_lower) + " < " + std::to_string(c.expected_rank) +
                ", but the exact flex search is limited to dn <= " + std::to_string(o.max_flex_dim);
+    if (!sparse_why.empty()) c.reason += "; sparse flex search: " + sparse_why;
     c.seconds = elapsed();
     return c;
   }
-  std::vector<int> piv;                     // pivot columns shared by the accumulated primes
-  std::vector<int> free_cols;               // the other columns
-  std::vector<std::vector<mpz_class>> acc;  // acc[r][k]: entry piv[r] of the kernel vector of free_cols[k], mod M
-  mpz_class M = 1;
-  int primes_used = 0;
-  u64 next = (u64{1} << 31) - 1;
-  for (int k = 0; k < o.max_flex_primes && elapsed() < o.time_limit_s; ++k) {
-    while (!IsPrime(next)) --next;
-    const u64 p = next--;
-    std::vector<u64> a = ScaledLaplacianModP(f, p);
-    const std::vector<int> pk = RrefModP(a, dn, p);
-    if (pk.size() > piv.size() || k == 0) {
-      // A larger rank modulo p: the earlier primes were unlucky; start over.
-      piv = pk;
-      std::vector<bool> is_pivot(dn, false);
-      for (int col : piv) is_pivot[col] = true;
-      free_cols.clear();
-      for (int col = 0; col < dn; ++col)
-        if (!is_pivot[col]) free_cols.push_back(col);
-      acc.assign(piv.size(), std::vector<mpz_class>(free_cols.size(), 0));
-      M = 1;
-      primes_used = 0;
-    } else if (pk != piv) {
-      continue;  // unlucky prime
-    }
-    c.rank_lower = std::max(c.rank_lower, static_cast<int>(piv.size()));
-    // CRT: x ≡ acc (mod M), x ≡ −a[r][free] (mod p).
-    const u64 inv_m = InvMod(static_cast<u64>(mpz_fdiv_ui(M.get_mpz_t(), static_cast<unsigned long>(p))), p);
-    for (size_t r = 0; r < piv.size(); ++r)
-      for (size_t q = 0; q < free_cols.size(); ++q) {
-        const u64 xp = (p - a[r * dn + free_cols[q]]) % p;
-        const u64 am = static_cast<u64>(mpz_fdiv_ui(acc[r][q].get_mpz_t(), static_cast<unsigned long>(p)));
-        const u64 t = MulMod((xp + p - am) % p, inv_m, p);
-        acc[r][q] += M * mpz_class(static_cast<unsigned long>(t));
-      }
-    M *= mpz_class(static_cast<unsigned long>(p));
-    ++primes_used;
-    if (primes_used < 2) continue;  // a single prime cannot confirm a reconstruction
-    // Every reconstructed basis vector of the kernel that checks exactly lowers
-    // the rank bound; the first one outside the trivial span is the witness.
-    int in_kernel = 0;
-    std::vector<mpq_class> witness;
-    for (size_t q = 0; q < free_cols.size() && elapsed() < o.time_limit_s; ++q) {
-      std::vector<mpq_class> v(static_cast<size_t>(dn), 0);
-      v[free_cols[q]] = 1;
-      bool ok = true;
-      for (size_t r = 0; r < piv.size() && ok; ++r) {
-        auto rq = Reconstruct(acc[r][q], M);
-        if (!rq)
-          ok = false;
-        else
-          v[piv[r]] = *rq;
-      }
-      if (!ok || !InKernel(f, v)) continue;
-      ++in_kernel;  // independent of the others: its free coordinate is the only nonzero one among free columns
-      if (witness.empty() && OutsideTrivial(f, v)) witness = v;
-    }
-    if (!witness.empty()) {
-      const int free_count = static_cast<int>(free_cols.size());
-      c.verdict = Verdict::kRefuted;
-      c.method = "exact rational flex";
-      c.rank_upper = dn - in_kernel;
-      const bool exact = in_kernel == free_count && c.rank_upper == c.rank_lower;
-      c.reason = "an exact rational v with B* v = 0 outside span{1 (x) I_d, p*} exists; " +
-                 std::string(exact ? "rank B* = " + std::to_string(c.rank_upper) + " exactly"
-                                   : "rank B* <= " + std::to_string(c.rank_upper)) +
-                 " < dn - d - 1 = " + std::to_string(c.expected_rank) + " (reconstructed modulo " +
-                 std::to_string(primes_used) + " primes)";
-      c.flex = ToStrings(witness);
-      c.seconds = elapsed();
-      return c;
-    }
+  const modular::Judge judge = [&](const std::vector<mpq_class>& v) {
+    return modular::InKernel(f, v) ? (modular::OutsideTrivial(f, v) ? 2 : 1) : 0;
+  };
+  const modular::CrtKernelOutcome k = modular::CrtKernel(
+      dn, dn, [&](u64 p) { return ScaledLaplacianModP(f, p); }, judge, o.max_flex_primes,
+      [&] { return elapsed() > o.time_limit_s; });
+  c.rank_lower = std::max(c.rank_lower, k.rank_mod_p);
+  if (!k.witness.empty()) {
+    c.verdict = Verdict::kRefuted;
+    c.method = "exact rational flex";
+    c.rank_upper = dn - k.in_kernel;
+    const bool exact = k.in_kernel == k.free_count && c.rank_upper == c.rank_lower;
+    c.reason = "an exact rational v with B* v = 0 outside span{1 (x) I_d, p*} exists; " +
+               std::string(exact ? "rank B* = " + std::to_string(c.rank_upper) + " exactly"
+                                 : "rank B* <= " + std::to_string(c.rank_upper)) +
+               " < dn - d - 1 = " + std::to_string(c.expected_rank) + " (reconstructed modulo " +
+               std::to_string(k.primes_used) + " primes)";
+    c.flex = ToStrings(k.witness);
+    c.seconds = elapsed();
+    return c;
   }
   c.method = "modular rank";
   c.reason = "rank modulo primes is " + std::to_string(c.rank_lower) + " < " + std::to_string(c.expected_rank) +
              " and no exact flex was reconstructed within " + std::to_string(o.max_flex_primes) + " primes and " +
              internal::Num(o.time_limit_s) + " s";
+  if (!sparse_why.empty()) c.reason += "; sparse flex search: " + sparse_why;
   c.seconds = elapsed();
   return c;
 }

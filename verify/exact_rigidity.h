@@ -17,6 +17,7 @@ struct RigidityOptions {
   int max_flex_dim = 3000;    ///< largest dn for the exact flex search
   int max_flex_primes = 64;   ///< most 31-bit primes combined (CRT) to reconstruct a flex
   double time_limit_s = 120;  ///< wall-clock budget
+  bool sparse_flex = true;    ///< the sparse flex search of verify/flex_search.h (any dn)
 };
 
 /// The rigidity certificate: verdict, method and witness.
@@ -38,8 +39,11 @@ struct RigidityCertificate {
 /// entries mapped to F_p. A lower bound on the rank over Q.
 int RankModPrime(const Formation& f, std::uint32_t p);
 
-/// Decides rank B* = dn − d − 1 exactly: verified by a modular rank, refuted
-/// by an exact rational flex v with B*v = 0, v ∉ span{1⊗I_d, p*}.
+/// Decides rank B* = dn − d − 1 exactly: verified by a modular rank (dn ≤
+/// max_dim), refuted by an exact rational flex v with B*v = 0, v ∉ span{1⊗I_d, p*}:
+/// first the sparse search (any dn; an agent whose edges are all parallel, then
+/// a floating-point null vector rationalised on its support), then for dn ≤
+/// max_flex_dim a CRT reconstruction on the whole matrix.
 RigidityCertificate CertifyRigidity(const Formation& f, const RigidityOptions& options = {});
 
 }  // namespace bearing_cert

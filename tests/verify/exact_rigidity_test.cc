@@ -198,6 +198,7 @@ TEST_CASE("size limits give inconclusive, with the limit in the reason", "[verif
   CHECK_THAT(c.reason, Catch::Matchers::Contains("10"));
   RigidityOptions o2;
   o2.max_flex_dim = 10;
+  o2.sparse_flex = false;  // the limit of the whole-matrix CRT search (the sparse search has none)
   const RigidityCertificate b = CertifyRigidity(bc_test::Example("box_not_rigid.json"), o2);
   CHECK(b.verdict == Verdict::kInconclusive);
   CHECK_THAT(b.reason, Catch::Matchers::Contains("10"));
