@@ -169,7 +169,7 @@ double InertiaLowerBound(const SparseIMat& A, double est, int allowed, std::stri
     return 0;
   }
   std::string why;
-  for (double rel : {1e-8, 1e-5, 1e-2}) {
+  for (double rel : {1e-9, 1e-6, 1e-3}) {
     const InertiaCertificate c = ProveEigenvaluesAbove(A, est * (1 - rel), allowed);
     if (c.proven && c.bound > 0) {
       *method = "LDL^T inertia (Sylvester + Weyl), " + Shift(c);
