@@ -1,0 +1,523 @@
+// How `check` scales to large swarms (issue 10, item 6): a plain program with
+// its own main(); it does not use Google Benchmark (bench/CMakeLists.txt links
+// it like every bench_*.cc, unused). Prints one markdown table on stdout.
+//
+//   bench_scale [--sizes 100,1000,10000,20000,100000] [--repeats R]
+//               [--cli PATH] [--dense-max-dn 3000]
+//
+// Formations: bench::RandomFormation3D(n, 6, 42 + n) (3D, about 6 neighbours
+// per agent), written once per size to a temporary JSON file. Every
+// measurement runs in its own forked child process that builds the formation
+// itself (untimed), so the parent stays small and each child's peak memory
+// (wait4's ru_maxrss) belongs to that size alone. Per size, R repeats (default
+// 3; sizes >= 100000 once unless --repeats is given); the table shows medians
+// (std::chrono::steady_clock wall clock), and ratios of medians of the same run.
+//
+// Columns:
+//  - check: the real CLI, `bearing-cert check --json FILE` (fork + exec,
+//    process start, file parsing and JSON output included); its peak memory;
+//    the rigidity verdict and the certified relative width (hi − lo)/mid of
+//    λ_{d+2}, both read from its JSON.
+//  - reference: ComputeLambdaD2(f) alone (lib/spectrum.h; CHOLMOD supernodal
+//    LLᵀ + deflated shift-invert Lanczos above dn = 600, dense below), timed
+//    inside its child; ratio = check / reference.
+//  - phases, each timed on its own in one child with the functions the
+//    pipeline calls for `check` (solve_weighted, tight_weighted and tight_norm
+//    off, analysis/pipeline.cc):
+//      assembly       BearingLaplacianSparse<double>(unit) + BearingLaplacianEnclosure(unit)
+//      factorisation  CholmodSupernodalLLT of B + 1e-6·‖B‖·I (as lib/spectrum.cc)
+//      Lanczos        a DIFFERENCE: ComputeSpectrum − factorisation − the double
+//                     assemblies of B and B_w (on the dense spectrum path,
+//                     dn <= 600, the column is ComputeSpectrum's dense solve)
+//      certification  CertifyCheck (enclosures + rigidity + d*_min; it
+//                     contains the interval assembly and d*_min)
+//      d*_min         EncloseMinDistance alone
+//    The share of each is of ComputeSpectrum + CertifyCheck ("in-process");
+//    assembly and d*_min overlap the others, so the shares need not sum to 100 %.
+//  - dense: for dn <= --dense-max-dn, ComputeSpectrum (Path::kDense) plus
+//    EncloseSpectrum (EnclosureOptions::Path::kDense, check's options); "—" above.
+#include <sys/resource.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <Eigen/CholmodSupport>
+#include <nlohmann/json.hpp>
+
+#include "bench/random_formation.h"
+#include "lib/bearing_laplacian.h"
+#include "lib/formation_io.h"
+#include "lib/spectrum.h"
+#include "verify/certify.h"
+#include "verify/enclosures.h"
+#include "verify/inertia.h"
+#include "verify/min_distance.h"
+
+#ifndef BC_CLI
+#define BC_CLI ""
+#endif
+
+using namespace bearing_cert;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using Values = std::map<std::string, double>;
+
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+template <class F>
+double Time(F&& f) {
+  const auto t0 = Clock::now();
+  f();
+  return Since(t0);
+}
+
+struct Args {
+  std::vector<int> sizes{100, 1000, 10000, 20000, 100000};
+  std::optional<int> repeats;
+  std::string cli = BC_CLI;
+  int dense_max_dn = 3000;
+};
+
+const char* const kHelp =
+    "bench_scale: time and peak memory of `bearing-cert check` on random 3D formations\n"
+    "(about 6 neighbours per agent), split into phases; one markdown table on stdout.\n"
+    "\n"
+    "  --sizes N1,N2,...   agent counts (default 100,1000,10000,20000,100000)\n"
+    "  --repeats R         runs per size, medians reported (default 3; sizes >= 100000\n"
+    "                      run once unless --repeats is given)\n"
+    "  --cli PATH          the bearing-cert binary (default: the build's, " BC_CLI
+    ")\n"
+    "  --dense-max-dn D    largest dn = 3n for the dense path's timing (default 3000)\n"
+    "  --help              this text\n"
+    "\n"
+    "Each measurement runs in a forked child process (peak memory per size from wait4).\n";
+
+[[noreturn]] void Usage(const std::string& what) {
+  std::fprintf(stderr, "bench_scale: %s (see --help)\n", what.c_str());
+  std::exit(2);
+}
+
+int PositiveInt(const std::string& s, const char* flag) {
+  char* end = nullptr;
+  errno = 0;
+  const long v = std::strtol(s.c_str(), &end, 10);
+  if (s.empty() || *end != '\0' || errno != 0 || v < 1 || v > 100000000)
+    Usage(std::string(flag) + " expects a positive integer, got '" + s + "'");
+  return static_cast<int>(v);
+}
+
+Args ParseArgs(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](const char* flag) -> std::string {
+      if (i + 1 >= argc) Usage(std::string(flag) + " needs a value");
+      return argv[++i];
+    };
+    if (arg == "--help" || arg == "-h") {
+      std::fputs(kHelp, stdout);
+      std::exit(0);
+    } else if (arg == "--sizes") {
+      a.sizes.clear();
+      std::stringstream ss(value("--sizes"));
+      std::string item;
+      while (std::getline(ss, item, ',')) {
+        const int n = PositiveInt(item, "--sizes");
+        if (n < 2) Usage("--sizes: each size must be at least 2");
+        a.sizes.push_back(n);
+      }
+      if (a.sizes.empty()) Usage("--sizes expects a comma-separated list of agent counts");
+    } else if (arg == "--repeats") {
+      a.repeats = PositiveInt(value("--repeats"), "--repeats");
+    } else if (arg == "--cli") {
+      a.cli = value("--cli");
+    } else if (arg == "--dense-max-dn") {
+      a.dense_max_dn = PositiveInt(value("--dense-max-dn"), "--dense-max-dn");
+    } else {
+      Usage("unknown argument '" + arg + "'");
+    }
+  }
+  if (a.cli.empty()) Usage("no bearing-cert binary: pass --cli PATH");
+  if (access(a.cli.c_str(), X_OK) != 0) Usage("--cli: '" + a.cli + "' is not an executable file");
+  return a;
+}
+
+Formation Make(int n) { return bench::RandomFormation3D(n, 6, 42 + static_cast<unsigned>(n)); }
+
+/// What a child reported: its values (key value lines on a pipe), its peak
+/// memory, and whether it exited normally with status 0.
+struct ChildResult {
+  Values values;
+  double peak_mb = 0;
+  bool ok = false;
+  std::string failure;
+};
+
+double PeakMb(const rusage& ru) { return static_cast<double>(ru.ru_maxrss) * 1024.0 / 1e6; }  // KiB on Linux
+
+std::string DescribeStatus(int status) {
+  if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return std::string("killed by signal ") + strsignal(WTERMSIG(status));
+  return "status " + std::to_string(status);
+}
+
+/// Runs `body` in a forked child; body returns the values to send back.
+ChildResult InChild(const std::function<Values()>& body) {
+  int fd[2];
+  if (pipe(fd) != 0) throw std::runtime_error(std::string("pipe: ") + std::strerror(errno));
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    close(fd[0]);
+    int code = 0;
+    std::string out;
+    try {
+      for (const auto& [k, v] : body()) {
+        char line[256];
+        std::snprintf(line, sizeof line, "%s %.17g\n", k.c_str(), v);
+        out += line;
+      }
+    } catch (const std::exception& ex) {
+      std::fprintf(stderr, "bench_scale child: %s\n", ex.what());
+      code = 1;
+    }
+    for (size_t off = 0; off < out.size();) {
+      const ssize_t w = write(fd[1], out.data() + off, out.size() - off);
+      if (w <= 0) break;
+      off += static_cast<size_t>(w);
+    }
+    close(fd[1]);
+    _exit(code);
+  }
+  close(fd[1]);
+  std::string text;
+  char buf[4096];
+  for (ssize_t r; (r = read(fd[0], buf, sizeof buf)) != 0;) {
+    if (r < 0) {
+      if (errno == EINTR) continue;
+      break;
+    }
+    text.append(buf, static_cast<size_t>(r));
+  }
+  close(fd[0]);
+  int status = 0;
+  rusage ru{};
+  while (wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
+  }
+  ChildResult res;
+  res.peak_mb = PeakMb(ru);
+  res.ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (!res.ok) res.failure = DescribeStatus(status);
+  std::istringstream in(text);
+  std::string k;
+  double v = 0;
+  while (in >> k >> v) res.values[k] = v;
+  return res;
+}
+
+std::string TempPath(const char* suffix) {
+  const char* dir = std::getenv("TMPDIR");
+  std::string tmpl = std::string(dir && *dir ? dir : "/tmp") + "/bench_scale_XXXXXX" + suffix;
+  std::vector<char> buf(tmpl.begin(), tmpl.end());
+  buf.push_back('\0');
+  const int fd = mkstemps(buf.data(), static_cast<int>(std::strlen(suffix)));
+  if (fd < 0) throw std::runtime_error(std::string("mkstemps: ") + std::strerror(errno));
+  close(fd);
+  return buf.data();
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// One run of the CLI's `check --json FILE`.
+struct CheckRun {
+  double seconds = 0, peak_mb = 0;
+  bool ok = false;
+  std::string verdict, failure;
+  double lower = NAN, upper = NAN;
+};
+
+CheckRun RunCheck(const std::string& cli, const std::string& file) {
+  const std::string out_path = TempPath(".json"), err_path = TempPath(".err");
+  CheckRun run;
+  std::fflush(nullptr);
+  const auto t0 = Clock::now();
+  const pid_t pid = fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    if (!std::freopen(out_path.c_str(), "w", stdout) || !std::freopen(err_path.c_str(), "w", stderr)) _exit(126);
+    execl(cli.c_str(), cli.c_str(), "check", "--json", file.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  rusage ru{};
+  while (wait4(pid, &status, 0, &ru) < 0 && errno == EINTR) {
+  }
+  run.seconds = Since(t0);
+  run.peak_mb = PeakMb(ru);
+  const std::string out = ReadFile(out_path), err = ReadFile(err_path);
+  std::remove(out_path.c_str());
+  std::remove(err_path.c_str());
+  try {
+    const auto j = nlohmann::json::parse(out);
+    run.verdict = j.at("rigidity").at("verdict").get<std::string>();
+    const auto& l = j.at("lambda_d2");
+    if (l.at("lower").is_number()) run.lower = l.at("lower").get<double>();
+    if (l.at("upper").is_number()) run.upper = l.at("upper").get<double>();
+    run.ok = true;
+  } catch (const std::exception& ex) {
+    run.failure = "check: " + DescribeStatus(status) + ", no JSON (" + ex.what() + "): " + err.substr(0, 300);
+  }
+  return run;
+}
+
+/// Phases of `check`, each timed on its own (see the header comment).
+Values Phases(int n) {
+  const Formation f = Make(n);
+  const int d = f.d;
+  Values v;
+  SpectrumOptions so;
+  so.solve_weighted = false;
+  CertifyOptions co;
+  co.enclosures.tight_weighted = false;
+  co.enclosures.tight_norm = false;
+
+  Eigen::SparseMatrix<double> B;
+  v["asm_double"] = Time([&] { B = BearingLaplacianSparse<double>(d, f.target, f.edges); });
+  v["asm_double_w"] =
+      Time([&] { (void)BearingLaplacianSparse<double>(d, f.target, f.edges, Weighting::kInverseLength); });
+  v["asm_interval"] = Time([&] { (void)BearingLaplacianEnclosure(d, f.target, f.edges, Weighting::kUnit); });
+
+  SpectrumResult s;
+  v["spectrum"] = Time([&] { s = ComputeSpectrum(f, so); });
+  v["sparse"] = s.path == "sparse" ? 1 : 0;
+
+  // ‖B‖ as the spectrum computed it (the shift of lib/spectrum.cc).
+  const double norm = std::max(s.B_norm.value, 1e-300);
+  bool factored = false;
+  v["factor"] = Time([&] {
+    Eigen::SparseMatrix<double> shifted = B;
+    for (Eigen::Index i = 0; i < shifted.rows(); ++i) shifted.coeffRef(i, i) += 1e-6 * norm;
+    Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> chol;
+    chol.compute(shifted);
+    factored = chol.info() == Eigen::Success;
+  });
+  v["factor_ok"] = factored ? 1 : 0;
+
+  CheckCertificate c;
+  v["certify"] = Time([&] { c = CertifyCheck(f, s, co); });
+  v["dmin"] = Time([&] { (void)EncloseMinDistance(d, f.target); });
+  return v;
+}
+
+Values Reference(int n) {
+  const Formation f = Make(n);
+  EigenEstimate e;
+  const double t = Time([&] { e = ComputeLambdaD2(f); });
+  return {{"seconds", t}, {"value", e.value}, {"ok", e.ok ? 1.0 : 0.0}};
+}
+
+Values Dense(int n) {
+  const Formation f = Make(n);
+  SpectrumOptions so;
+  so.path = SpectrumOptions::Path::kDense;
+  so.solve_weighted = false;
+  EnclosureOptions eo;
+  eo.path = EnclosureOptions::Path::kDense;
+  eo.max_dense_dim = std::max(eo.max_dense_dim, f.d * f.n());
+  eo.tight_weighted = false;
+  eo.tight_norm = false;
+  SpectrumResult s;
+  const double ts = Time([&] { s = ComputeSpectrum(f, so); });
+  SpectralEnclosures e;
+  const double te = Time([&] { e = EncloseSpectrum(f, s, eo); });
+  return {{"spectrum", ts}, {"enclose", te}, {"seconds", ts + te}};
+}
+
+double Median(std::vector<double> x) {
+  if (x.empty()) return NAN;
+  std::sort(x.begin(), x.end());
+  const size_t k = x.size() / 2;
+  return x.size() % 2 ? x[k] : 0.5 * (x[k - 1] + x[k]);
+}
+
+std::string Fmt(const char* format, double x) {
+  if (!std::isfinite(x)) return "—";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, x);
+  return buf;
+}
+
+/// Seconds with three significant digits (at least millisecond resolution).
+std::string Secs(double s) {
+  if (!std::isfinite(s)) return "—";
+  return Fmt(s >= 100 ? "%.0f" : s >= 10 ? "%.1f" : s >= 1 ? "%.2f" : "%.3f", s);
+}
+
+std::string Phase(double s, double total) {
+  if (!std::isfinite(s)) return "—";
+  return (s < 0 ? "−" + Secs(-s) : Secs(s)) + " (" + Fmt("%.0f", 100 * s / total) + " %)";
+}
+
+std::string Size(int n) {
+  std::string s = std::to_string(n), out;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (i > 0 && (s.size() - i) % 3 == 0) out += ',';
+    out += s[i];
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = ParseArgs(argc, argv);
+  const unsigned cores = std::thread::hardware_concurrency();
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%d", std::localtime(&now));
+  std::string runs;
+  for (int n : args.sizes) {
+    const int r = args.repeats ? *args.repeats : (n >= 100000 ? 1 : 3);
+    runs += (runs.empty() ? "" : ", ") + Size(n) + ": " + std::to_string(r);
+  }
+  std::printf(
+      "Medians of R runs (n: R = %s); machine nproc = %u; %s; random 3D formations, ~6 neighbours/agent; "
+      "check = `%s check --json FILE`.\n\n",
+      runs.c_str(), cores, date, args.cli.c_str());
+  std::printf(
+      "| n | m | check s | reference s | ratio | check peak MB | rigidity | rel. width λ_{d+2} | assembly s | "
+      "factorisation s | Lanczos s (difference) | certification s | d*_min s | in-process s | dense s |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+  std::fflush(stdout);
+
+  int failures = 0;
+  for (int n : args.sizes) {
+    const int repeats = args.repeats ? *args.repeats : (n >= 100000 ? 1 : 3);
+    const int dn = 3 * n;
+    const std::string file = TempPath(".json");
+    int m = 0;
+    {
+      const ChildResult w = InChild([&] {
+        const Formation f = Make(n);
+        std::ofstream out(file, std::ios::binary);
+        out << FormationToJson(f);
+        out.close();
+        if (!out) throw std::runtime_error("cannot write " + file);
+        return Values{{"m", static_cast<double>(f.m())}};
+      });
+      if (!w.ok) {
+        std::fprintf(stderr, "bench_scale: n = %d: writing the formation failed (%s)\n", n, w.failure.c_str());
+        std::remove(file.c_str());
+        return 1;
+      }
+      m = static_cast<int>(w.values.at("m"));
+    }
+    std::map<std::string, std::vector<double>> x;
+    std::string verdict;
+    double lower = NAN, upper = NAN;
+    bool sparse = true;
+    for (int r = 0; r < repeats; ++r) {
+      std::fprintf(stderr, "bench_scale: n = %d, run %d/%d\n", n, r + 1, repeats);
+      const CheckRun c = RunCheck(args.cli, file);
+      if (c.ok) {
+        x["check"].push_back(c.seconds);
+        x["check_mb"].push_back(c.peak_mb);
+        if (!verdict.empty() && verdict != c.verdict)
+          std::fprintf(stderr, "bench_scale: verdict changed between runs\n");
+        verdict = c.verdict;
+        lower = c.lower;
+        upper = c.upper;
+      } else {
+        std::fprintf(stderr, "bench_scale: n = %d: %s\n", n, c.failure.c_str());
+        ++failures;
+      }
+      const ChildResult ref = InChild([&] { return Reference(n); });
+      if (ref.ok) {
+        x["reference"].push_back(ref.values.at("seconds"));
+        x["reference_mb"].push_back(ref.peak_mb);
+        if (ref.values.at("ok") != 1) std::fprintf(stderr, "bench_scale: n = %d: reference residual check failed\n", n);
+      } else {
+        std::fprintf(stderr, "bench_scale: n = %d: reference child failed (%s)\n", n, ref.failure.c_str());
+        ++failures;
+      }
+      const ChildResult ph = InChild([&] { return Phases(n); });
+      if (ph.ok) {
+        std::string line;
+        for (const auto& [k, v] : ph.values) {
+          x[k].push_back(v);
+          line += " " + k + " " + Fmt("%.4g", v);
+        }
+        std::fprintf(stderr, "bench_scale: n = %d: check %.4g s, %.0f MB; reference %.4g s; phases:%s\n", n, c.seconds,
+                     c.peak_mb, ref.ok ? ref.values.at("seconds") : NAN, line.c_str());
+        sparse = ph.values.at("sparse") == 1;
+        if (ph.values.at("factor_ok") != 1) std::fprintf(stderr, "bench_scale: n = %d: CHOLMOD LL^T failed\n", n);
+      } else {
+        std::fprintf(stderr, "bench_scale: n = %d: phase child failed (%s)\n", n, ph.failure.c_str());
+        ++failures;
+      }
+      if (dn <= args.dense_max_dn) {
+        const ChildResult de = InChild([&] { return Dense(n); });
+        if (de.ok) {
+          x["dense"].push_back(de.values.at("seconds"));
+        } else {
+          std::fprintf(stderr, "bench_scale: n = %d: dense child failed (%s)\n", n, de.failure.c_str());
+          ++failures;
+        }
+      }
+    }
+    std::remove(file.c_str());
+    auto med = [&](const char* k) { return Median(x[k]); };
+    const double check = med("check"), ref = med("reference");
+    const double assembly = Median([&] {
+      std::vector<double> s;
+      for (size_t i = 0; i < x["asm_double"].size(); ++i) s.push_back(x["asm_double"][i] + x["asm_interval"][i]);
+      return s;
+    }());
+    // Lanczos per run as a difference, then the median.
+    std::vector<double> lanczos, total;
+    for (size_t i = 0; i < x["spectrum"].size(); ++i) {
+      const double spectrum = x["spectrum"][i];
+      lanczos.push_back(sparse ? spectrum - x["factor"][i] - x["asm_double"][i] - x["asm_double_w"][i] : spectrum);
+      total.push_back(spectrum + x["certify"][i]);
+    }
+    const double in_process = Median(total);
+    const double mid = 0.5 * (lower + upper);
+    const double width = (upper - lower) / mid;
+    std::printf(
+        "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", Size(n).c_str(),
+        Size(m).c_str(), Secs(check).c_str(), Secs(ref).c_str(), Fmt("%.2f", check / ref).c_str(),
+        Fmt("%.0f", med("check_mb")).c_str(), verdict.empty() ? "—" : verdict.c_str(), Fmt("%.1e", width).c_str(),
+        Phase(assembly, in_process).c_str(), sparse ? Phase(med("factor"), in_process).c_str() : "— (dense path)",
+        (sparse ? Phase(Median(lanczos), in_process) : "dense eig " + Phase(Median(lanczos), in_process)).c_str(),
+        Phase(med("certify"), in_process).c_str(), Phase(med("dmin"), in_process).c_str(), Secs(in_process).c_str(),
+        dn <= args.dense_max_dn ? Secs(med("dense")).c_str() : "—");
+    std::fflush(stdout);
+  }
+  return failures == 0 ? 0 : 1;
+}
