@@ -7,6 +7,7 @@
 // exactly); CertifyRigidity on the rigid formation without the dangling agent
 // (no flex: must end quickly). With BC_FLEX_JSON_DIR set, each dangling
 // formation is also written there as dangling_N.json for `bearing-cert check`.
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -72,8 +73,10 @@ int main(int argc, char** argv) {
           return SearchSparseFlex(Dangling(n), o);
         },
         [](const FlexSearchResult& r, benchmark::State&) {
-          return std::string(r.found ? "flex on agents " + r.support_summary + " from " + r.source
-                                     : "no flex: " + r.reason);
+          char t[96];
+          std::snprintf(t, sizeof t, "factor %.2f s, inverse iteration %.2f s; ", r.factor_seconds, r.solve_seconds);
+          return t + std::string(r.found ? "flex on agents " + r.support_summary + " from " + r.source
+                                         : "no flex: " + r.reason);
         });
     bench::Add(
         "certify_rigidity/rigid" + size, repeats, [n] { return CertifyRigidity(Rigid(n)); },

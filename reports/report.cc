@@ -165,17 +165,26 @@ Section RigiditySection(const ReportData& r) {
                     " path) — an estimate only; the verdict above is exact.");
   s.blocks.push_back(Block::List(witness));
   if (!rig.flex.empty()) {
+    // The agents that move (v_i ≠ 0), at most 64: a flex of a large formation
+    // is often local (a dangling agent), and its zeros say nothing.
     std::ostringstream o;
-    const int rows = std::min(f.n(), 64);
-    for (int i = 0; i < rows; ++i) {
+    auto entry = [&](int i, int k) {
+      const std::size_t q = static_cast<std::size_t>(f.d) * i + k;
+      return q < rig.flex.size() ? rig.flex[q] : std::string("?");
+    };
+    int moving = 0, shown = 0;
+    for (int i = 0; i < f.n(); ++i) {
+      bool zero = true;
+      for (int k = 0; k < f.d; ++k) zero = zero && entry(i, k) == "0";
+      if (zero) continue;
+      if (++moving > 64) continue;
+      ++shown;
       o << "v_" << i << " = (";
-      for (int k = 0; k < f.d; ++k) {
-        const std::size_t q = static_cast<std::size_t>(f.d) * i + k;
-        o << (k ? ", " : "") << (q < rig.flex.size() ? rig.flex[q] : "?");
-      }
+      for (int k = 0; k < f.d; ++k) o << (k ? ", " : "") << entry(i, k);
       o << ")\n";
     }
-    if (rows < f.n()) o << "... (" << f.n() - rows << " more agents in certificate.json)\n";
+    if (moving > shown) o << "... (" << moving - shown << " more moving agents in certificate.json)\n";
+    if (moving < f.n()) o << "v_i = 0 for the other " << f.n() - moving << " agents\n";
     s.blocks.push_back(Block::Paragraph(
         "The exact rational infinitesimal flex v (B* v = 0, v outside span{1 ⊗ I_d, p*}): moving the agents along v "
         "keeps every bearing to first order, so p* is not determined by its bearings."));

@@ -9,7 +9,6 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Dense>
-#include <Spectra/SymEigsSolver.h>
 
 #include "lib/bearing_laplacian.h"
 #include "lib/spectrum.h"
@@ -228,30 +227,11 @@ namespace {
 using modular::u64;
 using SpMat = Eigen::SparseMatrix<double>;
 
-// y = P (B + τI)⁻¹ P x with P = I − QQᵀ: the trivial null space deflated.
-class ShiftInvertDeflated {
- public:
-  using Scalar = double;
-  ShiftInvertDeflated(const Eigen::CholmodSupernodalLLT<SpMat>& llt, const MatX& Q) : llt_(llt), Q_(Q) {}
-  Eigen::Index rows() const { return Q_.rows(); }
-  Eigen::Index cols() const { return Q_.rows(); }
-  VecX Apply(const VecX& x) const {
-    VecX z = llt_.solve(VecX(x - Q_ * (Q_.transpose() * x)));
-    return z - Q_ * (Q_.transpose() * z);
-  }
-  void perform_op(const double* x_in, double* y_out) const {
-    Eigen::Map<VecX>(y_out, rows()) = Apply(Eigen::Map<const VecX>(x_in, rows()));
-  }
-
- private:
-  const Eigen::CholmodSupernodalLLT<SpMat>& llt_;
-  const MatX& Q_;
-};
-
 struct FloatNull {
-  std::vector<VecX> candidates;  // orthonormal-ish null vectors of B* orthogonal to the trivial span
-  double lambda = -1;            // smallest Rayleigh quotient above the tolerance, if seen
-  std::string how;               // the eigensolver
+  std::vector<VecX> candidates;      // orthonormal-ish null vectors of B* orthogonal to the trivial span
+  double lambda = -1;                // smallest Rayleigh quotient above the tolerance, if seen
+  std::string how;                   // the eigensolver
+  double factor_s = 0, solve_s = 0;  // factorisation; eigensolver and refinement
   std::string why;
 };
 
@@ -287,49 +267,53 @@ FloatNull FloatNullVectors(const Formation& f, const FlexSearchOptions& o) {
       if (svd.singularValues()(k) > 0.5) out.candidates.push_back(svd.matrixU().col(k));
     return out;
   }
-  out.how = "shift-invert Lanczos on B* + tau I, CHOLMOD";
+  out.how = "block inverse iteration on B* + tau I, CHOLMOD";
   const double tau = 1e-6 * norm;
   SpMat shifted = B;
   for (int i = 0; i < dn; ++i) shifted.coeffRef(i, i) += tau;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
   Eigen::CholmodSupernodalLLT<SpMat> llt;
   llt.compute(shifted);
+  out.factor_s = since(t0);
+  const auto t1 = std::chrono::steady_clock::now();
   if (llt.info() != Eigen::Success) {
     out.why = "the sparse factorisation of B* + tau I failed";
     return out;
   }
-  ShiftInvertDeflated op(llt, Q);
-  const int nev = std::min(4, dn - d - 2);
-  const int ncv = std::min(dn, std::max(20, 2 * nev + 1));
-  Spectra::SymEigsSolver<ShiftInvertDeflated> eigs(op, nev, ncv);
-  VecX start = VecX::LinSpaced(dn, 1.0, 2.0).array().sin() + 1.3;
-  start -= Q * (Q.transpose() * start);
-  try {
-    eigs.init(start.data());
-    eigs.compute(Spectra::SortRule::LargestAlge, 300, 1e-8);
-  } catch (const std::exception& ex) {
-    out.why = std::string("Lanczos on the deflated shift-invert operator failed: ") + ex.what();
-    return out;
+  // Subspace (block inverse) iteration on P (B* + τI)⁻¹ P, P = I − QQᵀ: each
+  // step multiplies a component along an eigenvalue λ of B* by τ/(λ + τ)
+  // relative to the null directions, so a null vector outside span Q takes
+  // over the block in a few steps, and the others fade into rounding noise.
+  const int k = std::min(3, dn - d - 1);
+  MatX X(dn, k);
+  for (int j = 0; j < k; ++j) X.col(j) = (VecX::LinSpaced(dn, 1.0 + j, 2.0 + 3.0 * j).array() * (1.7 + j)).sin();
+  double prev = -1;
+  int extra = -1;  // steps left once a null vector has appeared
+  Eigen::SelfAdjointEigenSolver<MatX> ritz;
+  for (int it = 0; it < 16; ++it) {
+    X -= Q * (Q.transpose() * X);
+    MatX Y = llt.solve(X);
+    Y -= Q * (Q.transpose() * Y);
+    X = Eigen::HouseholderQR<MatX>(Y).householderQ() * MatX::Identity(dn, k);
+    ritz.compute(X.transpose() * (B * X));  // Rayleigh–Ritz on the block
+    X = X * ritz.eigenvectors();
+    const double r0 = ritz.eigenvalues()(0);
+    if (extra > 0 && --extra == 0) break;
+    if (r0 <= tol && extra < 0) extra = 3;                // a null vector: a few more steps to clean its support
+    if (extra < 0 && it >= 2 && r0 >= 0.5 * prev) break;  // stagnant above the tolerance: no null vector
+    prev = r0;
   }
-  const MatX V = eigs.eigenvectors();
-  if (V.cols() == 0) {
-    out.why = "Lanczos on the deflated shift-invert operator did not converge";
-    return out;
-  }
-  for (Eigen::Index k = 0; k < V.cols(); ++k) {
-    VecX u = V.col(k);
-    if (rayleigh(u) > 1e-4 * norm) {
-      out.lambda = out.lambda < 0 ? rayleigh(u) : std::min(out.lambda, rayleigh(u));
-      continue;
-    }
-    // Inverse iteration: each step damps the components outside null B* by
-    // τ/(λ + τ), so the support of u stands out from the rounding noise.
-    for (int it = 0; it < 3; ++it) u = op.Apply(u).normalized();
-    const double rho = rayleigh(u);
+  for (int j = 0; j < k; ++j) {
+    const double rho = rayleigh(X.col(j));
     if (rho <= tol)
-      out.candidates.push_back(u);
+      out.candidates.push_back(X.col(j));
     else
       out.lambda = out.lambda < 0 ? rho : std::min(out.lambda, rho);
   }
+  out.solve_s = since(t1);
   return out;
 }
 
@@ -540,6 +524,8 @@ FlexSearchResult SearchSparseFlex(const Formation& f, const FlexSearchOptions& o
   // 2. Floating-point null vectors of B* outside the trivial span.
   const FloatNull fl = FloatNullVectors(f, o);
   res.lambda_estimate = fl.lambda;
+  res.factor_seconds = fl.factor_s;
+  res.solve_seconds = fl.solve_s;
   if (!fl.why.empty()) {
     res.reason = fl.why;
     return done();

@@ -1,7 +1,7 @@
 // Refuting bearing rigidity at any size: a sparse search for an exact rational
 // infinitesimal flex (docs/theory.md §6.1). Candidates come from the local
 // structure (an agent whose edges are all parallel) and from floating-point
-// null vectors of B* outside span{1⊗I_d, p*} (shift-invert Lanczos on B* + τI,
+// null vectors of B* outside span{1⊗I_d, p*} (shift-invert block iteration on B* + τI,
 // CHOLMOD); each is rationalised on its support and checked exactly.
 #pragma once
 
@@ -15,7 +15,7 @@ namespace bearing_cert {
 /// Limits of the sparse flex search.
 struct FlexSearchOptions {
   bool local_candidates = true;  ///< try agents whose incident edges are all parallel first
-  bool float_search = true;      ///< floating-point null vectors of B* (shift-invert Lanczos)
+  bool float_search = true;      ///< floating-point null vectors of B* (shift-invert block iteration)
   int dense_max_dim = 600;       ///< up to this dn the float null space comes from a dense eigensolver
   int max_support_agents = 100;  ///< largest support rationalised exactly
   int max_primes = 64;           ///< most 31-bit primes combined (CRT) per support
@@ -33,6 +33,8 @@ struct FlexSearchResult {
   int kernel_dim_mod_p = 0;       ///< dimension of the kernel of K restricted to the support's columns, mod p
   std::string reason;             ///< when not found: why (one sentence)
   double lambda_estimate = -1;  ///< smallest Rayleigh quotient of B* outside the trivial span seen (float; −1 if none)
+  double factor_seconds = 0;    ///< of which: the sparse factorisation of B* + τI
+  double solve_seconds = 0;     ///< of which: the block inverse iteration
   double seconds = 0;
 };
 
