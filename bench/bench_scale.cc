@@ -3,7 +3,7 @@
 // it like every bench_*.cc, unused). Prints one markdown table on stdout.
 //
 //   bench_scale [--sizes 100,1000,10000,20000,100000] [--repeats R]
-//               [--cli PATH] [--dense-max-dn 3000]
+//               [--cli PATH] [--dense-max-dn 3000] [--dense-repeats 1]
 //
 // Formations: bench::RandomFormation3D(n, 6, 42 + n) (3D, about 6 neighbours
 // per agent), written once per size to a temporary JSON file. Every
@@ -21,7 +21,8 @@
 //  - reference: ComputeLambdaD2(f) alone (lib/spectrum.h; CHOLMOD supernodal
 //    LLᵀ + deflated shift-invert Lanczos above dn = 600, dense below), timed
 //    inside its child; ratio = check / reference.
-//  - phases, each timed on its own in one child with the functions the
+//  - phases, each timed on its own in one child (the median of up to 5 calls
+//    while they take under a second in all; once above) with the functions the
 //    pipeline calls for `check` (solve_weighted, tight_weighted and tight_norm
 //    off, analysis/pipeline.cc):
 //      assembly       BearingLaplacianSparse<double>(unit) + BearingLaplacianEnclosure(unit)
@@ -36,6 +37,7 @@
 //    assembly and d*_min overlap the others, so the shares need not sum to 100 %.
 //  - dense: for dn <= --dense-max-dn, ComputeSpectrum (Path::kDense) plus
 //    EncloseSpectrum (EnclosureOptions::Path::kDense, check's options); "—" above.
+//    It runs in the first --dense-repeats runs only (default 1: minutes at dn = 3000).
 #include <sys/resource.h>
 #include <sys/types.h>
 #include <sys/wait.h>
@@ -91,11 +93,29 @@ double Time(F&& f) {
   return Since(t0);
 }
 
+double Median(std::vector<double> x);
+
+/// In-process phases: the median of up to 5 calls, repeated while they have
+/// taken less than a second in all (a phase of a second or more runs once), so
+/// that the short phases, and the Lanczos difference built from them, are not
+/// one sample of a noisy machine.
+template <class F>
+double TimeMedian(F&& f) {
+  std::vector<double> t;
+  double sum = 0;
+  do {
+    t.push_back(Time(f));
+    sum += t.back();
+  } while (sum < 1.0 && t.size() < 5);
+  return Median(t);
+}
+
 struct Args {
   std::vector<int> sizes{100, 1000, 10000, 20000, 100000};
   std::optional<int> repeats;
   std::string cli = BC_CLI;
   int dense_max_dn = 3000;
+  int dense_repeats = 1;
 };
 
 const char* const kHelp =
@@ -108,6 +128,8 @@ const char* const kHelp =
     "  --cli PATH          the bearing-cert binary (default: the build's, " BC_CLI
     ")\n"
     "  --dense-max-dn D    largest dn = 3n for the dense path's timing (default 3000)\n"
+    "  --dense-repeats K   runs of the dense path per size, at most R (default 1: it takes\n"
+    "                      minutes at dn = 3000)\n"
     "  --help              this text\n"
     "\n"
     "Each measurement runs in a forked child process (peak memory per size from wait4).\n";
@@ -151,6 +173,8 @@ Args ParseArgs(int argc, char** argv) {
       a.repeats = PositiveInt(value("--repeats"), "--repeats");
     } else if (arg == "--cli") {
       a.cli = value("--cli");
+    } else if (arg == "--dense-repeats") {
+      a.dense_repeats = PositiveInt(value("--dense-repeats"), "--dense-repeats");
     } else if (arg == "--dense-max-dn") {
       a.dense_max_dn = PositiveInt(value("--dense-max-dn"), "--dense-max-dn");
     } else {
@@ -308,19 +332,19 @@ Values Phases(int n) {
   co.enclosures.tight_norm = false;
 
   Eigen::SparseMatrix<double> B;
-  v["asm_double"] = Time([&] { B = BearingLaplacianSparse<double>(d, f.target, f.edges); });
+  v["asm_double"] = TimeMedian([&] { B = BearingLaplacianSparse<double>(d, f.target, f.edges); });
   v["asm_double_w"] =
-      Time([&] { (void)BearingLaplacianSparse<double>(d, f.target, f.edges, Weighting::kInverseLength); });
-  v["asm_interval"] = Time([&] { (void)BearingLaplacianEnclosure(d, f.target, f.edges, Weighting::kUnit); });
+      TimeMedian([&] { (void)BearingLaplacianSparse<double>(d, f.target, f.edges, Weighting::kInverseLength); });
+  v["asm_interval"] = TimeMedian([&] { (void)BearingLaplacianEnclosure(d, f.target, f.edges, Weighting::kUnit); });
 
   SpectrumResult s;
-  v["spectrum"] = Time([&] { s = ComputeSpectrum(f, so); });
+  v["spectrum"] = TimeMedian([&] { s = ComputeSpectrum(f, so); });
   v["sparse"] = s.path == "sparse" ? 1 : 0;
 
   // ‖B‖ as the spectrum computed it (the shift of lib/spectrum.cc).
   const double norm = std::max(s.B_norm.value, 1e-300);
   bool factored = false;
-  v["factor"] = Time([&] {
+  v["factor"] = TimeMedian([&] {
     Eigen::SparseMatrix<double> shifted = B;
     for (Eigen::Index i = 0; i < shifted.rows(); ++i) shifted.coeffRef(i, i) += 1e-6 * norm;
     Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> chol;
@@ -330,8 +354,8 @@ Values Phases(int n) {
   v["factor_ok"] = factored ? 1 : 0;
 
   CheckCertificate c;
-  v["certify"] = Time([&] { c = CertifyCheck(f, s, co); });
-  v["dmin"] = Time([&] { (void)EncloseMinDistance(d, f.target); });
+  v["certify"] = TimeMedian([&] { c = CertifyCheck(f, s, co); });
+  v["dmin"] = TimeMedian([&] { (void)EncloseMinDistance(d, f.target); });
   return v;
 }
 
@@ -408,8 +432,8 @@ int main(int argc, char** argv) {
   }
   std::printf(
       "Medians of R runs (n: R = %s); machine nproc = %u; %s; random 3D formations, ~6 neighbours/agent; "
-      "check = `%s check --json FILE`.\n\n",
-      runs.c_str(), cores, date, args.cli.c_str());
+      "check = `%s check --json FILE`; dense path: median of its first %d run(s) per size.\n\n",
+      runs.c_str(), cores, date, args.cli.c_str(), args.dense_repeats);
   std::printf(
       "| n | m | check s | reference s | ratio | check peak MB | rigidity | rel. width λ_{d+2} | assembly s | "
       "factorisation s | Lanczos s (difference) | certification s | d*_min s | in-process s | dense s |\n");
@@ -481,7 +505,7 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "bench_scale: n = %d: phase child failed (%s)\n", n, ph.failure.c_str());
         ++failures;
       }
-      if (dn <= args.dense_max_dn) {
+      if (dn <= args.dense_max_dn && r < args.dense_repeats) {
         const ChildResult de = InChild([&] { return Dense(n); });
         if (de.ok) {
           x["dense"].push_back(de.values.at("seconds"));
