@@ -40,7 +40,9 @@ void AddFile(CLI::App* cmd, Common& c) {
   cmd->add_flag("--json", c.json, "Print exactly one JSON object on stdout");
   cmd->add_flag("--quiet", c.quiet,
                 "No progress on stderr (shown only when stderr is a terminal, for phases that last a second)");
-  cmd->add_option("--spectrum-path", c.path, "Eigenvalue path: auto (dense up to dn = 600), dense, sparse")
+  cmd->add_option("--spectrum-path", c.path,
+                  "Eigenvalue estimates: auto (dense up to dn = 120), dense, sparse (certified bounds: dense up to dn "
+                  "= 24, sparse LDL^T inertia above)")
       ->check(CLI::IsMember({"auto", "dense", "sparse"}));
 }
 

@@ -12,8 +12,10 @@ namespace bearing_cert {
 struct SpectrumOptions {
   enum class Path { kAuto, kDense, kSparse };
   Path path = Path::kAuto;
-  /// kAuto uses the dense solver up to this dn, the sparse one above.
-  int dense_max_dim = 600;
+  /// kAuto uses the dense solver up to this dn, the sparse one above
+  /// (measured on random 3D formations: dense is faster at dn = 90, sparse
+  /// at dn = 150; 12x faster at dn = 600).
+  int dense_max_dim = 120;
   /// An eigenpair is accepted when ‖Bv − λv‖ ≤ residual_tol·‖B‖ and ‖Nᵀv‖ ≤ residual_tol.
   double residual_tol = 1e-8;
   int max_iterations = 3000;

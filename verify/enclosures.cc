@@ -293,7 +293,7 @@ Enclosure EncloseLambdaFF(const Formation& f, const IVec& P, Weighting w, const 
 }
 
 // λ_max of a PSD interval matrix (‖B*‖ or ‖H‖²).
-Enclosure EncloseLargest(const IMat& A, const EigenEstimate& est, const EnclosureOptions& o) {
+Enclosure EncloseLargest(const IMat& A, const EigenEstimate& est) {
   Enclosure e;
   const Eigen::Index N = A.rows();
   double lower = 0;
@@ -315,7 +315,7 @@ Enclosure EncloseLargest(const IMat& A, const EigenEstimate& est, const Enclosur
   const double gers = Gershgorin(A);
   double upper = gers;
   std::string up_method = "Gershgorin bound";
-  if (N <= o.max_dense_dim && std::isfinite(est.value)) upper = ProveUpperBound(A, est.value, gers, &up_method);
+  if (std::isfinite(est.value)) upper = ProveUpperBound(A, est.value, gers, &up_method);
   e.range = Hull(lower, upper);
   e.tight = lower > 0;
   e.method = "lower: " + lo_method + "; upper: " + up_method;
@@ -393,7 +393,7 @@ SpectralEnclosures EncloseSpectrum(const Formation& f, const SpectrumResult& s, 
   const Eigen::SparseMatrix<double> L = GraphLaplacian(n, f.edges);
   if (UseDense(n, o)) {
     IMat IL = MatX(L).cast<Interval>();
-    out.H_norm2 = EncloseLargest(IL, s.H_norm2, o);
+    out.H_norm2 = EncloseLargest(IL, s.H_norm2);
   } else {
     double maxdeg = 0;
     for (int i = 0; i < n; ++i) maxdeg = std::max(maxdeg, L.coeff(i, i));
@@ -416,7 +416,7 @@ SpectralEnclosures EncloseSpectrum(const Formation& f, const SpectrumResult& s, 
     out.H_norm2.method = "lower: " + lo_method + "; upper: " + up_method;
   }
   if (dense) {
-    out.B_norm = EncloseLargest(BearingLaplacianDense<Interval>(d, P, f.edges), s.B_norm, o);
+    out.B_norm = EncloseLargest(BearingLaplacianDense<Interval>(d, P, f.edges), s.B_norm);
   } else {
     // B* = H̄ᵀ diag(P_k) H̄ ⪯ H̄ᵀH̄ = HᵀH ⊗ I_d, so ‖B*‖ ≤ ‖H‖² as well as Gershgorin.
     const double gers = GershgorinEdges(d, P, f.edges, Weighting::kUnit, n);

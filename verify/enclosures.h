@@ -16,7 +16,9 @@ struct EnclosureOptions {
   /// LDLᵀ inertia (verify/inertia.h, O(nnz(L))); kAuto: dense up to
   /// max_dense_dim, sparse above.
   Path path = Path::kAuto;
-  int max_dense_dim = 1800;
+  /// Measured on random 3D formations: the two take the same time at dn = 24
+  /// (2 ms), and sparse is faster above (2.5x at dn = 48, 24x at dn = 600).
+  int max_dense_dim = 24;
   /// Also bound ‖B*‖ from above by an inertia test of σI − B* (one more
   /// factorisation); otherwise by min(Gershgorin, ‖H‖²), since B* ⪯ HᵀH ⊗ I_d.
   bool tight_norm = true;
