@@ -163,9 +163,16 @@ std::string Shift(const InertiaCertificate& c) {
 
 // λ_{allowed+1}(A) ≥ σ − ε by the inertia of LDLᵀ(A − σI), σ just below the
 // estimate, moved down when the count fails (docs/theory.md §6.5).
-double InertiaLowerBound(const SparseIMat& A, double est, int allowed, std::string* method) {
+// An estimate at or below `floor` (dn·ε·‖A‖, the rounding level) is taken as
+// 0: no factorisation is spent on a shift that cannot be proven positive.
+double InertiaLowerBound(const SparseIMat& A, double est, int allowed, double floor, std::string* method) {
   if (!(est > 0) || !std::isfinite(est)) {
     *method = "trivial lower bound 0 (no positive estimate to place the LDL^T shift)";
+    return 0;
+  }
+  if (est <= floor) {
+    *method = "trivial lower bound 0 (the estimate " + FormatNumber(est, 3) + " is at the rounding level " +
+              FormatNumber(floor, 3) + ": no shift to prove)";
     return 0;
   }
   std::string why;
@@ -240,7 +247,8 @@ Enclosure EncloseLambdaD2(const Formation& f, const IVec& P, const IVec& r, Weig
   } else if (sparse) {
     // Exactly d+1 eigenvalues are 0 (the trivial null space, whatever the
     // rigidity); every other one is ≥ σ − ε when D̃ has ≤ d+1 pivots ≤ 0.
-    lower = InertiaLowerBound(*sparse, std::min(Finite(est.value), upper), d + 1, &lo_method);
+    const double floor = static_cast<double>(dn) * std::numeric_limits<double>::epsilon() * Finite(norm_est);
+    lower = InertiaLowerBound(*sparse, std::min(Finite(est.value), upper), d + 1, floor, &lo_method);
   } else {
     IMat B = BearingLaplacianDense<Interval>(d, P, f.edges, w);
     // B + cN with N = (1/n)(11ᵀ⊗I) + r rᵀ/‖r‖², c ≈ ‖B‖ > σ.
@@ -281,7 +289,10 @@ Enclosure EncloseLambdaFF(const Formation& f, const IVec& P, Weighting w, const 
   double lower = 0;
   std::string lo_method;
   if (sparse) {
-    lower = InertiaLowerBound(PrincipalSubmatrix(*sparse, ff), std::min(Finite(est.value), upper), 0, &lo_method);
+    const double floor = static_cast<double>(dn) * std::numeric_limits<double>::epsilon() *
+                         GershgorinEdges(d, P, f.edges, w, f.n());
+    lower = InertiaLowerBound(PrincipalSubmatrix(*sparse, ff), std::min(Finite(est.value), upper), 0, floor,
+                              &lo_method);
   } else {
     const IMat B = BearingLaplacianDense<Interval>(d, P, f.edges, w);
     lower = ProveLowerBound(PrincipalSubmatrix<Interval>(B, ff), std::min(Finite(est.value), upper), &lo_method);
