@@ -289,10 +289,10 @@ Enclosure EncloseLambdaFF(const Formation& f, const IVec& P, Weighting w, const 
   double lower = 0;
   std::string lo_method;
   if (sparse) {
-    const double floor = static_cast<double>(dn) * std::numeric_limits<double>::epsilon() *
-                         GershgorinEdges(d, P, f.edges, w, f.n());
-    lower = InertiaLowerBound(PrincipalSubmatrix(*sparse, ff), std::min(Finite(est.value), upper), 0, floor,
-                              &lo_method);
+    const double floor =
+        static_cast<double>(dn) * std::numeric_limits<double>::epsilon() * GershgorinEdges(d, P, f.edges, w, f.n());
+    lower =
+        InertiaLowerBound(PrincipalSubmatrix(*sparse, ff), std::min(Finite(est.value), upper), 0, floor, &lo_method);
   } else {
     const IMat B = BearingLaplacianDense<Interval>(d, P, f.edges, w);
     lower = ProveLowerBound(PrincipalSubmatrix<Interval>(B, ff), std::min(Finite(est.value), upper), &lo_method);
