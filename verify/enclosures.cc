@@ -18,16 +18,29 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // a degenerate input) is replaced by 0, which leads to the trivial bounds.
 double Finite(double x) { return std::isfinite(x) ? x : 0.0; }
 
+Vec<FastInterval> Unprotected(const IVec& p) {
+  Vec<FastInterval> out(p.size());
+  for (Eigen::Index i = 0; i < p.size(); ++i) out[i] = Unprotect(p[i]);
+  return out;
+}
+
 // xᵀ B x = Σ_k w_k (x_j − x_i)ᵀ P_k (x_j − x_i), in intervals, for any size.
-Interval QuadraticForm(int d, const IVec& p, const std::vector<Edge>& edges, Weighting w, const VecX& x) {
-  Interval sum(0.0);
-  ForEachEdgeBlock<Interval>(d, p, edges, w, [&](int i, int j, const IMat& P) {
-    IVec dx(d);
-    for (int c = 0; c < d; ++c) dx[c] = Interval(x[j * d + c]) - Interval(x[i * d + c]);
+template <typename I>
+I QuadraticFormIn(int d, const Vec<I>& p, const std::vector<Edge>& edges, Weighting w, const VecX& x) {
+  I sum(0.0);
+  ForEachEdgeBlock<I>(d, p, edges, w, [&](int i, int j, const Mat<I>& P) {
+    Vec<I> dx(d);
+    for (int c = 0; c < d; ++c) dx[c] = I(x[j * d + c]) - I(x[i * d + c]);
     for (int a = 0; a < d; ++a)
       for (int b = 0; b < d; ++b) sum += dx[a] * P(a, b) * dx[b];
   });
   return sum;
+}
+
+// O(m) interval work: in FastInterval with the rounding mode set once.
+Interval QuadraticForm(int d, const IVec& p, const std::vector<Edge>& edges, Weighting w, const VecX& x) {
+  IntervalRoundingScope rounding;
+  return Protect(QuadraticFormIn<FastInterval>(d, Unprotected(p), edges, w, x));
 }
 
 Interval SquaredNorm(const VecX& x) {
@@ -131,15 +144,17 @@ double Gershgorin(const IMat& A) {
   return best;
 }
 
-// Gershgorin for B without forming it: row i sums ≤ Σ_{edges at i} 2·‖w P‖_rowsum.
+// Gershgorin for B without forming it: row i sums ≤ Σ_{edges at i} 2·‖w P‖_rowsum
+// (FastInterval, the rounding mode set once).
 double GershgorinEdges(int d, const IVec& p, const std::vector<Edge>& edges, Weighting w, Eigen::Index n) {
-  std::vector<Interval> row(static_cast<size_t>(n) * d, Interval(0.0));
-  ForEachEdgeBlock<Interval>(d, p, edges, w, [&](int i, int j, const IMat& P) {
+  IntervalRoundingScope rounding;
+  std::vector<FastInterval> row(static_cast<size_t>(n) * d, FastInterval(0.0));
+  ForEachEdgeBlock<FastInterval>(d, Unprotected(p), edges, w, [&](int i, int j, const Mat<FastInterval>& P) {
     for (int r = 0; r < d; ++r) {
-      Interval s(0.0);
-      for (int c = 0; c < d; ++c) s += Interval(boost::numeric::norm(P(r, c)));
-      row[i * d + r] += Interval(2.0) * s;
-      row[j * d + r] += Interval(2.0) * s;
+      FastInterval s(0.0);
+      for (int c = 0; c < d; ++c) s += FastInterval(boost::numeric::norm(P(r, c)));
+      row[i * d + r] += FastInterval(2.0) * s;
+      row[j * d + r] += FastInterval(2.0) * s;
     }
   });
   double best = 0;
@@ -343,9 +358,13 @@ Enclosure LoewnerWeighted(const Formation& f, const IVec& P, const IVec& r, cons
   const int d = f.d;
   const Eigen::Index dn = P.size();
   double max_len = 0;
-  for (const Edge& e : f.edges) {
-    const IVec dv = P.segment(e.j * d, d) - P.segment(e.i * d, d);
-    max_len = std::max(max_len, sqrt(dv.squaredNorm()).upper());
+  {
+    IntervalRoundingScope rounding;
+    const Vec<FastInterval> Q = Unprotected(P);
+    for (const Edge& e : f.edges) {
+      const Vec<FastInterval> dv = Q.segment(e.j * d, d) - Q.segment(e.i * d, d);
+      max_len = std::max(max_len, sqrt(dv.squaredNorm()).upper());
+    }
   }
   Enclosure e;
   double lower = 0;

@@ -123,32 +123,39 @@ InertiaCertificate ProveEigenvaluesAbove(const SparseIMat& A, double sigma, int 
   // every off-diagonal radius counted in both of its rows.
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(static_cast<size_t>(A.nonZeros() / 2 + N));
-  std::vector<Interval> rad_sum(static_cast<size_t>(N), Interval(0.0));
+  std::vector<double> rad_sum(static_cast<size_t>(N), 0.0);  // rounded up
   std::vector<char> has_diag(static_cast<size_t>(N), 0);
-  for (Eigen::Index c = 0; c < A.outerSize(); ++c)
-    for (SparseIMat::InnerIterator it(A, c); it; ++it) {
-      const Eigen::Index r = it.row(), col = it.col();
-      if (r < col) continue;
-      Interval a = it.value();
-      if (r == col) {
-        a -= Interval(sigma);
-        has_diag[static_cast<size_t>(r)] = 1;
+  {
+    IntervalRoundingScope rounding;  // FastInterval and upward sums below
+    bool finite = true;
+    for (Eigen::Index c = 0; c < A.outerSize() && finite; ++c)
+      for (SparseIMat::InnerIterator it(A, c); it; ++it) {
+        const Eigen::Index r = it.row(), col = it.col();
+        if (r < col) continue;
+        FastInterval a = Unprotect(it.value());
+        if (r == col) {
+          a -= FastInterval(sigma);
+          has_diag[static_cast<size_t>(r)] = 1;
+        }
+        if (!std::isfinite(a.lower()) || !std::isfinite(a.upper())) {
+          finite = false;
+          break;
+        }
+        const double m = boost::numeric::median(a);
+        const double rad = RadiusAbout(a, m);
+        rad_sum[static_cast<size_t>(r)] += rad;
+        if (r != col) rad_sum[static_cast<size_t>(col)] += rad;
+        t.emplace_back(static_cast<int>(r), static_cast<int>(col), m);
       }
-      if (!std::isfinite(a.lower()) || !std::isfinite(a.upper()))
-        return done("an entry of the enclosure is not finite");
-      const double m = boost::numeric::median(a);
-      const Interval rad(RadiusAbout(a, m));
-      rad_sum[static_cast<size_t>(r)] += rad;
-      if (r != col) rad_sum[static_cast<size_t>(col)] += rad;
-      t.emplace_back(static_cast<int>(r), static_cast<int>(col), m);
-    }
-  for (Eigen::Index i = 0; i < N; ++i)
-    if (!has_diag[static_cast<size_t>(i)]) {
-      const Interval a = Interval(0.0) - Interval(sigma);
-      const double m = boost::numeric::median(a);
-      rad_sum[static_cast<size_t>(i)] += Interval(RadiusAbout(a, m));
-      t.emplace_back(static_cast<int>(i), static_cast<int>(i), m);
-    }
+    for (Eigen::Index i = 0; i < N && finite; ++i)
+      if (!has_diag[static_cast<size_t>(i)]) {
+        const FastInterval a = FastInterval(0.0) - FastInterval(sigma);
+        const double m = boost::numeric::median(a);
+        rad_sum[static_cast<size_t>(i)] += RadiusAbout(a, m);
+        t.emplace_back(static_cast<int>(i), static_cast<int>(i), m);
+      }
+    if (!finite) return done("an entry of the enclosure is not finite");
+  }
   SpMat M(N, N);
   M.setFromTriplets(t.begin(), t.end());
   t.clear();
@@ -198,7 +205,7 @@ InertiaCertificate ProveEigenvaluesAbove(const SparseIMat& A, double sigma, int 
   {
     RoundingScope up(FE_UPWARD);
     double radmax = 0;
-    for (const Interval& r : rad_sum) radmax = std::max(radmax, r.upper());
+    for (double r : rad_sum) radmax = std::max(radmax, r);
     const double u = std::ldexp(1.0, -53), eta = std::ldexp(1.0, -1074);
     const double k = static_cast<double>(cert.max_row_count) + 2;
     const double ku = k * u;                  // exact
