@@ -2,6 +2,8 @@
 // written once for any scalar type (double, interval, rational, dual).
 #pragma once
 
+#include <algorithm>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Sparse>
@@ -67,24 +69,76 @@ Mat<S> BearingLaplacianDense(int d, const Vec<S>& p, const std::vector<Edge>& ed
   return B;
 }
 
-/// Sparse bearing Laplacian, same entries as BearingLaplacianDense.
+/// Sparse bearing Laplacian, same entries as BearingLaplacianDense, assembled
+/// column by column in O(m d²) (no triplet sort): each edge's block is computed
+/// once; block (i,i) sums the blocks of i's edges, block (j,i) is minus the sum
+/// over the edges between i and j, in the order the edges are listed.
 template <typename S>
 Eigen::SparseMatrix<S> BearingLaplacianSparse(int d, const Vec<S>& p, const std::vector<Edge>& edges,
                                               Weighting w = Weighting::kUnit) {
   const Eigen::Index dn = p.size();
-  std::vector<Eigen::Triplet<S>> t;
-  t.reserve(edges.size() * 4 * d * d);
-  ForEachEdgeBlock<S>(d, p, edges, w, [&](int i, int j, const Mat<S>& P) {
-    for (int r = 0; r < d; ++r)
-      for (int c = 0; c < d; ++c) {
-        t.emplace_back(i * d + r, i * d + c, P(r, c));
-        t.emplace_back(j * d + r, j * d + c, P(r, c));
-        t.emplace_back(i * d + r, j * d + c, -P(r, c));
-        t.emplace_back(j * d + r, i * d + c, -P(r, c));
-      }
-  });
+  const int n = d > 0 ? static_cast<int>(dn / d) : 0;
+  std::vector<Mat<S>> blocks;
+  blocks.reserve(edges.size());
+  ForEachEdgeBlock<S>(d, p, edges, w, [&](int, int, const Mat<S>& P) { blocks.push_back(P); });
+  // For each agent: (neighbour, edge index), sorted by neighbour then edge.
+  // and each agent's incident edges (no self-loops) in the order of the list.
+  std::vector<std::vector<std::pair<int, int>>> around(static_cast<size_t>(n));
+  std::vector<std::vector<int>> incident(static_cast<size_t>(n));
+  for (size_t k = 0; k < edges.size(); ++k) {
+    const int i = edges[k].i, j = edges[k].j, kk = static_cast<int>(k);
+    around[static_cast<size_t>(i)].emplace_back(j, kk);
+    around[static_cast<size_t>(j)].emplace_back(i, kk);
+    if (i != j) {
+      incident[static_cast<size_t>(i)].push_back(kk);
+      incident[static_cast<size_t>(j)].push_back(kk);
+    }
+  }
+  Eigen::VectorXi per_column(dn);
+  for (int i = 0; i < n; ++i) {
+    auto& a = around[static_cast<size_t>(i)];
+    std::sort(a.begin(), a.end());
+    int distinct = 0;
+    bool self = false;
+    for (size_t t = 0; t < a.size(); ++t) {
+      if (t == 0 || a[t].first != a[t - 1].first) ++distinct;
+      self = self || a[t].first == i;
+    }
+    for (int c = 0; c < d; ++c) per_column[i * d + c] = (distinct + (self ? 0 : 1)) * d;
+  }
   Eigen::SparseMatrix<S> B(dn, dn);
-  B.setFromTriplets(t.begin(), t.end());
+  B.reserve(per_column);
+  std::vector<S> diag(static_cast<size_t>(d), S(0)), off(static_cast<size_t>(d), S(0));
+  for (int i = 0; i < n; ++i) {
+    const auto& a = around[static_cast<size_t>(i)];
+    for (int c = 0; c < d; ++c) {
+      // Block (i,i), column c: Σ over i's edges (a self-loop's ±P cancel).
+      std::fill(diag.begin(), diag.end(), S(0));
+      for (int k : incident[static_cast<size_t>(i)])  // in the order of the edge list
+        for (int r = 0; r < d; ++r) diag[static_cast<size_t>(r)] += blocks[static_cast<size_t>(k)](r, c);
+      bool diag_done = false;
+      auto emit_diag = [&] {
+        for (int r = 0; r < d; ++r) B.insert(i * d + r, i * d + c) = diag[static_cast<size_t>(r)];
+        diag_done = true;
+      };
+      // Row blocks in increasing agent order: each neighbour's group of edges.
+      for (size_t t = 0; t < a.size();) {
+        const int j = a[t].first;
+        size_t end = t;
+        while (end < a.size() && a[end].first == j) ++end;
+        if (!diag_done && j >= i) emit_diag();
+        if (j != i) {
+          std::fill(off.begin(), off.end(), S(0));
+          for (size_t q = t; q < end; ++q)
+            for (int r = 0; r < d; ++r) off[static_cast<size_t>(r)] -= blocks[static_cast<size_t>(a[q].second)](r, c);
+          for (int r = 0; r < d; ++r) B.insert(j * d + r, i * d + c) = off[static_cast<size_t>(r)];
+        }
+        t = end;
+      }
+      if (!diag_done) emit_diag();
+    }
+  }
+  B.makeCompressed();
   return B;
 }
 
