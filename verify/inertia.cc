@@ -77,7 +77,7 @@ VecX AbsLdltTimes(const SpMat& L, const VecX& D, const VecX& x) {
 double SpectralRadiusBound(const SpMat& L, const VecX& D) {
   const Eigen::Index N = L.rows();
   VecX x = VecX::Ones(N);
-  for (int k = 0; k < 6; ++k) {  // round to nearest: only steers x
+  for (int k = 0; k < 4; ++k) {  // round to nearest: only steers x
     const VecX y = AbsLdltTimes(L, D, x);
     const double top = y.maxCoeff();
     if (!(top > 0) || !std::isfinite(top)) break;

@@ -25,23 +25,35 @@ double ScaleDirected(double x, int k, bool up) {
 
 }  // namespace
 
-Interval EnclosePairDistance(int d, const double* a, const double* b) {
+namespace {
+
+// EnclosePairDistance in the interval type I (FastInterval inside an
+// IntervalRoundingScope, or Interval).
+template <typename I>
+I PairDistanceIn(int d, const double* a, const double* b) {
   // Differences of doubles: enclosed (exact when they are close, Sterbenz).
   double m = 0;
   for (int c = 0; c < d; ++c) {
-    const Interval diff = Interval(b[c]) - Interval(a[c]);
+    const I diff = I(b[c]) - I(a[c]);
     m = std::max(m, std::max(std::abs(diff.lower()), std::abs(diff.upper())));
   }
-  if (m == 0) return Interval(0.0);
+  if (m == 0) return I(0.0);
   const int k = -std::ilogb(m);
-  Interval s(0.0);
+  I s(0.0);
   for (int c = 0; c < d; ++c) {
-    const Interval diff = Interval(b[c]) - Interval(a[c]);
-    const Interval scaled(ScaleDirected(diff.lower(), k, false), ScaleDirected(diff.upper(), k, true));
+    const I diff = I(b[c]) - I(a[c]);
+    const I scaled(ScaleDirected(diff.lower(), k, false), ScaleDirected(diff.upper(), k, true));
     s += boost::numeric::square(scaled);
   }
-  const Interval root = sqrt(s);
-  return Interval(std::max(0.0, ScaleDirected(root.lower(), -k, false)), ScaleDirected(root.upper(), -k, true));
+  const I root = sqrt(s);
+  return I(std::max(0.0, ScaleDirected(root.lower(), -k, false)), ScaleDirected(root.upper(), -k, true));
+}
+
+}  // namespace
+
+Interval EnclosePairDistance(int d, const double* a, const double* b) {
+  IntervalRoundingScope rounding;
+  return Protect(PairDistanceIn<FastInterval>(d, a, b));
 }
 
 Interval EncloseMinDistance(int d, const VecX& p) {
@@ -50,8 +62,9 @@ Interval EncloseMinDistance(int d, const VecX& p) {
   const int axis = SweepAxis(d, p);
   const std::vector<int> order = OrderAlong(d, p, axis);
   double upper = kInf, lower = kInf;
+  IntervalRoundingScope rounding;  // FastInterval below: the mode set once
   auto consider = [&](int i, int j) {
-    const Interval dist = EnclosePairDistance(d, &p[i * d], &p[j * d]);
+    const FastInterval dist = PairDistanceIn<FastInterval>(d, &p[i * d], &p[j * d]);
     lower = std::min(lower, dist.lower());
     upper = std::min(upper, dist.upper());
   };
@@ -60,7 +73,7 @@ Interval EncloseMinDistance(int d, const VecX& p) {
     const int i = order[a];
     for (int b = a + 2; b < n; ++b) {
       const int j = order[b];
-      const Interval gap = Interval(p[j * d + axis]) - Interval(p[i * d + axis]);
+      const FastInterval gap = FastInterval(p[j * d + axis]) - FastInterval(p[i * d + axis]);
       if (gap.lower() > upper) break;  // this and every later j: certainly farther than the minimum
       consider(i, j);
     }
