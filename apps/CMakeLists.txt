@@ -41,7 +41,14 @@ if(BC_HELP2MAN)
     DEPENDS bearing-cert ${PROJECT_SOURCE_DIR}/scripts/manpage.sh
     COMMENT "man page bearing-cert(1) from the --help texts")
   add_custom_target(bearing-cert-man ALL DEPENDS ${CMAKE_CURRENT_BINARY_DIR}/bearing-cert.1)
-  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bearing-cert.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1 OPTIONAL)
+  # Not OPTIONAL: installing a build whose man page was not made fails loudly
+  # (scripts/run.sh builds the target bearing-cert-man for that reason).
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/bearing-cert.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+else()
+  message(WARNING "help2man not found: no man page (apt-get install help2man, then configure again)")
+  add_custom_target(bearing-cert-man COMMAND ${CMAKE_COMMAND} -E echo
+    "bearing-cert-man: help2man was not found when this build was configured: apt-get install help2man, then configure again"
+    COMMAND ${CMAKE_COMMAND} -E false)
 endif()
 
 # The optional Python module bearing_cert (apps/python; pybind11 from Debian),

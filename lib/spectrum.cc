@@ -45,6 +45,10 @@ class SparseSolver {
  public:
   explicit SparseSolver(const SpMat& A) {
     chol_ = std::make_unique<Eigen::CholmodSupernodalLLT<SpMat>>();
+    // CHOLMOD prints its warnings ("matrix not positive definite") on stdout
+    // by default; a failed factorisation is an outcome here (the fallback
+    // below), and stdout belongs to the result.
+    chol_->cholmod().print = 0;
     chol_->compute(A);
     if (chol_->info() == Eigen::Success) return;
     chol_.reset();
@@ -84,7 +88,7 @@ class DeflatedInverseOp {
 };
 
 // Largest eigenvalue of a sparse symmetric PSD matrix, by Lanczos.
-EigenEstimate LargestSparse(const SpMat& A, const SpectrumOptions& o) {
+EigenEstimate LargestLanczos(const SpMat& A, const SpectrumOptions& o, int max_restarts) {
   const Eigen::Index n = A.rows();
   if (n <= 64) {  // Lanczos with ncv close to n is unreliable on repeated eigenvalues: solve densely
     Eigen::SelfAdjointEigenSolver<MatX> es{MatX(A)};
@@ -97,7 +101,7 @@ EigenEstimate LargestSparse(const SpMat& A, const SpectrumOptions& o) {
   EigenEstimate e;
   try {  // a breakdown is a numerical outcome (see SmallestDeflatedSparse)
     eigs.init();
-    eigs.compute(Spectra::SortRule::LargestAlge, o.max_iterations, o.lanczos_tol);
+    eigs.compute(Spectra::SortRule::LargestAlge, max_restarts, o.lanczos_tol);
   } catch (const std::exception&) {
     return e;
   }
@@ -107,11 +111,95 @@ EigenEstimate LargestSparse(const SpMat& A, const SpectrumOptions& o) {
   return e;
 }
 
+// max_i Σ_j |a_ij| ≥ λ_max(A) (Gershgorin), in floating point: an estimate's bracket.
+double RowSumBound(const SpMat& A) {
+  VecX rows = VecX::Zero(A.rows());
+  for (Eigen::Index c = 0; c < A.outerSize(); ++c)
+    for (SpMat::InnerIterator it(A, c); it; ++it) rows[it.row()] += std::abs(it.value());
+  return A.rows() > 0 ? rows.maxCoeff() : 0.0;
+}
+
+// σI − A for a sequence of shifts σ, with one symbolic analysis: the number
+// of eigenvalues of A above σ is the number of negative pivots of
+// LDLᵀ(σI − A) (Sylvester), or −1 when the unpivoted factorisation breaks down.
+class ShiftedInertia {
+ public:
+  explicit ShiftedInertia(const SpMat& A) : S_(-A) {
+    for (Eigen::Index i = 0; i < A.rows(); ++i) S_.coeffRef(i, i) += 0.0;  // an explicit diagonal
+    S_.makeCompressed();
+    diag_ = S_.diagonal();
+    ldlt_.analyzePattern(S_);
+  }
+  Eigen::Index CountAbove(double sigma) {
+    S_.diagonal() = diag_.array() + sigma;
+    ldlt_.factorize(S_);
+    if (ldlt_.info() != Eigen::Success) return -1;
+    const VecX& D = ldlt_.vectorD();
+    if (!D.allFinite()) return -1;
+    return (D.array() < 0).count();
+  }
+  /// (σI − A)⁻¹ b for the last σ counted.
+  VecX Solve(const VecX& b) const { return ldlt_.solve(b); }
+
+ private:
+  SpMat S_;
+  VecX diag_;
+  Eigen::SimplicialLDLT<SpMat> ldlt_;
+};
+
+// λ_max when Lanczos stalls. The top of the spectrum can be a dense cluster:
+// on a zig-zag strip of n agents (a path-like graph) the eigenvalues near
+// λ_max of HᵀH and of B* come in pairs 1e-8 apart, with gaps of order 1/n²
+// between pairs, so neither the Ritz vector nor, after 300 Krylov steps, the
+// Ritz value (1e-4 off at n = 2000) converges. Bisection on the inertia of
+// σI − A finds λ_max to the rounding level in about 40 factorisations, and a
+// few steps of inverse iteration just above it give a vector whose Rayleigh
+// quotient is as accurate (components along eigenvalues farther than the
+// cluster fade by the ratio of the distances at each step). An estimate, like
+// every value of this file; verify/ proves its bounds.
+EigenEstimate LargestByBisection(const SpMat& A, const SpectrumOptions& o) {
+  EigenEstimate e;
+  const Eigen::Index n = A.rows();
+  double lo = A.diagonal().size() > 0 ? A.diagonal().maxCoeff() : 0.0;  // λ_max ≥ max a_ii
+  double hi = RowSumBound(A);
+  if (!(hi > 0) || !std::isfinite(hi) || !std::isfinite(lo)) return e;
+  lo = std::max(lo, 0.0);
+  ShiftedInertia inertia(A);
+  for (int step = 0; step < 80 && hi - lo > 1e-13 * hi; ++step) {
+    const double mid = 0.5 * (lo + hi);
+    const Eigen::Index above = inertia.CountAbove(mid);
+    if (above < 0) return e;  // a zero pivot: no estimate rather than a wrong one
+    (above == 0 ? hi : lo) = mid;
+  }
+  // Inverse iteration with the shift just above λ_max (σI − A ≻ 0 there).
+  if (inertia.CountAbove(hi + std::max(hi - lo, 16 * kEps * hi)) != 0) return e;
+  VecX x = VecX::LinSpaced(n, 1.0, 2.0).array().sin() + 1.3;
+  for (int it = 0; it < 4; ++it) {
+    x = inertia.Solve(VecX(x.normalized()));
+    if (!x.allFinite() || !(x.norm() > 0)) return e;
+  }
+  return CheckedSparse(A, x, hi, o.residual_tol, nullptr);
+}
+
+// Largest eigenvalue of a sparse symmetric PSD matrix, by Lanczos, and by
+// inertia bisection (up to dn = bisection_max_dim) where Lanczos stalls.
+EigenEstimate LargestSparse(const SpMat& A, const SpectrumOptions& o) {
+  // Where bisection can take over, Lanczos gets fewer restarts: a run that
+  // stalls spent seconds in 3000 restarts for nothing (4 s of 4.6 at dn = 4000).
+  const bool fallback = A.rows() <= o.bisection_max_dim;
+  EigenEstimate e = LargestLanczos(A, o, fallback ? std::min(o.max_iterations, 300) : o.max_iterations);
+  if (e.ok || !fallback) return e;
+  const EigenEstimate b = LargestByBisection(A, o);
+  return b.ok || !e.ok ? b : e;
+}
+
 // Smallest eigenvalue of A on the complement of span Q (orthonormal), A ⪰ 0,
 // by shift-invert Lanczos with σ < 0.
 EigenEstimate SmallestDeflatedSparse(const SpMat& A, const MatX& Q, double norm, const SpectrumOptions& o,
                                      std::string* why) {
   const Eigen::Index n = A.rows();
+  // A failed ‖A‖ estimate (0) would shift by nothing and factorise a singular matrix.
+  if (!(norm > 0) || !std::isfinite(norm)) norm = RowSumBound(A);
   const double sigma = -1e-6 * std::max(norm, 1e-300);
   SpMat shifted = A;
   for (Eigen::Index i = 0; i < n; ++i) shifted.coeffRef(i, i) -= sigma;

@@ -8,9 +8,13 @@
 
 namespace bearing_cert {
 
+/// Dense or sparse linear algebra, or chosen by the size dn (kAuto). Shared
+/// by the estimates (SpectrumOptions) and the enclosures (EnclosureOptions).
+enum class SolverPath { kAuto, kDense, kSparse };
+
 /// How to compute the spectrum.
 struct SpectrumOptions {
-  enum class Path { kAuto, kDense, kSparse };
+  using Path = SolverPath;
   Path path = Path::kAuto;
   /// kAuto uses the dense solver up to this dn, the sparse one above
   /// (measured on random 3D formations: dense is faster at dn = 90, sparse
@@ -19,6 +23,10 @@ struct SpectrumOptions {
   /// An eigenpair is accepted when ‖Bv − λv‖ ≤ residual_tol·‖B‖ and ‖Nᵀv‖ ≤ residual_tol.
   double residual_tol = 1e-8;
   int max_iterations = 3000;
+  /// Sparse path: where Lanczos does not converge on λ_max (a clustered top
+  /// of the spectrum), bisection on the inertia of σI − A (about 45 sparse
+  /// LDLᵀ factorisations), up to this dn.
+  Eigen::Index bisection_max_dim = 20000;
   double lanczos_tol = 1e-12;
   /// Sparse path: solve for λ_{d+2}(B*_w) (and λ_min((B*_w)_ff)) too. When
   /// false, the weighted estimates are the Rayleigh quotients of B*_w at the

@@ -13,6 +13,7 @@ if [[ $(id -u) -ne 0 && -z "${BC_PREFIX:-}" ]]; then SUDO="sudo"; fi
 $SUDO cmake --install "$BUILD_DIR" ${BC_PREFIX:+--prefix "$BC_PREFIX"} >/dev/null
 init="$(grep -m1 '/bearing_cert/__init__\.py$' "$BUILD_DIR/install_manifest.txt" 2>/dev/null || true)"
 [[ -n "$init" ]] || exit 0  # no Python module in this build
+[[ "${BC_NO_PTH:-0}" == 1 ]] && exit 0  # (tests: leave the interpreter's site-packages alone)
 site_dir="$(dirname "$(dirname "$init")")"
 command -v python3 >/dev/null || exit 0
 if (cd / && python3 -c "import bearing_cert" 2>/dev/null); then exit 0; fi

@@ -8,14 +8,15 @@ cd "$(dirname "$0")/.."
 BUILD_DIR="${1:-build}"
 shift || true
 
-# What building the CLI needs (BC_MINIMAL=1: scripts/run.sh); the test command
+# What building and installing the CLI needs, its man page (help2man) included
+# (BC_MINIMAL=1: scripts/run.sh); the test command
 # also needs the test frameworks, the tools the tests drive and the optional parts.
 MINIMAL_PACKAGES=(cmake g++ make libeigen3-dev libspectra-dev libboost-dev libnlopt-cxx-dev libcli11-dev
   nlohmann-json3-dev libsuitesparse-dev libgmp-dev nettle-dev libyaml-cpp-dev libmatio-dev
-  pybind11-dev python3-dev python3-numpy libopenblas-dev)
+  pybind11-dev python3-dev python3-numpy libopenblas-dev help2man)
 PACKAGES=("${MINIMAL_PACKAGES[@]}" catch2 librapidcheck-dev libbenchmark-dev
   gnuplot-nox chromium clang libclang-rt-14-dev clang-format clang-tidy python3-jsonschema python3-yaml
-  python3-pytest help2man poppler-utils openmpi-bin libopenmpi-dev)
+  python3-pytest poppler-utils openmpi-bin libopenmpi-dev)
 MINIMAL="${BC_MINIMAL:-0}"
 if [[ "$MINIMAL" == 1 ]]; then PACKAGES=("${MINIMAL_PACKAGES[@]}"); fi
 missing=()

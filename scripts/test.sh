@@ -17,6 +17,6 @@ if [[ "${BC_QUICK:-0}" == 1 ]]; then exit 0; fi
 echo "== the same suite under AddressSanitizer + UBSan ==" >&2
 scripts/setup.sh build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DBEARING_CERT_SANITIZE=ON -DBEARING_CERT_BENCH=OFF
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  BC_CATALOGUE_MEM_KB=unlimited ctest --output-on-failure -j"$(nproc)" "$@")
+  BC_CATALOGUE_MEM_KB=unlimited BC_CATALOGUE_SUBCOMMANDS="check certify report" ctest --output-on-failure -j"$(nproc)" "$@")
 echo "== bounded fuzz run of the formation parser ==" >&2
 scripts/fuzz.sh "${BC_FUZZ_SECONDS:-60}"

@@ -11,7 +11,7 @@ namespace bearing_cert {
 
 /// Limits of the enclosure computation.
 struct EnclosureOptions {
-  enum class Path { kAuto, kDense, kSparse };
+  using Path = SolverPath;
   /// kDense: verified dense Cholesky (Rump's bound, O(dn³)); kSparse: sparse
   /// LDLᵀ inertia (verify/inertia.h, O(nnz(L))); kAuto: dense up to
   /// max_dense_dim, sparse above.

@@ -276,6 +276,7 @@ FloatNull FloatNullVectors(const Formation& f, const FlexSearchOptions& o) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
   };
   Eigen::CholmodSupernodalLLT<SpMat> llt;
+  llt.cholmod().print = 0;  // CHOLMOD's warnings go to stdout otherwise; failure is handled below
   llt.compute(shifted);
   out.factor_s = since(t0);
   const auto t1 = std::chrono::steady_clock::now();

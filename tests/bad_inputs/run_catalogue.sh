@@ -20,6 +20,20 @@ DESIGN_COMMANDS=()
 for c in design certify simulate compare campaign report; do
   grep -qE "^  $c( |$)" <<<"$HELP" && DESIGN_COMMANDS+=("$c")
 done
+# BC_CATALOGUE_SUBCOMMANDS="check certify ...": run the per-file cases through
+# these subcommands only (the sanitizer stage of scripts/test.sh: the parser and
+# the Problem resolution are shared, and every subcommand costs a process there).
+if [[ -n "${BC_CATALOGUE_SUBCOMMANDS:-}" ]]; then
+  keep() {  # prints those of its arguments listed in BC_CATALOGUE_SUBCOMMANDS, else the first
+    local kept=() c
+    for c in "$@"; do [[ " $BC_CATALOGUE_SUBCOMMANDS " == *" $c "* ]] && kept+=("$c"); done
+    ((${#kept[@]})) || kept=("$1")
+    echo "${kept[*]}"
+  }
+  read -r -a FILE_COMMANDS <<<"$(keep "${FILE_COMMANDS[@]}")"
+  read -r -a DESIGN_COMMANDS <<<"$(keep "${DESIGN_COMMANDS[@]}")"
+  echo "catalogue: subcommands ${FILE_COMMANDS[*]} (design: ${DESIGN_COMMANDS[*]}) only (BC_CATALOGUE_SUBCOMMANDS)"
+fi
 fail=0
 count=0
 tmp="$(mktemp -d)"

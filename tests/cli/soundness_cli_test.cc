@@ -235,3 +235,41 @@ TEST_CASE("issue 9 regressions at the command line", "[cli][soundness]") {
     CHECK(json::parse(r.out)["rigidity"]["verdict"] == "refuted");
   }
 }
+
+TEST_CASE("issue 21: check --json on a zig-zag strip is one JSON object with useful spectra", "[cli][soundness]") {
+  // 2000 agents at (i, (i mod 2)/2), edges i~i+1 and i~i+2 (dn = 4000, the
+  // sparse path). The top of the spectra of HᵀH and B* is a dense cluster, so
+  // Lanczos did not converge: the estimates were 0, the shift of the
+  // shift-invert solve was 0, CHOLMOD printed "matrix not positive definite"
+  // on stdout, and ‖H‖² got the trivial enclosure [0, 8].
+  const fs::path file = fs::temp_directory_path() / ("bc_zigzag_" + std::to_string(getpid()) + ".json");
+  {
+    json f;
+    f["name"] = "zig-zag strip";
+    f["dimension"] = 2;
+    json target = json::array(), edges = json::array();
+    const int n = 2000;
+    for (int i = 0; i < n; ++i) target.push_back({static_cast<double>(i), 0.5 * (i % 2)});
+    for (int i = 0; i + 1 < n; ++i) edges.push_back({i, i + 1});
+    for (int i = 0; i + 2 < n; ++i) edges.push_back({i, i + 2});
+    f["target"] = target;
+    f["edges"] = edges;
+    std::ofstream(file) << f.dump();
+  }
+  const Run r = Exec("check --json " + file.string());
+  fs::remove(file);
+  CHECK(r.status == 0);
+  REQUIRE_FALSE(r.out.empty());
+  CHECK(r.out.front() == '{');
+  const json j = json::parse(r.out);  // throws if stdout is not one JSON object
+  CHECK(j["spectrum_ok"] == true);
+  for (const char* q : {"H_norm2", "B_norm"}) {
+    INFO(q << ": " << j[q].dump());
+    CHECK(j[q]["lower_trivial"] == false);
+    CHECK(j[q]["lower"].get<double>() > 0);
+  }
+  // ‖H‖² to 1e-6 (check bounds ‖B*‖ above by ‖H‖² alone, so only its lower end is tight).
+  const double lo = j["H_norm2"]["lower"], hi = j["H_norm2"]["upper"];
+  CHECK(hi - lo <= 1e-6 * hi);
+  CHECK(j["rigidity"]["verdict"] == "verified");
+}
