@@ -124,6 +124,17 @@ class DuplicateKeyGuard {
   size_t keys_ = 0;
 };
 
+// Moves (line, col) past text[k]: CRLF, CR and LF are one line break each.
+void StepPosition(const std::string& text, size_t k, size_t* line, size_t* col) {
+  const char c = text[k];
+  if (c == '\n' || (c == '\r' && (k + 1 >= text.size() || text[k + 1] != '\n'))) {
+    ++*line;
+    *col = 1;
+  } else if (c != '\r') {
+    ++*col;
+  }
+}
+
 // 1-based line and column (in bytes) of the opening quote of the key_number-th
 // object key of text. text is valid JSON up to that key (the parser read it), so
 // a string is a key exactly when it follows '{' or ',' inside an object.
@@ -146,17 +157,18 @@ std::pair<size_t, size_t> KeyPosition(const std::string& text, size_t key_number
     } else if (c == ',') {
       expect_key = !open.empty() && open.back() == '{';
     }
-    if (c == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
+    StepPosition(text, k, &line, &col);
   }
   return {0, 0};
 }
 
 }  // namespace
+
+std::pair<size_t, size_t> LineColumn(const std::string& text, size_t offset) {
+  size_t line = 1, col = 1;
+  for (size_t k = 0; k < offset && k < text.size(); ++k) StepPosition(text, k, &line, &col);
+  return {line, col};
+}
 
 json ParseStrictJson(const std::string& text, const std::string& source, int max_depth, const std::string& what) {
   if (text.find_first_not_of(" \t\r\n") == std::string::npos)
@@ -176,16 +188,7 @@ json ParseStrictJson(const std::string& text, const std::string& source, int max
                      "count is ambiguous)");
   } catch (const json::parse_error& e) {
     // e.byte is the 1-based byte offset; turn it into line:column.
-    size_t byte = e.byte == 0 ? 0 : e.byte - 1;
-    size_t line = 1, col = 1;
-    for (size_t k = 0; k < byte && k < text.size(); ++k) {
-      if (text[k] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
+    const auto [line, col] = LineColumn(text, e.byte == 0 ? 0 : e.byte - 1);
     std::string what_err = e.what();
     auto pos = what_err.find("parse error");
     if (pos != std::string::npos) what_err = what_err.substr(pos);

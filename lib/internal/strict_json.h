@@ -1,7 +1,9 @@
 // The strict JSON front end of every input file (formation, robot profile).
 #pragma once
 
+#include <cstddef>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +21,10 @@ json ParseStrictJson(const std::string& text, const std::string& source, int max
 /// most max_bytes; `kind` names it in messages ("formation file").
 /// @throws InputError when it cannot be read, is a directory or is too large.
 std::string ReadInputBytes(const std::string& path, long long max_bytes, const std::string& kind);
+
+/// 1-based line and column (in bytes) of text[offset], counting CRLF, CR and
+/// LF each as one line break (YAML 1.2 §5.4; JSON's whitespace has all three).
+std::pair<size_t, size_t> LineColumn(const std::string& text, size_t offset);
 
 /// A key as a one-line message may show it: as is when printable ASCII, else
 /// JSON-quoted with \u escapes.

@@ -13,8 +13,11 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <istream>
 #include <set>
 #include <sstream>
+#include <streambuf>
 #include <utility>
 #include <vector>
 
@@ -161,7 +164,8 @@ double ToDouble(const std::string& s) {
 }
 
 // As nlohmann's lexer: a non-negative integer is unsigned, a negative one
-// signed, and one out of 64-bit range becomes the nearest double.
+// signed, and one out of 64-bit range becomes the nearest double (strtod
+// rounds the exact value once, to nearest, ties to even).
 json DecimalInteger(const std::string& s) {
   const std::string t = s[0] == '+' ? s.substr(1) : s;
   errno = 0;
@@ -175,13 +179,26 @@ json DecimalInteger(const std::string& s) {
   return json(ToDouble(t));
 }
 
+// 0o... and 0x... (digits without the prefix): unsigned, or beyond 64 bits the
+// double nearest to the exact integer, rounded once as DecimalInteger rounds
+// the same integer written in decimal. Both bases are powers of two, so the
+// digits are rewritten as hexadecimal (three bits per octal digit) and read as
+// a C99 hexadecimal floating constant, which strtod rounds correctly.
 json BasedInteger(const std::string& digits, int base) {
   errno = 0;
   const unsigned long long v = std::strtoull(digits.c_str(), nullptr, base);
   if (errno != ERANGE) return json(static_cast<json::number_unsigned_t>(v));
-  double x = 0;
-  for (char c : digits) x = x * base + (IsDec(c) ? c - '0' : (c | 0x20) - 'a' + 10);
-  return json(x);
+  std::string hex = "0x";
+  if (base == 16) {
+    hex += digits;
+  } else {
+    std::string bits;  // most significant first, padded to whole hex digits
+    for (char c : digits)
+      for (int b = 2; b >= 0; --b) bits += static_cast<char>('0' + (((c - '0') >> b) & 1));
+    bits.insert(0, (4 - bits.size() % 4) % 4, '0');
+    for (size_t k = 0; k < bits.size(); k += 4) hex += "0123456789abcdef"[std::stoi(bits.substr(k, 4), nullptr, 2)];
+  }
+  return json(ToDouble(hex));
 }
 
 // "tag:yaml.org,2002:int" as the file wrote it ("!!int").
@@ -192,126 +209,211 @@ std::string ShowTag(const std::string& tag) {
 }
 
 // The deepest nesting of flow collections ([...] and {...}) in text, and
-// where it first goes past `limit`, found without parsing: yaml-cpp's scanner
-// holds every token of an unclosed flow collection that could still turn out
-// to be a key, so a run of '[' would cost hundreds of bytes of memory per byte
-// before the converter's own depth check ever saw an event. A lexical
-// approximation that never counts brackets inside comments, quoted scalars,
-// block scalars or block-context plain scalars (which is all a bracket can be
-// besides a flow indicator); the converter checks the exact depth.
-struct FlowNesting {
-  bool too_deep = false;
-  size_t line = 0, col = 0;  // 1-based, of the bracket past the limit
+// where it first goes past `limit`, and the first directive other than
+// %YAML 1.2, found without parsing: yaml-cpp's scanner holds every token of an
+// unclosed flow collection that could still turn out to be a key, so a run of
+// '[' would cost hundreds of bytes of memory per byte before the converter's
+// own depth check ever saw an event. A lexer that follows yaml-cpp's tokens
+// (its scanner.cpp and exp.h): brackets are flow indicators except in
+// comments, quoted scalars, block scalars, tags and block-context plain
+// scalars; a quote opens a quoted scalar only where a token starts (in flow
+// context `a:'` is the plain scalar "a:'", and after a quoted key or a
+// closing bracket `:` is a value indicator even without a space). Block
+// indentation is approximated; the converter checks the exact depth, and the
+// read-ahead bound of ParseStrictYaml bounds memory whatever this lexer misses.
+struct Prescan {
+  enum Problem { kNone, kTooDeep, kDirective } problem = kNone;
+  size_t line = 0, col = 0;  // 1-based, of the bracket past the limit or the directive
+  std::string directive;     // the directive's line, when problem == kDirective
 };
 
-FlowNesting ScanFlowNesting(const std::string& text, int limit) {
-  FlowNesting r;
+bool IsBlankOrBreak(char c) { return c == ' ' || c == '\t' || c == '\n'; }
+
+Prescan ScanPrescan(const std::string& text, int limit) {
+  Prescan r;
   const size_t n = text.size();
   int depth = 0;
   size_t line = 1, line_start = 0;
-  bool node_start = true;  // block context: a node may begin here
-  char prev = '[';         // flow context: the last significant character
-  auto space = [&](size_t k) {
-    return k >= n || text[k] == ' ' || text[k] == '\t' || text[k] == '\n' || text[k] == '\r';
-  };
+  // Block context: a token (a node, an indicator) may start here.
+  bool node_start = true;
+  // Block context: the column of the innermost block collection opened on this line (yaml-cpp's top indent).
+  size_t line_top = 0;
+  size_t last_token_col = 0;  // block context: where the current token started
+  // Flow context: after a quoted scalar or a closing bracket (yaml-cpp's m_canBeJSONFlow).
+  bool json_like = false;
+  auto end_or_blank = [&](size_t k) { return k >= n || IsBlankOrBreak(text[k]); };
   auto newline = [&](size_t k) {
     ++line;
     line_start = k + 1;
   };
+  auto col_of = [&](size_t k) { return k - line_start; };  // 0-based
   auto indent_of = [&](size_t start) {
     size_t k = start;
     while (k < n && text[k] == ' ') ++k;
     return k - start;
   };
+  auto fail = [&](Prescan::Problem p, size_t k) {
+    r.problem = p;
+    r.line = line;
+    r.col = col_of(k) + 1;
+    return r;
+  };
+  // Skips a quoted scalar opened at k; returns the index of its closing quote (or n - 1).
+  auto skip_quoted = [&](size_t k) {
+    const char q = text[k];
+    for (++k; k < n; ++k) {
+      if (text[k] == '\n') newline(k);
+      if (q == '"' && text[k] == '\\') {
+        if (k + 1 < n && text[k + 1] == '\n') newline(k + 1);
+        ++k;
+      } else if (text[k] == q) {
+        if (q == '\'' && k + 1 < n && text[k + 1] == '\'') {
+          ++k;
+        } else {
+          return k;
+        }
+      }
+    }
+    return n - 1;
+  };
+  auto to_line_end = [&](size_t k) {
+    while (k + 1 < n && text[k + 1] != '\n') ++k;
+    return k;
+  };
+  // A tag (yaml-cpp's Tag or, after "!<", URI characters) or an anchor/alias name from k; returns its last index.
+  auto skip_property = [&](size_t k) {
+    if (text[k] == '!' && k + 1 < n && text[k + 1] == '<') {
+      for (k += 2; k < n && text[k] != '>' && !IsBlankOrBreak(text[k]) && text[k] != '{' && text[k] != '}'; ++k) {
+      }
+      return k < n && text[k] == '>' ? k : k - 1;
+    }
+    const bool tag = text[k] == '!';
+    while (k + 1 < n && !IsBlankOrBreak(text[k + 1])) {
+      const char c = text[k + 1];
+      if (c == '[' || c == ']' || c == '{' || c == '}' || c == ',') break;
+      if (tag && (c == '"' || c == '<' || c == '>' || c == '|' || c == '`' || c == '^' || c == '\\')) break;
+      ++k;
+    }
+    return k;
+  };
   for (size_t k = 0; k < n; ++k) {
     const char c = text[k];
     if (c == '\n') {
       newline(k);
-      if (depth == 0) node_start = true;
-      continue;
-    }
-    if (c == ' ' || c == '\t' || c == '\r') continue;
-    const bool after_space = k == line_start || space(k - 1);
-    if (c == '#' && after_space) {  // a comment, to the end of the line
-      while (k + 1 < n && text[k + 1] != '\n') ++k;
-      continue;
-    }
-    const bool quote_start =
-        depth == 0 ? node_start : (prev == '[' || prev == '{' || prev == ',' || prev == ':' || prev == '?');
-    if ((c == '"' || c == '\'') && quote_start) {  // a quoted scalar, maybe over several lines
-      for (++k; k < n; ++k) {
-        if (text[k] == '\n') newline(k);
-        if (c == '"' && text[k] == '\\') {
-          if (k + 1 < n && text[k + 1] == '\n') newline(k + 1);
-          ++k;
-        } else if (text[k] == c) {
-          if (c == '\'' && k + 1 < n && text[k + 1] == '\'') {
-            ++k;
-          } else {
-            break;
-          }
-        }
+      if (depth == 0) {
+        node_start = true;
+        line_top = 0;
       }
-      node_start = false;
-      prev = '"';
       continue;
     }
-    if (depth > 0) {
-      if (c == '[' || c == '{') {
-        if (++depth > limit && !r.too_deep) {
-          r.too_deep = true;
-          r.line = line;
-          r.col = k - line_start + 1;
-          return r;
-        }
-      } else if (c == ']' || c == '}') {
-        --depth;
-        if (depth == 0) node_start = false;
+    if (c == ' ' || c == '\t') continue;
+    // Here a token starts (or, in block context, a plain scalar goes on).
+    if (depth == 0 && !node_start) {
+      if (c == ':' && end_or_blank(k + 1)) {  // the value of a key: a node may follow
+        node_start = true;
+        line_top = last_token_col;
+      } else if (c == '#' && IsBlankOrBreak(text[k - 1])) {
+        k = to_line_end(k);
       }
-      prev = c;
+      continue;  // brackets and quotes inside a block plain scalar are text
+    }
+    if (c == '#') {  // a comment, to the end of the line
+      k = to_line_end(k);
       continue;
     }
-    // Block context.
-    if (!node_start) {
-      if (c == ':' && space(k + 1)) node_start = true;  // the value of a key
+    if (k == line_start && c == '%') {  // a directive: the only one allowed is %YAML 1.2
+      const size_t end = to_line_end(k);
+      std::string d = text.substr(k, end + 1 - k);
+      const size_t hash = d.find(" #");
+      if (hash != std::string::npos) d.erase(hash);
+      std::istringstream words(d);
+      std::string name, version, more;
+      words >> name >> version >> more;
+      if (!(name == "%YAML" && version == "1.2" && more.empty())) {
+        r.directive = name;
+        return fail(Prescan::kDirective, k);
+      }
+      k = end;
+      continue;
+    }
+    if (k == line_start && (text.compare(k, 3, "---") == 0 || text.compare(k, 3, "...") == 0) && end_or_blank(k + 3)) {
+      k += 2;
+      node_start = true;
+      json_like = false;
       continue;
     }
     if (c == '[' || c == '{') {
-      depth = 1;
-      prev = c;
-      if (depth > limit) {
-        r.too_deep = true;
-        r.line = line;
-        r.col = k - line_start + 1;
-        return r;
+      if (++depth > limit) return fail(Prescan::kTooDeep, k);
+      json_like = false;
+      continue;
+    }
+    if (c == ']' || c == '}') {
+      if (depth > 0) --depth;
+      json_like = true;
+      node_start = true;  // block context: after a flow collection, a token
+      continue;
+    }
+    if (c == '\'' || c == '"') {  // a quoted scalar, maybe over several lines
+      last_token_col = col_of(k);
+      k = skip_quoted(k);
+      json_like = true;
+      node_start = false;
+      continue;
+    }
+    if (c == '&' || c == '*' || c == '!') {  // an anchor, an alias or a tag (all refused later)
+      k = skip_property(k);
+      json_like = false;
+      continue;
+    }
+    if (depth > 0) {  // flow context
+      const bool indicator = c == ',' || ((c == '?' || c == '-') && end_or_blank(k + 1)) ||
+                             (c == ':' && (json_like || end_or_blank(k + 1) || text[k + 1] == ',' ||
+                                           text[k + 1] == ']' || text[k + 1] == '}'));
+      json_like = false;
+      if (indicator) continue;
+      // A plain scalar, maybe over several lines: it ends at a flow indicator, ": ", " #" or a document marker.
+      for (; k + 1 < n; ++k) {
+        const char x = text[k + 1];
+        if (x == ',' || x == '[' || x == ']' || x == '{' || x == '}') break;
+        if (x == ':' && (end_or_blank(k + 2) || text[k + 2] == ',' || text[k + 2] == ']' || text[k + 2] == '}')) break;
+        if (x == '#' && IsBlankOrBreak(text[k])) break;
+        if (x == '\n') {
+          if ((text.compare(k + 2, 3, "---") == 0 || text.compare(k + 2, 3, "...") == 0) && end_or_blank(k + 5)) break;
+          newline(k + 1);
+        }
       }
       continue;
     }
-    if ((c == '-' || c == '?' || c == ':') && space(k + 1)) continue;  // an entry, a key or a value: a node may follow
-    if (k == line_start && (text.compare(k, 3, "---") == 0 || text.compare(k, 3, "...") == 0) && space(k + 3)) {
-      k += 2;
+    // Block context, where a token starts.
+    if ((c == '-' || c == '?' || c == ':') && end_or_blank(k + 1)) {  // an entry, a key or a value
+      line_top = col_of(k);
       continue;
     }
-    if (c == '&' || c == '!') {  // an anchor or a tag before the node (refused later)
-      while (k + 1 < n && !space(k + 1)) ++k;
-      continue;
-    }
-    if (c == '|' || c == '>') {  // a block scalar: the lines indented more than this one
-      const size_t own = indent_of(line_start);
-      while (k < n && text[k] != '\n') ++k;
-      while (k < n) {  // k is at a newline
-        const size_t next = k + 1;
-        const size_t ind = indent_of(next);
-        const bool blank = next + ind >= n || text[next + ind] == '\n' || text[next + ind] == '\r';
-        if (!blank && ind <= own) break;
-        newline(k);
-        k = next + ind;
-        while (k < n && text[k] != '\n') ++k;
+    if (c == '|' || c == '>') {      // a block scalar: the lines indented more than its collection
+      size_t indent = line_top + 1;  // yaml-cpp: the top indent + 1, or + the indentation indicator
+      bool detect = true;
+      for (size_t h = k + 1; h < n && h <= k + 2 && (text[h] == '+' || text[h] == '-' || IsDec(text[h])); ++h)
+        if (text[h] >= '1' && text[h] <= '9') {
+          indent = line_top + static_cast<size_t>(text[h] - '0');
+          detect = false;
+        }
+      size_t nl = text.find('\n', k);  // the end of the indicator's line
+      while (nl != std::string::npos) {
+        const size_t next = nl + 1, ind = indent_of(next);
+        if (next + ind < n && text[next + ind] != '\n') {  // not an empty line
+          if (detect) indent = std::max(indent, ind);
+          detect = false;
+          if (ind < indent) break;
+        }
+        newline(nl);
+        nl = text.find('\n', next);
       }
-      if (k < n) --k;  // the loop sees the newline
+      k = nl == std::string::npos ? n : nl - 1;  // the loop sees the newline that ends the scalar
+      node_start = false;
       continue;
     }
-    node_start = false;  // a plain scalar: brackets in it are text
+    last_token_col = col_of(k);
+    node_start = false;  // a plain scalar: brackets and quotes in it are text
   }
   return r;
 }
@@ -367,19 +469,18 @@ class Converter : public YAML::EventHandler {
 
   void OnSequenceStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                        YAML::EmitterStyle::value /*style*/) override {
-    Properties(mark, anchor, tag, false);
-    if (KeyExpected()) Fail(mark, MapPath(), "a sequence as a key: keys in formation files must be strings");
-    Open(mark, false);
+    Open(mark, tag, anchor, false);
   }
   void OnSequenceEnd() override { Close(); }
 
   void OnMapStart(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                   YAML::EmitterStyle::value /*style*/) override {
-    Properties(mark, anchor, tag, false);
-    if (KeyExpected()) Fail(mark, MapPath(), "a mapping as a key: keys in formation files must be strings");
-    Open(mark, true);
+    Open(mark, tag, anchor, true);
   }
   void OnMapEnd() override { Close(); }
+
+  // The offset of the last node reported (see ReadAheadBound).
+  size_t reported() const { return reported_; }
 
  private:
   struct Frame {
@@ -421,7 +522,8 @@ class Converter : public YAML::EventHandler {
 
   // Anchors (also refused by OnAnchor) and tags. "?" is yaml-cpp's non-specific
   // tag of an untagged node and "!" that of a quoted scalar (a string).
-  void Properties(const YAML::Mark& mark, YAML::anchor_t anchor, const std::string& tag, bool scalar) const {
+  void Properties(const YAML::Mark& mark, YAML::anchor_t anchor, const std::string& tag, bool scalar) {
+    if (mark.pos > 0) reported_ = std::max(reported_, static_cast<size_t>(mark.pos));
     if (anchor != YAML::NullAnchor) Fail(mark, ContextPath(), std::string("anchors and ") + kAliasRule);
     if (tag == "?" || (scalar && tag == "!")) return;
     Fail(mark, ContextPath(),
@@ -458,20 +560,22 @@ class Converter : public YAML::EventHandler {
       case Plain::kNull: return json(nullptr);
       case Plain::kTrue: return json(true);
       case Plain::kFalse: return json(false);
-      case Plain::kDecimal: return DecimalInteger(s);
-      case Plain::kOctal: return BasedInteger(s.substr(2), 8);
-      case Plain::kHex: return BasedInteger(s.substr(2), 16);
-      case Plain::kFloat: {
-        const double x = ToDouble(s);
-        if (!std::isfinite(x))
-          Fail(mark, NextPath(), Sanitized(s) + ": number overflow: numbers in formation files must be finite");
-        return json(x);
-      }
+      case Plain::kDecimal: return Finite(mark, s, DecimalInteger(s));
+      case Plain::kOctal: return Finite(mark, s, BasedInteger(s.substr(2), 8));
+      case Plain::kHex: return Finite(mark, s, BasedInteger(s.substr(2), 16));
+      case Plain::kFloat: return Finite(mark, s, json(ToDouble(s)));
       case Plain::kNonFinite:
         Fail(mark, NextPath(), s + ": infinite and NaN numbers are not allowed in formation files");
       case Plain::kString: break;
     }
     return json(s);
+  }
+
+  // A number beyond the doubles (an integer or a float written too large) is refused as JSON refuses it.
+  json Finite(const YAML::Mark& mark, const std::string& s, json v) const {
+    if (v.is_number_float() && !std::isfinite(v.get<double>()))
+      Fail(mark, NextPath(), Sanitized(s) + ": number overflow: numbers in formation files must be finite");
+    return v;
   }
 
   // Before a value (not a key) is read: is it the one looked for? Map values
@@ -500,7 +604,11 @@ class Converter : public YAML::EventHandler {
     }
   }
 
-  void Open(const YAML::Mark& mark, bool map) {
+  void Open(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor, bool map) {
+    Properties(mark, anchor, tag, false);
+    if (KeyExpected())
+      Fail(mark, MapPath(),
+           std::string(map ? "a mapping" : "a sequence") + " as a key: keys in formation files must be strings");
     Locate(mark);
     if (static_cast<long long>(stack_.size()) + 1 > max_depth_)
       Fail(mark, "", "YAML nested deeper than " + std::to_string(max_depth_) + " levels: not " + what_);
@@ -522,6 +630,7 @@ class Converter : public YAML::EventHandler {
   const std::string* target_;
   std::vector<Frame> stack_;
   json root_;
+  size_t reported_ = 0;
 };
 
 // Handles the document after the first: there must be none.
@@ -546,40 +655,103 @@ class NoSecondDocument : public YAML::EventHandler {
   const std::string& source_;
 };
 
+// YAML 1.2 line breaks (§5.4: CRLF, CR and LF, each one break) as LF, the
+// only break yaml-cpp knows besides CRLF (it reads a lone CR as text, so that a
+// comment would swallow the rest of a CR-only file). Scalars lose nothing: YAML
+// normalises every line break in their content to LF anyway. Lines and columns
+// stay those of the file. Returns text itself when it holds no CR.
+const std::string& WithLfBreaks(const std::string& text, std::string* storage) {
+  if (text.find('\r') == std::string::npos) return text;
+  storage->clear();
+  storage->reserve(text.size());
+  for (size_t k = 0; k < text.size(); ++k) {
+    if (text[k] != '\r') {
+      *storage += text[k];
+    } else {
+      *storage += '\n';
+      if (k + 1 < text.size() && text[k + 1] == '\n') ++k;
+    }
+  }
+  return *storage;
+}
+
+// The stream yaml-cpp reads, a chunk at a time, refusing to hand on more than
+// kLimit bytes past the last node the converter was told of: yaml-cpp's
+// scanner keeps every token behind a potential simple key (a flow collection
+// that could still turn out to be a key: `[[1, 1, ...]]`, `{...}` at the top,
+// `- [...]`) until it is resolved, about 130 bytes per byte of text, so a
+// bound on the read-ahead is a bound on its memory, whatever the lexer of
+// ScanPrescan may have missed.
+class ReadAheadBound : public std::streambuf {
+ public:
+  static constexpr size_t kLimit = 1 << 19;
+  static constexpr size_t kChunk = 4096;
+  struct Exceeded {
+    size_t from;  // offset of the last node reported
+  };
+  ReadAheadBound(const std::string& text, const Converter& converter) : text_(text), converter_(converter) {}
+
+ protected:
+  int_type underflow() override {
+    if (next_ >= text_.size()) return traits_type::eof();
+    if (next_ > converter_.reported() + kLimit) throw Exceeded{converter_.reported()};
+    const size_t len = std::min(kChunk, text_.size() - next_);
+    char* p = const_cast<char*>(text_.data()) + next_;
+    setg(p, p, p + len);
+    next_ += len;
+    return traits_type::to_int_type(*p);
+  }
+
+ private:
+  const std::string& text_;
+  const Converter& converter_;
+  size_t next_ = 0;
+};
+
 }  // namespace
 
-nlohmann::json ParseStrictYaml(const std::string& text, const std::string& source, int max_depth,
+nlohmann::json ParseStrictYaml(const std::string& raw, const std::string& source, int max_depth,
                                const std::string& what) {
-  if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+  std::string normalised;
+  const std::string& text = WithLfBreaks(raw, &normalised);
+  if (text.find_first_not_of(" \t\n") == std::string::npos)
     throw InputError(source + ": the file is empty: expected a YAML mapping");
+  auto at = [&](size_t line, size_t col) { return source + ":" + std::to_string(line) + ":" + std::to_string(col); };
   const size_t bad = IllFormedUtf8(text);
   if (bad != std::string::npos) {
-    size_t line = 1, col = 1;
-    for (size_t k = 0; k < bad; ++k) {
-      if (text[k] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
+    const auto [line, col] = LineColumn(text, bad);
     char byte[8];
     std::snprintf(byte, sizeof byte, "0x%02X", static_cast<unsigned>(static_cast<unsigned char>(text[bad])));
-    throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col) + ": ill-formed UTF-8 byte " +
-                     byte + ": YAML formation files are UTF-8");
+    throw InputError(at(line, col) + ": ill-formed UTF-8 byte " + byte + ": YAML formation files are UTF-8");
   }
-  const FlowNesting nesting = ScanFlowNesting(text, max_depth);
-  if (nesting.too_deep)
-    throw InputError(source + ":" + std::to_string(nesting.line) + ":" + std::to_string(nesting.col) +
-                     ": YAML nested deeper than " + std::to_string(max_depth) + " levels: not " + what);
-  std::istringstream in(text);
+  const Prescan pre = ScanPrescan(text, max_depth);
+  if (pre.problem == Prescan::kTooDeep)
+    throw InputError(at(pre.line, pre.col) + ": YAML nested deeper than " + std::to_string(max_depth) +
+                     " levels: not " + what);
+  if (pre.problem == Prescan::kDirective)
+    throw InputError(at(pre.line, pre.col) + ": " + Sanitized(pre.directive) + ": " +
+                     (pre.directive == "%YAML"
+                          ? "only YAML 1.2 is read (under YAML 1.1, 010 is 8 and yes is true): write %YAML 1.2 or "
+                            "remove the directive"
+                      : pre.directive == "%TAG"
+                          ? "tag directives are not allowed in formation files (tags are not either)"
+                          : "unknown YAML directive: the only one allowed is %YAML 1.2"));
   Converter converter(source, max_depth, what, nullptr);
+  ReadAheadBound buffer(text, converter);
+  std::istream in(&buffer);
+  in.exceptions(std::ios::badbit);  // rethrow what the buffer throws
   try {
     YAML::Parser parser(in);
     if (!parser.HandleNextDocument(converter))
       throw InputError(source + ": the file is empty (no YAML document): expected a YAML mapping");
     NoSecondDocument second(source);
     parser.HandleNextDocument(second);
+  } catch (const ReadAheadBound::Exceeded& e) {
+    const auto [line, col] = LineColumn(text, e.from);
+    throw InputError(at(line, col) + ": more than " + std::to_string(ReadAheadBound::kLimit) +
+                     " bytes of YAML from here make no complete node (a scalar that long, a flow collection that "
+                     "long where a key could start, or deep nesting): yaml-cpp would hold them all in memory: not " +
+                     what + " (write long lists in block style, or the file as JSON)");
   } catch (const YAML::Exception& e) {
     // An alias of an anchor never defined: yaml-cpp refuses it before any event.
     if (e.msg.rfind(YAML::ErrorMsg::UNKNOWN_ANCHOR, 0) == 0)
@@ -589,11 +761,15 @@ nlohmann::json ParseStrictYaml(const std::string& text, const std::string& sourc
   return converter.TakeRoot();
 }
 
-std::string YamlPosition(const std::string& text, const std::string& key) {
+std::string YamlPosition(const std::string& raw, const std::string& key) {
   try {
-    std::istringstream in(text);
+    std::string normalised;
+    const std::string& text = WithLfBreaks(raw, &normalised);
     const std::string none;
     Converter converter(none, INT_MAX, none, &key);
+    ReadAheadBound buffer(text, converter);
+    std::istream in(&buffer);
+    in.exceptions(std::ios::badbit);
     YAML::Parser parser(in);
     parser.HandleNextDocument(converter);
   } catch (const Found& found) {
