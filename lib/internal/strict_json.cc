@@ -192,6 +192,10 @@ json ParseStrictJson(const std::string& text, const std::string& source, int max
     std::string what_err = e.what();
     auto pos = what_err.find("parse error");
     if (pos != std::string::npos) what_err = what_err.substr(pos);
+    // nlohmann's own "at line L, column C" counts only LF: the position above is the one to show.
+    const size_t at = what_err.find(" at line ");
+    const size_t colon = what_err.find(": ", at == std::string::npos ? 0 : at);
+    if (at != std::string::npos && colon != std::string::npos) what_err.erase(at, colon - at);
     for (char& ch : what_err)  // never echo raw bytes of a hostile file
       if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) >= 0x7f) ch = '?';
     throw InputError(source + ":" + std::to_string(line) + ":" + std::to_string(col) + ": malformed JSON: " + what_err);

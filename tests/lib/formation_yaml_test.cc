@@ -3,9 +3,12 @@
 // messages as JSON apart from the source position, and every YAML hazard
 // (aliases, merge keys, tags, non-string and repeated keys, several
 // documents, deep nesting, non-finite numbers) refused in one line.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cctype>
+#include <cstdint>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -576,4 +579,301 @@ TEST_CASE("mutated YAML parses or throws InputError, and what parses round-trips
     }
   }
   CHECK(parsed > 0);
+}
+
+namespace {
+
+// digits (base 8 or 16) as a decimal string, exactly (schoolbook).
+std::string ToDecimal(const std::string& digits, int base) {
+  std::vector<int> dec{0};  // least significant first
+  for (char c : digits) {
+    int carry = std::isdigit(static_cast<unsigned char>(c)) ? c - '0' : (c | 0x20) - 'a' + 10;
+    for (int& d : dec) {
+      const int x = d * base + carry;
+      d = x % 10;
+      carry = x / 10;
+    }
+    for (; carry; carry /= 10) dec.push_back(carry % 10);
+  }
+  std::string s;
+  for (auto it = dec.rbegin(); it != dec.rend(); ++it) s += static_cast<char>('0' + *it);
+  return s;
+}
+
+uint64_t Bits(double x) {
+  uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
+
+json YamlValue(const std::string& scalar) {
+  return bearing_cert::internal::ParseStrictYaml("x: " + scalar + "\n", "in.yaml", 32, "a formation file")["x"];
+}
+json JsonValue(const std::string& number) {
+  return bearing_cert::internal::ParseStrictJson("{\"x\": " + number + "}", "in.json", 32, "a formation file")["x"];
+}
+
+}  // namespace
+
+TEST_CASE("YAML integers beyond 64 bits round once, to the double JSON gives their decimal digits",
+          "[lib][formation_yaml]") {
+  std::mt19937_64 rng(21);
+  std::vector<std::pair<std::string, int>> cases = {
+      {"20000000000000001", 16},                 // 2^65 + 1
+      {"100000000000000080000000000001", 16},    // just above a tie
+      {"100000000000000080000000000000", 16},    // a tie: to even
+      {"100000000000001180000000000000", 16},    // a tie: to even (up)
+      {"1fffffffffffffbfffffffffffffffff", 16},  // per-digit rounding goes wrong here
+      {"FFFFFFFFFFFFFFFFFF", 16},
+      {"7777777777777777777777777", 8},
+      {"2000000000000000000001", 8},
+      {"0000000000000000000000000000000001", 16},  // leading zeros, in range
+  };
+  const std::string hex = "0123456789abcdef";
+  for (int k = 0; k < 400; ++k) {
+    const int base = k % 2 ? 8 : 16;
+    const size_t len = base == 16 ? 17 + rng() % 40 : 22 + rng() % 60;
+    std::string d(1, hex[1 + rng() % (base - 1)]);
+    // Runs of equal digits make ties and near-ties likely.
+    while (d.size() < len)
+      d += std::string(1 + rng() % 12, hex[rng() % 3 == 0 ? rng() % base : (rng() % 2 ? 0 : base - 1)]);
+    cases.emplace_back(d.substr(0, len), base);
+  }
+  int wrong = 0;
+  for (const auto& [digits, base] : cases) {
+    INFO((base == 16 ? "0x" : "0o") << digits);
+    const json y = YamlValue((base == 16 ? "0x" : "0o") + digits);
+    const json j = JsonValue(ToDecimal(digits, base));
+    REQUIRE(y.type() == j.type());
+    if (j.is_number_float()) {
+      if (Bits(y.get<double>()) != Bits(j.get<double>())) ++wrong;
+      CHECK(Bits(y.get<double>()) == Bits(j.get<double>()));
+    } else {
+      CHECK(y == j);
+    }
+  }
+  CHECK(wrong == 0);
+  // Decimal integers beyond 64 bits: the same as JSON, both signs.
+  for (const std::string s : {"18446744073709551616", "36893488147419103233", "-9223372036854775809",
+                              "-170141183460469231731687303715884105729", "9007199254740993000000000000001"}) {
+    INFO(s);
+    CHECK(Bits(YamlValue(s).get<double>()) == Bits(JsonValue(s).get<double>()));
+  }
+  CHECK(Bits(YamlValue("+18446744073709551617").get<double>()) ==
+        Bits(JsonValue("18446744073709551617").get<double>()));
+  // Too large for a double: refused as JSON refuses it.
+  CHECK_THAT(
+      YamlError("dimension: 2\ntarget: [[0, 0], [1, 0]]\nedges: [[0, 1]]\ngamma: 0x1" + std::string(300, '0') + "\n"),
+      StartsWith("in.yaml:4:8: gamma: 0x1000"));
+  CHECK_THAT(
+      YamlError("dimension: 2\ntarget: [[0, 0], [1, 0]]\nedges: [[0, 1]]\ngamma: 1" + std::string(400, '0') + "\n"),
+      Contains("number overflow: numbers in formation files must be finite"));
+  CHECK_THROWS_WITH(JsonValue("1" + std::string(400, '0')), Contains("number overflow"));
+  // Signed or upper-case prefixes are strings in the YAML 1.2 core schema.
+  for (const std::string s : {"-0x10", "+0x10", "0X10", "-0o7", "0O7"}) {
+    INFO(s);
+    CHECK(YamlValue(s) == json(s));
+  }
+}
+
+TEST_CASE("a hex start equal to a decimal target is the target, bit for bit", "[lib][formation_yaml]") {
+  // 2^70 + 2^17 + 1 and 2^66 - 1: a per-digit rounding gives other doubles.
+  const std::string a = "1180591620717411434497", b = "73786976294838206463";
+  const std::string ha = "0x400000000000020001", hb = "0x3ffffffffffffffff";
+  const std::string text =
+      "dimension: 2\ntarget: [[0, 0], [" + a + ", 0], [0, " + b + "]]\nedges: [[0, 1], [1, 2], [0, 2]]\n";
+  const Formation f = ParseFormationYaml(text + "initial: [[0, 0], [" + ha + ", 0], [0, " + hb + "]]\n", "in.yaml");
+  REQUIRE(f.initial);
+  for (Eigen::Index k = 0; k < f.target.size(); ++k) CHECK(Bits((*f.initial)[k]) == Bits(f.target[k]));
+  // And the decimal target is JSON's.
+  const Formation g = ParseFormation(
+      "{\"target\": [[0, 0], [" + a + ", 0], [0, " + b + "]], \"edges\": [[0, 1], [1, 2], [0, 2]]}", "in.json");
+  for (Eigen::Index k = 0; k < f.target.size(); ++k) CHECK(Bits(g.target[k]) == Bits(f.target[k]));
+}
+
+namespace {
+
+std::string Replace(std::string s, const std::string& from, const std::string& to) {
+  for (size_t k = s.find(from); k != std::string::npos; k = s.find(from, k + to.size())) s.replace(k, from.size(), to);
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("CR, CRLF and LF are each one YAML line break", "[lib][formation_yaml]") {
+  const std::string dir = std::string(BC_SOURCE_DIR) + "/examples/";
+  // A file with comments after values, a block scalar, a multi-line quoted scalar and flow rows.
+  const std::string lf =
+      "# a comment [[[\nname: |\n  two\n  lines\ndimension: 2  # trailing comment\ntarget:\n  - [0, 0]  # the origin\n"
+      "  - [1, 0]\n  - [0, 1]\nedges: [[0, 1],  # the first\n  [1, 2], [0, 2]]\ngains: {\"a\": 0.5,\n  b: 2, h: 3, "
+      "T: 4}\ngamma: 0.25\n";
+  for (const std::string& text : {lf, FileBytes(dir + "cube.yaml")}) {
+    const std::string cr = Replace(text, "\n", "\r"), crlf = Replace(text, "\n", "\r\n");
+    const Formation a = ParseFormationYaml(text, "in.yaml");
+    const Formation b = ParseFormationYaml(cr, "in.yaml");
+    const Formation c = ParseFormationYaml(crlf, "in.yaml");
+    CHECK(FormationToJson(a) == FormationToJson(b));
+    CHECK(FormationToJson(a) == FormationToJson(c));
+    CHECK(a.m() == b.m());
+    CHECK(a.name == b.name);
+    CHECK(bearing_cert::internal::ParseStrictYaml(cr, "in.yaml", 32, "a formation file") ==
+          bearing_cert::internal::ParseStrictYaml(text, "in.yaml", 32, "a formation file"));
+  }
+  CHECK(ParseFormationYaml(Replace(lf, "\n", "\r"), "in.yaml").m() == 3);
+  CHECK(ParseFormationYaml(Replace(lf, "\n", "\r"), "in.yaml").name == "two\nlines\n");
+  // Messages count CR, CRLF and LF as one break each: the parser's, yaml-cpp's,
+  // the UTF-8 check's, the nesting guard's.
+  const std::string bad = "dimension: 2\ntarget: [[0, 0], [1, 0]]\nedges:\n  - [0, 1]\n  - [1, 1]\n";
+  const std::string utf8 = "dimension: 2\nname: \"\xc3\x28\"\n";
+  const std::string deep = "dimension: 2\nname: " + std::string(40, '[') + "\n";
+  const std::string malformed = "dimension: 2\ntarget: [[0, 0]\nedges: x\n";
+  for (const std::string br : {"\n", "\r", "\r\n"}) {
+    INFO("break " << json(br).dump());
+    CHECK_THAT(YamlError(Replace(bad, "\n", br)), StartsWith("in.yaml:5:5: edges[1]: [1,1]: is a self edge"));
+    CHECK_THAT(YamlError(Replace(utf8, "\n", br)), StartsWith("in.yaml:2:8: ill-formed UTF-8 byte 0xC3"));
+    CHECK_THAT(YamlError(Replace(deep, "\n", br)), StartsWith("in.yaml:2:39: YAML nested deeper than 32 levels"));
+    CHECK_THAT(YamlError(Replace(malformed, "\n", br)), StartsWith("in.yaml:3:1: malformed YAML"));
+    CHECK(bearing_cert::internal::YamlPosition(Replace(bad, "\n", br), "edges[1]") == ":5:5");
+    CHECK(YamlError(Replace("\n\n\n", "\n", br)) == "in.yaml: the file is empty: expected a YAML mapping");
+    // JSON allows all three as whitespace; its positions count them the same way.
+    CHECK_THAT(JsonError(Replace("{\n\"dimension\": 2,\n\"dimension\": 3\n}", "\n", br)),
+               StartsWith("in.json:3:1: dimension: duplicate key"));
+    CHECK_THAT(JsonError(Replace("{\n\"dimension\": 2,\n\"x\": }", "\n", br)),
+               StartsWith("in.json:3:6: malformed JSON: parse error: syntax error"));
+  }
+}
+
+TEST_CASE("only the %YAML 1.2 directive is allowed", "[lib][formation_yaml][bad_input]") {
+  const std::string ok = "target: [[0, 0], [1, 0]]\nedges: [[0, 1]]\n";
+  CHECK(ParseFormationYaml("%YAML 1.2\n---\n" + ok, "in.yaml").n() == 2);
+  CHECK(ParseFormationYaml("# first\n%YAML 1.2   # the version\n---\n" + ok, "in.yaml").n() == 2);
+  CHECK(ParseFormationYaml("%YAML 1.2\r---\r" + ok, "in.yaml").n() == 2);
+  // '%' at the start of a line inside a quoted or block scalar is text.
+  CHECK(ParseFormationYaml("name: \"a\n%YAML 1.1\"\n" + ok, "in.yaml").name == "a %YAML 1.1");
+  CHECK(ParseFormationYaml("name: |\n  %TAG\n" + ok, "in.yaml").name == "%TAG\n");
+  CHECK_THAT(YamlError("%YAML 1.1\n---\n" + ok),
+             StartsWith("in.yaml:1:1: %YAML: only YAML 1.2 is read (under YAML 1.1, 010 is 8 and yes is true)"));
+  CHECK_THAT(YamlError("# c\n%YAML 1.1\n---\n" + ok), StartsWith("in.yaml:2:1: %YAML: only YAML 1.2 is read"));
+  CHECK_THAT(YamlError("%YAML 1.0\n---\n" + ok), StartsWith("in.yaml:1:1: %YAML: only YAML 1.2"));
+  CHECK_THAT(YamlError("%YAML 2.0\n---\n" + ok), StartsWith("in.yaml:1:1: %YAML: only YAML 1.2"));
+  CHECK_THAT(YamlError("%YAML 1.2 extra\n---\n" + ok), StartsWith("in.yaml:1:1: %YAML: only YAML 1.2"));
+  CHECK_THAT(YamlError("%YAML\n---\n" + ok), StartsWith("in.yaml:1:1: %YAML: only YAML 1.2"));
+  CHECK_THAT(YamlError("%YAML 1.2\n%YAML 1.1\n---\n" + ok), StartsWith("in.yaml:2:1: %YAML: only YAML 1.2"));
+  CHECK_THAT(YamlError("%YAML 1.1\r---\r" + ok), StartsWith("in.yaml:1:1: %YAML: only YAML 1.2"));
+  CHECK_THAT(YamlError("%TAG ! tag:example.com,2000:\n---\n" + ok),
+             StartsWith("in.yaml:1:1: %TAG: tag directives are not allowed in formation files"));
+  CHECK_THAT(YamlError("%FOO bar\n---\n" + ok),
+             StartsWith("in.yaml:1:1: %FOO: unknown YAML directive: the only one allowed is %YAML 1.2"));
+  CHECK_THAT(YamlError(ok + "...\n%YAML 1.1\n---\n" + ok), StartsWith("in.yaml:4:1: %YAML: only YAML 1.2"));
+}
+
+namespace {
+
+// The growth of the peak resident set (VmHWM, reset by clear_refs) of a forked
+// child while it parses text as YAML, in MiB, and the child's one-line message
+// ("" if it parsed). -1 when the peak cannot be measured here.
+std::pair<long, std::string> ChildParse(const std::string& text) {
+  int fd[2];
+  REQUIRE(::pipe(fd) == 0);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::close(fd[0]);
+    auto kib = [](const char* field) {
+      std::ifstream st("/proc/self/status");
+      std::string line;
+      while (std::getline(st, line))
+        if (line.rfind(field, 0) == 0) return std::atol(line.c_str() + std::strlen(field));
+      return -1L;
+    };
+    std::ofstream("/proc/self/clear_refs") << "5";  // the peak is now the current size
+    const long before = kib("VmRSS:");
+    std::string message;
+    try {
+      ParseFormationYaml(text, "in.yaml");
+    } catch (const std::exception& e) {
+      message = e.what();
+    }
+    const long peak = kib("VmHWM:");
+    const std::string out = std::to_string(before < 0 || peak < 0 ? -1 : (peak - before) / 1024) + "\n" + message;
+    (void)!::write(fd[1], out.data(), out.size());
+    ::_exit(0);
+  }
+  ::close(fd[1]);
+  std::string out;
+  char buf[4096];
+  for (ssize_t got; (got = ::read(fd[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<size_t>(got));
+  ::close(fd[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  const size_t nl = out.find('\n');
+  REQUIRE(nl != std::string::npos);
+  return {std::atol(out.substr(0, nl).c_str()), out.substr(nl + 1)};
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+
+}  // namespace
+
+TEST_CASE("the YAML nesting guard tokenises as yaml-cpp does and memory stays bounded",
+          "[lib][formation_yaml][bad_input]") {
+  const size_t limit = static_cast<size_t>(bearing_cert::FormationLimits{}.max_yaml_bytes);
+  // Fills text up to the size limit with s.
+  auto fill = [&](std::string head, const std::string& s) {
+    while (head.size() + s.size() <= limit) head += s;
+    return head;
+  };
+  const std::string deep = "YAML nested deeper than 32 levels: not a formation file";
+  struct Case {
+    const char* what;
+    std::string text;
+    std::string message;  // a prefix of the message
+  };
+  const std::vector<Case> cases = {
+      // In flow context `a:'` is a plain scalar: the quote opens nothing.
+      {"a quote after ':' in flow", fill("{a:'", "["), "in.yaml:1:36: " + deep},
+      {"a quote after ':' in a nested flow map", fill("x: [{a: 1, b:\"", "["), "in.yaml:1:45: " + deep},
+      {"a quote after a space inside a flow plain scalar", fill("[a '", "["), "in.yaml:1:36: " + deep},
+      {"a quote after '?' without a space", fill("[a?'", "["), "in.yaml:1:36: " + deep},
+      {"a quote in a comment right after ','", fill("[a,#'\n", "["), "in.yaml:2:32: " + deep},
+      {"a quote in a comment ended by a lone CR", fill("x: 1 # '\ry: ", "["), "in.yaml:2:36: " + deep},
+      {"brackets on the line after a flow collection", fill("[a]\n[", "["), "in.yaml:2:33: " + deep},
+      // A quoted scalar after a flow collection is one: eight MiB of it is held at once, no more.
+      {"a quote after a flow collection at the top", fill("[a] '", "["), "in.yaml:1:1: more than 524288 bytes"},
+      {"brackets after a block scalar's end", fill("- a: |\n    x\n  b: ", "["), "in.yaml:3:38: " + deep},
+      {"deep nesting mixed with quoted scalars", fill(std::string(20, '[') + "\"a\", 'b', ", "["),
+       "in.yaml:1:43: " + deep},
+      {"a tag holding a quote", fill("[!a'", "["), "in.yaml:1:36: " + deep},
+      // Not nesting: a quoted scalar after a JSON-like key is one (unterminated here).
+      {"a quote after a quoted key", fill("{\"a\":'", "["), "in.yaml:"},
+      // No bracket past the limit, but a flow collection that could be a key: yaml-cpp
+      // holds every token of it (about 150 bytes per byte) until it closes.
+      {"a long flow sequence in a flow sequence", fill("x: [[", "1,"), "in.yaml:1:4: more than 524288 bytes of YAML"},
+      {"a long flow map as a block entry", fill("- {", "a: 1, "), "in.yaml:1:"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what);
+    const auto [mib, message] = ChildParse(c.text);
+    CHECK_THAT(message, StartsWith(c.message));
+    CHECK(message.find('\n') == std::string::npos);
+    if (!kSanitized && mib >= 0) CHECK(mib <= 200);
+  }
+  // A long flow collection where no key can start is read (rows of a block mapping's value).
+  std::string rows = "dimension: 2\nedges: [[0, 1]]\ntarget: [[0, 0]";
+  for (int i = 1; i < 150000; ++i) rows += ", [" + std::to_string(i) + ", 0]";
+  REQUIRE(rows.size() > (1u << 20));
+  const auto [mib, message] = ChildParse(rows + "]\n");
+  CHECK(message.empty());
+  if (!kSanitized && mib >= 0) CHECK(mib <= 256);
 }

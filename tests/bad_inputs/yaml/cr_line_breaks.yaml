@@ -1,0 +1,1 @@
+# line breaks are lone CRs: the comment ends at the firstdimension: 2target:  - [0, 0]  - [1, 0]  - [0, 1]edges:  - [0, 1]  - [2, 2]  # a self edge
