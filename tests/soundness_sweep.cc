@@ -12,6 +12,7 @@
 #include <string>
 
 #include "tests/support/soundness.h"
+#include "tests/support/soundness_yaml.h"
 
 int main(int argc, char** argv) {
   double minutes = 60;
@@ -27,6 +28,7 @@ int main(int argc, char** argv) {
   long cases = 0, discarded = 0, failures = 0;
   std::map<std::string, long> kinds;
   const rc::Gen<bc_test::HostileCase> gen = bc_test::GenHostileCase();
+  const rc::Gen<bc_test::YamlCase> yaml_gen = bc_test::GenYamlCase();
   double last_report = 0;
   for (; elapsed() < minutes * 60; ++seed) {
     bc_test::HostileCase hc;
@@ -49,6 +51,21 @@ int main(int argc, char** argv) {
       for (const auto& b : bad) std::cout << "  " << b << "\n";
       bc_test::showValue(hc, std::cout);
       std::cout << "\n";
+    }
+    // The YAML family (tests/support/soundness_yaml.h): the same seed's formation as YAML.
+    try {
+      const bc_test::YamlCase yc = yaml_gen(rc::Random(seed), static_cast<int>(seed % 101)).value();
+      ++kinds["YAML: " + yc.kind];
+      const std::vector<std::string> ybad = bc_test::YamlViolations(yc);
+      if (!ybad.empty()) {
+        ++failures;
+        std::cout << "VIOLATION (YAML) at seed " << seed << ":\n";
+        for (const auto& b : ybad) std::cout << "  " << b << "\n";
+        bc_test::showValue(yc, std::cout);
+        std::cout << "\n";
+      }
+    } catch (const rc::GenerationFailure&) {
+    } catch (const rc::detail::CaseResult&) {
     }
     if (elapsed() - last_report > 60) {
       last_report = elapsed();

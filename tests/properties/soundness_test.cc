@@ -5,6 +5,7 @@
 #include <rapidcheck/catch.h>
 
 #include "tests/support/soundness.h"
+#include "tests/support/soundness_yaml.h"
 
 TEST_CASE("no wrong verdict and no missed enclosure on hostile formations", "[properties][soundness]") {
   // Three properties of 100 cases each (RapidCheck's default count).
@@ -18,4 +19,15 @@ TEST_CASE("no wrong verdict and no missed enclosure on hostile formations", "[pr
       RC_ASSERT(bad.empty());
     });
   }
+}
+
+TEST_CASE("a hostile formation written as YAML in any style is the same Formation, bit for bit",
+          "[properties][soundness][yaml]") {
+  rc::prop("YAML styles of hostile formations", [] {
+    const bc_test::YamlCase c = *bc_test::GenYamlCase();
+    RC_TAG(c.kind);
+    const std::vector<std::string> bad = bc_test::YamlViolations(c);
+    for (const auto& b : bad) RC_LOG() << b << "\n";
+    RC_ASSERT(bad.empty());
+  });
 }
