@@ -1,7 +1,15 @@
 find_package(CLI11 REQUIRED)
+# One library entry per subcommand (apps/entries/entries.h): options in, the
+# --json object, text and exit status out. The CLI and the Python module both
+# call it; it sits above reports/ (it renders) and below the two front ends.
+add_library(bc_commands STATIC entries/entries.cc)
+target_link_libraries(bc_commands PUBLIC bc_reports bc_analysis nlohmann_json::nlohmann_json
+  PRIVATE bearing_cert_warnings)
+target_include_directories(bc_commands PUBLIC ${PROJECT_SOURCE_DIR})
+
 add_executable(bearing-cert bearing_cert.cc analysis_commands.cc hardware_command.cc mpi_campaign.cc progress.cc
   report_commands.cc)
-target_link_libraries(bearing-cert PRIVATE bc_reports CLI11::CLI11 bearing_cert_warnings)
+target_link_libraries(bearing-cert PRIVATE bc_commands bc_reports CLI11::CLI11 bearing_cert_warnings)
 target_compile_definitions(bearing-cert PRIVATE BEARING_CERT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bearing-cert PRIVATE bc_analysis)
 

@@ -40,52 +40,61 @@ void AddFile(CLI::App* cmd, Common& c) {
   cmd->add_flag("--json", c.json, "Print exactly one JSON object on stdout");
   cmd->add_flag("--quiet", c.quiet,
                 "No progress on stderr (shown only when stderr is a terminal, for phases that last a second)");
-  cmd->add_option("--spectrum-path", c.path,
+  cmd->add_option("--spectrum-path", c.options.spectrum_path,
                   "Eigenvalue estimates: auto (dense up to dn = 120), dense, sparse (certified bounds: dense up to dn "
                   "= 24, sparse LDL^T inertia above)")
       ->check(CLI::IsMember({"auto", "dense", "sparse"}));
 }
 
-void AddOverrides(CLI::App* cmd, Common& c) {
-  auto opt = [&](const char* name, std::optional<double>* dst, const char* help) {
-    cmd->add_option_function<double>(
-        name, [dst](const double& v) { *dst = v; }, help);
-  };
-  opt("--a", &c.overrides.gains.a, "Gain a > 0 of (2)/(18) (overrides gains.a)");
-  opt("--b", &c.overrides.gains.b, "Gain b > 0 of (2)/(18) (overrides gains.b)");
-  opt("--h", &c.overrides.gains.h, "Exponent h > 0 of mu in (3)/(23) (overrides gains.h)");
-  opt("--T", &c.overrides.gains.T, "Prescribed convergence time T > 0 (overrides gains.T)");
-  opt("--T-bar", &c.overrides.gains.T_bar, "T_bar > T selects the hardware schedule (23) (overrides gains.T_bar)");
-  opt("--gamma", &c.overrides.gamma, "Collision radius gamma > 0 of (7) (overrides gamma)");
+void AddNumber(CLI::App* cmd, const char* name, std::optional<double>* dst, const char* help) {
+  cmd->add_option_function<double>(
+      name, [dst](const double& v) { *dst = v; }, help);
 }
 
-bc::SpectrumOptions SpectrumOpts(const Common& c) {
-  bc::SpectrumOptions o;
-  if (c.path == "dense") o.path = bc::SpectrumOptions::Path::kDense;
-  if (c.path == "sparse") o.path = bc::SpectrumOptions::Path::kSparse;
+CLI::Option* AddGiven(CLI::App* cmd, const char* name, std::string* value, bool* given, const char* help) {
+  return cmd
+      ->add_option_function<std::string>(
+          name,
+          [value, given](const std::string& v) {
+            *value = v;
+            *given = true;
+          },
+          help)
+      ->type_name("DIR");
+}
+
+void AddOverrides(CLI::App* cmd, Common& c) {
+  bc::Overrides& o = c.options.overrides;
+  AddNumber(cmd, "--a", &o.gains.a, "Gain a > 0 of (2)/(18) (overrides gains.a)");
+  AddNumber(cmd, "--b", &o.gains.b, "Gain b > 0 of (2)/(18) (overrides gains.b)");
+  AddNumber(cmd, "--h", &o.gains.h, "Exponent h > 0 of mu in (3)/(23) (overrides gains.h)");
+  AddNumber(cmd, "--T", &o.gains.T, "Prescribed convergence time T > 0 (overrides gains.T)");
+  AddNumber(cmd, "--T-bar", &o.gains.T_bar, "T_bar > T selects the hardware schedule (23) (overrides gains.T_bar)");
+  AddNumber(cmd, "--gamma", &o.gamma, "Collision radius gamma > 0 of (7) (overrides gamma)");
+}
+
+commands::SourceLoader Loader(const Common& c) {
+  // One read: the hash is of the bytes parsed (FILE may be a pipe).
+  return [&c] { return bc::LoadSource(c.file); };
+}
+
+commands::CommonOptions Options(const Common& c, ProgressLine& progress) {
+  commands::CommonOptions o = c.options;
+  o.progress = progress.PhaseCallback();
   return o;
 }
 
 bc::Problem LoadProblem(const Common& c, bc::Needs needs) {
-  // One read: the hash is of the bytes parsed (FILE may be a pipe).
-  bc::Problem p = bc::ResolveProblem(bc::LoadSource(c.file), c.overrides, needs);
+  bc::Problem p = bc::ResolveProblem(Loader(c)(), c.options.overrides, needs);
   c.input_sha256 = p.source.sha256;
   return p;
 }
 
-bc::AssessOptions AssessOpts(const Common& c) {
-  bc::AssessOptions o;
-  o.spectrum = SpectrumOpts(c);
-  o.certify.normalize = c.normalize;
-  return o;
-}
-
-void Print(const Common& c, nlohmann::json j, const std::string& text) {
+void Print(const Common& c, const commands::Outcome& out) {
   if (c.json) {
-    bc::contract::Stamp(j, c.command, bc::ToolVersion(), c.input_sha256);
-    std::cout << j.dump(2) << "\n";
+    std::cout << out.Stamped().dump(2) << "\n";
   } else {
-    std::cout << text;
+    std::cout << out.text;
   }
   std::cout.flush();
   // A result that did not reach its reader is not a result (e.g. > /dev/full).
@@ -146,44 +155,31 @@ std::string JoinNames(const std::vector<std::string>& names) {
 }
 
 int RunCheck(const Common& c, const CheckExport& x) {
-  const bc::Problem p = LoadProblem(c, bc::Needs::kTarget);
+  ProgressLine progress(c.command, ProgressLine::Wanted(c.quiet));
+  bc::commands::CommonOptions o = Options(c, progress);
   // The directory is checked (and its staging directory made) before the computation.
   std::optional<bc::OutputDirectory> out;
-  if (x.given) out.emplace("--export", x.dir, x.force, std::vector<std::string>{c.file}, "check");
-  bc::AssessOptions o = AssessOpts(c);
-  o.check = true;
-  ProgressLine progress(c.command, ProgressLine::Wanted(c.quiet));
-  o.progress = progress.PhaseCallback();
-  const bc::Assessment a = bc::Assess(p, o);
+  o.ready = [&](const bc::Problem&) {
+    if (x.given) out.emplace("--export", x.dir, x.force, std::vector<std::string>{c.file}, "check");
+  };
+  bc::commands::Assessed r = bc::commands::Check(Loader(c), o);
   progress.Done();
-  std::string text = bc::CheckText(p.formation(), a.spectrum, *a.check);
   if (out) {
-    const std::vector<std::string> files = bc::WriteCheckExport(p.formation(), *a.check, out->staging());
+    const std::vector<std::string> files =
+        bc::WriteCheckExport(r.problem.formation(), *r.assessment.check, out->staging());
     out->Commit();
-    text += "exported to " + out->dir() + ": " + JoinNames(files) + "\n";
+    r.out.text += "exported to " + out->dir() + ": " + JoinNames(files) + "\n";
   }
-  Print(c, bc::CheckJson(p.formation(), a.spectrum, *a.check), text);
-  return 0;
+  Print(c, r.out);
+  return r.out.exit_code;
 }
 
 int RunDesignOrCertify(const Common& c, bool certify) {
-  const bc::Problem p = LoadProblem(c, bc::Needs::kControl);
-  bc::AssessOptions o = AssessOpts(c);
-  o.design = true;
-  o.certificate = true;  // design prints the enclosures beside its estimates
   ProgressLine progress(c.command, ProgressLine::Wanted(c.quiet));
-  o.progress = progress.PhaseCallback();
-  const bc::Assessment a = bc::Assess(p, o);
+  const bc::commands::Assessed r = bc::commands::DesignOrCertify(Loader(c), Options(c, progress), certify);
   progress.Done();
-  const bc::Formation& f = p.formation();
-  if (certify) {
-    Print(c, bc::CertifyJson(f, a.spectrum, *a.design, *a.certificate),
-          bc::CertifyText(f, a.spectrum, *a.design, *a.certificate));
-    return a.certificate->ExitCode();
-  }
-  Print(c, bc::DesignJson(f, a.spectrum, *a.design, *a.certificate),
-        bc::DesignText(f, a.spectrum, *a.design, *a.certificate));
-  return 0;
+  Print(c, r.out);
+  return r.out.exit_code;
 }
 
 }  // namespace
@@ -203,29 +199,22 @@ int main(int argc, char** argv) {
   CLI::App* check = app.add_subcommand("check", "Bearing rigidity (exact), rank and the spectral quantities");
   AddFile(check, check_c);
   CheckExport check_x;
-  check
-      ->add_option_function<std::string>(
-          "--export",
-          [&check_x](const std::string& v) {
-            check_x.dir = v;
-            check_x.given = true;
-          },
-          "Write B*, B*_w, the follower blocks (leaders) and the exact flex (rigidity refuted) to the new "
-          "directory DIR: Matrix Market (.mtx), flex.csv and one MATLAB file matrices.mat")
-      ->type_name("DIR");
+  AddGiven(check, "--export", &check_x.dir, &check_x.given,
+           "Write B*, B*_w, the follower blocks (leaders) and the exact flex (rigidity refuted) to the new "
+           "directory DIR: Matrix Market (.mtx), flex.csv and one MATLAB file matrices.mat");
   check->add_flag("--force", check_x.force,
                   "Replace an existing --export DIR, only one bearing-cert wrote (stamped .bearing-cert-output)");
   CLI::App* design = app.add_subcommand(
       "design", "The paper's conditions (7), (9)/(20), b_min and the sharp gain thresholds for the file's gains");
   AddFile(design, design_c);
   AddOverrides(design, design_c);
-  design->add_flag("--normalize", design_c.normalize, "Certify the normalised start p0' (docs/theory.md 6.4)");
+  design->add_flag("--normalize", design_c.options.normalize, "Certify the normalised start p0' (docs/theory.md 6.4)");
   CLI::App* certify = app.add_subcommand(
       "certify",
       "Certify every hypothesis of Theorem 2 (leaderless) or 4 (leaders); exit 0/1/3 = verified/refuted/inconclusive");
   AddFile(certify, certify_c);
   AddOverrides(certify, certify_c);
-  certify->add_flag("--normalize", certify_c.normalize,
+  certify->add_flag("--normalize", certify_c.options.normalize,
                     "Certify the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
 
   std::vector<bc::apps::Command> analysis = bc::apps::RegisterAnalysisCommands(app);

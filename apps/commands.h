@@ -2,6 +2,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -9,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/pipeline.h"
+#include "apps/entries/entries.h"
 #include "apps/progress.h"
 #include "lib/formation.h"
 #include "lib/problem.h"
@@ -20,9 +22,9 @@ namespace bearing_cert::apps {
 struct Common {
   std::string file;
   bool json = false;
-  std::string path = "auto";
-  Overrides overrides;
-  bool normalize = false;
+  /// --spectrum-path, --a ... --gamma, --normalize: the entries' shared options
+  /// (apps/entries/entries.h).
+  commands::CommonOptions options;
   /// --quiet: no progress on stderr (apps/progress.h).
   bool quiet = false;
   /// The subcommand's name (set by AddFile): the `command` key of its JSON.
@@ -41,17 +43,22 @@ struct Command {
 void AddFile(CLI::App* cmd, Common& c);
 /// --a --b --h --T --T-bar --gamma.
 void AddOverrides(CLI::App* cmd, Common& c);
-SpectrumOptions SpectrumOpts(const Common& c);
+/// An option NAME whose value goes to *dst (a number flag without a default).
+void AddNumber(CLI::App* cmd, const char* name, std::optional<double>* dst, const char* help);
+/// An option NAME=DIR (or FILE) that records that it was given, even as an
+/// empty string (which the writers refuse).
+CLI::Option* AddGiven(CLI::App* cmd, const char* name, std::string* value, bool* given, const char* help);
+/// Reads FILE once (the entries call it when they need the formation).
+commands::SourceLoader Loader(const Common& c);
+/// The entries' shared options, with the progress line's callback.
+commands::CommonOptions Options(const Common& c, ProgressLine& progress);
 /// Loads the file once (recording its SHA-256 in c.input_sha256), applies the
 /// overrides and resolves what `needs` asks for. @throws InputError naming
 /// the key and the flag.
 Problem LoadProblem(const Common& c, Needs needs);
-/// The pipeline's options from the shared flags (spectrum path, --normalize).
-AssessOptions AssessOpts(const Common& c);
-/// The JSON object or the text on stdout. The object gets the envelope of
-/// the output contract (docs/schema/README.md): schema, command, version,
-/// input_sha256.
-void Print(const Common& c, nlohmann::json j, const std::string& text);
+/// The JSON object (with the envelope of the output contract,
+/// docs/schema/README.md) or the text on stdout.
+void Print(const Common& c, const commands::Outcome& out);
 
 /// Subcommands of the analysis stage (simulate, compare, campaign), defined
 /// in apps/analysis_commands.cc. Option storage must outlive parsing: keep it

@@ -50,14 +50,14 @@ std::string CommandLine(const ReportArgs& a) {
   auto add = [&](const char* name, const std::optional<double>& v) {
     if (v) s += std::string(" ") + name + " " + Arg(*v);
   };
-  add("--a", c.overrides.gains.a);
-  add("--b", c.overrides.gains.b);
-  add("--h", c.overrides.gains.h);
-  add("--T", c.overrides.gains.T);
-  add("--T-bar", c.overrides.gains.T_bar);
-  add("--gamma", c.overrides.gamma);
-  if (c.normalize) s += " --normalize";
-  if (c.path != "auto") s += " --spectrum-path " + c.path;
+  add("--a", c.options.overrides.gains.a);
+  add("--b", c.options.overrides.gains.b);
+  add("--h", c.options.overrides.gains.h);
+  add("--T", c.options.overrides.gains.T);
+  add("--T-bar", c.options.overrides.gains.T_bar);
+  add("--gamma", c.options.overrides.gamma);
+  if (c.options.normalize) s += " --normalize";
+  if (c.options.spectrum_path != "auto") s += " --spectrum-path " + c.options.spectrum_path;
   return s + HardwareFlags(a);
 }
 
@@ -66,8 +66,8 @@ std::string CommandLine(const ReportArgs& a) {
 std::string HardwareCommandLine(const ReportArgs& a) {
   const Common& c = a.common;
   std::string s = "bearing-cert hardware " + c.file;
-  if (c.overrides.gamma) s += " --gamma " + Arg(*c.overrides.gamma);
-  if (c.path != "auto") s += " --spectrum-path " + c.path;
+  if (c.options.overrides.gamma) s += " --gamma " + Arg(*c.options.overrides.gamma);
+  if (c.options.spectrum_path != "auto") s += " --spectrum-path " + c.options.spectrum_path;
   return s + HardwareFlags(a) + " --json";
 }
 
@@ -76,8 +76,8 @@ int RunReport(const ReportArgs& a) {
   const Problem problem = LoadProblem(a.common, Needs::kControl);
   const Formation& f = problem.formation();
   ReportOptions o;
-  o.spectrum = SpectrumOpts(a.common);
-  o.certify.normalize = a.common.normalize;
+  o.spectrum = commands::ParseSpectrumPath(a.common.options.spectrum_path);
+  o.certify.normalize = a.common.options.normalize;
   o.input_path = a.common.file;
   o.input_sha256 = problem.source.sha256;
   o.command = CommandLine(a);
@@ -112,7 +112,7 @@ int RunReport(const ReportArgs& a) {
   text += "report written to " + r.out_dir + "/: report.html, report.md, certificate.json, " +
           std::string(r.hardware_verdict ? "hardware.json, " : "") + std::to_string(figures) +
           " figures as PNG and SVG\n";
-  Print(a.common, j, text);
+  Print(a.common, commands::Outcome{"report", problem.source.sha256, j, text, r.exit_code});
   return r.exit_code;
 }
 
@@ -157,7 +157,7 @@ std::vector<Command> RegisterReportCommands(CLI::App& app) {
       "--profile (needs gnuplot)");
   AddFile(report, ra->common);
   AddOverrides(report, ra->common);
-  report->add_flag("--normalize", ra->common.normalize,
+  report->add_flag("--normalize", ra->common.options.normalize,
                    "Certify (and simulate) the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
   report->add_option("--out", ra->out, "Output directory DIR (built beside it, then renamed into place)")->required();
   report->add_flag("--force", ra->force,

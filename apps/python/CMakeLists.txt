@@ -38,7 +38,7 @@ message(STATUS "bearing_cert Python module: for ${BC_PYTHON_EXECUTABLE} (Python 
 
 set(BC_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/bearing_cert)
 add_library(bc_python MODULE core.cc)
-target_link_libraries(bc_python PRIVATE pybind11::headers Python3::Module bc_reports bc_analysis
+target_link_libraries(bc_python PRIVATE pybind11::headers Python3::Module bc_commands bc_reports bc_analysis
   nlohmann_json::nlohmann_json bearing_cert_warnings)
 set_target_properties(bc_python PROPERTIES
   OUTPUT_NAME _core PREFIX "" SUFFIX ".${Python3_SOABI}${CMAKE_SHARED_MODULE_SUFFIX}"

@@ -1,35 +1,22 @@
 // bearing_cert._core: the compiled half of the Python module (apps/python).
-// Each function does what one CLI subcommand does (apps/bearing_cert.cc,
-// apps/analysis_commands.cc, apps/hardware_command.cc): resolve the Problem,
-// call the same library entry point, render with the same renderer and stamp
-// the same envelope. It returns the JSON text, the text report and the exit
-// status the CLI would give; the Python layer (bearing_cert/__init__.py) turns
-// them into result objects. No mathematics lives here.
+// Each function converts its arguments into the options of one subcommand's
+// library entry (apps/entries/entries.h, the same the CLI calls) and returns
+// the entry's JSON text, text report and exit status; the Python layer
+// (bearing_cert/__init__.py) checks the arguments' types first and turns the
+// output into result objects. No orchestration and no mathematics live here.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <cctype>
 #include <cstdint>
 #include <optional>
 #include <string>
-#include <utility>
-#include <vector>
 
-#include <nlohmann/json.hpp>
-
-#include "analysis/campaign.h"
-#include "analysis/hardware.h"
-#include "analysis/json_contract.h"
-#include "analysis/pipeline.h"
-#include "analysis/simulate.h"
+#include "apps/entries/entries.h"
 #include "lib/errors.h"
 #include "lib/formation_io.h"
-#include "lib/problem.h"
 #include "lib/robot_profile.h"
 #include "lib/sha256.h"
-#include "reports/hardware_render.h"
-#include "reports/render.h"
 #include "reports/versions.h"
 
 namespace py = pybind11;
@@ -40,76 +27,36 @@ namespace {
 
 using OptD = std::optional<double>;
 
-/// What a subcommand printed: its --json object (envelope included), its text
-/// report and its exit status.
-struct Outcome {
-  std::string json;
-  std::string text;
-  int exit_code = 0;
-};
-
-Outcome Finish(nlohmann::json j, const std::string& command, const std::string& input_sha256, std::string text,
-               int exit_code) {
-  bc::contract::Stamp(j, command, bc::ToolVersion(), input_sha256);
-  return {j.dump(), std::move(text), exit_code};
-}
-
-py::dict ToPy(const Outcome& o) {
+/// What a subcommand printed, as the Python layer reads it.
+py::dict ToPy(const bc::commands::Outcome& o) {
   py::dict d;
-  d["json"] = o.json;
+  d["json"] = o.Stamped().dump();
   d["text"] = o.text;
   d["exit_code"] = o.exit_code;
   return d;
 }
 
-/// --spectrum-path, with the CLI's choices.
-bc::SpectrumOptions SpectrumOpts(const std::string& path) {
-  bc::SpectrumOptions o;
-  if (path == "dense") {
-    o.path = bc::SpectrumOptions::Path::kDense;
-  } else if (path == "sparse") {
-    o.path = bc::SpectrumOptions::Path::kSparse;
-  } else if (path != "auto") {
-    throw bc::InputError("spectrum_path " + path + ": must be auto, dense or sparse");
-  }
+/// The Source the module holds, as the entries read it.
+bc::commands::SourceLoader Held(const bc::Source& src) {
+  return [&src] { return src; };
+}
+
+/// The shared options: --spectrum-path and --a --b --h --T --T-bar --gamma.
+bc::commands::CommonOptions Common(const std::string& spectrum_path, OptD a, OptD b, OptD h, OptD T, OptD T_bar,
+                                   OptD gamma, bool normalize = false) {
+  bc::commands::CommonOptions o;
+  o.spectrum_path = spectrum_path;
+  o.overrides.gains = bc::GainSpec{a, b, h, T, T_bar};
+  o.overrides.gamma = gamma;
+  o.normalize = normalize;
   return o;
 }
 
-/// --a --b --h --T --T-bar --gamma.
-bc::Overrides MakeOverrides(OptD a, OptD b, OptD h, OptD T, OptD T_bar, OptD gamma) {
-  bc::Overrides o;
-  o.gains = bc::GainSpec{a, b, h, T, T_bar};
-  o.gamma = gamma;
-  return o;
-}
-
-/// The CLI's --json/text pair of `check`.
-Outcome Check(const bc::Source& src, const std::string& spectrum_path) {
-  bc::AssessOptions o;
-  o.spectrum = SpectrumOpts(spectrum_path);
-  o.check = true;
-  const bc::Problem p = bc::ResolveProblem(src, bc::Overrides{}, bc::Needs::kTarget);
-  const bc::Assessment a = bc::Assess(p, o);
-  return Finish(bc::CheckJson(p.formation(), a.spectrum, *a.check), "check", p.source.sha256,
-                bc::CheckText(p.formation(), a.spectrum, *a.check), 0);
-}
-
-/// `design` (certify = false) or `certify`.
-Outcome DesignOrCertify(const bc::Source& src, bool certify, const bc::Overrides& ov, bool normalize,
-                        const std::string& spectrum_path) {
-  bc::AssessOptions o;
-  o.spectrum = SpectrumOpts(spectrum_path);
-  o.certify.normalize = normalize;
-  o.design = true;
-  o.certificate = true;
-  const bc::Problem p = bc::ResolveProblem(src, ov, bc::Needs::kControl);
-  const bc::Assessment a = bc::Assess(p, o);
-  const bc::Formation& f = p.formation();
-  if (certify)
-    return Finish(bc::CertifyJson(f, a.spectrum, *a.design, *a.certificate), "certify", p.source.sha256,
-                  bc::CertifyText(f, a.spectrum, *a.design, *a.certificate), a.certificate->ExitCode());
-  return Finish(bc::DesignJson(f, a.spectrum, *a.design, *a.certificate), "design", p.source.sha256,
-                bc::DesignText(f, a.spectrum, *a.design, *a.certificate), 0);
+/// Runs an entry without the GIL.
+template <typename F>
+auto Released(F&& f) {
+  py::gil_scoped_release nogil;
+  return f();
 }
 
 /// The recorded rows of a simulation as numpy arrays.
@@ -149,163 +96,6 @@ py::dict Trajectory(const an::SimulationResult& r) {
   d["u_norm"] = u_norm;
   d["min_distance"] = min_distance;
   return d;
-}
-
-/// The options of `simulate` (None: the CLI's default).
-struct SimulateArgs {
-  std::string method = "fehlberg78";
-  std::string coordinates = "polar";
-  OptD rtol, tolerance, post_time, s_max;
-  std::optional<int> grid;
-  bool project = true;
-};
-
-an::SimulateOptions SimOptions(const SimulateArgs& a) {
-  an::SimulateOptions o;
-  if (a.method == "dopri5") {
-    o.method = an::SimulateOptions::Method::kDopri5;
-  } else if (a.method != "fehlberg78") {
-    throw bc::InputError("method " + a.method + ": must be fehlberg78 or dopri5");
-  }
-  if (a.coordinates == "deviation") {
-    o.coordinates = an::SimulateOptions::Coordinates::kDeviation;
-  } else if (a.coordinates != "polar") {
-    throw bc::InputError("coordinates " + a.coordinates + ": must be polar or deviation");
-  }
-  if (a.rtol) o.rtol = *a.rtol;
-  if (a.tolerance) o.tolerance = *a.tolerance;
-  if (a.post_time) o.post_time = *a.post_time;
-  if (a.s_max) o.s_max = *a.s_max;
-  if (a.grid) o.grid = *a.grid;
-  o.project = a.project;
-  o.record = true;  // the rows become the trajectory arrays (the CLI keeps them for --out)
-  o.Validate();
-  return o;
-}
-
-/// `simulate`: the CLI's object and text, plus the trajectory.
-std::pair<Outcome, an::SimulationResult> Simulate(const bc::Source& src, const bc::Overrides& ov,
-                                                  const std::string& spectrum_path, const SimulateArgs& args) {
-  bc::AssessOptions ao;
-  ao.spectrum = SpectrumOpts(spectrum_path);
-  ao.simulate = SimOptions(args);
-  ao.design = true;  // the envelope (11) and the peak bound are judged against design's estimates
-  ao.simulation = true;
-  const bc::Problem p = bc::ResolveProblem(src, ov, bc::Needs::kControl);
-  const bc::Formation& f = p.formation();
-  bc::Assessment as = bc::Assess(p, ao);
-  an::SimulationResult r = std::move(*as.simulation);
-  nlohmann::json j = r.ToJson();
-  j["name"] = f.name;
-  Outcome out = Finish(std::move(j), "simulate", p.source.sha256, "Formation: " + f.name + "\n" + r.FullReport(),
-                       r.status == an::SimulationStatus::kFailed ? 1 : 0);
-  return {std::move(out), std::move(r)};
-}
-
-/// The options of `campaign` (None: the CLI's default).
-struct CampaignArgs {
-  std::optional<int> samples, threads, falsify_evals;
-  std::optional<std::uint64_t> seed, sample_seed;
-  OptD radius, rtol;
-  bool falsify = true;
-};
-
-/// `campaign`, or `campaign --sample-seed` (then also the sample's trajectory).
-std::pair<Outcome, std::optional<an::SimulationResult>> Campaign(const bc::Source& src, const bc::Overrides& ov,
-                                                                 const std::string& spectrum_path,
-                                                                 const CampaignArgs& a) {
-  bc::AssessOptions ao;
-  ao.spectrum = SpectrumOpts(spectrum_path);
-  // The campaign draws its own starts: the gains and gamma are required, the
-  // file's p0 is not (the falsifier also tries it when the file gives one).
-  const bc::Problem problem = bc::ResolveProblem(src, ov, bc::Needs::kGains);
-  const bc::Formation& f = problem.formation();
-  const bc::Gains gains = problem.gains;
-  const double gamma = problem.gamma;
-  an::CampaignOptions o;
-  o.samples = a.samples.value_or(100);
-  o.seed = a.seed.value_or(1);
-  o.threads = a.threads.value_or(0);
-  if (a.radius) o.radius_fraction = *a.radius;
-  o.falsify = a.falsify;
-  if (a.falsify_evals) o.falsify_maxeval = *a.falsify_evals;
-  if (a.rtol) o.simulate.rtol = *a.rtol;
-  o.Validate();
-  const bc::SpectrumResult s = bc::Assess(problem, ao).spectrum;
-  if (a.sample_seed) {
-    bc::Formation fs = f;
-    fs.initial = an::DrawStart(f, o.radius_fraction, *a.sample_seed);
-    an::SimulateOptions so = o.simulate;
-    so.record = true;  // the trajectory arrays; the figures do not depend on it
-    an::SimulationResult r = an::Simulate(fs, s, so);
-    Outcome out = Finish(
-        an::SampleJson(f, r, *fs.initial, *a.sample_seed), "campaign", problem.source.sha256,
-        "Formation: " + f.name + ", campaign sample seed " + std::to_string(*a.sample_seed) + "\n" + r.FullReport(),
-        r.status == an::SimulationStatus::kFailed ? 1 : 0);
-    return {std::move(out), std::move(r)};
-  }
-  const an::CampaignResult r = an::RunCampaign(f, s, o);
-  nlohmann::json j = r.ToJson();
-  j["name"] = f.name;
-  j["gains"] = bc::contract::GainsJson(gains);
-  j["gamma"] = gamma;
-  return {Finish(std::move(j), "campaign", problem.source.sha256, "Formation: " + f.name + "\n" + r.FullReport(),
-                 r.falsifier.exceeded ? 1 : 0),
-          std::nullopt};
-}
-
-bool ValidNodeName(const std::string& s) {
-  if (s.empty() || !(std::isalpha(static_cast<unsigned char>(s[0])) || s[0] == '_')) return false;
-  for (char ch : s)
-    if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_')) return false;
-  return true;
-}
-
-/// The options of `hardware` (None: the CLI's default).
-struct HardwareArgs {
-  OptD a, b, h, T_bar, gamma;
-  std::optional<int> runs, threads;
-  std::optional<std::uint64_t> seed;
-  bool validate = true;
-  std::string node_name = "bearing_formation_controller";
-};
-
-/// `hardware`: the CLI's object and text, and the ROS 2 parameters file `--out` would write.
-std::pair<Outcome, std::string> Hardware(const bc::Source& src, const bc::ProfileSource& ps,
-                                         const std::string& spectrum_path, const HardwareArgs& a) {
-  if (!ValidNodeName(a.node_name))
-    throw bc::InputError("--node-name " + a.node_name +
-                         ": must be a ROS 2 node name (letters, digits, _; not starting with a digit)");
-  const int n_given = a.a.has_value() + a.b.has_value() + a.h.has_value() + a.T_bar.has_value();
-  if (n_given != 0 && n_given != 4)
-    throw bc::InputError(
-        "hardware: give all of --a --b --h --T-bar to certify fixed gains, or none to let the search choose them");
-  // The file's gains are not used (it may have none, or another T): the search or the flags give them.
-  bc::Overrides ov;
-  ov.gamma = a.gamma;
-  const bc::Problem p = bc::ResolveProblem(src, ov, bc::Needs::kTarget);
-  an::HardwareOptions o;
-  o.spectrum = SpectrumOpts(spectrum_path);
-  if (n_given == 4) {
-    bc::Gains g;
-    g.a = *a.a;
-    g.b = *a.b;
-    g.h = *a.h;
-    g.T = ps.profile.T;
-    g.T_bar = *a.T_bar;
-    bc::ValidateGains(bc::GainSpec{g.a, g.b, g.h, g.T, g.T_bar}, std::nullopt);
-    o.fixed = g;
-  }
-  o.validate = a.validate;
-  if (a.runs) o.validation.runs = *a.runs;
-  if (a.seed) o.validation.seed = *a.seed;
-  if (a.threads) o.validation.threads = *a.threads;
-  const an::HardwareResult r = an::RunHardware(p, ps.profile, o);
-  nlohmann::json j = bc::HardwareJson(p.formation(), ps, r);
-  const std::string yaml = bc::Ros2ParamsYaml(r, ps.profile, a.node_name, j["certificate_sha256"].get<std::string>(),
-                                              p.source.sha256, ps.sha256);
-  return {Finish(std::move(j), "hardware", p.source.sha256, bc::HardwareText(p.formation(), ps, r), r.ExitCode()),
-          yaml};
 }
 
 /// Rows of a stacked vector p = col(p_1, ..., p_n) as an n×d array.
@@ -399,12 +189,8 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "check",
       [](const bc::Source& src, const std::string& spectrum_path) {
-        Outcome o;
-        {
-          py::gil_scoped_release nogil;
-          o = Check(src, spectrum_path);
-        }
-        return ToPy(o);
+        const bc::commands::CommonOptions c = Common(spectrum_path, {}, {}, {}, {}, {}, {});
+        return ToPy(Released([&] { return bc::commands::Check(Held(src), c).out; }));
       },
       py::arg("source"), py::arg("spectrum_path") = "auto");
 
@@ -412,38 +198,33 @@ PYBIND11_MODULE(_core, m) {
       "design_or_certify",
       [](const bc::Source& src, bool certify, OptD a, OptD b, OptD h, OptD T, OptD T_bar, OptD gamma, bool normalize,
          const std::string& spectrum_path) {
-        Outcome o;
-        {
-          py::gil_scoped_release nogil;
-          o = DesignOrCertify(src, certify, MakeOverrides(a, b, h, T, T_bar, gamma), normalize, spectrum_path);
-        }
-        return ToPy(o);
+        const bc::commands::CommonOptions c = Common(spectrum_path, a, b, h, T, T_bar, gamma, normalize);
+        return ToPy(Released([&] { return bc::commands::DesignOrCertify(Held(src), c, certify).out; }));
       },
       py::arg("source"), py::arg("certify"), py::arg("a") = py::none(), py::arg("b") = py::none(),
       py::arg("h") = py::none(), py::arg("T") = py::none(), py::arg("T_bar") = py::none(),
       py::arg("gamma") = py::none(), py::arg("normalize") = false, py::arg("spectrum_path") = "auto");
 
+  // None keeps the CLI's default (the entry's option struct's).
   m.def(
       "simulate",
       [](const bc::Source& src, OptD a, OptD b, OptD h, OptD T, OptD T_bar, OptD gamma,
          const std::string& spectrum_path, const std::string& method, const std::string& coordinates, OptD rtol,
          OptD tolerance, OptD post_time, OptD s_max, std::optional<int> grid, bool project) {
-        SimulateArgs args;
+        const bc::commands::CommonOptions c = Common(spectrum_path, a, b, h, T, T_bar, gamma);
+        bc::commands::SimulateArgs args;
         args.method = method;
         args.coordinates = coordinates;
-        args.rtol = rtol;
-        args.tolerance = tolerance;
-        args.post_time = post_time;
-        args.s_max = s_max;
-        args.grid = grid;
+        args.rtol = rtol.value_or(args.rtol);
+        args.tolerance = tolerance.value_or(args.tolerance);
+        args.post_time = post_time.value_or(args.post_time);
+        args.s_max = s_max.value_or(args.s_max);
+        args.grid = grid.value_or(args.grid);
         args.project = project;
-        std::optional<std::pair<Outcome, an::SimulationResult>> r;
-        {
-          py::gil_scoped_release nogil;
-          r = Simulate(src, MakeOverrides(a, b, h, T, T_bar, gamma), spectrum_path, args);
-        }
-        py::dict d = ToPy(r->first);
-        d["trajectory"] = Trajectory(r->second);
+        args.record = true;  // the rows become the trajectory arrays
+        const bc::commands::Assessed r = Released([&] { return bc::commands::Simulate(Held(src), c, args); });
+        py::dict d = ToPy(r.out);
+        d["trajectory"] = Trajectory(*r.assessment.simulation);
         return d;
       },
       py::arg("source"), py::arg("a") = py::none(), py::arg("b") = py::none(), py::arg("h") = py::none(),
@@ -458,23 +239,29 @@ PYBIND11_MODULE(_core, m) {
          const std::string& spectrum_path, std::optional<int> samples, std::optional<std::uint64_t> seed,
          std::optional<int> threads, OptD radius, bool falsify, std::optional<int> falsify_evals, OptD rtol,
          std::optional<std::uint64_t> sample_seed) {
-        CampaignArgs args;
-        args.samples = samples;
-        args.seed = seed;
-        args.threads = threads;
-        args.radius = radius;
+        const bc::commands::CommonOptions c = Common(spectrum_path, a, b, h, T, T_bar, gamma);
+        bc::commands::CampaignArgs args;
+        args.samples = samples.value_or(args.samples);
+        args.seed = seed.value_or(args.seed);
+        args.threads = threads.value_or(args.threads);
+        args.radius = radius.value_or(args.radius);
         args.falsify = falsify;
-        args.falsify_evals = falsify_evals;
-        args.rtol = rtol;
+        args.falsify_evals = falsify_evals.value_or(args.falsify_evals);
+        args.rtol = rtol.value_or(args.rtol);
         args.sample_seed = sample_seed;
-        std::optional<std::pair<Outcome, std::optional<an::SimulationResult>>> r;
-        {
-          py::gil_scoped_release nogil;
-          r = Campaign(src, MakeOverrides(a, b, h, T, T_bar, gamma), spectrum_path, args);
+        args.record = true;  // the sample's trajectory arrays
+        py::gil_scoped_release nogil;
+        const bc::commands::CampaignPlan plan = bc::commands::PlanCampaign(Held(src), c, args);
+        if (sample_seed) {
+          const bc::commands::SampleRun r = bc::commands::CampaignSample(plan);
+          py::gil_scoped_acquire gil;
+          py::dict d = ToPy(r.out);
+          d["trajectory"] = Trajectory(r.result);
+          return d;
         }
-        py::dict d = ToPy(r->first);
-        if (r->second) d["trajectory"] = Trajectory(*r->second);
-        return d;
+        const bc::commands::Outcome out = bc::commands::Campaign(plan);
+        py::gil_scoped_acquire gil;
+        return ToPy(out);
       },
       py::arg("source"), py::arg("a") = py::none(), py::arg("b") = py::none(), py::arg("h") = py::none(),
       py::arg("T") = py::none(), py::arg("T_bar") = py::none(), py::arg("gamma") = py::none(),
@@ -487,24 +274,19 @@ PYBIND11_MODULE(_core, m) {
       [](const bc::Source& src, const bc::ProfileSource& profile, OptD a, OptD b, OptD h, OptD T_bar, OptD gamma,
          const std::string& spectrum_path, std::optional<int> runs, std::optional<std::uint64_t> seed,
          std::optional<int> threads, bool validate, const std::string& node_name) {
-        HardwareArgs args;
-        args.a = a;
-        args.b = b;
-        args.h = h;
-        args.T_bar = T_bar;
-        args.gamma = gamma;
-        args.runs = runs;
-        args.seed = seed;
-        args.threads = threads;
+        const bc::commands::CommonOptions c = Common(spectrum_path, a, b, h, std::nullopt, T_bar, gamma);
+        bc::commands::HardwareArgs args;
+        args.runs = runs.value_or(args.runs);
+        args.seed = seed.value_or(args.seed);
+        args.threads = threads.value_or(args.threads);
         args.validate = validate;
         args.node_name = node_name;
-        std::optional<std::pair<Outcome, std::string>> r;
-        {
-          py::gil_scoped_release nogil;
-          r = Hardware(src, profile, spectrum_path, args);
-        }
-        py::dict d = ToPy(r->first);
-        d["ros2_params"] = r->second;
+        const bc::commands::HardwareRun r = Released([&] {
+          return bc::commands::Hardware(
+              Held(src), [&profile] { return profile; }, c, args);
+        });
+        py::dict d = ToPy(r.out);
+        d["ros2_params"] = r.ros2_params;
         return d;
       },
       py::arg("source"), py::arg("profile"), py::arg("a") = py::none(), py::arg("b") = py::none(),

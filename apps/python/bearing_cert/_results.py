@@ -221,6 +221,7 @@ class Result(Node):
 
     __slots__ = ("_text", "_exit_code")
     command = None
+    _verdict_path = ()  # the keys of the verdict in the object (none: no verdict)
 
     def __init__(self, d, text, exit_code):
         Node.__init__(self, d)
@@ -239,7 +240,13 @@ class Result(Node):
 
     @property
     def verdict(self):
-        return None
+        """The subcommand's verdict (see each result class), or None."""
+        if not self._verdict_path:
+            return None
+        x = self._d
+        for k in self._verdict_path:
+            x = x[k]
+        return x
 
     def quantities(self):
         """The top-level quantities, by key."""
@@ -303,11 +310,7 @@ class CheckResult(Result):
 
     __slots__ = ()
     command = "check"
-
-    @property
-    def verdict(self):
-        """Bearing rigidity: "verified", "refuted" or "inconclusive"."""
-        return self._d["rigidity"]["verdict"]
+    _verdict_path = ("rigidity", "verdict")  # bearing rigidity: verified, refuted or inconclusive
 
     def _html_sections(self):
         r = self._d["rigidity"]
@@ -325,10 +328,7 @@ class DesignResult(CheckResult):
 
     __slots__ = ()
     command = "design"
-
-    @property
-    def verdict(self):
-        return None
+    _verdict_path = ()
 
     def _html_sections(self):
         return CheckResult._html_sections(self) + [
@@ -341,11 +341,7 @@ class CertifyResult(DesignResult):
 
     __slots__ = ()
     command = "certify"
-
-    @property
-    def verdict(self):
-        """The conclusion: "verified", "refuted" or "inconclusive"."""
-        return self._d["conclusion"]
+    _verdict_path = ("conclusion",)  # verified, refuted or inconclusive
 
     def _html_sections(self):
         return DesignResult._html_sections(self) + [
@@ -381,7 +377,19 @@ class Trajectory:
         return "Trajectory(%d rows, n = %d, d = %d)" % (len(self.t), self.n, self.d)
 
 
-class SimulationResult(Result):
+class _Measured(Result):
+    """A result of measurements (simulate, campaign): its verdict is its status, not a certificate."""
+
+    __slots__ = ()
+    _verdict_path = ("status",)
+
+    @property
+    def status(self):
+        """"ok", "stopped early" or "failed" (simulate); "ok" when the campaign ran."""
+        return self._d["status"]
+
+
+class SimulationResult(_Measured):
     """``simulate``: measured figures and judgements (not certificates), and the trajectory."""
 
     __slots__ = ("_trajectory",)
@@ -395,15 +403,6 @@ class SimulationResult(Result):
     def trajectory(self):
         return self._trajectory
 
-    @property
-    def status(self):
-        return self._d["status"]
-
-    @property
-    def verdict(self):
-        """The simulation's status: "ok", "stopped early" or "failed" (a measurement, not a certificate)."""
-        return self._d["status"]
-
     def judgements(self):
         """{name: True/False/None} of each measured judgement."""
         return {k: v["holds"] for k, v in self._d.get("judgements", {}).items()}
@@ -413,20 +412,11 @@ class SimulationResult(Result):
                  _verdict_table(self._d.get("judgements", {}), key="holds", detail=lambda e: e.get("claim", "")))]
 
 
-class CampaignResult(Result):
-    """``campaign``: Monte Carlo over admissible starts and the falsifier."""
+class CampaignResult(_Measured):
+    """``campaign``: Monte Carlo over admissible starts and the falsifier (see falsifier.exceeded)."""
 
     __slots__ = ()
     command = "campaign"
-
-    @property
-    def status(self):
-        return self._d["status"]
-
-    @property
-    def verdict(self):
-        """The campaign's status ("ok" when it ran); see falsifier.exceeded."""
-        return self._d["status"]
 
     def _html_sections(self):
         f = self._d.get("falsifier", {})
@@ -438,15 +428,11 @@ class HardwareResult(Result):
 
     __slots__ = ("_ros2",)
     command = "hardware"
+    _verdict_path = ("certified",)  # the certificate of the requirements: verified, refuted or inconclusive
 
     def __init__(self, d, text, exit_code, ros2_params=""):
         Result.__init__(self, d, text, exit_code)
         self._ros2 = ros2_params
-
-    @property
-    def verdict(self):
-        """The certificate of the requirements: "verified", "refuted" or "inconclusive"."""
-        return self._d["certified"]
 
     @property
     def ros2_params(self):
