@@ -48,7 +48,7 @@ set_target_properties(bc_python PROPERTIES
 target_link_options(bc_python PRIVATE LINKER:--exclude-libs,ALL)
 
 # The pure-Python layer, copied beside the extension.
-set(BC_PYTHON_SOURCES __init__.py _results.py)
+set(BC_PYTHON_SOURCES __init__.py _convert.py _results.py)
 set(_bc_copied "")
 foreach(_f IN LISTS BC_PYTHON_SOURCES)
   add_custom_command(OUTPUT ${BC_PYTHON_PACKAGE_DIR}/${_f}

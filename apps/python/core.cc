@@ -36,6 +36,27 @@ py::dict ToPy(const bc::commands::Outcome& o) {
   return d;
 }
 
+/// A message on one line: control characters as \n, \r, \t or \xNN.
+std::string OneLine(const std::string& s) {
+  static const char* const kHex = "0123456789abcdef";
+  std::string out;
+  for (const char ch : s) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c != 0x7f) {
+      out += ch;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else {
+      out += std::string("\\x") + kHex[c >> 4] + kHex[c & 15];
+    }
+  }
+  return out;
+}
+
 /// The Source the module holds, as the entries read it.
 bc::commands::SourceLoader Held(const bc::Source& src) {
   return [&src] { return src; };
@@ -112,7 +133,21 @@ py::array_t<double> Rows(const bc::VecX& p, int d) {
 
 PYBIND11_MODULE(_core, m) {
   m.doc() = "bearing_cert._core: the compiled core of the bearing_cert module (use bearing_cert, not this)";
-  py::register_exception<bc::InputError>(m, "InputError", PyExc_ValueError);
+  // InputError's message as a str on one line: bytes that are not UTF-8 (a
+  // path's) as \xNN, control characters as \n, \r, \t or \xNN.
+  static py::exception<bc::InputError> input_error(m, "InputError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const bc::InputError& e) {
+      const std::string msg = OneLine(e.what());
+      PyObject* text = PyUnicode_DecodeUTF8(msg.data(), static_cast<Py_ssize_t>(msg.size()), "backslashreplace");
+      if (text) {
+        PyErr_SetObject(input_error.ptr(), text);
+        Py_DECREF(text);
+      }
+    }
+  });
 
   m.def("version", &bc::ToolVersion, "bearing-cert's version, as `bearing-cert --version` prints it");
 

@@ -18,24 +18,9 @@ Bad input raises :class:`InputError` (a ValueError) with the CLI's one-line mess
 import json as _json
 import os as _os
 
-try:  # numpy is needed for arrays (trajectories, matrices), not to certify
-    import numpy as _np
-except ImportError:  # pragma: no cover - an interpreter without numpy
-    _np = None
-
-from . import _core
-from ._results import (
-    CampaignResult,
-    CertifyResult,
-    CheckResult,
-    DesignResult,
-    HardwareResult,
-    Node,
-    Quantity,
-    Result,
-    SimulationResult,
-    Trajectory,
-)
+from . import _convert, _core, _results
+from ._convert import INT_RANGE as _INT, UINT64_RANGE as _UINT64
+from ._results import *  # noqa: F401,F403 - the result classes (their __all__)
 
 InputError = _core.InputError
 InputError.__doc__ = "Bad input (a formation, a profile, an option): the message is the CLI's."
@@ -43,39 +28,8 @@ InputError.__module__ = __name__
 
 __version__ = _core.version()
 
-__all__ = [
-    "Formation",
-    "InputError",
-    "check",
-    "design",
-    "certify",
-    "simulate",
-    "campaign",
-    "hardware",
-    "Quantity",
-    "Node",
-    "Result",
-    "CheckResult",
-    "DesignResult",
-    "CertifyResult",
-    "SimulationResult",
-    "CampaignResult",
-    "HardwareResult",
-    "Trajectory",
-]
-
-
-def _plain(x):
-    """numpy arrays and scalars as lists and Python numbers, for the formation's JSON."""
-    if _np is not None and isinstance(x, _np.ndarray):
-        return x.tolist()
-    if _np is not None and isinstance(x, _np.generic):
-        return x.item()
-    if isinstance(x, dict):
-        return {str(k): _plain(v) for k, v in x.items()}
-    if isinstance(x, (list, tuple)):
-        return [_plain(v) for v in x]
-    return x
+__all__ = ["Formation", "InputError", "check", "design", "certify", "simulate", "campaign", "hardware"]
+__all__ += _results.__all__
 
 
 class Formation:
@@ -90,30 +44,20 @@ class Formation:
     def __init__(self, target, edges, leaders=None, initial=None, gains=None, gamma=None, dimension=None, name=""):
         doc = {}
         if name:
-            doc["name"] = name
-        target = _plain(target)
+            doc["name"] = _convert.text("Formation: name", name)
+        target = _convert.to_json_data(target, "target", "Formation")
         if dimension is None and isinstance(target, list) and target:
             lengths = {len(row) if isinstance(row, list) else None for row in target}
             if len(lengths) == 1 and None not in lengths:
                 dimension = lengths.pop()
         if dimension is not None:
-            doc["dimension"] = _plain(dimension)
+            doc["dimension"] = _convert.to_json_data(dimension, "dimension", "Formation")
         doc["target"] = target
-        doc["edges"] = _plain(edges)
-        if leaders is not None:
-            doc["leaders"] = _plain(leaders)
-        if initial is not None:
-            doc["initial"] = _plain(initial)
-        if gains is not None:
-            doc["gains"] = _plain(gains)
-        if gamma is not None:
-            doc["gamma"] = _plain(gamma)
-        try:
-            text = _json.dumps(doc, allow_nan=False)
-        except ValueError as e:  # NaN or infinity: the file format has neither
-            raise InputError("Formation: " + str(e)) from None
-        except TypeError as e:
-            raise InputError("Formation: " + str(e)) from None
+        for key, value in (("edges", edges), ("leaders", leaders), ("initial", initial), ("gains", gains),
+                           ("gamma", gamma)):
+            if value is not None or key == "edges":
+                doc[key] = _convert.to_json_data(value, key, "Formation")
+        text = _json.dumps(doc, allow_nan=False)
         self._src = _core.parse_source(text, "Formation")
 
     @classmethod
@@ -125,12 +69,12 @@ class Formation:
     @classmethod
     def load(cls, path):
         """Reads a formation file (as every CLI subcommand does: the same parser, messages and SHA-256)."""
-        return cls._of(_core.load_source(_os.fspath(path)))
+        return cls._of(_core.load_source(_convert.path("path", path)))
 
     @classmethod
     def loads(cls, text, source="<string>"):
         """Parses formation JSON text; ``source`` names it in messages."""
-        return cls._of(_core.parse_source(text, source))
+        return cls._of(_core.parse_source(_convert.document("text", text), _convert.text("source", source)))
 
     # The parsed formation --------------------------------------------------
 
@@ -175,8 +119,8 @@ def _source(f):
     if isinstance(f, Formation):
         return f._src
     if isinstance(f, (str, bytes, _os.PathLike)):
-        return Formation.load(_os.fsdecode(f))._src
-    raise TypeError("expected a bearing_cert.Formation or a path, got %s" % type(f).__name__)
+        return Formation.load(f)._src
+    raise InputError("expected a bearing_cert.Formation or a path, got %s" % type(f).__name__)
 
 
 def _result(cls, out, **extra):
@@ -191,13 +135,20 @@ def _trajectory(out, src, d):
     return Trajectory(t, n, d)
 
 
+def _common(spectrum_path, **gains):
+    """The options every subcommand shares, checked: --spectrum-path and the gain overrides."""
+    out = {k: _convert.real(k, v) for k, v in gains.items()}
+    out["spectrum_path"] = _convert.text("spectrum_path", spectrum_path)
+    return out
+
+
+def _gain_overrides(a, b, h, T, T_bar, gamma, spectrum_path="auto"):
+    return _common(spectrum_path, a=a, b=b, h=h, T=T, T_bar=T_bar, gamma=gamma)
+
+
 def check(f, *, spectrum_path="auto"):
     """``bearing-cert check``: exact bearing rigidity, the rank and the certified spectra."""
-    return _result(CheckResult, _core.check(_source(f), spectrum_path))
-
-
-def _gain_overrides(a, b, h, T, T_bar, gamma):
-    return dict(a=a, b=b, h=h, T=T, T_bar=T_bar, gamma=gamma)
+    return _result(CheckResult, _core.check(_source(f), **_common(spectrum_path)))
 
 
 def design(f, *, normalize=False, a=None, b=None, h=None, T=None, T_bar=None, gamma=None, spectrum_path="auto"):
@@ -205,8 +156,8 @@ def design(f, *, normalize=False, a=None, b=None, h=None, T=None, T_bar=None, ga
 
     a, b, h, T, T_bar, gamma override the formation's values (the CLI's --a ... --gamma).
     """
-    out = _core.design_or_certify(_source(f), False, normalize=normalize, spectrum_path=spectrum_path,
-                                  **_gain_overrides(a, b, h, T, T_bar, gamma))
+    out = _core.design_or_certify(_source(f), False, normalize=_convert.flag("normalize", normalize),
+                                  **_gain_overrides(a, b, h, T, T_bar, gamma, spectrum_path))
     return _result(DesignResult, out)
 
 
@@ -216,8 +167,8 @@ def certify(f, normalize=False, *, a=None, b=None, h=None, T=None, T_bar=None, g
     ``verdict`` is "verified", "refuted" or "inconclusive" (exit_code 0, 1, 3).
     ``normalize=True`` certifies the normalised start p0' (the CLI's --normalize).
     """
-    out = _core.design_or_certify(_source(f), True, normalize=normalize, spectrum_path=spectrum_path,
-                                  **_gain_overrides(a, b, h, T, T_bar, gamma))
+    out = _core.design_or_certify(_source(f), True, normalize=_convert.flag("normalize", normalize),
+                                  **_gain_overrides(a, b, h, T, T_bar, gamma, spectrum_path))
     return _result(CertifyResult, out)
 
 
@@ -229,9 +180,12 @@ def simulate(f, *, method="fehlberg78", coordinates="polar", rtol=None, toleranc
     sampled trajectory as numpy arrays (the rows ``simulate --out`` writes).
     """
     src = _source(f)
-    out = _core.simulate(src, method=method, coordinates=coordinates, rtol=rtol, tolerance=tolerance,
-                         post_time=post_time, s_max=s_max, grid=grid, project=project, spectrum_path=spectrum_path,
-                         **_gain_overrides(a, b, h, T, T_bar, gamma))
+    out = _core.simulate(src, method=_convert.text("method", method),
+                         coordinates=_convert.text("coordinates", coordinates), rtol=_convert.real("rtol", rtol),
+                         tolerance=_convert.real("tolerance", tolerance),
+                         post_time=_convert.real("post_time", post_time), s_max=_convert.real("s_max", s_max),
+                         grid=_convert.integer("grid", grid, *_INT), project=_convert.flag("project", project),
+                         **_gain_overrides(a, b, h, T, T_bar, gamma, spectrum_path))
     return _result(SimulationResult, out, trajectory=_trajectory(out, src, src.dimension))
 
 
@@ -244,9 +198,14 @@ def campaign(f, samples=None, seed=None, threads=None, *, radius=None, falsify=T
     its trajectory) is returned, as ``campaign --sample-seed`` does.
     """
     src = _source(f)
-    out = _core.campaign(src, samples=samples, seed=seed, threads=threads, radius=radius, falsify=falsify,
-                         falsify_evals=falsify_evals, rtol=rtol, sample_seed=sample_seed, spectrum_path=spectrum_path,
-                         **_gain_overrides(a, b, h, T, T_bar, gamma))
+    out = _core.campaign(src, samples=_convert.integer("samples", samples, *_INT),
+                         seed=_convert.integer("seed", seed, *_UINT64),
+                         threads=_convert.integer("threads", threads, *_INT), radius=_convert.real("radius", radius),
+                         falsify=_convert.flag("falsify", falsify),
+                         falsify_evals=_convert.integer("falsify_evals", falsify_evals, *_INT),
+                         rtol=_convert.real("rtol", rtol),
+                         sample_seed=_convert.integer("sample_seed", sample_seed, *_UINT64),
+                         **_gain_overrides(a, b, h, T, T_bar, gamma, spectrum_path))
     if sample_seed is not None:
         return _result(SimulationResult, out, trajectory=_trajectory(out, src, src.dimension))
     return _result(CampaignResult, out)
@@ -254,10 +213,10 @@ def campaign(f, samples=None, seed=None, threads=None, *, radius=None, falsify=T
 
 def _profile(profile):
     if isinstance(profile, dict):
-        return _core.parse_profile(_json.dumps(_plain(profile), allow_nan=False), "profile")
+        return _core.parse_profile(_json.dumps(_convert.to_json_data(profile, "", "profile"), allow_nan=False), "profile")
     if isinstance(profile, (str, bytes, _os.PathLike)):
-        return _core.load_profile(_os.fsdecode(profile))
-    raise TypeError("expected a robot profile path or dict, got %s" % type(profile).__name__)
+        return _core.load_profile(_convert.path("profile", profile))
+    raise InputError("expected a robot profile path or dict, got %s" % type(profile).__name__)
 
 
 def hardware(f, profile, *, runs=None, seed=None, threads=None, validate=True, a=None, b=None, h=None, T_bar=None,
@@ -268,7 +227,9 @@ def hardware(f, profile, *, runs=None, seed=None, threads=None, validate=True, a
     a, b, h, T_bar to certify fixed gains (T is the profile's). ``ros2_params``
     of the result is the file ``--out FILE.yaml --node-name NODE`` writes.
     """
-    out = _core.hardware(_source(f), _profile(profile), a=a, b=b, h=h, T_bar=T_bar, gamma=gamma, runs=runs,
-                         seed=seed, threads=threads, validate=validate, node_name=node_name,
-                         spectrum_path=spectrum_path)
+    out = _core.hardware(_source(f), _profile(profile), runs=_convert.integer("runs", runs, *_INT),
+                         seed=_convert.integer("seed", seed, *_UINT64),
+                         threads=_convert.integer("threads", threads, *_INT),
+                         validate=_convert.flag("validate", validate), node_name=_convert.text("node_name", node_name),
+                         **_common(spectrum_path, a=a, b=b, h=h, T_bar=T_bar, gamma=gamma))
     return _result(HardwareResult, out, ros2_params=out["ros2_params"])

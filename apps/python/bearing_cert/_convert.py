@@ -28,7 +28,8 @@ MAX_DEPTH = 32
 
 
 def _where(name, path):
-    return name + "".join("[%d]" % k if isinstance(k, int) else ".%s" % k for k in path)
+    where = name + "".join("[%d]" % k if isinstance(k, int) else ".%s" % k for k in path)
+    return where[1:] if where.startswith(".") else where
 
 
 def _numpy_kind(x):
@@ -38,20 +39,26 @@ def _numpy_kind(x):
     return None
 
 
-def to_json_data(x, name):
+def to_json_data(x, name, source):
     """x as plain JSON data (dict with str keys, list, str, int, float, bool, None).
 
-    ``name`` names the argument in messages (e.g. "target", "profile").
+    ``name`` names the argument in messages (e.g. "target"), ``source`` what
+    it is part of, as the parser's messages name it ("Formation", "profile").
     """
     path = []
     on_path = set()  # ids of the containers being converted (a container inside itself)
 
     def bad(what):
-        raise InputError("%s: %s" % (_where(name, path), what))
+        where = _where(name, path)
+        raise InputError("%s: %s%s" % (source, where + ": " if where else "", what))
+
+    def too_deep():
+        where = name + ": " if name else ""
+        raise InputError("%s: %snested deeper than %d levels: not a formation or profile" % (source, where, MAX_DEPTH))
 
     def enter(container):
         if len(path) >= MAX_DEPTH:
-            bad("nested deeper than %d levels: not a formation or profile" % MAX_DEPTH)
+            too_deep()
         if id(container) in on_path:
             bad("contains itself")
         on_path.add(id(container))
@@ -72,7 +79,7 @@ def to_json_data(x, name):
         if kind == "O":  # objects: each converted as a Python value
             return convert(a.tolist()) if a.ndim else convert(a[()])
         if len(path) + a.ndim > MAX_DEPTH:
-            bad("nested deeper than %d levels: not a formation or profile" % MAX_DEPTH)
+            too_deep()
         if kind == "f":
             if a.dtype.itemsize > 8:
                 bad("numpy %s: wider than a double (convert it yourself: its values would be rounded)" % a.dtype)
@@ -163,6 +170,18 @@ def text(name, x):
     if "\0" in x:
         raise InputError("%s: contains a NUL character" % name)
     return str(x)
+
+
+def document(name, x):
+    """The text of a file (str or bytes) as UTF-8 bytes, for the C++ parser."""
+    if isinstance(x, (bytes, bytearray)):
+        return bytes(x)
+    if not isinstance(x, str):
+        raise InputError("%s: %s: must be str or bytes" % (name, _show(x)))
+    try:
+        return x.encode("utf-8")
+    except UnicodeEncodeError:
+        raise InputError("%s: not valid Unicode text" % name) from None
 
 
 def flag(name, x):
