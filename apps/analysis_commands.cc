@@ -51,11 +51,13 @@ void AddSimulateOptions(CLI::App* cmd, SimulateArgs& a, bool with_out) {
   cmd->add_option("--coordinates", s.coordinates,
                   "s-phase state: polar (delta = e^z y, default) or deviation (delta itself, docs/theory.md 5.2)")
       ->check(CLI::IsMember({"polar", "deviation"}));
-  cmd->add_option("--rtol", s.rtol, "Norm-wise relative error per step (default 1e-10)");
-  cmd->add_option("--tolerance", s.tolerance, "time_to_tolerance: first t with ||delta|| <= tolerance ||delta(t0)||");
-  cmd->add_option("--post-time", s.post_time, "Time simulated after t0+T (default T/4 for (3), T for (23))");
-  cmd->add_option("--s-max", s.s_max, "Stated end of the s = ln(mu) integration (0 = none; default 1e5)");
-  cmd->add_option("--grid", s.grid, "Output rows uniform in t on [t0, t0+T) (then one per decade of ||delta||)");
+  cmd->add_option("--rtol", s.options.rtol, "Norm-wise relative error per step (default 1e-10)");
+  cmd->add_option("--tolerance", s.options.tolerance,
+                  "time_to_tolerance: first t with ||delta|| <= tolerance ||delta(t0)||");
+  cmd->add_option("--post-time", s.options.post_time, "Time simulated after t0+T (default T/4 for (3), T for (23))");
+  cmd->add_option("--s-max", s.options.s_max, "Stated end of the s = ln(mu) integration (0 = none; default 1e5)");
+  cmd->add_option("--grid", s.options.grid,
+                  "Output rows uniform in t on [t0, t0+T) (then one per decade of ||delta||)");
   cmd->add_flag("--no-project", a.no_project,
                 "Leaderless: do not project onto the centroid/scale invariants (shows why it is needed)");
 }
@@ -63,8 +65,8 @@ void AddSimulateOptions(CLI::App* cmd, SimulateArgs& a, bool with_out) {
 /// The entry's options from the flags.
 commands::SimulateArgs SimArgs(const SimulateArgs& a) {
   commands::SimulateArgs s = a.sim;
-  s.project = !a.no_project;
-  s.record = a.has_out || a.has_export;
+  s.options.project = !a.no_project;
+  s.options.record = a.has_out || a.has_export;
   return s;
 }
 
@@ -132,7 +134,7 @@ int RunCampaign(const CampaignArgs& a) {
   World world;
   std::optional<commands::CampaignPlan> plan;
   commands::CampaignArgs args = a.args;
-  args.falsify = !a.no_falsify;
+  args.options.falsify = !a.no_falsify;
   world.Agree([&] {
     ProgressLine none(a.c.command, false);
     plan.emplace(commands::PlanCampaign(Loader(a.c), Options(a.c, none), args));
@@ -184,19 +186,18 @@ std::vector<Command> RegisterAnalysisCommands(CLI::App& app) {
   std::vector<Command> out;
 
   auto sim = std::make_shared<SimulateArgs>();
-  CLI::App* simulate = app.add_subcommand(
-      "simulate",
-      "Simulate the prescribed-time law exactly up to and past t0+T and judge the paper's claims empirically");
-  AddFile(simulate, sim->c);
+  CLI::App* simulate = AddFile(
+      app, "simulate",
+      "Simulate the prescribed-time law exactly up to and past t0+T and judge the paper's claims empirically", sim->c);
   AddOverrides(simulate, sim->c);
   AddSimulateOptions(simulate, *sim, true);
   out.push_back({simulate, [sim]() { return RunSimulate(*sim); }});
 
   auto cmp = std::make_shared<CompareArgs>();
-  CLI::App* compare = app.add_subcommand(
-      "compare",
-      "Prescribed-time law vs the exponential law [13] and a finite-time law [17] from starts at growing distance");
-  AddFile(compare, cmp->sim.c);
+  CLI::App* compare = AddFile(
+      app, "compare",
+      "Prescribed-time law vs the exponential law [13] and a finite-time law [17] from starts at growing distance",
+      cmp->sim.c);
   AddOverrides(compare, cmp->sim.c);
   AddSimulateOptions(compare, cmp->sim, false);
   compare->add_option("--alpha", cmp->compare.alpha, "Exponent of the finite-time law, in (0, 1) (default 0.5)");
@@ -210,25 +211,27 @@ std::vector<Command> RegisterAnalysisCommands(CLI::App& app) {
   out.push_back({compare, [cmp]() { return RunCompare(*cmp); }});
 
   auto cam = std::make_shared<CampaignArgs>();
-  CLI::App* campaign = app.add_subcommand(
-      "campaign",
-      "Monte Carlo over admissible starts on all cores, plus an NLopt falsifier of the peak-input bound; under "
-      "`mpirun -np K` (when built with MPI) the samples are split across the K processes and rank 0 prints");
-  AddFile(campaign, cam->c);
+  CLI::App* campaign =
+      AddFile(app, "campaign",
+              "Monte Carlo over admissible starts on all cores, plus an NLopt falsifier of the peak-input bound; under "
+              "`mpirun -np K` (when built with MPI) the samples are split across the K processes and rank 0 prints",
+              cam->c);
   AddOverrides(campaign, cam->c);
-  campaign->add_option("--samples", cam->args.samples, "Number of starts (default 100)");
-  campaign->add_option("--seed", cam->args.seed, "Campaign seed (default 1)");
-  campaign->add_option("--threads", cam->args.threads,
+  campaign->add_option("--samples", cam->args.options.samples, "Number of starts (default 100)");
+  campaign->add_option("--seed", cam->args.options.seed, "Campaign seed (default 1)");
+  campaign->add_option("--threads", cam->args.options.threads,
                        "Worker threads (default: all cores; under mpirun, per process: the cores it is bound to, "
                        "or its share of the machine's). The result does not depend on it");
-  campaign->add_option("--radius", cam->args.radius,
+  campaign->add_option("--radius", cam->args.options.radius_fraction,
                        "Starts within this fraction of the radius allowed by (7) (default 0.999)");
   campaign->add_option_function<std::uint64_t>(
       "--sample-seed", [cam](const std::uint64_t& v) { cam->args.sample_seed = v; },
       "Simulate only the sample with this seed (as listed among the worst cases) and report it in full");
   campaign->add_flag("--no-falsify", cam->no_falsify, "Skip the NLopt falsifier");
-  campaign->add_option("--falsify-evals", cam->args.falsify_evals, "Evaluations of the falsifier (default 200)");
-  campaign->add_option("--rtol", cam->args.rtol, "Relative error per step of each sample (default 1e-9)");
+  campaign->add_option("--falsify-evals", cam->args.options.falsify_maxeval,
+                       "Evaluations of the falsifier (default 200)");
+  campaign->add_option("--rtol", cam->args.options.simulate.rtol,
+                       "Relative error per step of each sample (default 1e-9)");
   campaign->add_flag("--timing", cam->timing,
                      "Print the wall-clock time, simulations/s, threads and MPI processes on stderr (also shown "
                      "with the progress on a terminal); they are never in the result, which is the same bytes "

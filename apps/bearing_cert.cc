@@ -33,8 +33,9 @@ namespace bc = bearing_cert;
 
 namespace bearing_cert::apps {
 
-void AddFile(CLI::App* cmd, Common& c) {
-  c.command = cmd->get_name();
+CLI::App* AddFile(CLI::App& app, const std::string& name, const std::string& help, Common& c) {
+  CLI::App* cmd = app.add_subcommand(name, help);
+  c.command = name;
   cmd->add_option("FILE", c.file, "Formation file: JSON, or YAML when the name ends in .yaml or .yml (see README)")
       ->required();
   cmd->add_flag("--json", c.json, "Print exactly one JSON object on stdout");
@@ -44,6 +45,7 @@ void AddFile(CLI::App* cmd, Common& c) {
                   "Eigenvalue estimates: auto (dense up to dn = 120), dense, sparse (certified bounds: dense up to dn "
                   "= 24, sparse LDL^T inertia above)")
       ->check(CLI::IsMember({"auto", "dense", "sparse"}));
+  return cmd;
 }
 
 void AddNumber(CLI::App* cmd, const char* name, std::optional<double>* dst, const char* help) {
@@ -63,14 +65,23 @@ CLI::Option* AddGiven(CLI::App* cmd, const char* name, std::string* value, bool*
       ->type_name("DIR");
 }
 
-void AddOverrides(CLI::App* cmd, Common& c) {
+const OverrideHelp kOverrideHelp = {
+    "Gain a > 0 of (2)/(18) (overrides gains.a)",
+    "Gain b > 0 of (2)/(18) (overrides gains.b)",
+    "Exponent h > 0 of mu in (3)/(23) (overrides gains.h)",
+    "Prescribed convergence time T > 0 (overrides gains.T)",
+    "T_bar > T selects the hardware schedule (23) (overrides gains.T_bar)",
+    "Collision radius gamma > 0 of (7) (overrides gamma)",
+};
+
+void AddOverrides(CLI::App* cmd, Common& c, const OverrideHelp& help) {
   bc::Overrides& o = c.options.overrides;
-  AddNumber(cmd, "--a", &o.gains.a, "Gain a > 0 of (2)/(18) (overrides gains.a)");
-  AddNumber(cmd, "--b", &o.gains.b, "Gain b > 0 of (2)/(18) (overrides gains.b)");
-  AddNumber(cmd, "--h", &o.gains.h, "Exponent h > 0 of mu in (3)/(23) (overrides gains.h)");
-  AddNumber(cmd, "--T", &o.gains.T, "Prescribed convergence time T > 0 (overrides gains.T)");
-  AddNumber(cmd, "--T-bar", &o.gains.T_bar, "T_bar > T selects the hardware schedule (23) (overrides gains.T_bar)");
-  AddNumber(cmd, "--gamma", &o.gamma, "Collision radius gamma > 0 of (7) (overrides gamma)");
+  AddNumber(cmd, "--a", &o.gains.a, help.a);
+  AddNumber(cmd, "--b", &o.gains.b, help.b);
+  AddNumber(cmd, "--h", &o.gains.h, help.h);
+  AddNumber(cmd, "--T", &o.gains.T, help.T);
+  AddNumber(cmd, "--T-bar", &o.gains.T_bar, help.T_bar);
+  AddNumber(cmd, "--gamma", &o.gamma, help.gamma);
 }
 
 commands::SourceLoader Loader(const Common& c) {
@@ -196,23 +207,22 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   Common check_c, design_c, certify_c;
-  CLI::App* check = app.add_subcommand("check", "Bearing rigidity (exact), rank and the spectral quantities");
-  AddFile(check, check_c);
+  CLI::App* check = AddFile(app, "check", "Bearing rigidity (exact), rank and the spectral quantities", check_c);
   CheckExport check_x;
   AddGiven(check, "--export", &check_x.dir, &check_x.given,
            "Write B*, B*_w, the follower blocks (leaders) and the exact flex (rigidity refuted) to the new "
            "directory DIR: Matrix Market (.mtx), flex.csv and one MATLAB file matrices.mat");
   check->add_flag("--force", check_x.force,
                   "Replace an existing --export DIR, only one bearing-cert wrote (stamped .bearing-cert-output)");
-  CLI::App* design = app.add_subcommand(
-      "design", "The paper's conditions (7), (9)/(20), b_min and the sharp gain thresholds for the file's gains");
-  AddFile(design, design_c);
+  CLI::App* design = AddFile(
+      app, "design", "The paper's conditions (7), (9)/(20), b_min and the sharp gain thresholds for the file's gains",
+      design_c);
   AddOverrides(design, design_c);
   design->add_flag("--normalize", design_c.options.normalize, "Certify the normalised start p0' (docs/theory.md 6.4)");
-  CLI::App* certify = app.add_subcommand(
-      "certify",
-      "Certify every hypothesis of Theorem 2 (leaderless) or 4 (leaders); exit 0/1/3 = verified/refuted/inconclusive");
-  AddFile(certify, certify_c);
+  CLI::App* certify = AddFile(
+      app, "certify",
+      "Certify every hypothesis of Theorem 2 (leaderless) or 4 (leaders); exit 0/1/3 = verified/refuted/inconclusive",
+      certify_c);
   AddOverrides(certify, certify_c);
   certify->add_flag("--normalize", certify_c.options.normalize,
                     "Certify the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");

@@ -39,10 +39,16 @@ struct Command {
   std::function<int()> run;
 };
 
-/// FILE, --json, --spectrum-path.
-void AddFile(CLI::App* cmd, Common& c);
+/// The subcommand NAME of `app` that reads FILE: FILE, --json, --quiet, --spectrum-path.
+CLI::App* AddFile(CLI::App& app, const std::string& name, const std::string& help, Common& c);
+/// The help texts of --a --b --h --T --T-bar --gamma.
+struct OverrideHelp {
+  const char *a, *b, *h, *T, *T_bar, *gamma;
+};
+/// Their meaning as overrides of the file's values.
+extern const OverrideHelp kOverrideHelp;
 /// --a --b --h --T --T-bar --gamma.
-void AddOverrides(CLI::App* cmd, Common& c);
+void AddOverrides(CLI::App* cmd, Common& c, const OverrideHelp& help = kOverrideHelp);
 /// An option NAME whose value goes to *dst (a number flag without a default).
 void AddNumber(CLI::App* cmd, const char* name, std::optional<double>* dst, const char* help);
 /// An option NAME=DIR (or FILE) that records that it was given, even as an

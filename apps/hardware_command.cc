@@ -55,30 +55,27 @@ int RunHardwareCommand(const HardwareArgs& a) {
 }  // namespace
 
 std::vector<Command> RegisterHardwareCommands(CLI::App& app) {
-  // Shared with the run() callback, which keeps it alive while CLI11 parses into it.
-  auto a = std::make_shared<HardwareArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "hardware",
+  auto a = std::make_shared<HardwareArgs>();  // owned by run(), as commands.h asks
+  CLI::App* cmd = AddFile(
+      app, "hardware",
       "Gains for a robot profile, every requirement certified (theorem, wheel speed, sampling, final error, noise), "
-      "validated on simulated robots; exit 0/1/3 as certify");
-  AddFile(cmd, a->c);
+      "validated on simulated robots; exit 0/1/3 as certify",
+      a->c);
   cmd->add_option("--profile", a->profile,
                   "Robot profile (JSON: model, limits, control_rate, bearing_noise, latency, T; see README)")
       ->required();
-  Overrides& ov = a->c.options.overrides;
-  AddNumber(cmd, "--a", &ov.gains.a, "Certify this a (with --b --h --T-bar) instead of searching");
-  AddNumber(cmd, "--b", &ov.gains.b, "Certify this b (with --a --h --T-bar)");
-  AddNumber(cmd, "--h", &ov.gains.h, "Certify this h (with --a --b --T-bar)");
-  AddNumber(cmd, "--T-bar", &ov.gains.T_bar, "Certify this T_bar > T (with --a --b --h)");
-  AddNumber(cmd, "--T", &ov.gains.T, "Not accepted: T is the profile's");
-  AddNumber(cmd, "--gamma", &ov.gamma, "Collision radius gamma > 0 of (7) (overrides gamma)");
+  AddOverrides(cmd, a->c,
+               {"Certify this a (with --b --h --T-bar) instead of searching", "Certify this b (with --a --h --T-bar)",
+                "Certify this h (with --a --b --T-bar)", "Not accepted: T is the profile's",
+                "Certify this T_bar > T (with --a --b --h)", kOverrideHelp.gamma});
   cmd->add_option("--out", a->out, "Write the ROS 2 parameters file (FILE.yaml, atomically)");
   cmd->add_option("--node-name", a->args.node_name,
                   "Node name in the parameters file (default bearing_formation_controller)");
   cmd->add_flag("--force", a->force, "Replace an existing --out file");
-  cmd->add_option("--runs", a->args.runs, "Validation runs (default 64)");
-  cmd->add_option("--seed", a->args.seed, "Validation seed (default 1); the same seed gives the same runs");
-  cmd->add_option("--threads", a->args.threads, "Validation threads (0 = all cores); results do not depend on it");
+  cmd->add_option("--runs", a->args.validation.runs, "Validation runs (default 64)");
+  cmd->add_option("--seed", a->args.validation.seed, "Validation seed (default 1); the same seed gives the same runs");
+  cmd->add_option("--threads", a->args.validation.threads,
+                  "Validation threads (0 = all cores); results do not depend on it");
   cmd->add_flag("--no-validate", a->no_validate, "Skip the validation Monte Carlo");
   return {Command{cmd, [a]() { return RunHardwareCommand(*a); }}};
 }

@@ -150,12 +150,12 @@ int RunReproduce(const ReproduceArgs& a) {
 std::vector<Command> RegisterReportCommands(CLI::App& app) {
   // Option storage outlives parsing: owned by the run() closures.
   auto ra = std::make_shared<ReportArgs>();
-  CLI::App* report = app.add_subcommand(
-      "report",
+  CLI::App* report = AddFile(
+      app, "report",
       "Certification report of FILE in DIR: report.html, report.md, figures (PNG, SVG), certificate.json; "
       "--profile adds the hardware section and hardware.json; exit status as certify for the formation, also with "
-      "--profile (needs gnuplot)");
-  AddFile(report, ra->common);
+      "--profile (needs gnuplot)",
+      ra->common);
   AddOverrides(report, ra->common);
   report->add_flag("--normalize", ra->common.options.normalize,
                    "Certify (and simulate) the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");

@@ -156,43 +156,25 @@ void WriteRows(std::ostream& o, const std::vector<std::vector<std::string>>& row
 
 }  // namespace
 
-Block Block::Paragraph(std::string text) {
+namespace {
+
+/// A block of `kind` whose `field` holds `value`.
+template <typename T>
+Block MakeBlock(Block::Kind kind, T Block::*field, T value) {
   Block b;
-  b.kind = Kind::kParagraph;
-  b.text = std::move(text);
-  return b;
-}
-Block Block::List(std::vector<std::string> items) {
-  Block b;
-  b.kind = Kind::kList;
-  b.items = std::move(items);
-  return b;
-}
-Block Block::Tab(Table table) {
-  Block b;
-  b.kind = Kind::kTable;
-  b.table = std::move(table);
-  return b;
-}
-Block Block::Figure(FigureRef figure) {
-  Block b;
-  b.kind = Kind::kFigure;
-  b.figure = std::move(figure);
-  return b;
-}
-Block Block::Code(std::string text) {
-  Block b;
-  b.kind = Kind::kCode;
-  b.text = std::move(text);
+  b.kind = kind;
+  b.*field = std::move(value);
   return b;
 }
 
-Block Block::Animation(FigureRef figure) {
-  Block b;
-  b.kind = Kind::kAnimation;
-  b.figure = std::move(figure);
-  return b;
-}
+}  // namespace
+
+Block Block::Paragraph(std::string text) { return MakeBlock(Kind::kParagraph, &Block::text, std::move(text)); }
+Block Block::List(std::vector<std::string> items) { return MakeBlock(Kind::kList, &Block::items, std::move(items)); }
+Block Block::Tab(Table table) { return MakeBlock(Kind::kTable, &Block::table, std::move(table)); }
+Block Block::Figure(FigureRef figure) { return MakeBlock(Kind::kFigure, &Block::figure, std::move(figure)); }
+Block Block::Code(std::string text) { return MakeBlock(Kind::kCode, &Block::text, std::move(text)); }
+Block Block::Animation(FigureRef figure) { return MakeBlock(Kind::kAnimation, &Block::figure, std::move(figure)); }
 
 std::string Literal(const std::string& text) {
   std::string out;

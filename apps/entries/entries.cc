@@ -105,7 +105,7 @@ Assessed DesignOrCertify(const SourceLoader& load, const CommonOptions& c, bool 
 }
 
 an::SimulateOptions SimOptions(const SimulateArgs& a) {
-  an::SimulateOptions o;
+  an::SimulateOptions o = a.options;
   if (a.method == "dopri5") {
     o.method = an::SimulateOptions::Method::kDopri5;
   } else if (a.method != "fehlberg78") {
@@ -116,13 +116,6 @@ an::SimulateOptions SimOptions(const SimulateArgs& a) {
   } else if (a.coordinates != "polar") {
     throw InputError("coordinates " + a.coordinates + ": must be polar or deviation");
   }
-  o.rtol = a.rtol;
-  o.tolerance = a.tolerance;
-  o.post_time = a.post_time;
-  o.s_max = a.s_max;
-  o.grid = a.grid;
-  o.project = a.project;
-  o.record = a.record;
   o.Validate();
   return o;
 }
@@ -157,14 +150,7 @@ CampaignPlan PlanCampaign(const SourceLoader& load, const CommonOptions& c, cons
   // The campaign draws its own starts: the gains and gamma are required, the
   // file's p0 is not (the falsifier also tries it when the file gives one).
   Problem p = ResolveProblem(load(), c.overrides, Needs::kGains);
-  an::CampaignOptions o;
-  o.samples = args.samples;
-  o.seed = args.seed;
-  o.threads = args.threads;
-  o.radius_fraction = args.radius;
-  o.falsify = args.falsify;
-  o.falsify_maxeval = args.falsify_evals;
-  o.simulate.rtol = args.rtol;
+  an::CampaignOptions o = args.options;
   o.Validate();
   SpectrumResult s = Assess(p, AssessOpts(c)).spectrum;
   if (!args.sample_seed) an::ValidateCampaign(p.formation(), o);
@@ -218,9 +204,7 @@ HardwareRun Hardware(const SourceLoader& load, const std::function<ProfileSource
     o.fixed = g;
   }
   o.validate = args.validate;
-  o.validation.runs = args.runs;
-  o.validation.seed = args.seed;
-  o.validation.threads = args.threads;
+  o.validation = args.validation;
   o.progress = c.progress;
   an::HardwareResult r = an::RunHardware(p, ps.profile, o);
   nlohmann::json j = HardwareJson(p.formation(), ps, r);

@@ -73,17 +73,13 @@ Assessed Check(const SourceLoader& load, const CommonOptions& c);
 /// `design` (certify = false) or `certify`.
 Assessed DesignOrCertify(const SourceLoader& load, const CommonOptions& c, bool certify);
 
-/// The options of `simulate` and of `compare`'s simulations (the CLI's defaults).
+/// The options of `simulate` and of `compare`'s simulations (the CLI's
+/// defaults): the method and coordinates by name, the rest as the simulation
+/// takes them (options.record keeps the rows: trajectory files, the module's arrays).
 struct SimulateArgs {
   std::string method = "fehlberg78";  ///< fehlberg78 or dopri5
   std::string coordinates = "polar";  ///< polar or deviation
-  double rtol = analysis::SimulateOptions{}.rtol;
-  double tolerance = analysis::SimulateOptions{}.tolerance;
-  double post_time = -1;  ///< < 0: the default (T/4 for (3), T for (23))
-  double s_max = analysis::SimulateOptions{}.s_max;
-  int grid = analysis::SimulateOptions{}.grid;
-  bool project = true;
-  bool record = false;  ///< keep the rows (trajectory files, the module's arrays)
+  analysis::SimulateOptions options;
 };
 /// @throws InputError naming a bad option.
 analysis::SimulateOptions SimOptions(const SimulateArgs& a);
@@ -100,17 +96,11 @@ struct CompareArgs {
 };
 Outcome Compare(const SourceLoader& load, const CommonOptions& c, const CompareArgs& args);
 
-/// The options of `campaign` (the CLI's defaults).
+/// The options of `campaign` (the CLI's defaults are CampaignOptions').
 struct CampaignArgs {
-  int samples = 100;
-  std::uint64_t seed = 1;
-  int threads = 0;  ///< 0: all cores
-  double radius = analysis::CampaignOptions{}.radius_fraction;
+  analysis::CampaignOptions options;
   std::optional<std::uint64_t> sample_seed;  ///< only this sample, in full
-  bool falsify = true;
-  int falsify_evals = analysis::CampaignOptions{}.falsify_maxeval;
-  double rtol = analysis::CampaignOptions::DefaultSimulate().rtol;
-  bool record = false;  ///< --sample-seed: keep the sample's rows
+  bool record = false;                       ///< --sample-seed: keep the sample's rows
 };
 
 /// A validated campaign: the problem, its spectrum and the options.
@@ -136,9 +126,7 @@ Outcome Campaign(const CampaignPlan& plan);
 /// The options of `hardware` (the CLI's defaults).
 struct HardwareArgs {
   std::string node_name = "bearing_formation_controller";
-  int runs = analysis::ValidationOptions{}.runs;
-  std::uint64_t seed = 1;
-  int threads = 0;
+  analysis::ValidationOptions validation;  ///< runs, seed, threads
   bool validate = true;
 };
 struct HardwareRun {

@@ -57,6 +57,22 @@ std::string OneLine(const std::string& s) {
   return out;
 }
 
+/// A Source or ProfileSource of text in memory: named `source`, hashed, parsed by `parse`.
+template <typename S, typename Parse>
+S Identified(const std::string& text, const std::string& source, Parse parse) {
+  S s;
+  s.path = source;
+  s.sha256 = bc::Sha256Hex(text);
+  parse(s);
+  return s;
+}
+
+/// An option given (not None) replaces the entry's default.
+template <typename T>
+void Set(T& field, const std::optional<T>& given) {
+  if (given) field = *given;
+}
+
 /// The Source the module holds, as the entries read it.
 bc::commands::SourceLoader Held(const bc::Source& src) {
   return [&src] { return src; };
@@ -196,11 +212,8 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "parse_source",
       [](const std::string& text, const std::string& source) {
-        bc::Source s;
-        s.path = source;
-        s.sha256 = bc::Sha256Hex(text);
-        s.formation = bc::ParseFormation(text, source);
-        return s;
+        return Identified<bc::Source>(text, source,
+                                      [&](bc::Source& s) { s.formation = bc::ParseFormation(text, source); });
       },
       py::arg("text"), py::arg("source"), "Hashes and parses formation JSON text (ParseFormation)");
 
@@ -213,11 +226,8 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "parse_profile",
       [](const std::string& text, const std::string& source) {
-        bc::ProfileSource s;
-        s.path = source;
-        s.sha256 = bc::Sha256Hex(text);
-        s.profile = bc::ParseRobotProfile(text, source);
-        return s;
+        return Identified<bc::ProfileSource>(
+            text, source, [&](bc::ProfileSource& s) { s.profile = bc::ParseRobotProfile(text, source); });
       },
       py::arg("text"), py::arg("source"));
 
@@ -250,13 +260,14 @@ PYBIND11_MODULE(_core, m) {
         bc::commands::SimulateArgs args;
         args.method = method;
         args.coordinates = coordinates;
-        args.rtol = rtol.value_or(args.rtol);
-        args.tolerance = tolerance.value_or(args.tolerance);
-        args.post_time = post_time.value_or(args.post_time);
-        args.s_max = s_max.value_or(args.s_max);
-        args.grid = grid.value_or(args.grid);
-        args.project = project;
-        args.record = true;  // the rows become the trajectory arrays
+        an::SimulateOptions& o = args.options;
+        Set(o.rtol, rtol);
+        Set(o.tolerance, tolerance);
+        Set(o.post_time, post_time);
+        Set(o.s_max, s_max);
+        Set(o.grid, grid);
+        o.project = project;
+        o.record = true;  // the rows become the trajectory arrays
         const bc::commands::Assessed r = Released([&] { return bc::commands::Simulate(Held(src), c, args); });
         py::dict d = ToPy(r.out);
         d["trajectory"] = Trajectory(*r.assessment.simulation);
@@ -276,13 +287,14 @@ PYBIND11_MODULE(_core, m) {
          std::optional<std::uint64_t> sample_seed) {
         const bc::commands::CommonOptions c = Common(spectrum_path, a, b, h, T, T_bar, gamma);
         bc::commands::CampaignArgs args;
-        args.samples = samples.value_or(args.samples);
-        args.seed = seed.value_or(args.seed);
-        args.threads = threads.value_or(args.threads);
-        args.radius = radius.value_or(args.radius);
-        args.falsify = falsify;
-        args.falsify_evals = falsify_evals.value_or(args.falsify_evals);
-        args.rtol = rtol.value_or(args.rtol);
+        an::CampaignOptions& o = args.options;
+        Set(o.samples, samples);
+        Set(o.seed, seed);
+        Set(o.threads, threads);
+        Set(o.radius_fraction, radius);
+        o.falsify = falsify;
+        Set(o.falsify_maxeval, falsify_evals);
+        Set(o.simulate.rtol, rtol);
         args.sample_seed = sample_seed;
         args.record = true;  // the sample's trajectory arrays
         py::gil_scoped_release nogil;
@@ -311,9 +323,9 @@ PYBIND11_MODULE(_core, m) {
          std::optional<int> threads, bool validate, const std::string& node_name) {
         const bc::commands::CommonOptions c = Common(spectrum_path, a, b, h, std::nullopt, T_bar, gamma);
         bc::commands::HardwareArgs args;
-        args.runs = runs.value_or(args.runs);
-        args.seed = seed.value_or(args.seed);
-        args.threads = threads.value_or(args.threads);
+        Set(args.validation.runs, runs);
+        Set(args.validation.seed, seed);
+        Set(args.validation.threads, threads);
         args.validate = validate;
         args.node_name = node_name;
         const bc::commands::HardwareRun r = Released([&] {

@@ -123,8 +123,8 @@ def _source(f):
     raise InputError("expected a bearing_cert.Formation or a path, got %s" % type(f).__name__)
 
 
-def _result(cls, out, **extra):
-    return cls(_json.loads(out["json"]), out["text"], out["exit_code"], **extra)
+def _result(cls, out, extra=None):
+    return cls(_json.loads(out["json"]), out["text"], out["exit_code"], extra)
 
 
 def _trajectory(out, src, d):
@@ -186,7 +186,7 @@ def simulate(f, *, method="fehlberg78", coordinates="polar", rtol=None, toleranc
                          post_time=_convert.real("post_time", post_time), s_max=_convert.real("s_max", s_max),
                          grid=_convert.integer("grid", grid, *_INT), project=_convert.flag("project", project),
                          **_gain_overrides(a, b, h, T, T_bar, gamma, spectrum_path))
-    return _result(SimulationResult, out, trajectory=_trajectory(out, src, src.dimension))
+    return _result(SimulationResult, out, _trajectory(out, src, src.dimension))
 
 
 def campaign(f, samples=None, seed=None, threads=None, *, radius=None, falsify=True, falsify_evals=None, rtol=None,
@@ -207,7 +207,7 @@ def campaign(f, samples=None, seed=None, threads=None, *, radius=None, falsify=T
                          sample_seed=_convert.integer("sample_seed", sample_seed, *_UINT64),
                          **_gain_overrides(a, b, h, T, T_bar, gamma, spectrum_path))
     if sample_seed is not None:
-        return _result(SimulationResult, out, trajectory=_trajectory(out, src, src.dimension))
+        return _result(SimulationResult, out, _trajectory(out, src, src.dimension))
     return _result(CampaignResult, out)
 
 
@@ -232,4 +232,4 @@ def hardware(f, profile, *, runs=None, seed=None, threads=None, validate=True, a
                          threads=_convert.integer("threads", threads, *_INT),
                          validate=_convert.flag("validate", validate), node_name=_convert.text("node_name", node_name),
                          **_common(spectrum_path, a=a, b=b, h=h, T_bar=T_bar, gamma=gamma))
-    return _result(HardwareResult, out, ros2_params=out["ros2_params"])
+    return _result(HardwareResult, out, out["ros2_params"])

@@ -219,14 +219,15 @@ def _badge(v):
 class Result(Node):
     """What one subcommand printed: the --json object, the text report, the exit status."""
 
-    __slots__ = ("_text", "_exit_code")
+    __slots__ = ("_text", "_exit_code", "_extra")
     command = None
     _verdict_path = ()  # the keys of the verdict in the object (none: no verdict)
 
-    def __init__(self, d, text, exit_code):
+    def __init__(self, d, text, exit_code, extra=None):
         Node.__init__(self, d)
         self._text = text
         self._exit_code = exit_code
+        self._extra = extra  # what the subcommand writes beside its object (a trajectory, a parameters file)
 
     @property
     def text(self):
@@ -392,16 +393,9 @@ class _Measured(Result):
 class SimulationResult(_Measured):
     """``simulate``: measured figures and judgements (not certificates), and the trajectory."""
 
-    __slots__ = ("_trajectory",)
+    __slots__ = ()
     command = "simulate"
-
-    def __init__(self, d, text, exit_code, trajectory=None):
-        Result.__init__(self, d, text, exit_code)
-        self._trajectory = trajectory
-
-    @property
-    def trajectory(self):
-        return self._trajectory
+    trajectory = property(lambda self: self._extra, doc="The sampled trajectory (a Trajectory), or None.")
 
     def judgements(self):
         """{name: True/False/None} of each measured judgement."""
@@ -426,18 +420,11 @@ class CampaignResult(_Measured):
 class HardwareResult(Result):
     """``hardware``: gains for a robot profile, each requirement certified, validated on simulated robots."""
 
-    __slots__ = ("_ros2",)
+    __slots__ = ()
     command = "hardware"
     _verdict_path = ("certified",)  # the certificate of the requirements: verified, refuted or inconclusive
 
-    def __init__(self, d, text, exit_code, ros2_params=""):
-        Result.__init__(self, d, text, exit_code)
-        self._ros2 = ros2_params
-
-    @property
-    def ros2_params(self):
-        """The ROS 2 parameters file ``hardware --out FILE.yaml`` writes."""
-        return self._ros2
+    ros2_params = property(lambda self: self._extra or "", doc="The ROS 2 parameters file ``hardware --out FILE.yaml`` writes.")
 
     def _html_sections(self):
         return [("requirements", _verdict_table(self._d.get("requirements", []), detail=lambda e: e.get("title", "")))]
