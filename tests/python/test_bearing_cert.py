@@ -395,3 +395,117 @@ def test_example_script(tmp_path):
                        timeout=120)
     assert p.returncode == 0, p.stderr
     assert "certify: verified" in p.stdout
+
+
+# --- issue 21 item 10: every argument converted depth-bounded, InputError naming it --------------
+
+
+def nested(depth):
+    """A list nested `depth` deep: [[[...[]...]]]."""
+    outer = inner = []
+    for _ in range(depth - 1):
+        inner.append([])
+        inner = inner[0]
+    return outer
+
+
+SQUARE = dict(target=[[0, 0], [1, 0], [1, 1], [0, 1]], edges=[[0, 1], [1, 2], [2, 3], [3, 0], [0, 2]])
+
+
+def one_line_input_error(call):
+    """The InputError a call raises (no other exception), with its one-line message."""
+    with pytest.raises(bc.InputError) as e:
+        call()
+    msg = str(e.value)
+    assert msg and "\n" not in msg and "\r" not in msg, repr(msg)
+    return msg
+
+
+@pytest.mark.parametrize("arg", ["target", "initial", "gains", "leaders", "edges"])
+def test_deep_nesting_is_an_input_error(arg):
+    args = dict(SQUARE)
+    args[arg] = {"a": nested(100000)} if arg == "gains" else nested(100000)
+    msg = one_line_input_error(lambda: bc.Formation(**args))
+    assert msg == "Formation: %s: nested deeper than 32 levels: not a formation or profile" % arg
+
+
+def test_deep_nesting_in_a_profile_dict_is_an_input_error(cube):
+    msg = one_line_input_error(lambda: bc.hardware(cube, {"model": "unicycle", "limits": nested(100000)}))
+    assert msg == "profile: limits: nested deeper than 32 levels: not a formation or profile"
+
+
+def test_self_referential_lists_are_input_errors():
+    a = []
+    a.append(a)
+    assert one_line_input_error(lambda: bc.Formation(a, SQUARE["edges"])) == "Formation: target[0]: contains itself"
+    g = {}
+    g["a"] = g
+    assert one_line_input_error(lambda: bc.Formation(**SQUARE, gains=g)) == "Formation: gains.a: contains itself"
+    o = np.empty(1, dtype=object)
+    o[0] = o  # a numpy object array holding itself: bounded by the depth, not by recursion
+    assert "nested deeper than 32 levels" in one_line_input_error(lambda: bc.Formation(o, SQUARE["edges"]))
+
+
+def test_non_finite_numpy_values_name_their_place():
+    t = np.array(SQUARE["target"], dtype=float)
+    t[2, 1] = np.nan
+    assert one_line_input_error(lambda: bc.Formation(t, SQUARE["edges"])).startswith(
+        "Formation: target[2][1]: nan: must be a finite number")
+    t[2, 1] = -np.inf
+    assert one_line_input_error(lambda: bc.Formation(SQUARE["target"], SQUARE["edges"], initial=t)).startswith(
+        "Formation: initial[2][1]: -inf: must be a finite number")
+    msg = one_line_input_error(lambda: bc.Formation(**SQUARE, gamma=np.float32("inf")))
+    assert msg.startswith("Formation: gamma: inf: must be a finite number")
+
+
+def test_numpy_dtypes_json_cannot_say_are_refused():
+    t = np.array(SQUARE["target"])
+    if np.dtype(np.longdouble).itemsize > 8:
+        assert "wider than a double" in one_line_input_error(
+            lambda: bc.Formation(t.astype(np.longdouble), SQUARE["edges"]))
+    assert "complex128: must hold numbers" in one_line_input_error(
+        lambda: bc.Formation(t.astype(complex), SQUARE["edges"]))
+    assert "must be a number, a string, a list or a dict" in one_line_input_error(
+        lambda: bc.Formation({1, 2}, SQUARE["edges"]))
+    assert one_line_input_error(lambda: bc.Formation(**SQUARE, gains={1: 2})) == "Formation: gains: key 1: must be a string"
+
+
+def test_wide_numpy_integers_are_exact(tmp_path):
+    """An int64 / uint64 above 2^53 means what the same digits in a file mean (one correct rounding)."""
+    big = 2**60 + 1
+    t = np.array([[0, 0], [big, 0], [big, big], [0, big]], dtype=np.int64)
+    f = bc.Formation(t, SQUARE["edges"])
+    path = tmp_path / "wide.json"
+    path.write_text(json.dumps(dict(dimension=2, target=[[0, 0], [big, 0], [big, big], [0, big]],
+                                    edges=SQUARE["edges"])))
+    g = bc.Formation.load(path)
+    assert np.array_equal(f.target, g.target)
+    assert np.array_equal(bc.Formation(t.astype(np.uint64), SQUARE["edges"]).target, g.target)
+
+
+def test_wrong_option_types_are_input_errors(cube):
+    assert one_line_input_error(lambda: bc.certify(cube, a="1")) == "a: '1': must be a number"
+    assert one_line_input_error(lambda: bc.certify(cube, a=True)) == "a: True: must be a number"
+    assert one_line_input_error(lambda: bc.certify(cube, a=np.array([1.0, 2.0]))).startswith("a: a numpy array")
+    assert one_line_input_error(lambda: bc.certify(cube, a=10**400)).startswith("a: 1000")
+    assert one_line_input_error(lambda: bc.check(cube, spectrum_path=3)) == "spectrum_path: 3: must be a string"
+    assert one_line_input_error(lambda: bc.campaign(cube, samples=2.5)) == "samples: 2.5: must be an integer"
+    assert one_line_input_error(lambda: bc.campaign(cube, samples=2**70)).startswith("samples: 1180591620717411303424")
+    assert one_line_input_error(lambda: bc.campaign(cube, seed=-1)).startswith("seed: -1: must be an integer in [0, ")
+    assert one_line_input_error(lambda: bc.certify(cube, normalize="yes")) == "normalize: 'yes': must be True or False"
+    assert one_line_input_error(lambda: bc.check(3)) == "expected a bearing_cert.Formation or a path, got int"
+    assert one_line_input_error(lambda: bc.hardware(cube, 3)) == "expected a robot profile path or dict, got int"
+    assert one_line_input_error(lambda: bc.Formation(**SQUARE, name=b"x")) == "Formation: name: a bytes: must be a string"
+
+
+@needs_cli
+def test_numpy_scalars_and_0d_arrays_are_numbers(cube):
+    r = bc.certify(cube, a=np.array(0.25), b=np.float32(5), h=np.int64(5))
+    assert_same_as_cli(r, "certify", "--a", "0.25", "--b", "5", "--h", "5", CUBE)
+
+
+def test_paths_as_bytes_and_pathlike():
+    assert bc.Formation.load(os.fsencode(CUBE)).sha256 == bc.Formation.load(Path(CUBE)).sha256
+    msg = one_line_input_error(lambda: bc.check(b"/nonexistent/\xff\n.json"))
+    assert msg.startswith("/nonexistent/\\xff\\n.json: ")
+    assert one_line_input_error(lambda: bc.check("a\0b")) == "path: contains a NUL byte"

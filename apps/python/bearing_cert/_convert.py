@@ -53,7 +53,7 @@ def to_json_data(x, name, source):
         raise InputError("%s: %s%s" % (source, where + ": " if where else "", what))
 
     def too_deep():
-        where = name + ": " if name else ""
+        where = _where(name, path[:1] if not name else []) + ": " if name or path else ""
         raise InputError("%s: %snested deeper than %d levels: not a formation or profile" % (source, where, MAX_DEPTH))
 
     def enter(container):
