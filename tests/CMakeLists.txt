@@ -88,7 +88,9 @@ add_test(NAME report_render_chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/re
 set_tests_properties(report_render_chromium PROPERTIES TIMEOUT 180)
 
 # The Python module (apps/python): pytest on the bundled examples; each
-# result's to_dict() against the CLI's --json, each InputError against its message.
+# result's to_dict() against the CLI's --json, each InputError against its message;
+# and a few seconds of seeded hostile arguments (test_hostile_inputs.py;
+# BC_PY_SWEEP_SECONDS=N in the environment sweeps for N seconds).
 if(TARGET bc_python)
   get_target_property(BC_PYTHONPATH bc_python BC_PYTHONPATH)
   add_test(NAME python_module COMMAND ${BC_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider

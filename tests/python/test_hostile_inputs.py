@@ -189,6 +189,42 @@ OPTIONS = [  # (keyword, CLI flag, good values, bad values)
 ]
 
 
+BAD_VALUES = ["1", b"1", True, np.bool_(False), 2.5, math.nan, 10**400, -(2**70), 1j, [1], np.array([1, 2]),
+              np.float64("inf"), np.longdouble(1) if np.dtype(np.longdouble).itemsize > 8 else "x", object(), "\udcff"]
+
+
+def bad_call(rng, f):
+    """A call of simulate, campaign or hardware with one option of the wrong type or out of range.
+
+    Each is refused before any computation: the call must raise InputError with one line.
+    """
+    value = rng.choice(BAD_VALUES)
+    calls = [
+        lambda: bc.simulate(f, grid=value if not isinstance(value, float) else 2**40),
+        lambda: bc.simulate(f, method=value),
+        lambda: bc.simulate(f, project=value if not isinstance(value, (bool, np.bool_)) else "yes"),
+        lambda: bc.campaign(f, samples=value if not isinstance(value, float) else 2**40),
+        lambda: bc.campaign(f, seed=value if not isinstance(value, float) else -1),
+        lambda: bc.campaign(f, sample_seed=value if not isinstance(value, float) else 2**64),
+        lambda: bc.campaign(f, falsify=value if not isinstance(value, (bool, np.bool_)) else 1),
+        lambda: bc.hardware(f, {"model": "unicycle", "T": value if not isinstance(value, str) else math.inf,
+                                "max_wheel_speed": [value, {1: 2}]}),
+        lambda: bc.hardware(f, "/nonexistent.profile.json", runs=value if not isinstance(value, float) else 0.5),
+        lambda: bc.hardware(f, "/nonexistent.profile.json", node_name=value if not isinstance(value, str) else 7),
+        lambda: bc.design(f, normalize=value if not isinstance(value, (bool, np.bool_)) else None),
+    ]
+    which = rng.randrange(len(calls))
+    try:
+        calls[which]()
+    except bc.InputError as e:
+        msg = str(e)
+        assert msg and "\n" not in msg and "\r" not in msg, (which, value, msg)
+        return
+    except Exception as e:  # noqa: BLE001 - the property: nothing but InputError
+        raise AssertionError("bad call %d with %r: %s: %s" % (which, value, type(e).__name__, e)) from e
+    raise AssertionError("bad call %d with %r: accepted" % (which, value))
+
+
 def plain(v):
     """The JSON value a disguised argument stands for."""
     return json.loads(json.dumps(v, allow_nan=False, default=lambda o: o.tolist()))
@@ -223,6 +259,8 @@ def run_case(k, tmp_path):
         f = bc.Formation(**args)
         kwargs = {} if option is None else {option[0]: option[2]}
         result = (bc.check if command == "check" else bc.certify)(f, **kwargs)
+        if rng.random() < 0.3:
+            bad_call(rng, f)
     except bc.InputError as e:
         msg = str(e)
         assert msg and "\n" not in msg and "\r" not in msg, (what, msg)
