@@ -168,7 +168,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("version", &bc::ToolVersion, "bearing-cert's version, as `bearing-cert --version` prints it");
 
   py::class_<bc::Source>(m, "Source", "A parsed formation with the identity of its bytes (lib/formation_io.h)")
-      .def_readonly("path", &bc::Source::path)
+      .def_property_readonly("path", [](const bc::Source& s) { return py::bytes(s.path); })
       .def_readonly("sha256", &bc::Source::sha256)
       .def_property_readonly("name", [](const bc::Source& s) { return s.formation.name; })
       .def_property_readonly("dimension", [](const bc::Source& s) { return s.formation.d; })
@@ -218,7 +218,7 @@ PYBIND11_MODULE(_core, m) {
       py::arg("text"), py::arg("source"), "Hashes and parses formation JSON text (ParseFormation)");
 
   py::class_<bc::ProfileSource>(m, "ProfileSource", "A parsed robot profile with its identity (lib/robot_profile.h)")
-      .def_readonly("path", &bc::ProfileSource::path)
+      .def_property_readonly("path", [](const bc::ProfileSource& s) { return py::bytes(s.path); })
       .def_readonly("sha256", &bc::ProfileSource::sha256)
       .def_property_readonly("name", [](const bc::ProfileSource& s) { return s.profile.name; });
   m.def(

@@ -504,8 +504,13 @@ def test_numpy_scalars_and_0d_arrays_are_numbers(cube):
     assert_same_as_cli(r, "certify", "--a", "0.25", "--b", "5", "--h", "5", CUBE)
 
 
-def test_paths_as_bytes_and_pathlike():
+def test_paths_as_bytes_and_pathlike(tmp_path):
     assert bc.Formation.load(os.fsencode(CUBE)).sha256 == bc.Formation.load(Path(CUBE)).sha256
+    odd = os.fsencode(str(tmp_path)) + b"/cube-\xff.json"  # a file name that is no UTF-8
+    with open(odd, "wb") as out:
+        out.write(Path(CUBE).read_bytes())
+    f = bc.Formation.load(odd)
+    assert os.fsencode(f.path) == odd and f.sha256 == bc.Formation.load(CUBE).sha256
     msg = one_line_input_error(lambda: bc.check(b"/nonexistent/\xff\n.json"))
     assert msg.startswith("/nonexistent/\\xff\\n.json: ")
     assert one_line_input_error(lambda: bc.check("a\0b")) == "path: contains a NUL byte"

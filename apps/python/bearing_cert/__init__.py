@@ -88,7 +88,7 @@ class Formation:
     initial = property(lambda self: self._src.initial, doc="p0 as an n x d array, or None")
     gains = property(lambda self: dict(self._src.gains), doc="the gains given (a, b, h, T, T_bar)")
     gamma = property(lambda self: self._src.gamma)
-    path = property(lambda self: self._src.path, doc="the file read, or the name used in messages")
+    path = property(lambda self: _os.fsdecode(self._src.path), doc="the file read, or the name used in messages")
     sha256 = property(lambda self: self._src.sha256, doc="SHA-256 of the bytes parsed (input_sha256 of results)")
 
     def to_json(self):
