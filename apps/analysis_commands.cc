@@ -1,5 +1,5 @@
-// Analysis subcommands (simulate, compare, campaign): parse, call one
-// analysis/ entry point, print its Result.
+// Analysis subcommands (simulate, compare, campaign): parse the flags into the
+// entry's options (apps/entries/entries.h), call it, write the files, print.
 #include <unistd.h>
 
 #include <chrono>

@@ -1,5 +1,6 @@
-// bearing-cert: the command-line front end. Each subcommand parses, calls one
-// library stage and prints its Result; no mathematics lives here.
+// bearing-cert: the command-line front end. Each subcommand parses its flags,
+// calls its entry (apps/entries/entries.h) and prints or writes what it
+// returns; no orchestration and no mathematics live here.
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>

@@ -1,5 +1,6 @@
-// `bearing-cert hardware FILE --profile PROFILE`: parse, call
-// analysis::RunHardware, print; --out writes the ROS 2 parameters file.
+// `bearing-cert hardware FILE --profile PROFILE`: parse, call the entry
+// commands::Hardware (apps/entries/entries.h), print; --out writes the ROS 2
+// parameters file.
 #include <unistd.h>
 
 #include <iostream>
