@@ -38,7 +38,7 @@ message(STATUS "bearing_cert Python module: for ${BC_PYTHON_EXECUTABLE} (Python 
 
 set(BC_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/bearing_cert)
 add_library(bc_python MODULE core.cc)
-target_link_libraries(bc_python PRIVATE pybind11::headers Python3::Module bc_reports bc_analysis
+target_link_libraries(bc_python PRIVATE pybind11::headers Python3::Module bc_commands bc_reports bc_analysis
   nlohmann_json::nlohmann_json bearing_cert_warnings)
 set_target_properties(bc_python PROPERTIES
   OUTPUT_NAME _core PREFIX "" SUFFIX ".${Python3_SOABI}${CMAKE_SHARED_MODULE_SUFFIX}"
@@ -48,7 +48,7 @@ set_target_properties(bc_python PROPERTIES
 target_link_options(bc_python PRIVATE LINKER:--exclude-libs,ALL)
 
 # The pure-Python layer, copied beside the extension.
-set(BC_PYTHON_SOURCES __init__.py _results.py)
+set(BC_PYTHON_SOURCES __init__.py _convert.py _results.py)
 set(_bc_copied "")
 foreach(_f IN LISTS BC_PYTHON_SOURCES)
   add_custom_command(OUTPUT ${BC_PYTHON_PACKAGE_DIR}/${_f}
