@@ -15,6 +15,9 @@ class Judging {
 
   void All() {
     const bool zero = r_.stop == StopReason::kZeroStart;
+    // u = 0 at every accepted step of a start off the target: the state never
+    // moved (an equilibrium start, F(delta(t0)) = 0), so delta(t) = delta(t0).
+    rest_ = !zero && r_.log_peak_input == kNegInf;
     ConvergedAtT(zero);
     Add(Claim::kCollisionAvoided, "||p_i(t) - p_j(t)|| > gamma for all pairs and t ((7), Theorems 1/3)",
         r_.min_distance > r_.gamma, r_.min_distance,
@@ -40,7 +43,13 @@ class Judging {
     std::string ev = "||delta|| = " + Fmt(r_.delta_final) +
                      " at the end of the s-phase (s = ln mu = " + Fmt(r_.s_end, 6) + ", stop: " + ToString(r_.stop) +
                      "), ||delta(t0)|| = " + Fmt(r_.delta0) + "; rule: ||delta(t0+T)|| <= 1e-12 ||delta(t0)||";
-    if (r_.schedule23) ev += "; schedule (23) keeps the gain finite, so delta(t0+T) is small but not 0 by design";
+    if (rest_)
+      ev += "; " + kAtRest + ", so delta(t0+T) = delta(t0)";
+    else if (r_.schedule23 && !zero)
+      ev +=
+          "; schedule (23) keeps the gain finite, so delta(t0+T) is not 0 by design (||delta(t0+T)|| / "
+          "||delta(t0)|| = " +
+          Fmt(r_.delta_final / r_.delta0, 4) + ")";
     if (!r_.schedule23 && (r_.stop == StopReason::kUnderflow || r_.stop == StopReason::kStatedEnd))
       ev += "; V is non-increasing, so this bounds ||delta(t0+T)||";
     Add(Claim::kConvergedAtT, "delta(t0+T) = 0 (Theorems 2/4)", zero ? true : ok, r_.delta_final, ev);
@@ -96,7 +105,9 @@ class Judging {
               Fmt(r_.predicted_tail_exponent, 6) + " (relative difference " + Fmt(rel, 3) + "); rule: within 5%");
     } else {
       Add(Claim::kTailExponentMatches, kappa_claim, zero ? std::optional<bool>(true) : std::nullopt, std::nullopt,
-          zero ? "delta(t0) = 0" : no_tail);
+          zero    ? "delta(t0) = 0"
+          : rest_ ? kAtRest + ": delta is constant, it neither decays nor grows, and there is no tail to fit"
+                  : no_tail);
     }
     if (r_.schedule23) {
       Add(Claim::kInputBounded, "u is bounded on [t0, inf)", true, PeakOrNull(),
@@ -104,9 +115,10 @@ class Judging {
               " and ||F|| is bounded, so u is bounded; measured peak ||u|| = " + FmtLog(r_.log_peak_input));
       const double jump = r_.input_jump_at_T.value_or(0.0);
       const double peak = std::exp(r_.log_peak_input);
-      Add(Claim::kInputC1, "u is C^1", zero ? true : jump <= 1e-9 * peak, jump,
+      Add(Claim::kInputC1, "u is C^1", zero || rest_ ? true : jump <= 1e-9 * peak, jump,
           "schedule (23): mu-dot drops to 0 at t0+T, so u jumps there by b h/(T_bar - T) ||F(delta(t0+T))|| = " +
-              Fmt(jump) + "; rule: C^1 iff the jump <= 1e-9 peak ||u||");
+              Fmt(jump) + "; rule: C^1 iff the jump <= 1e-9 peak ||u||" +
+              (rest_ ? "; " + kAtRest + " (u = 0, no jump)" : std::string()));
       return;
     }
     const double tol = o_.slope_tolerance;
@@ -132,6 +144,9 @@ class Judging {
       Add(Claim::kInputC1, c1_claim, SlopeJudgement(r_.tail_du_slope), r_.tail_du_slope,
           "fitted d ln||du/dt||/ds = " + (r_.tail_du_slope ? Fmt(*r_.tail_du_slope, 6) : std::string("n/a")) +
               tail_where + ", predicted 2/h - b lambda_w = " + Fmt(r_.predicted_du_slope, 6) + rule_du);
+    } else if (rest_) {
+      Add(Claim::kInputBounded, bounded_claim, true, 0.0, kAtRest + ", so u = 0 is bounded");
+      Add(Claim::kInputC1, c1_claim, true, 0.0, kAtRest + ", so u = 0 is C^1 (du/dt = 0)");
     } else {
       const std::optional<bool> undecided = zero ? std::optional<bool>(true) : std::nullopt;
       Add(Claim::kInputBounded, bounded_claim, undecided, std::nullopt, zero ? "delta(t0) = 0" : no_tail + rule_u);
@@ -142,7 +157,11 @@ class Judging {
   void PeakWithinBound() {
     const char* claim = "peak ||u|| <= the bound (12)-(14)";
     const std::optional<double> peak = PeakOrNull();
-    if (!r_.peak_input_bound) {
+    if (peak && *peak == 0.0) {
+      Add(Claim::kPeakWithinBound, claim, true, 0.0,
+          "measured peak ||u|| = 0 (u = 0 at every accepted step), within any bound" +
+              (r_.peak_input_bound ? ", here " + Fmt(*r_.peak_input_bound, 6) : std::string()));
+    } else if (!r_.peak_input_bound) {
       Add(Claim::kPeakWithinBound, claim, std::nullopt, peak,
           "design gives no finite bound (h beta < 1 with schedule (3)); measured peak ||u|| = " +
               FmtLog(r_.log_peak_input));
@@ -160,13 +179,17 @@ class Judging {
   }
 
   std::optional<double> PeakOrNull() const {
+    if (r_.log_peak_input == kNegInf) return 0.0;  // u = 0 at every sample
     if (!std::isfinite(r_.log_peak_input) || r_.log_peak_input > 709) return std::nullopt;
     return std::exp(r_.log_peak_input);
   }
 
+  const std::string kAtRest =
+      "measured u = 0 at every accepted step: the state never moved (an equilibrium start, F(delta(t0)) = 0)";
   const JudgeInput& in_;
   const SimulateOptions& o_;
   SimulationResult& r_;
+  bool rest_ = false;
 };
 
 }  // namespace

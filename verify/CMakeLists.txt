@@ -1,6 +1,7 @@
 add_library(bc_verify
   certify.cc
   enclosures.cc
+  equilibrium.cc
   exact_rigidity.cc
   flex_search.cc
   inertia.cc

@@ -10,6 +10,7 @@
 #include "lib/errors.h"
 #include "lib/format.h"
 #include "lib/geometry.h"
+#include "verify/equilibrium.h"
 #include "verify/min_distance.h"
 
 namespace bearing_cert {
@@ -149,6 +150,7 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   // Only --normalize replaces p0 by p0' (docs/soundness.md §3), and then says so.
   std::vector<CertifiedCondition> pre;
   bool centroid_exact = true, scale_exact = true;
+  std::optional<Interval> homothety;  // s*/s0, the factor from p0 to p0' (when normalised and enclosed)
   if (!lf) {
     centroid_exact = ExactCentroidTimesN(d, p0) == ExactCentroidTimesN(d, f.target);
     scale_exact = ExactScaleSquaredTimesN(d, p0) == ExactScaleSquaredTimesN(d, f.target);
@@ -172,6 +174,7 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
       }
       r.normalized = true;
       r.normalization_distance = dist;
+      if (s0_written.lower() > 0) homothety = sc.s_star / s0_written;
       P0 = P0n;
       r.normalization_note = std::string(
                                  "--normalize: this certificate is for the normalised start p0' = "
@@ -203,6 +206,7 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   const IVec delta = P0 - Pstar;
   sc.delta0 = sqrt(delta.squaredNorm());
   const bool at_target = p0 == f.target && !r.normalized;
+  r.start_equilibrium = DecideStartEquilibrium(f, p0);
   const Interval rr = rstar.squaredNorm();
   if (at_target) {
     sc.sin2 = Interval(1.0);  // δ(t0) = 0: no angle, and nothing left to do
@@ -331,75 +335,117 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   };
   const std::string th = "Theorem " + r.theorem;
   const std::string for_start = r.normalized ? " (for p0')" : "";
+  const std::string start = r.start();
   std::vector<std::pair<std::string, Verdict>> hyp{{"rigidity", r.check.rigidity.verdict}};
   for (const auto& k : r.conditions) hyp.push_back({k.name, k.verdict});
   if (!r.check.selftest.ok) hyp.push_back({"interval self-test", Verdict::kInconclusive});
   using Decision = std::pair<Verdict, std::string>;
   const Decision unproven{Verdict::kInconclusive, "not proven: " + th + " needs " + Missing(hyp)};
-  // Schedule (23), whatever the hypotheses: the gain stays finite, F is
-  // Lipschitz near δ = 0 (every target edge has positive length) and δ = 0
-  // is an equilibrium, so by uniqueness of solutions δ(t) = 0 at some t would
-  // force δ ≡ 0, contradicting δ(t0) ≠ 0. For the same reason δ(t0+T) is no
-  // equilibrium, so F(δ(t0+T)) ≠ 0 while μ̇/μ drops from h/(T̄ − T) to 0.
+  // Is the start an equilibrium, F(δ(t0)) = 0? Decided exactly on the file's
+  // p0 (verify/equilibrium.h); p0' = p̄* + (s*/s0)(p0 − p̄0) is a positive
+  // homothety of p0, so it has p0's bearings and the same answer. Every edge
+  // of the start has positive length (else the answer is inconclusive), so F
+  // is locally Lipschitz there and, by uniqueness of solutions (the gain is
+  // continuous on [t0, t0 + T) for (3) and (23), constant after), an
+  // equilibrium start stays put: p(t) = p(t0) and u ≡ 0 for all t. A start
+  // that is no equilibrium reaches none in finite time while the gain is
+  // finite: the constant solution through the reached point would, by the
+  // same uniqueness run backwards, be the solution from p(t0).
+  const bool equilibrium = r.start_equilibrium.verdict == Verdict::kVerified;
+  const bool moving = r.start_equilibrium.verdict == Verdict::kRefuted;  // F(δ(t0)) ≠ 0 exactly
   // δ(t0) ≠ 0 is exact for the file's p0 (p0 ≠ p* as doubles); for p0' only
   // when its enclosure excludes 0. The enclosure of ‖δ(t0)‖ alone is not
   // enough for p0: it reaches 0 when δ underflows (a start 1e-161 off p*).
-  const bool schedule23_moving = gains.T_bar && !at_target;
-  const bool finite_gain_start = schedule23_moving && (!r.normalized || sc.delta0.lower() > 0);
-  // The claims Theorem 2/4 gives: refuted by (23) whatever the hypotheses,
-  // verified with every hypothesis or at the target, else `otherwise`.
-  auto from_theorem = [&](const std::string& why23, const std::string& via, const std::string& at_target_why,
-                          const Decision& otherwise) -> Decision {
-    if (finite_gain_start) return {Verdict::kRefuted, why23 + for_start};
-    if (schedule23_moving)  // never verified under (23) unless the start is the target
+  const bool delta_nonzero = r.normalized ? sc.delta0.lower() > 0 : !at_target;
+  const bool schedule23 = gains.T_bar.has_value();
+  const std::string at_rest = start + " is an equilibrium: " + r.start_equilibrium.reason +
+                              ", so F(delta(t0)) = 0; by uniqueness of solutions (F is locally Lipschitz where every "
+                              "edge has positive length) p(t) = " +
+                              start + " and u = 0 for all t";
+  const Decision convergence = [&]() -> Decision {
+    if (at_target) return {Verdict::kVerified, "p0 = p* exactly: every g_ij = g*_ij, so u = 0 and p(t) = p* for all t"};
+    if (equilibrium && delta_nonzero) {
+      const bool reflected = verdict_of(ToString(Hypothesis::kNotReflected)) == Verdict::kRefuted;
+      return {Verdict::kRefuted,
+              (reflected ? "p0 = 2 centroid(p*) - p*: " : "") + at_rest + ", and " + start + " != p*"};
+    }
+    // Schedule (23), whatever the hypotheses and whatever the start: the gain
+    // stays finite, F is Lipschitz near δ = 0 (every target edge has positive
+    // length) and δ = 0 is an equilibrium, so δ(t) = 0 at some t would force
+    // δ ≡ 0, contradicting δ(t0) ≠ 0.
+    if (schedule23 && delta_nonzero)
+      return {Verdict::kRefuted,
+              "schedule (23) keeps the gain finite (at most a + b h/(T_bar - T)), so by uniqueness of solutions a "
+              "start with delta(t0) != 0 never reaches the equilibrium delta = 0 in finite time: ||delta(t0+T)|| > "
+              "0" +
+                  for_start};
+    if (schedule23)  // never verified under (23) unless the start is the target
       return {Verdict::kInconclusive,
               "schedule (23): not proven, since p0' = p* is not decided (its enclosure "
               "reaches delta = 0); with delta(t0) != 0 this claim is false"};
-    if (all == Verdict::kVerified) return {Verdict::kVerified, via + ": every hypothesis verified" + for_start};
-    if (at_target) return {Verdict::kVerified, at_target_why};
-    return otherwise;
-  };
-  const Decision not_reached = [&]() -> Decision {
+    if (all == Verdict::kVerified) return {Verdict::kVerified, th + ": every hypothesis verified" + for_start};
     if (!lf && !r.normalized && !centroid_exact)
       return {Verdict::kRefuted,
               "the centroid is invariant under (2) and centroid(p0) != centroid(p*) exactly, so "
               "p(t) != p* for all t"};
     if (!lf && !r.normalized && !scale_exact)
       return {Verdict::kRefuted, "the scale is invariant under (2) and s(p0) != s* exactly, so p(t) != p* for all t"};
-    if (!lf && !r.normalized &&
-        verdict_of(ToString(Hypothesis::kNotReflected)) == Verdict::kRefuted)  // p0 = 2p̄* − p* ≠ p*
-      return {Verdict::kRefuted,
-              "p0 = 2 centroid(p*) - p* is an equilibrium of (2) (every g_ij = -g*_ij, so u = 0) other than p*"};
     return unproven;
   }();
-  const Decision convergence = from_theorem(
-      "schedule (23) keeps the gain finite (at most a + b h/(T_bar - T)), so by uniqueness of solutions a start with "
-      "delta(t0) != 0 never reaches the equilibrium delta = 0 in finite time: ||delta(t0+T)|| is small (envelope "
-      "(11)) but not 0",
-      th, "p0 = p* exactly: every g_ij = g*_ij, so u = 0 and p(t) = p* for all t", not_reached);
   const Verdict v7 = verdict_of(ToString(Hypothesis::kCollision7));
   const Decision distance = [&]() -> Decision {
-    const Interval d0 = r.normalized ? Interval(0.0, kInf) : EncloseMinDistance(d, p0);
+    // min_{i≠j} ‖p_i(t0) − p_j(t0)‖: p0' is p0 scaled by s*/s0 about a point.
+    Interval d0(0.0, kInf);
+    if (!r.normalized)
+      d0 = EncloseMinDistance(d, p0);
+    else if (homothety)
+      d0 = EncloseMinDistance(d, p0) * *homothety;
     const std::string th13 = lf ? "Theorem 3" : "Theorem 1";
+    const std::string min0 = "min_{i!=j} ||p_i(t0) - p_j(t0)|| in " + FormatInterval(d0);
     if (r.check.rigidity.verdict == Verdict::kVerified && v7 == Verdict::kVerified && r.check.selftest.ok)
       return {Verdict::kVerified, th13 + ": rigidity and (7) verified" + for_start};
-    if (at_target && d0.lower() > gamma)
-      return {Verdict::kVerified, "p0 = p* exactly is an equilibrium (u = 0), and min_{i!=j} ||p*_i - p*_j|| in " +
-                                      FormatInterval(d0) + " > gamma"};
+    if (equilibrium) {  // every distance keeps its value at t0
+      Verdict v = d0.lower() > gamma    ? Verdict::kVerified
+                  : d0.upper() <= gamma ? Verdict::kRefuted
+                                        : Verdict::kInconclusive;
+      std::string how = min0;
+      if (v == Verdict::kInconclusive && !r.normalized) {
+        v = ExactMinDistanceAbove(d, p0, gamma);
+        how = "min_{i!=j} ||p_i(t0) - p_j(t0)||^2 compared with gamma^2 exactly (rational arithmetic)";
+      }
+      if (v == Verdict::kVerified) return {Verdict::kVerified, at_rest + ", and " + how + " > gamma"};
+      if (v == Verdict::kRefuted) return {Verdict::kRefuted, at_rest + ", and " + how + " <= gamma"};
+      return {Verdict::kInconclusive, at_rest + ", but " + min0 + " is not separated from gamma"};
+    }
     if (d0.upper() < gamma)
-      return {Verdict::kRefuted, "two agents start closer than gamma: min_{i!=j} ||p_i(t0) - p_j(t0)|| in " +
-                                     FormatInterval(d0) + " < gamma, and distances are continuous in t"};
+      return {Verdict::kRefuted,
+              "two agents start closer than gamma: " + min0 + " < gamma, and distances are continuous in t"};
     return {Verdict::kInconclusive,
             "not proven: " + th13 + " needs " +
                 Missing({{"rigidity", r.check.rigidity.verdict}, {ToString(Hypothesis::kCollision7), v7}})};
   }();
-  const Decision input = from_theorem(
-      "schedule (23): mu-dot/mu drops from h/(T_bar - T) to 0 at t0 + T, so u jumps there by b h/(T_bar - T) "
-      "||F(delta(t0+T))|| > 0 (delta(t0+T) is no equilibrium: none is reached in finite time with a finite gain); u "
-      "is bounded (the gain is at most a + b h/(T_bar - T)) but not C1",
-      th + " (Remark 7)", "p0 = p* exactly: u = 0 for all t",
-      {Verdict::kInconclusive,
-       unproven.second + "; (9)/(20) are sufficient, not necessary, so their failure refutes nothing"});
+  const Decision input = [&]() -> Decision {
+    if (at_target) return {Verdict::kVerified, "p0 = p* exactly: u = 0 for all t"};
+    if (equilibrium) return {Verdict::kVerified, at_rest};
+    // Schedule (23): the gain is at most a + b h/(T_bar − T), so u is
+    // bounded; μ̇/μ drops from h/(T̄ − T) to 0 at t0 + T, so u jumps there by
+    // b h/(T̄ − T)·‖F(δ(t0+T))‖, and F(δ(t0+T)) ≠ 0 needs a start that is no
+    // equilibrium (then none is reached in finite time).
+    if (schedule23 && moving)
+      return {Verdict::kRefuted,
+              "schedule (23): mu-dot/mu drops from h/(T_bar - T) to 0 at t0 + T, so u jumps there by b h/(T_bar - "
+              "T) ||F(delta(t0+T))||, which is > 0: " +
+                  start + " is no equilibrium (" + r.start_equilibrium.reason +
+                  "), so by uniqueness of solutions none is reached in finite time with a finite gain; u is "
+                  "bounded (the gain is at most a + b h/(T_bar - T)) but not C1"};
+    if (schedule23)
+      return {Verdict::kInconclusive,
+              "schedule (23): not proven, and the jump of u at t0 + T is not decided: " + r.start_equilibrium.reason};
+    if (all == Verdict::kVerified)
+      return {Verdict::kVerified, th + " (Remark 7): every hypothesis verified" + for_start};
+    return {Verdict::kInconclusive,
+            unproven.second + "; (9)/(20) are sufficient, not necessary, so their failure refutes nothing"};
+  }();
   r.claims.push_back({"convergence_at_t0_plus_T", "p(t) reaches p* at t0 + T", convergence.first, convergence.second});
   r.claims.push_back({"distance_above_gamma", "every inter-agent distance stays above gamma for t > t0", distance.first,
                       distance.second});

@@ -10,6 +10,7 @@
 #include "lib/spectrum.h"
 #include "lib/verdict.h"
 #include "verify/enclosures.h"
+#include "verify/equilibrium.h"
 #include "verify/exact_rigidity.h"
 #include "verify/interval.h"
 #include "verify/interval_selftest.h"
@@ -81,6 +82,9 @@ struct CertifyResult {
   /// Leaderless, not normalised: enclosures of ‖p̄(t0) − p̄*‖ and s(t0) − s*.
   Interval centroid_offset{0.0}, scale_offset{0.0};
   std::string normalization_note;
+  /// Whether the start (p0, or p0', which has p0's bearings) is an equilibrium,
+  /// F(δ(t0)) = 0, decided exactly: the premise of every uniqueness argument.
+  StartEquilibrium start_equilibrium;
   /// All hypotheses of the theorem (and rigidity) verified / one refuted / else.
   Verdict conclusion = Verdict::kInconclusive;
   /// "p0" or "p0'": the start every line of this certificate is about.
