@@ -12,6 +12,7 @@
 #include <string>
 
 #include "tests/support/soundness.h"
+#include "tests/support/soundness_equilibrium.h"
 
 int main(int argc, char** argv) {
   double minutes = 60;
@@ -27,10 +28,25 @@ int main(int argc, char** argv) {
   long cases = 0, discarded = 0, failures = 0;
   std::map<std::string, long> kinds;
   const rc::Gen<bc_test::HostileCase> gen = bc_test::GenHostileCase();
+  const rc::Gen<bc_test::EquilibriumCase> gen_equilibrium = bc_test::GenEquilibriumCase();
   double last_report = 0;
   for (; elapsed() < minutes * 60; ++seed) {
     bc_test::HostileCase hc;
     try {
+      if (seed % 4 == 0) {  // issue 21: equilibrium starts, under (3) and (23)
+        const bc_test::EquilibriumCase ec = gen_equilibrium(rc::Random(seed), static_cast<int>(seed % 101)).value();
+        ++cases;
+        ++kinds["equilibrium: " + ec.kind + (ec.f.leader_follower() ? ", leaders" : "")];
+        const std::vector<std::string> bad = bc_test::EquilibriumViolations(ec);
+        if (!bad.empty()) {
+          ++failures;
+          std::cout << "VIOLATION at seed " << seed << ":\n";
+          for (const auto& b : bad) std::cout << "  " << b << "\n";
+          bc_test::showValue(ec, std::cout);
+          std::cout << "\n";
+        }
+        continue;
+      }
       hc = gen(rc::Random(seed), static_cast<int>(seed % 101)).value();
     } catch (const rc::GenerationFailure&) {
       ++discarded;

@@ -224,6 +224,10 @@ TEST_CASE("A start at the target, options and missing data", "[analysis][simulat
   CHECK(r.stop == an::StopReason::kZeroStart);
   CHECK(r.delta_final == 0.0);
   CHECK(Yes(r, an::Claim::kConvergedAtT));
+  // u = 0: a peak of 0 lies within any bound (it was judged "grows without bound").
+  CHECK(Yes(r, an::Claim::kPeakWithinBound));
+  REQUIRE(r.PeakInput());
+  CHECK(*r.PeakInput() == 0.0);
 
   an::SimulateOptions bad;
   bad.rtol = 0;
@@ -237,6 +241,53 @@ TEST_CASE("A start at the target, options and missing data", "[analysis][simulat
   g = Example("cube.json");
   g.gamma.reset();
   CHECK_THROWS_AS(an::Simulate(g, s), bc::InputError);
+}
+
+TEST_CASE("An equilibrium start off the target: u = 0, every judgement says so", "[analysis][simulate][equilibrium]") {
+  // Issue 21, item 1: the reflection of a leaderless target and a follower
+  // slid along its only edge (towards, away from and past the leader, which
+  // reverses its bearing) keep delta(t) = delta(t0) != 0 and u = 0.
+  std::vector<std::pair<std::string, bc::Formation>> cases;
+  bc::Formation cube = Example("cube.json");
+  cube.initial = -cube.target;  // 2 centroid(p*) - p*, centroid 0
+  cases.push_back({"reflected cube", cube});
+  for (double lambda : {2.0, 0.5, -1.0}) {
+    bc::Formation f = Example("cube.json");
+    f.d = 2;
+    f.target = (bc::VecX(6) << 0, 0, 4, 0, 2, 2).finished();
+    f.edges = {{0, 1}, {1, 2}};
+    f.leaders = {0, 1};
+    bc::VecX p0 = f.target;
+    p0[4] = 4 - 2 * lambda;
+    p0[5] = 2 * lambda;
+    f.initial = p0;
+    f.gamma = 0.1;
+    cases.push_back({"follower slid, lambda " + std::to_string(lambda), f});
+  }
+  for (auto& [name, f] : cases) {
+    for (const bool hw : {true, false}) {
+      INFO(name << ", schedule " << (hw ? "(23)" : "(3)"));
+      f.gains.T_bar = hw ? std::optional<double>(*f.gains.T * 1.1) : std::nullopt;
+      const bc::SpectrumResult s = bc::ComputeSpectrum(f);
+      const an::SimulationResult r = an::Simulate(f, s, Quiet());
+      REQUIRE(r.PeakInput());
+      CHECK(*r.PeakInput() == 0.0);
+      CHECK(r.delta_final == r.delta0);
+      CHECK(No(r, an::Claim::kConvergedAtT));
+      const an::Judgement* conv = r.Find(an::Claim::kConvergedAtT);
+      REQUIRE(conv);
+      CHECK_THAT(conv->evidence, !Catch::Contains("small"));
+      CHECK_THAT(conv->evidence, Catch::Contains("equilibrium"));
+      CHECK(Yes(r, an::Claim::kPeakWithinBound));
+      CHECK(Yes(r, an::Claim::kInputBounded));
+      CHECK(Yes(r, an::Claim::kInputC1));
+      // A constant delta neither decays nor grows: no tail exponent is claimed.
+      CHECK_FALSE(r.tail_exponent);
+      CHECK_FALSE(r.Holds(an::Claim::kTailExponentMatches).has_value());
+      CHECK(Yes(r, an::Claim::kVNonincreasing));
+      CHECK(Yes(r, an::Claim::kCollisionAvoided));
+    }
+  }
 }
 
 TEST_CASE("JSON keeps the output contract and never has a NaN or an infinity", "[analysis][simulate][json]") {

@@ -5,6 +5,7 @@
 #include <rapidcheck/catch.h>
 
 #include "tests/support/soundness.h"
+#include "tests/support/soundness_equilibrium.h"
 
 TEST_CASE("no wrong verdict and no missed enclosure on hostile formations", "[properties][soundness]") {
   // Three properties of 100 cases each (RapidCheck's default count).
@@ -18,4 +19,17 @@ TEST_CASE("no wrong verdict and no missed enclosure on hostile formations", "[pr
       RC_ASSERT(bad.empty());
     });
   }
+}
+
+TEST_CASE("equilibrium starts: every claim agrees with the exact truth, under (3) and (23)",
+          "[properties][soundness][equilibrium]") {
+  rc::prop("equilibrium starts, leaderless and leader-follower", [] {
+    const bc_test::EquilibriumCase ec = *bc_test::GenEquilibriumCase();
+    RC_TAG(ec.kind);
+    RC_TAG(ec.f.leader_follower() ? "leaders" : "leaderless");
+    RC_TAG(ec.f.gains.T_bar ? "(23)" : "(3)");
+    const std::vector<std::string> bad = bc_test::EquilibriumViolations(ec);
+    for (const auto& b : bad) RC_LOG() << b << "\n";
+    RC_ASSERT(bad.empty());
+  });
 }

@@ -203,7 +203,57 @@ struct ExactFacts {
   bool scale_equal = true;     ///< s(p0) = s* exactly
   bool reflected = false;      ///< p0 = 2p̄* − p* exactly
   bool at_target = false;      ///< p0 = p* exactly
+  bool equilibrium = false;    ///< F(p0 − p*) = 0: P_{e_k} e*_k = 0 on every edge that moves an agent
+  /// p0' = p̄* + (s*/s0)(p0 − p̄0) = p* exactly (--normalize): p0 − p̄0 is a positive multiple of p* − p̄*.
+  bool normalized_at_target = false;
 };
+
+/// F(p0 − p*) = 0, exactly: every edge k that reaches a follower (every edge,
+/// leaderless) has ‖e_k‖² e*_k = (e_kᵀe*_k) e_k, i.e. P_{e_k} e*_k = 0 up to the
+/// positive factor ‖e_k‖². (With the leaders on their targets, which the
+/// parser demands, F = 0 forces this: δᵀF = −Σ_k ‖e*_k‖ ‖P_{g_k} g*_k‖².)
+inline bool ExactEquilibrium(const Formation& f, const VecX& p0) {
+  const int d = f.d;
+  const std::vector<bool> leader = f.leader_mask();
+  for (const auto& k : f.edges) {
+    if (leader[k.i] && leader[k.j]) continue;
+    std::vector<mpq_class> e(d), es(d);
+    mpq_class ee = 0, ees = 0;
+    for (int c = 0; c < d; ++c) {
+      e[c] = mpq_class(p0[k.j * d + c]) - mpq_class(p0[k.i * d + c]);
+      es[c] = mpq_class(f.target[k.j * d + c]) - mpq_class(f.target[k.i * d + c]);
+      ee += e[c] * e[c];
+      ees += e[c] * es[c];
+    }
+    for (int c = 0; c < d; ++c)
+      if (ee * es[c] != ees * e[c]) return false;
+  }
+  return true;
+}
+
+/// The rational vectors n(p − p̄) of a stacked p, exactly.
+inline std::vector<mpq_class> ExactCenteredTimesN(int d, const VecX& p) {
+  const Eigen::Index n = p.size() / d;
+  std::vector<mpq_class> sum(d, 0), out(p.size());
+  for (Eigen::Index i = 0; i < p.size(); ++i) sum[i % d] += mpq_class(p[i]);
+  for (Eigen::Index i = 0; i < p.size(); ++i) out[i] = mpq_class(p[i]) * static_cast<long>(n) - sum[i % d];
+  return out;
+}
+
+/// p0' = p* exactly: a = n(p0 − p̄0) and b = n(p* − p̄*) are positively parallel (b ≠ 0).
+inline bool ExactNormalizedAtTarget(const Formation& f, const VecX& p0) {
+  const std::vector<mpq_class> a = ExactCenteredTimesN(f.d, p0), b = ExactCenteredTimesN(f.d, f.target);
+  mpq_class aa = 0, ab = 0, bb = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    aa += a[i] * a[i];
+    ab += a[i] * b[i];
+    bb += b[i] * b[i];
+  }
+  if (bb == 0 || ab <= 0) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i] * bb != ab * b[i]) return false;
+  return true;
+}
 
 inline ExactFacts ComputeExactFacts(const Formation& f) {
   using hostile_internal::Q;
@@ -232,6 +282,8 @@ inline ExactFacts ComputeExactFacts(const Formation& f) {
     for (int k = 0; k < d && e.reflected; ++k)
       e.reflected = Q(p0[i * d + k]) * n == 2 * cs[k] - Q(f.target[i * d + k]) * n;
   e.at_target = p0 == f.target;
+  e.equilibrium = ExactEquilibrium(f, p0);
+  e.normalized_at_target = !f.leader_follower() && ExactNormalizedAtTarget(f, p0);
   return e;
 }
 
@@ -392,28 +444,38 @@ inline std::vector<std::string> HostileViolations(const HostileCase& hc) {
 
   // Claims.
   const bool schedule23 = f.gains.T_bar.has_value();
-  const Big init_dmin = HpMinDistance(d, ToBig(*f.initial));
+  // The certified start (p0, or p0' with p0's bearings): at the target? δ(t0) ≠ 0?
+  const bool start_at_target = r.normalized ? ex.normalized_at_target : ex.at_target;
+  const Big start_dmin = HpMinDistance(d, p0);  // of p0 or p0' (50 digits)
   for (const auto& k : r.claims) {
     const std::string tag = "claim " + k.name + " (" + ToString(k.verdict) + ": " + k.reason + ")";
     if (k.name == "distance_above_gamma") {
       const bool thm = ex.rigid && hp.gamma < hp.dmin && hp.delta0 < hp.bound7 + Big("1e-30") * (hp.dmin + hp.gamma);
-      const bool eq = ex.at_target && init_dmin > hp.gamma;
+      // An equilibrium start keeps every distance (u = 0 for all t).
+      const bool eq = ex.equilibrium && start_dmin > hp.gamma;
       if (k.verdict == Verdict::kVerified && !thm && !eq) bad.push_back(tag + ": no theorem gives it");
-      if (k.verdict == Verdict::kRefuted && !(init_dmin < hp.gamma))
+      if (k.verdict == Verdict::kRefuted && !(start_dmin < hp.gamma) &&
+          !(ex.equilibrium && start_dmin <= hp.gamma * (1 + Big("1e-40"))))
         bad.push_back(tag + ": no start pair is closer than gamma");
     } else if (k.name == "convergence_at_t0_plus_T") {
-      if (k.verdict == Verdict::kVerified && !all_hold && !ex.at_target) bad.push_back(tag + ": hypotheses fail");
+      if (k.verdict == Verdict::kVerified && !all_hold && !start_at_target) bad.push_back(tag + ": hypotheses fail");
       // Schedule (23): a finite gain reaches no equilibrium in finite time.
-      if (k.verdict == Verdict::kVerified && schedule23 && !ex.at_target) bad.push_back(tag + ": (23) never converges");
+      if (k.verdict == Verdict::kVerified && schedule23 && !start_at_target)
+        bad.push_back(tag + ": (23) never converges");
+      // An equilibrium start other than p* stays there.
+      if (k.verdict == Verdict::kVerified && ex.equilibrium && !start_at_target)
+        bad.push_back(tag + ": the start is an equilibrium other than p*");
       const bool proof =
           (!lf && !r.normalized && (!ex.centroid_equal || !ex.scale_equal || (ex.reflected && !ex.at_target))) ||
-          (schedule23 && hp.delta0 > 0);
+          ((schedule23 || ex.equilibrium) && !start_at_target);
       if (k.verdict == Verdict::kRefuted && !proof) bad.push_back(tag + ": refuted without a proof");
     } else if (k.name == "input_bounded_and_C1") {
-      if (k.verdict == Verdict::kVerified && !all_hold && !ex.at_target) bad.push_back(tag + ": hypotheses fail");
-      // Schedule (23): u jumps at t0+T unless δ(t0) = 0.
-      if (k.verdict == Verdict::kVerified && schedule23 && !ex.at_target) bad.push_back(tag + ": (23) makes u jump");
-      if (k.verdict == Verdict::kRefuted && !(schedule23 && hp.delta0 > 0))
+      // An equilibrium start has u = 0 for all t (the reflection, a follower slid along its edge, p*).
+      if (k.verdict == Verdict::kVerified && !all_hold && !ex.equilibrium) bad.push_back(tag + ": hypotheses fail");
+      if (k.verdict == Verdict::kRefuted && ex.equilibrium) bad.push_back(tag + ": the start is an equilibrium, u = 0");
+      // Schedule (23): u jumps at t0+T unless δ(t0) is an equilibrium.
+      if (k.verdict == Verdict::kVerified && schedule23 && !ex.equilibrium) bad.push_back(tag + ": (23) makes u jump");
+      if (k.verdict == Verdict::kRefuted && !(schedule23 && !ex.equilibrium))
         bad.push_back(tag + ": nothing but the jump of (23) can refute it");
     } else {
       bad.push_back("unexpected " + tag);

@@ -269,3 +269,112 @@ TEST_CASE("a non-rigid target with an astronomically large gain", "[verify][cert
   CHECK(Find(r, "gain_9").verdict != Verdict::kVerified);
   CHECK(Find(r, "gain_9").lhs.lower() <= 0.0);
 }
+
+namespace {
+
+// Leaders 0 and 1; follower 2 has one edge, (1, 2), with e*_12 = (-2, 2).
+// p2 = p*_1 + lambda e*_12 keeps that edge parallel to its target edge:
+// lambda = 2 slides the follower away from leader 1, 0.5 towards it, -1 past
+// it (the bearing is reversed). Every such start is an equilibrium.
+Formation FollowerOnOneEdge(double lambda, std::optional<double> T_bar) {
+  Formation f = bc_test::MakeFormation(2, Stack({{0, 0}, {4, 0}, {2, 2}}), bc_test::Edges({{0, 1}, {1, 2}}), {0, 1});
+  VecX p0 = f.target;
+  p0[4] = 4 - 2 * lambda;
+  p0[5] = 2 * lambda;
+  bc_test::SetProblem(&f, p0, 0.2, 5, 5, 4, 0.1, T_bar);
+  return f;
+}
+
+const CertifiedClaim& Claim(const CertifyResult& r, const std::string& name) {
+  for (const auto& k : r.claims)
+    if (k.name == name) return k;
+  FAIL("no claim " << name);
+  return r.claims.front();
+}
+
+}  // namespace
+
+TEST_CASE("an equilibrium start: u = 0, so a bounded C1 input is verified and p* is never reached",
+          "[verify][certify][equilibrium]") {
+  // Issue 21, item 1: under (23) the jump argument needs F(delta(t0+T)) != 0,
+  // which fails when the start is already an equilibrium with delta(t0) != 0.
+  for (const std::optional<double> T_bar : {std::optional<double>(4.4), std::optional<double>()}) {
+    INFO("schedule " << (T_bar ? "(23)" : "(3)"));
+    std::vector<std::pair<std::string, Formation>> cases;
+    Formation refl = Rectangle();
+    refl.initial = -refl.target;  // 2 centroid(p*) - p*, every bearing reversed
+    refl.gains.T_bar = T_bar;
+    cases.push_back({"reflected rectangle", refl});
+    Formation cube = bc_test::Example("cube.json");  // K8 cube, reflected through its centroid 0
+    cube.initial = -cube.target;
+    cube.gains.T_bar = T_bar;
+    cases.push_back({"reflected cube", cube});
+    for (double lambda : {2.0, 0.5, -1.0})
+      cases.push_back({"follower slid, lambda " + std::to_string(lambda), FollowerOnOneEdge(lambda, T_bar)});
+    for (const auto& [name, f] : cases) {
+      INFO(name);
+      const CertifyResult r = RunChecked(f);
+      CHECK(r.start_equilibrium.verdict == Verdict::kVerified);
+      CHECK(Claim(r, "input_bounded_and_C1").verdict == Verdict::kVerified);
+      CHECK_THAT(Claim(r, "input_bounded_and_C1").reason, Contains("equilibrium"));
+      CHECK(Claim(r, "convergence_at_t0_plus_T").verdict == Verdict::kRefuted);
+      CHECK_THAT(Claim(r, "convergence_at_t0_plus_T").reason, Contains("equilibrium"));
+      // Distances keep their start values, all well above gamma.
+      CHECK(Claim(r, "distance_above_gamma").verdict == Verdict::kVerified);
+    }
+  }
+  SECTION("the reflection counts its reversed edges") {
+    Formation f = Rectangle();
+    f.initial = -f.target;
+    CHECK(Run(f).start_equilibrium.reversed == 6);
+    CHECK(Run(FollowerOnOneEdge(-1.0, 4.4)).start_equilibrium.reversed == 1);
+    CHECK(Run(FollowerOnOneEdge(2.0, 4.4)).start_equilibrium.reversed == 0);
+  }
+  SECTION("an equilibrium start whose distance equals gamma exactly: refuted, for all t") {
+    Formation f = FollowerOnOneEdge(0.5, 4.4);  // follower at (3, 1): sqrt(2) from leader 1
+    f.gamma = 2.0;                              // the closest pair is leader 1 and the follower, |(-1, 1)| = sqrt 2 < 2
+    CHECK(Claim(Run(f), "distance_above_gamma").verdict == Verdict::kRefuted);
+    f = FollowerOnOneEdge(0.25, 4.4);  // follower at (3.5, 0.5): |(-0.5, 0.5)| = sqrt(0.5)
+    f.gamma = std::sqrt(0.5);          // a double a little off sqrt(0.5): exact comparison decides
+    const mpq_class g(*f.gamma);
+    const Verdict want = mpq_class(1, 2) > g * g ? Verdict::kVerified : Verdict::kRefuted;
+    CHECK(Claim(Run(f), "distance_above_gamma").verdict == want);
+  }
+}
+
+TEST_CASE("one ulp off an equilibrium is no equilibrium: the (23) jump refutes a C1 input",
+          "[verify][certify][equilibrium]") {
+  Formation f = FollowerOnOneEdge(2.0, 4.4);
+  VecX p0 = *f.initial;
+  p0[4] = std::nextafter(p0[4], 10.0);
+  f.initial = p0;
+  const CertifyResult r = RunChecked(f);
+  CHECK(r.start_equilibrium.verdict == Verdict::kRefuted);
+  CHECK(r.start_equilibrium.edge == 1);
+  CHECK(Claim(r, "input_bounded_and_C1").verdict == Verdict::kRefuted);
+  CHECK_THAT(Claim(r, "input_bounded_and_C1").reason, Contains("no equilibrium"));
+  CHECK(Claim(r, "convergence_at_t0_plus_T").verdict == Verdict::kRefuted);
+  // Under (3) nothing refutes either claim.
+  f.gains.T_bar.reset();
+  const CertifyResult r3 = RunChecked(f);
+  CHECK(Claim(r3, "input_bounded_and_C1").verdict == Verdict::kInconclusive);
+  CHECK(Claim(r3, "convergence_at_t0_plus_T").verdict == Verdict::kInconclusive);
+}
+
+TEST_CASE("DecideStartEquilibrium: edges between leaders are not looked at, a 0-length edge decides nothing",
+          "[verify][certify][equilibrium]") {
+  Formation f = FollowerOnOneEdge(2.0, 4.4);
+  CHECK(DecideStartEquilibrium(f, f.target).verdict == Verdict::kVerified);
+  VecX p0 = f.target;
+  p0[4] = p0[2];  // follower on leader 1: edge (1, 2) has length 0
+  p0[5] = p0[3];
+  CHECK(DecideStartEquilibrium(f, p0).verdict == Verdict::kInconclusive);
+  // A leader off its target (not a valid file): a non-parallel edge proves nothing.
+  p0 = f.target;
+  p0[0] = 1;
+  p0[5] = 3;
+  CHECK(DecideStartEquilibrium(f, p0).verdict == Verdict::kInconclusive);
+  // Leaderless: no edge, no force.
+  Formation g = bc_test::MakeFormation(2, Stack({{0, 0}, {1, 0}}), {});
+  CHECK(DecideStartEquilibrium(g, Stack({{5, 5}, {7, -1}})).verdict == Verdict::kVerified);
+}
