@@ -39,14 +39,19 @@ inline void showValue(const EquilibriumCase& c, std::ostream& os) {
 
 namespace equilibrium_internal {
 
-/// ‖F(p0 − p*)‖ in 50 digits, F_i = Σ_j P_{g_ij} g*_ij (followers only): a
-/// sum of terms of norm ≤ 1 whatever the scale, so an exact equilibrium gives
-/// ~1e-49 and one double ulp off gives ~1e-16.
-inline Big HpForceNorm(const Formation& f, const VecX& p0) {
+/// ‖F(p0 − p*)‖ in 50 digits, F_i = Σ_j P_{g_ij} g*_ij (followers only), a
+/// sum of terms of norm ≤ 1 whatever the scale (an exact equilibrium gives
+/// ~1e-49), and the lower bound Σ_k ‖e*_k‖ ‖P_{g_k} g*_k‖² / ‖δ‖ that the
+/// identity |δᵀF| = Σ_k ‖e*_k‖ ‖P_{g_k} g*_k‖² and Cauchy–Schwarz give.
+struct HpForce {
+  Big norm, lower_bound;
+};
+inline HpForce HpForceNorm(const Formation& f, const VecX& p0) {
   const int d = f.d;
   const std::vector<bool> leader = f.leader_mask();
   const std::vector<Big> p = ToBig(p0), ps = ToBig(f.target);
   std::vector<Big> F(p.size(), Big(0));
+  Big identity = 0;
   for (const auto& k : f.edges) {
     std::vector<Big> g(d), gs(d);
     Big gg = 0, ss = 0;
@@ -64,15 +69,19 @@ inline Big HpForceNorm(const Formation& f, const VecX& p0) {
       gs[c] /= ss;
       dot += g[c] * gs[c];
     }
+    Big tt = 0;
     for (int c = 0; c < d; ++c) {
       const Big t = gs[c] - g[c] * dot;  // P_g g* of edge i -> j; agent j gets its negative
+      tt += t * t;
       if (!leader[k.i]) F[k.i * d + c] += t;
       if (!leader[k.j]) F[k.j * d + c] -= t;
     }
+    identity += ss * tt;
   }
-  Big s = 0;
+  Big s = 0, dd = 0;
   for (const Big& x : F) s += x * x;
-  return sqrt(s);
+  for (size_t i = 0; i < p.size(); ++i) dd += (p[i] - ps[i]) * (p[i] - ps[i]);
+  return {sqrt(s), dd > 0 ? identity / sqrt(dd) : Big(0)};
 }
 
 /// n²·s² = n·Σ_i ‖p_i − p̄‖² exactly (s = the scale of p).
@@ -257,13 +266,14 @@ inline std::vector<std::string> EquilibriumViolations(const EquilibriumCase& ec)
   }
   const VecX& p0 = *f.initial;
   const ExactFacts ex = ComputeExactFacts(f);
-  // F(δ(t0)) = 0 exactly, and the same in 50 digits (an independent check of
-  // the identity that makes "every edge parallel" necessary as well).
-  const Big force = equilibrium_internal::HpForceNorm(f, p0);
-  if (ex.equilibrium && !(force < Big("1e-40")))
-    bad.push_back("harness: an exact equilibrium with ||F|| = " + Str(force) + " in 50 digits");
-  if (!ex.equilibrium && !(force > Big("1e-40")))
-    bad.push_back("harness: no exact equilibrium, yet ||F|| = " + Str(force) + " in 50 digits");
+  // F(δ(t0)) = 0 exactly, and F in 50 digits: ~0 at an exact equilibrium,
+  // and at least the bound of the identity that makes "every edge parallel"
+  // necessary too (an independent check of it).
+  const equilibrium_internal::HpForce force = equilibrium_internal::HpForceNorm(f, p0);
+  if (ex.equilibrium && !(force.norm < Big("1e-40")))
+    bad.push_back("harness: an exact equilibrium with ||F|| = " + Str(force.norm) + " in 50 digits");
+  if (!(force.norm >= force.lower_bound * (1 - Big("1e-30")) - Big("1e-40")))
+    bad.push_back("harness: ||F|| = " + Str(force.norm) + " below the identity's bound " + Str(force.lower_bound));
   const Verdict want_eq = ex.equilibrium ? Verdict::kVerified : Verdict::kRefuted;
   if (r.start_equilibrium.verdict != want_eq)
     bad.push_back(std::string("start_equilibrium ") + ToString(r.start_equilibrium.verdict) + ", exactly " +
