@@ -446,7 +446,11 @@ inline std::vector<std::string> HostileViolations(const HostileCase& hc) {
   const bool schedule23 = f.gains.T_bar.has_value();
   // The certified start (p0, or p0' with p0's bearings): at the target? δ(t0) ≠ 0?
   const bool start_at_target = r.normalized ? ex.normalized_at_target : ex.at_target;
-  const Big start_dmin = HpMinDistance(d, p0);  // of p0 or p0' (50 digits)
+  // Its smallest distance in 50 digits: p0' is p0 scaled by s*/s0 about a point
+  // (p0' itself in 50 digits would lose agents 1e-300 apart to its rounding).
+  const std::vector<Big> p0_file = ToBig(*f.initial);
+  const Big start_dmin =
+      r.normalized ? HpMinDistance(d, p0_file) * hp.s_star / HpScale(d, p0_file) : HpMinDistance(d, p0_file);
   for (const auto& k : r.claims) {
     const std::string tag = "claim " + k.name + " (" + ToString(k.verdict) + ": " + k.reason + ")";
     if (k.name == "distance_above_gamma") {
