@@ -235,3 +235,26 @@ TEST_CASE("issue 9 regressions at the command line", "[cli][soundness]") {
     CHECK(json::parse(r.out)["rigidity"]["verdict"] == "refuted");
   }
 }
+
+TEST_CASE("issue 21: an equilibrium start under (23) at the command line", "[cli][soundness][equilibrium]") {
+  // The reflection of a leaderless rectangle, and a follower slid past the
+  // leader it hangs on (its bearing reversed): F(delta(t0)) = 0, so u = 0.
+  const std::string H = Src("tests/bad_inputs/hostile/");
+  for (const char* file : {"equilibrium_reflected_tbar.json", "equilibrium_follower_flipped.json"}) {
+    INFO(file);
+    const Run r = Exec("certify --json " + H + file);
+    REQUIRE(r.status == 1);  // a hypothesis is refuted
+    const json j = json::parse(r.out);
+    CHECK(j["claims"]["input_bounded_and_C1"]["verdict"] == "verified");
+    CHECK_THAT(j["claims"]["input_bounded_and_C1"]["reason"].get<std::string>(), Catch::Contains("equilibrium"));
+    CHECK(j["claims"]["convergence_at_t0_plus_T"]["verdict"] == "refuted");
+    CHECK(j["claims"]["distance_above_gamma"]["verdict"] == "verified");
+    const Run s = Exec("simulate --json " + H + file);
+    REQUIRE(s.status == 0);
+    const json k = json::parse(s.out);
+    CHECK(k["judgements"]["peak_within_bound"]["holds"] == true);
+    CHECK(k["judgements"]["input_bounded"]["holds"] == true);
+    CHECK(k["judgements"]["input_c1"]["holds"] == true);
+    CHECK_THAT(k["judgements"]["converged_at_T"]["evidence"].get<std::string>(), !Catch::Contains("small"));
+  }
+}
