@@ -437,9 +437,12 @@ Section NotVerifiedSection(const ReportData& r) {
       "not proven.");
   if (sim.schedule23)
     items.push_back(
-        "Schedule (23) (T̄ = " + Short(*sim.gains.T_bar) +
-        " s > T) keeps the gain finite, so δ(t0 + T) is small "
-        "but not 0 and u jumps at t0 + T: the paper's convergence at T and C¹ input are not claimed for it.");
+        "Schedule (23) (T̄ = " + Short(*sim.gains.T_bar) + " s > T) keeps the gain finite" +
+        (c.start_equilibrium.verdict == Verdict::kVerified
+             ? std::string("; this start is an equilibrium (F(δ(t0)) = 0, decided exactly), so nothing moves: "
+                           "δ(t) = δ(t0) and u = 0, without a jump at t0 + T.")
+             : std::string(", so δ(t0 + T) ≠ 0, and u jumps at t0 + T (the start is no equilibrium): the paper's "
+                           "convergence at T and C¹ input are not claimed for it.")));
   items.push_back(
       "Single integrators ṗ_i = u_i are simulated: no unicycle dynamics, hand-position linearisation, "
       "control sampling, bearing noise or motion-capture errors (paper §VI).");
