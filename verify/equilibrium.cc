@@ -9,6 +9,11 @@ namespace bearing_cert {
 StartEquilibrium DecideStartEquilibrium(const Formation& f, const VecX& p0) {
   StartEquilibrium r;
   const int d = f.d;
+  if (p0 == f.target) {  // e_k = e*_k on every edge: no need to look (n = 1e5 costs 0.5 s exactly)
+    r.verdict = Verdict::kVerified;
+    r.reason = "p0 = p*, so every edge equals its target edge and every P_{g_ij} g*_ij = 0";
+    return r;
+  }
   const std::vector<bool> leader = f.leader_mask();
   bool leaders_on_target = true;
   for (int l : f.leaders)
