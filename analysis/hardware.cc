@@ -11,6 +11,7 @@
 #include "lib/conditions.h"
 #include "lib/design.h"
 #include "lib/errors.h"
+#include "lib/geometry.h"
 #include "lib/gain_schedule.h"
 #include "lib/hardware.h"
 #include "lib/internal/format.h"
@@ -57,6 +58,17 @@ struct Model {
     return std::min(any, c * (Phi * *sup + kmax * deg * eta));
   }
 
+  /// The requirements the search must meet: all but those that hold for
+  /// every gain (G = −inf): no bearing error (η = 0) for the noise, a start at
+  /// the target (‖δ(t0)‖ = 0) for the final error.
+  std::array<bool, kNumReq> Active() const {
+    std::array<bool, kNumReq> a{};
+    a.fill(true);
+    a[kNoise] = eta > 0;
+    a[kFinal] = cs.delta0 > 0;
+    return a;
+  }
+
   std::array<double, kNumReq> G(const Gains& g) const {
     std::array<double, kNumReq> r{};
     const double kmax = Schedule(g).max_gain<double>();
@@ -95,13 +107,19 @@ struct MinimaxConstraint {
   int j;
 };
 
+/// A constraint value for NLopt: a requirement that holds for every gain
+/// (ln 0 = −inf) is met by far; NaN or +inf is violated by far.
+double ConstraintValue(double v) {
+  if (v == -kInf) return -1e3;
+  return std::isfinite(v) ? v : 1e300;
+}
+
 double MinimaxObjective(unsigned /*n*/, const double* x, double* /*grad*/, void* /*data*/) { return x[4]; }
 
 double MinimaxConstraintFn(unsigned /*n*/, const double* x, double* /*grad*/, void* data) {
   auto* c = static_cast<MinimaxConstraint*>(data);
   ++c->s->evaluations;
-  const double v = c->s->model->G(FromX(x, c->s->model->T))[c->j] + kMargin - x[4];
-  return std::isfinite(v) ? v : 1e300;
+  return ConstraintValue(c->s->model->G(FromX(x, c->s->model->T))[c->j] + kMargin - x[4]);
 }
 
 double PeakObjective(unsigned /*n*/, const double* x, double* /*grad*/, void* data) {
@@ -114,8 +132,7 @@ double PeakObjective(unsigned /*n*/, const double* x, double* /*grad*/, void* da
 double ConstraintFn(unsigned /*n*/, const double* x, double* /*grad*/, void* data) {
   auto* c = static_cast<MinimaxConstraint*>(data);
   ++c->s->evaluations;
-  const double v = c->s->model->G(FromX(x, c->s->model->T))[c->j] + kMargin;
-  return std::isfinite(v) ? v : 1e300;
+  return ConstraintValue(c->s->model->G(FromX(x, c->s->model->T))[c->j] + kMargin);
 }
 
 double WorstViolation(const Model& m, const std::array<bool, kNumReq>& active, const Gains& g) {
@@ -246,11 +263,7 @@ Bounds SearchBounds(const RobotProfile& p, double T) {
   return b;
 }
 
-bool Feasible(const Model& m, const RobotProfile& p) {
-  std::array<bool, kNumReq> all{};
-  all.fill(true);
-  return Minimax(m, all, SearchBounds(p, m.T)).worst <= 0;
-}
+bool Feasible(const Model& m, const RobotProfile& p) { return Minimax(m, m.Active(), SearchBounds(p, m.T)).worst <= 0; }
 
 /// Smallest factor f in [1, fmax] (log bisection) with make(f) feasible; 0 when none.
 template <typename Make>
@@ -286,29 +299,279 @@ Model BuildModel(const Formation& file, const SpectrumResult& spectrum, const Ro
   m.eta = profile.noise_bound;
   m.tol = profile.final_error ? *profile.final_error : 0.01 * m.design.scalars.s_star;
   m.T = profile.T;
+  m.names = {file.leader_follower() ? "gain_20" : "gain_9", profile.unicycle() ? "peak_wheel_speed" : "peak_speed",
+             "sampled_data", "final_error", "noise_at_target"};
   return m;
 }
 
-/// The fewest leaders (the file's, then followers promoted in index order,
-/// each placed at its target) that make every requirement feasible; 0 when
-/// none up to n − 1 (or when n is too large to try, > 200 agents).
-int LeadersNeeded(const Formation& file, const RobotProfile& profile, double gamma, const SpectrumOptions& so) {
-  if (file.n() > 200) return 0;
+/// A formation, its spectrum and the search's model, for the target the
+/// certificate is about: p* with leaders, p*' = centroid(p0) + (s0/s*)(p* −
+/// centroid(p*)) leaderless (in double here: the model and the validation
+/// are estimates; the certificate encloses p*', verify/certify.h).
+struct Prepared {
+  Formation model_file;  ///< the file, with the target p*' (double) when leaderless
+  SpectrumResult spectrum;  ///< of the file's p* (the certificate's estimate)
+  Model model;
+};
+
+Prepared Prepare(const Formation& file, const RobotProfile& profile, double gamma, const SpectrumOptions& so,
+                 const SpectrumResult* spectrum) {
+  Prepared pr;
+  pr.spectrum = spectrum ? *spectrum : ComputeSpectrum(file, so);
+  pr.model_file = file;
+  if (!file.leader_follower()) pr.model_file.target = RetargetedTarget<double>(file.d, file.target, RequireInitial(file));
+  const bool moved = pr.model_file.target != file.target;
+  pr.model = BuildModel(pr.model_file, moved ? ComputeSpectrum(pr.model_file, so) : pr.spectrum, profile, gamma);
+  return pr;
+}
+
+/// The search's offer: the gains (rounded) and what it found about feasibility.
+struct Offer {
+  Gains gains;
+  bool feasible = false;
+  std::vector<std::string> relaxed;
+  std::vector<SearchShortfall> shortfalls;
+  int evaluations = 0;
+};
+
+Offer SearchGains(const Model& m, const RobotProfile& profile) {
+  Offer o;
+  const std::array<bool, kNumReq> all = m.Active();
+  const Bounds b = SearchBounds(profile, m.T);
+  const SearchResult full = Minimax(m, all, b);
+  o.evaluations += full.evaluations;
+  o.feasible = full.worst <= 0;
+  SearchResult offered = full;
+  if (o.feasible) {
+    offered = MinimisePeak(m, all, b, full.x);
+    o.evaluations += offered.evaluations;
+  } else {
+    // Relax the theorem's sufficient gain condition first, then whatever still fails.
+    std::array<bool, kNumReq> active = all;
+    active[kGain] = false;
+    const SearchResult physical = Minimax(m, active, b);
+    o.evaluations += physical.evaluations;
+    o.relaxed.push_back(m.names[kGain]);
+    if (physical.worst <= 0) {
+      offered = MinimisePeak(m, active, b, physical.x);
+      o.evaluations += offered.evaluations;
+    } else {
+      offered = physical;
+      const auto r = m.G(FromX(physical.x.data(), m.T));
+      for (int j = 1; j < kNumReq; ++j)
+        if (active[j] && r[j] > 0) o.relaxed.push_back(m.names[j]);
+    }
+    const auto r = m.G(FromX(offered.x.data(), m.T));
+    for (int j = 0; j < kNumReq; ++j)
+      if (all[j] && r[j] + kMargin > 0) o.shortfalls.push_back({m.names[j], std::exp(r[j])});
+  }
+  o.gains = Rounded(FromX(offered.x.data(), m.T));
+  return o;
+}
+
+/// The certificate of the gains, exactly as `certify` computes it (leaderless:
+/// for p*', `certify --retarget`), plus the deployment's requirements.
+HardwareCertificate CertifyGains(const Formation& file, const SpectrumResult& spectrum, const RobotProfile& profile,
+                                 double gamma, const Gains& g) {
+  Formation fg = file;
+  fg.gains = GainSpec{g.a, g.b, g.h, g.T, g.T_bar};
+  ValidateGains(fg.gains, fg.gamma);
+  CertifyOptions co;
+  co.retarget = !file.leader_follower();
+  return CertifyHardware(fg, g, gamma, profile, Certify(fg, spectrum, co));
+}
+
+/// A fresh search and certificate for (file, profile), as `hardware` would
+/// run them: the gains when every requirement is certified.
+std::optional<Gains> CertifiedGains(const Formation& file, const RobotProfile& profile, double gamma,
+                                    const SpectrumOptions& so, const SpectrumResult* spectrum) {
+  try {
+    const Prepared pr = Prepare(file, profile, gamma, so, spectrum);
+    if (!(pr.model.K > 0) || !std::isfinite(pr.model.K)) return std::nullopt;
+    const Offer offer = SearchGains(pr.model, profile);
+    if (!offer.feasible) return std::nullopt;
+    if (CertifyGains(file, pr.spectrum, profile, gamma, offer.gains).verdict != Verdict::kVerified) return std::nullopt;
+    return offer.gains;
+  } catch (const InputError&) {  // a changed formation the certificate refuses as input
+    return std::nullopt;
+  }
+}
+
+/// The file with `count` leaders: its own, then agents promoted in index
+/// order, each placed at its target.
+Formation WithLeaders(const Formation& file, int count) {
   Formation g = file;
   VecX start = RequireInitial(file);
   std::vector<int> leaders = file.leaders;
-  for (int i = 0; i < file.n() && static_cast<int>(leaders.size()) < file.n() - 1; ++i) {
+  for (int i = 0; i < file.n() && static_cast<int>(leaders.size()) < count; ++i) {
     if (std::find(leaders.begin(), leaders.end(), i) != leaders.end()) continue;
     leaders.push_back(i);
-    std::sort(leaders.begin(), leaders.end());
     start.segment(i * file.d, file.d) = file.target.segment(i * file.d, file.d);
-    if (leaders.size() < 2) continue;
-    g.leaders = leaders;
-    g.initial = start;
+  }
+  std::sort(leaders.begin(), leaders.end());
+  g.leaders = leaders;
+  g.initial = start;
+  return g;
+}
+
+/// The fewest leaders (at least 2, at most n − 1) that make every requirement
+/// feasible in floating point; 0 when none (or when n > 200: not tried).
+int LeadersNeeded(const Formation& file, const RobotProfile& profile, double gamma, const SpectrumOptions& so) {
+  if (file.n() > 200) return 0;
+  for (int count = std::max<int>(2, static_cast<int>(file.leaders.size()) + 1); count <= file.n() - 1; ++count) {
+    const Formation g = WithLeaders(file, count);
     const Model m = BuildModel(g, ComputeSpectrum(g, so), profile, gamma);
-    if (m.K > 0 && std::isfinite(m.K) && Feasible(m, profile)) return static_cast<int>(leaders.size());
+    if (m.K > 0 && std::isfinite(m.K) && Feasible(m, profile)) return count;
   }
   return 0;
+}
+
+/// Every coordinate of target and initial multiplied by `factor`.
+Formation Scaled(const Formation& file, double factor) {
+  Formation g = file;
+  g.target *= factor;
+  g.initial = RequireInitial(file) * factor;
+  return g;
+}
+
+/// x rounded to 4 significant digits away from the current value (up for a
+/// larger value, down for a smaller one).
+double RoundOutward(double x, bool up) {
+  const double q = std::pow(10.0, std::floor(std::log10(x)) - 3);
+  return RoundSignificant((up ? std::ceil(x / q) : std::floor(x / q)) * q, 4);
+}
+
+/// Where the certified fixes start from, the floating-point estimate, and
+/// what applying a value means: the changed formation and profile, or none
+/// when the value leaves the range the profile parser accepts.
+struct FixSpec {
+  std::string parameter, unit;
+  double current = 0;
+  double estimate = 0;  ///< from the floating-point search; 0 when none in range
+  bool larger = true;   ///< the fix increases the parameter
+  bool integer = false;
+  std::function<std::optional<std::pair<Formation, RobotProfile>>(double)> apply;
+  bool same_spectrum = true;  ///< the formation does not change
+};
+
+/// Outward steps from the estimate: the first value whose fresh search
+/// certifies every requirement is the fix (at most kOutward.size() searches).
+constexpr std::array<double, 5> kOutward{1, 1.02, 1.1, 1.5, 3};
+
+FeasibilityFix CertifiedFix(const FixSpec& s, double gamma, const SpectrumOptions& so, const SpectrumResult& spectrum) {
+  FeasibilityFix fx;
+  fx.parameter = s.parameter;
+  fx.current = s.current;
+  fx.needed = s.larger ? kInf : 0;
+  if (s.estimate > 0) {
+    double last = 0;
+    for (size_t k = 0; k < kOutward.size(); ++k) {
+      const double v = s.integer ? s.estimate + static_cast<double>(k)
+                                 : RoundOutward(s.larger ? s.estimate * kOutward[k] : s.estimate / kOutward[k], s.larger);
+      if (v == last) continue;
+      last = v;
+      const auto changed = s.apply(v);
+      if (!changed) break;
+      ++fx.attempts;
+      const auto g = CertifiedGains(changed->first, changed->second, gamma, so, s.same_spectrum ? &spectrum : nullptr);
+      if (!g) continue;
+      fx.found = true;
+      fx.needed = v;
+      fx.gains = *g;
+      fx.text = s.parameter + " = " + Num(v) + s.unit + " (now " + Num(s.current) + s.unit +
+                "): a fresh search certifies every requirement with a = " + Num(g->a) + ", b = " + Num(g->b) +
+                ", h = " + Num(g->h) + ", T_bar = " + Num(*g->T_bar);
+      return fx;
+    }
+  }
+  fx.text = s.estimate > 0 ? "no certified " + s.parameter + ": " + std::to_string(fx.attempts) +
+                                 " fresh searches from the floating-point estimate " + Num(s.estimate) + s.unit +
+                                 " outward certified no value"
+                           : "no " + s.parameter + " in the searched range is feasible in floating point";
+  return fx;
+}
+
+/// One certified fix per parameter (T, the speed limit, the control rate,
+/// the number of leaders, the formation's scale), or none.
+std::vector<FeasibilityFix> CertifiedFixes(const Formation& file, const RobotProfile& profile, const Model& m,
+                                           double gamma, const SpectrumOptions& so, const SpectrumResult& spectrum) {
+  using Changed = std::optional<std::pair<Formation, RobotProfile>>;
+  auto profile_with = [&](auto set) {
+    return [&file, &profile, set](double v) -> Changed {
+      RobotProfile p = profile;
+      if (!set(p, v)) return std::nullopt;
+      return std::make_pair(file, p);
+    };
+  };
+  std::vector<FixSpec> specs;
+  specs.push_back({"T", " s", profile.T,
+                   profile.T * SmallestFeasibleFactor(
+                                   [&](double k) {
+                                     Model mk = m;
+                                     mk.T = m.T * k;
+                                     return mk;
+                                   },
+                                   profile, 1e4),
+                   true, false, profile_with([](RobotProfile& p, double v) {
+                     p.T = v;  // the parser's rules for T and for bounds.T_bar
+                     return v <= 1e9 && v * p.control_rate <= 1e9 && (!p.T_bar_bounds || p.T_bar_bounds->hi > v);
+                   }),
+                   true});
+  specs.push_back({profile.unicycle() ? "max_wheel_speed" : "max_speed", " m/s", m.limit,
+                   m.limit * SmallestFeasibleFactor(
+                                 [&](double k) {
+                                   Model mk = m;
+                                   mk.limit = m.limit * k;
+                                   return mk;
+                                 },
+                                 profile, 1e8),
+                   true, false, profile_with([](RobotProfile& p, double v) {
+                     (p.unicycle() ? p.max_wheel_speed : p.max_speed) = v;
+                     return v <= 1e6;
+                   }),
+                   true});
+  specs.push_back({"control_rate", " Hz", profile.control_rate,
+                   profile.control_rate *
+                       SmallestFeasibleFactor(
+                           [&](double k) {
+                             Model mk = m;
+                             mk.dt = m.dt / k;  // same latency in seconds: D grows with the rate
+                             mk.q_limit = hardware::SampledGainLimit<double>(
+                                 DelaySamples(profile.latency, profile.control_rate * k));
+                             return mk;
+                           },
+                           profile, 1e4),
+                   true, false, profile_with([](RobotProfile& p, double v) {
+                     p.control_rate = v;
+                     return v <= 1e6 && p.latency * v <= 1e6 && p.T * v <= 1e9;
+                   }),
+                   true});
+  specs.push_back({"leaders", "", static_cast<double>(file.leaders.size()),
+                   static_cast<double>(LeadersNeeded(file, profile, gamma, so)), true, true,
+                   [&](double v) -> Changed {
+                     if (v > file.n() - 1) return std::nullopt;
+                     return std::make_pair(WithLeaders(file, static_cast<int>(v)), profile);
+                   },
+                   false});
+  specs.push_back(
+      {"formation_scale", "x", 1.0,
+       [&] {
+         const double k = SmallestFeasibleFactor([&](double f) { return m.Scaled(1.0 / f, !profile.final_error); },
+                                                 profile, 1e6);
+         return k > 0 ? 1.0 / k : 0.0;
+       }(),
+       false, false, [&](double v) -> Changed { return std::make_pair(Scaled(file, v), profile); }, false});
+  std::vector<FeasibilityFix> fixes;
+  for (const FixSpec& s : specs) {
+    FeasibilityFix fx = CertifiedFix(s, gamma, so, spectrum);
+    if (s.parameter == "leaders" && fx.found)
+      fx.text = std::to_string(static_cast<int>(fx.needed)) + " leaders (now " + Num(s.current) +
+                "; agents promoted in index order, each held at its target)" + fx.text.substr(fx.text.find(':'));
+    if (s.parameter == "formation_scale" && fx.found)
+      fx.text += " (every coordinate of target and initial multiplied by " + Num(fx.needed) + ")";
+    fixes.push_back(fx);
+  }
+  return fixes;
 }
 
 }  // namespace
@@ -328,32 +591,27 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
                      std::to_string(file.d));
   const VecX& p0 = RequireInitial(file);
   const double gamma = RequireGamma(file);
+  if (!file.leader_follower() && !(Scale<double>(file.d, p0) > 0))
+    throw InputError(problem.source.path +
+                     ": initial: every agent is at one point (s(t0) = 0): a leaderless formation is certified for "
+                     "p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)), which needs s0 > 0");
   auto progress = [&](const std::string& what) {
     if (o.progress) o.progress(what);
   };
 
   HardwareResult res;
   res.gamma = gamma;
+  res.retargeted = !file.leader_follower();
   progress("spectrum of B*");
-  const SpectrumResult spectrum = ComputeSpectrum(file, o.spectrum);
-
-  // The gain-independent scalars, from the design's formulas at placeholder gains.
-  const Model m = BuildModel(file, spectrum, profile, gamma);
-  const DesignResult& design = m.design;
-  (void)p0;
-
-  std::array<bool, kNumReq> all{};
-  all.fill(true);
-  const char* peak_name = profile.unicycle() ? "peak_wheel_speed" : "peak_speed";
-  const char* gain_name = file.leader_follower() ? "gain_20" : "gain_9";
-  const std::array<const char*, kNumReq> names{gain_name, peak_name, "sampled_data", "final_error", "noise_at_target"};
+  const Prepared pr = Prepare(file, profile, gamma, o.spectrum, nullptr);
+  const Model& m = pr.model;
 
   Gains chosen;
   if (o.fixed) {
     chosen = *o.fixed;
     chosen.T = profile.T;
     res.searched = false;
-    res.feasible = WorstViolation(m, all, chosen) <= 0;
+    res.feasible = WorstViolation(m, m.Active(), chosen) <= 0;
   } else {
     progress("gain search (NLopt COBYLA)");
     res.searched = true;
@@ -365,108 +623,24 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
       throw InputError(problem.source.path + ": the rate constant K of the theorem is not positive (" + Num(m.K) +
                        "): no gain can meet the requirements (is the target rigid, and for a leaderless file is "
                        "theta(t0) != 0?)");
-    const Bounds b = SearchBounds(profile, profile.T);
-    SearchResult full = Minimax(m, all, b);
-    res.evaluations += full.evaluations;
-    res.feasible = full.worst <= 0;
-    SearchResult offered = full;
-    std::array<bool, kNumReq> active = all;
-    if (res.feasible) {
-      offered = MinimisePeak(m, all, b, full.x);
-      res.evaluations += offered.evaluations;
-    } else {
-      // Relax the theorem's sufficient gain condition first, then whatever still fails.
-      active[kGain] = false;
-      SearchResult physical = Minimax(m, active, b);
-      res.evaluations += physical.evaluations;
-      res.relaxed.push_back(names[kGain]);
-      if (physical.worst <= 0) {
-        offered = MinimisePeak(m, active, b, physical.x);
-        res.evaluations += offered.evaluations;
-      } else {
-        offered = physical;
-        const auto r = m.G(FromX(physical.x.data(), m.T));
-        for (int j = 1; j < kNumReq; ++j)
-          if (r[j] > 0) res.relaxed.push_back(names[j]);
-      }
-      const auto r = m.G(FromX(offered.x.data(), m.T));
-      for (int j = 0; j < kNumReq; ++j)
-        if (r[j] + kMargin > 0) res.shortfalls.push_back({names[j], std::exp(r[j])});
-      progress("what would make it feasible");
-      auto add_fix = [&](const std::string& param, double current, double factor, bool larger,
-                         const std::string& unit) {
-        FeasibilityFix fx;
-        fx.parameter = param;
-        fx.current = current;
-        fx.found = factor > 0;
-        fx.needed = fx.found ? (larger ? current * factor : current / factor) : (larger ? kInf : 0);
-        fx.text = fx.found ? param + " = " + Num(RoundSignificant(fx.needed, 4)) + unit + " (now " + Num(current) +
-                                 unit + ") would make every requirement feasible"
-                           : "no " + param + " in the searched range makes every requirement feasible";
-        res.fixes.push_back(fx);
-      };
-      add_fix("T", profile.T,
-              SmallestFeasibleFactor(
-                  [&](double k) {
-                    Model mk = m;
-                    mk.T = m.T * k;
-                    return mk;
-                  },
-                  profile, 1e4),
-              true, " s");
-      add_fix(profile.unicycle() ? "max_wheel_speed" : "max_speed", m.limit,
-              SmallestFeasibleFactor(
-                  [&](double k) {
-                    Model mk = m;
-                    mk.limit = m.limit * k;
-                    return mk;
-                  },
-                  profile, 1e8),
-              true, " m/s");
-      add_fix("control_rate", profile.control_rate,
-              SmallestFeasibleFactor(
-                  [&](double k) {
-                    Model mk = m;
-                    mk.dt = m.dt / k;  // same latency in seconds: D grows with the rate
-                    mk.q_limit = hardware::SampledGainLimit<double>(
-                        static_cast<int>(std::ceil(profile.latency * profile.control_rate * k - 1e-9)));
-                    return mk;
-                  },
-                  profile, 1e4),
-              true, " Hz");
-      {
-        const int now = static_cast<int>(file.leaders.size());
-        const int need = LeadersNeeded(file, profile, gamma, o.spectrum);
-        FeasibilityFix fx;
-        fx.parameter = "leaders";
-        fx.current = now;
-        fx.found = need > 0;
-        fx.needed = fx.found ? need : kInf;
-        fx.text = fx.found ? std::to_string(need) + " leaders (now " + std::to_string(now) +
-                                 "; agents promoted in index order, each held at its target) would make every "
-                                 "requirement feasible"
-                           : "no number of leaders (agents promoted in index order, held at their targets) makes "
-                             "every requirement feasible";
-        res.fixes.push_back(fx);
-      }
-      add_fix("formation_scale", 1.0,
-              SmallestFeasibleFactor([&](double k) { return m.Scaled(1.0 / k, !profile.final_error); }, profile, 1e6),
-              false, "x");
-    }
-    chosen = Rounded(FromX(offered.x.data(), m.T));
+    const Offer offer = SearchGains(m, profile);
+    res.evaluations = offer.evaluations;
+    res.feasible = offer.feasible;
+    res.relaxed = offer.relaxed;
+    res.shortfalls = offer.shortfalls;
+    chosen = offer.gains;
   }
   res.gains = chosen;
-  res.b_sharp_bounded = BSharp(0, chosen.h, design.scalars.lambda_w);
-  res.b_sharp_c1 = BSharp(1, chosen.h, design.scalars.lambda_w);
+  res.b_sharp_bounded = BSharp(0, chosen.h, m.design.scalars.lambda_w);
+  res.b_sharp_c1 = BSharp(1, chosen.h, m.design.scalars.lambda_w);
 
-  // Re-certify the offered gains, exactly as `certify` would.
+  // Re-certify the offered gains, exactly as `certify` would (leaderless: `certify --retarget`).
   progress("certificate of the gains (interval arithmetic)");
-  Formation fg = file;
-  fg.gains = GainSpec{chosen.a, chosen.b, chosen.h, chosen.T, chosen.T_bar};
-  ValidateGains(fg.gains, fg.gamma);
-  CertifyOptions co;
-  CertifyResult cert = Certify(fg, spectrum, co);
-  res.certificate = CertifyHardware(fg, chosen, gamma, profile, std::move(cert));
+  res.certificate = CertifyGains(file, pr.spectrum, profile, gamma, chosen);
+  if (res.searched && !res.feasible) {
+    progress("certified fixes (a fresh search and certificate per value)");
+    res.fixes = CertifiedFixes(file, profile, m, gamma, o.spectrum, pr.spectrum);
+  }
 
   if (o.validate) {
     progress("validation on simulated robots");
@@ -474,8 +648,10 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
     vb.final_error_tolerance = res.certificate.bounds.final_error_tolerance;
     vb.gamma = gamma;
     vb.command_bound_any_state = res.certificate.bounds.command_any_state.upper();
-    const HardwareRequirement* peak = res.certificate.Find(peak_name);
+    const HardwareRequirement* peak = res.certificate.Find(m.names[kPeak]);
     vb.command_bound_model = peak ? peak->lhs.upper() : kInf;
+    Formation fg = pr.model_file;  // the robots converge to p*' when leaderless
+    fg.gains = GainSpec{chosen.a, chosen.b, chosen.h, chosen.T, chosen.T_bar};
     res.validation = ValidateHardware(fg, chosen, profile, vb, o.validation);
     // A run above the bound the peak requirement certified falsifies it.
     res.falsified = res.validation->exceed_any_state_bound > 0 || res.validation->exceed_model_bound > 0;

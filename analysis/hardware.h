@@ -29,14 +29,19 @@ struct HardwareOptions {
   void Validate() const;
 };
 
-/// What would make an infeasible requirement set feasible, one parameter at a
-/// time (floating-point search: an estimate, not a certificate).
+/// What would make an infeasible requirement set certified, one parameter at
+/// a time: a value is offered only after a fresh search and certificate with
+/// it (the profile or formation changed as `text` says, everything else as
+/// given) certified every requirement; then `gains` are that search's.
 struct FeasibilityFix {
-  std::string parameter;  ///< "T", "max_wheel_speed" / "max_speed", "formation_scale"
+  std::string parameter;  ///< "T", "max_wheel_speed" / "max_speed", "control_rate", "leaders", "formation_scale"
   double current = 0;
-  double needed =
-      0;  ///< the smallest (T, limit) or largest (scale factor) value found feasible; +inf/0 when none in range
-  bool found = false;
+  /// The certified value (found); +inf/0 when none. Tried from the
+  /// floating-point estimate outward (larger T, limit, rate, leaders; smaller scale).
+  double needed = 0;
+  bool found = false;  ///< a certified fix
+  Gains gains;         ///< the gains the fresh search chose and the certificate verified (found)
+  int attempts = 0;    ///< fresh searches run
   std::string text;
 };
 
@@ -57,7 +62,10 @@ struct HardwareResult {
   /// gains are then labelled not certified.
   std::vector<std::string> relaxed;
   std::vector<SearchShortfall> shortfalls;  ///< at the best point of the full set
-  std::vector<FeasibilityFix> fixes;
+  std::vector<FeasibilityFix> fixes;  ///< computed when the search finds the set infeasible
+  /// Leaderless: the certificate is for p*' = centroid(p0) + (s0/s*)(p* −
+  /// centroid(p*)), the target moved to the start's centroid and scale.
+  bool retargeted = false;
   double b_sharp_bounded = 0, b_sharp_c1 = 0;  ///< docs/theory.md §4 (estimates, for h of the gains)
   HardwareCertificate certificate;
   std::optional<ValidationResult> validation;

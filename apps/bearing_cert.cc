@@ -77,6 +77,7 @@ bc::AssessOptions AssessOpts(const Common& c) {
   bc::AssessOptions o;
   o.spectrum = SpectrumOpts(c);
   o.certify.normalize = c.normalize;
+  o.certify.retarget = c.retarget;
   return o;
 }
 
@@ -225,8 +226,13 @@ int main(int argc, char** argv) {
       "Certify every hypothesis of Theorem 2 (leaderless) or 4 (leaders); exit 0/1/3 = verified/refuted/inconclusive");
   AddFile(certify, certify_c);
   AddOverrides(certify, certify_c);
-  certify->add_flag("--normalize", certify_c.normalize,
-                    "Certify the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
+  CLI::Option* normalize = certify->add_flag(
+      "--normalize", certify_c.normalize, "Certify the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
+  certify
+      ->add_flag("--retarget", certify_c.retarget,
+                 "Certify p0 against p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)), the target moved to the start's "
+                 "centroid and scale (leaderless; excludes --normalize)")
+      ->excludes(normalize);
 
   std::vector<bc::apps::Command> analysis = bc::apps::RegisterAnalysisCommands(app);
   for (auto& c : bc::apps::RegisterReportCommands(app)) analysis.push_back(c);

@@ -23,6 +23,7 @@ struct Common {
   std::string path = "auto";
   Overrides overrides;
   bool normalize = false;
+  bool retarget = false;  ///< certify --retarget
   /// --quiet: no progress on stderr (apps/progress.h).
   bool quiet = false;
   /// The subcommand's name (set by AddFile): the `command` key of its JSON.

@@ -29,4 +29,4 @@ target_compile_features(bc_lib PUBLIC cxx_std_17)
 target_compile_options(bc_lib PUBLIC ${BC_FP_SOUNDNESS_FLAGS})
 target_link_libraries(bc_lib
   PUBLIC Eigen3::Eigen Spectra::Spectra
-  PRIVATE nlohmann_json::nlohmann_json yaml-cpp ${NETTLE_LIBRARY} ${CHOLMOD_LIBRARY} ${BC_OPENBLAS_LIBRARY} bearing_cert_warnings)
+  PRIVATE nlohmann_json::nlohmann_json yaml-cpp ${NETTLE_LIBRARY} ${GMPXX_LIBRARY} ${GMP_LIBRARY} ${CHOLMOD_LIBRARY} ${BC_OPENBLAS_LIBRARY} bearing_cert_warnings)

@@ -52,6 +52,14 @@ Vec<S> NormalizedStart(int d, const Vec<S>& p0, const Vec<S>& p_star) {
   return out;
 }
 
+/// The retargeted target p*′ = p̄0 + (s0/s*)(p* − p̄*) (docs/theory.md §6.4):
+/// p* moved to the start's centroid and scale, with the same bearings (a
+/// translation and a positive scaling). Precondition s* > 0, s0 > 0.
+template <typename S>
+Vec<S> RetargetedTarget(int d, const Vec<S>& p_star, const Vec<S>& p0) {
+  return NormalizedStart<S>(d, p_star, p0);  // the same map with the roles of p0 and p* exchanged
+}
+
 /// sin²θ where θ is the angle between δ and −r (Theorem 2, (9)), computed from
 /// the rejection of δ from r so a small angle keeps its relative precision.
 /// Returns 1 for δ = 0 (no direction).

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <set>
 
+#include <gmpxx.h>
+
 #include "lib/errors.h"
 #include "lib/internal/format.h"
 #include "lib/internal/strict_json.h"
@@ -157,12 +159,18 @@ class ProfileParser {
 
 }  // namespace
 
-int RobotProfile::delay_samples() const {
-  const double samples = latency * control_rate;
-  const double nearest = std::round(samples);
-  if (std::abs(samples - nearest) <= 1e-9 * std::max(1.0, nearest)) return static_cast<int>(nearest);
-  return static_cast<int>(std::ceil(samples));
+int DelaySamples(double latency, double rate) {
+  const mpq_class x = mpq_class(latency) * mpq_class(rate);  // exact: no rounding
+  mpz_class nearest, up;
+  const mpq_class half = x + mpq_class(1, 2);
+  mpz_fdiv_q(nearest.get_mpz_t(), half.get_num_mpz_t(), half.get_den_mpz_t());  // floor(x + 1/2)
+  mpz_cdiv_q(up.get_mpz_t(), x.get_num_mpz_t(), x.get_den_mpz_t());             // ceil(x)
+  const mpq_class off = abs(x - mpq_class(nearest));
+  const mpz_class& D = off <= mpq_class(kWholePeriodTolerance) ? nearest : up;
+  return static_cast<int>(D.get_si());
 }
+
+int RobotProfile::delay_samples() const { return DelaySamples(latency, control_rate); }
 
 RobotProfile ParseRobotProfile(const std::string& text, const std::string& source) {
   return ProfileParser(source).Parse(internal::ParseStrictJson(text, source, kMaxProfileDepth, "a robot profile"));

@@ -48,10 +48,20 @@ struct RobotProfile {
   double speed_limit() const { return unicycle() ? max_wheel_speed : max_speed; }
   /// Δt = 1/control_rate.
   double sample_period() const { return 1.0 / control_rate; }
-  /// ⌈latency · rate⌉ samples of delay (a latency within 1e-9 of a whole
-  /// number of periods counts as that number).
+  /// DelaySamples(latency, control_rate).
   int delay_samples() const;
 };
+
+/// The tolerance of the whole-period rule, exactly the double nearest 1e-9
+/// (1e-9 as a C++ literal), taken as the rational it is.
+inline constexpr double kWholePeriodTolerance = 1e-9;
+
+/// Samples of delay D for a latency (s) at a control rate (Hz), decided on
+/// the exact rationals of the two doubles: with x = latency · rate (the
+/// latency in periods of exactly 1/rate), D = N when |x − N| ≤
+/// kWholePeriodTolerance for the integer N nearest x, else D = ⌈x⌉ — an
+/// absolute rule, no rounding anywhere. Precondition: both finite, ≥ 0, x ≤ 2^31 − 2.
+int DelaySamples(double latency, double rate);
 
 /// A profile with its identity, as LoadSource gives a formation.
 struct ProfileSource {

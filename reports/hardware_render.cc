@@ -35,6 +35,16 @@ std::string YamlDouble(double x) {
   return s;
 }
 
+// Which target the certificate is about: the file's p*, or p*' (leaderless).
+json RetargetJson(const CertifyResult& c) {
+  json t = {{"retargeted", c.retargeted}, {"certified_for", c.retargeted ? "p*'" : "p*"}};
+  if (c.retargeted) {
+    t["scale_ratio"] = Enc(c.retarget_scale);
+    t["note"] = c.retarget_note;
+  }
+  return t;
+}
+
 }  // namespace
 
 json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::HardwareResult& r) {
@@ -66,6 +76,7 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
                  {"feasible_in_floating_point", r.feasible},
                  {"relaxed", r.relaxed}};
   j["certified"] = ToString(hc.verdict);
+  j["target"] = RetargetJson(hc.certificate);
   j["theorem"] = hc.certificate.theorem;
   json reqs = json::array();
   for (const HardwareRequirement& q : hc.requirements) {
@@ -98,14 +109,19 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
   j["sharp_thresholds"] = {{"b_sharp_bounded", contract::Measured(r.b_sharp_bounded)},
                            {"b_sharp_c1", contract::Measured(r.b_sharp_c1)}};
   json fixes = json::array();
-  for (const analysis::FeasibilityFix& x : r.fixes)
-    fixes.push_back({{"parameter", x.parameter},
-                     {"current", x.current},
-                     {"needed", contract::Measured(x.found ? std::optional<double>(x.needed) : std::nullopt,
-                                                   "no value in the searched range makes every requirement feasible")},
-                     {"found", x.found},
-                     {"estimate", true},
-                     {"text", x.text}});
+  for (const analysis::FeasibilityFix& x : r.fixes) {
+    json fx = {{"parameter", x.parameter},
+               {"current", x.current},
+               {"needed", contract::Measured(x.found ? std::optional<double>(x.needed) : std::nullopt,
+                                             "no value tried certified every requirement")},
+               {"found", x.found},
+               {"certified", x.found},
+               {"attempts", x.attempts},
+               {"text", x.text}};
+    if (x.found)
+      fx["gains"] = {{"a", x.gains.a}, {"b", x.gains.b}, {"h", x.gains.h}, {"T", x.gains.T}, {"T_bar", *x.gains.T_bar}};
+    fixes.push_back(fx);
+  }
   json shortfalls = json::array();
   for (const analysis::SearchShortfall& s : r.shortfalls)
     shortfalls.push_back({{"requirement", s.requirement}, {"ratio", contract::Measured(s.ratio)}, {"estimate", true}});
@@ -146,6 +162,10 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
                       : "NOT certified")
     << " (" << ToString(hc.verdict) << ")\n";
   o << f.name << "\n";
+  if (hc.certificate.retargeted)
+    o << "certified for p*', the target moved to the start's centroid and scale: p*' = centroid(p0) + (s0/s*)(p* - "
+         "centroid(p*)) (same bearings), s0/s* in "
+      << FormatEnclosure(hc.certificate.retarget_scale) << "\n";
   o << "profile " << ps.path << ": " << ToString(p.model) << ", limit " << Num(p.speed_limit()) << " m/s, "
     << Num(p.control_rate) << " Hz, latency " << Num(p.latency) << " s (" << B.delay_samples
     << (B.delay_samples == 1 ? " sample" : " samples") << "), bearing noise " << Num(p.bearing_noise) << " rad, bound "
@@ -179,8 +199,15 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
   if (!r.shortfalls.empty()) {
     o << "infeasibility (floating-point estimates at the offered gains):\n";
     for (const auto& s : r.shortfalls) o << "  " << s.requirement << " fails by a factor of " << Num(s.ratio) << "\n";
-    for (const auto& x : r.fixes) o << "  fix: " << x.text << "\n";
   }
+  std::string none;
+  for (const auto& x : r.fixes) {
+    if (x.found)
+      o << "  certified fix: " << x.text << "\n";
+    else
+      none += (none.empty() ? "" : ", ") + x.parameter;
+  }
+  if (!none.empty()) o << "  no certified fix by changing " << none << " alone\n";
   if (r.validation) {
     const analysis::ValidationResult& v = *r.validation;
     o << "validation (simulated " << ToString(p.model) << "s: zero-order hold, latency, truncated Gaussian noise, "

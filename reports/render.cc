@@ -170,6 +170,10 @@ json DesignJson(const Formation& f, const SpectrumResult& s, const DesignResult&
     j["normalization_distance"] = Quantity(boost::numeric::median(c.normalization_distance), &c.normalization_distance);
     j["normalization_distance"]["meaning"] = "max_i ||p0_i - p0'_i||: the certificate is for p0', not the file's p0";
   }
+  if (c.retargeted)
+    j["retarget"] = {{"certified_for", "p*'"},
+                     {"scale_ratio", Quantity(boost::numeric::median(c.retarget_scale), &c.retarget_scale)},
+                     {"note", c.retarget_note}};
 
   return j;
 }
@@ -254,12 +258,16 @@ std::string DesignText(const Formation& f, const SpectrumResult& s, const Design
     if (!k.note.empty()) o << "               " << k.note << "\n";
   }
   if (!c.normalization_note.empty()) o << "note: " << c.normalization_note << "\n";
+  if (c.retargeted) o << "note: " << c.retarget_note << "\n";
   return o.str();
 }
 
 std::string CertifyText(const Formation& f, const SpectrumResult& s, const DesignResult& d, const CertifyResult& c) {
   std::ostringstream o;
-  const std::string for_start = c.normalized ? " for the normalised start p0' (--normalize), not the file's p0" : "";
+  const std::string for_start =
+      c.normalized   ? " for the normalised start p0' (--normalize), not the file's p0"
+      : c.retargeted ? " for p*', the target moved to the start's centroid and scale (--retarget), not the file's p*"
+                     : "";
   o << "Theorem " << c.theorem << " hypotheses: " << ToString(c.conclusion) << for_start << "\n";
   o << DesignText(f, s, d, c);
   o << "claims (each decided on its own evidence" << (c.normalized ? ", for p0'" : "") << "):\n";

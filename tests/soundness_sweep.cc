@@ -12,6 +12,7 @@
 #include <string>
 
 #include "tests/support/soundness.h"
+#include "tests/support/soundness_hardware.h"
 
 int main(int argc, char** argv) {
   double minutes = 60;
@@ -28,7 +29,31 @@ int main(int argc, char** argv) {
   std::map<std::string, long> kinds;
   const rc::Gen<bc_test::HostileCase> gen = bc_test::GenHostileCase();
   double last_report = 0;
+  const rc::Gen<bc_test::HardwareCase> hardware_gen = bc_test::GenHardwareCase();
   for (; elapsed() < minutes * 60; ++seed) {
+    if (seed % 4 == 0) {  // every fourth seed: a robot profile and the hardware requirements
+      bc_test::HardwareCase hw;
+      try {
+        hw = hardware_gen(rc::Random(seed), static_cast<int>(seed % 101)).value();
+      } catch (const rc::GenerationFailure&) {
+        ++discarded;
+        continue;
+      } catch (const rc::detail::CaseResult&) {
+        ++discarded;
+        continue;
+      }
+      ++cases;
+      ++kinds["hardware: " + hw.kind];
+      const std::vector<std::string> bad = bc_test::HardwareViolations(hw);
+      if (!bad.empty()) {
+        ++failures;
+        std::cout << "VIOLATION at seed " << seed << ":\n";
+        for (const auto& b : bad) std::cout << "  " << b << "\n";
+        bc_test::showValue(hw, std::cout);
+        std::cout << "\n";
+      }
+      continue;
+    }
     bc_test::HostileCase hc;
     try {
       hc = gen(rc::Random(seed), static_cast<int>(seed % 101)).value();

@@ -58,6 +58,35 @@ std::string Missing(const std::vector<std::pair<std::string, Verdict>>& hyp) {
   return s;
 }
 
+// --retarget: replaces the target enclosure *Pstar by p*' = centroid(p0) +
+// (s0/s*)(p* - centroid(p*)) and the target scalars of *sc (d*_min, s*) by
+// p*''s, and records the ratio and the note in *r. Returns whether the target
+// moved: p*' = p* exactly when p0 meets both preconditions (rational arithmetic).
+bool Retarget(int d, const VecX& p0, const VecX& p_star, const IVec& P0, IVec* Pstar, CertifiedScalars* sc,
+              CertifyResult* r) {
+  r->retargeted = true;
+  if (ExactCentroidTimesN(d, p0) == ExactCentroidTimesN(d, p_star) &&
+      ExactScaleSquaredTimesN(d, p0) == ExactScaleSquaredTimesN(d, p_star)) {
+    r->retarget_scale = Interval(1.0);
+    r->retarget_note =
+        "--retarget: p0 meets both preconditions exactly, so p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)) is p* "
+        "itself";
+    return false;
+  }
+  // s0 > 0 exactly (ValidateCertifyInput) and s* > 0 (edges have positive
+  // length); an enclosure reaching 0 leaves every target quantity unbounded.
+  const Interval s0 = Scale<Interval>(d, P0);
+  const Interval rho = sc->s_star.lower() > 0 ? s0 / sc->s_star : Interval(0.0, kInf);
+  *Pstar = RetargetedTarget<Interval>(d, *Pstar, P0);
+  r->retarget_scale = rho;
+  sc->dmin = rho * sc->dmin;  // every distance of p*' is s0/s* times p*'s
+  sc->s_star = s0;            // s(p*') = s0 exactly
+  r->retarget_note = "--retarget: this certificate is for p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)), the target "
+                     "moved to the start's centroid and scale (same bearings), not for the file's p*; s0/s* in " +
+                     FormatInterval(rho);
+  return true;
+}
+
 // CertifyWith after ValidateCertifyInput (Certify validates before the costly
 // CertifyCheck; this does not repeat it).
 CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const CertifyOptions& o);
@@ -106,13 +135,17 @@ void ValidateCertifyInput(const Formation& f, const CertifyOptions& o) {
   ResolveGains(f);
   RequireGamma(f);
   const VecX& p0 = RequireInitial(f);
-  if (o.normalize && !f.leader_follower()) {
+  if (o.normalize && o.retarget)
+    throw InputError("--normalize and --retarget exclude each other: move the start (--normalize) or the target "
+                     "(--retarget), not both");
+  if ((o.normalize || o.retarget) && !f.leader_follower()) {
     bool one_point = true;
     for (Eigen::Index i = f.d; i < p0.size() && one_point; ++i) one_point = p0[i] == p0[i % f.d];
     if (one_point)
-      throw InputError(
-          "--normalize: every agent of 'initial' is at one point (s(t0) = 0), so there is no "
-          "normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
+      throw InputError(o.normalize ? "--normalize: every agent of 'initial' is at one point (s(t0) = 0), so there is no "
+                                     "normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))"
+                                   : "--retarget: every agent of 'initial' is at one point (s(t0) = 0), so there is no "
+                                     "retargeted target p*' = centroid(p0) + (s0/s*)(p* - centroid(p*))");
   }
 }
 
@@ -141,9 +174,13 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   const auto& sp = r.check.spectrum;
   sc.dmin = r.check.dmin;
   sc.s_star = r.check.s_star;
-  const IVec Pstar = ToInterval(f.target);
-  const IVec rstar = Centered<Interval>(d, Pstar);
+  IVec Pstar = ToInterval(f.target);
   IVec P0 = ToInterval(p0);
+  // --retarget: p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)), known as an
+  // enclosure; exactly p* when p0 meets both preconditions (docs/soundness.md §3).
+  bool target_moved = false;
+  if (o.retarget && !lf) target_moved = Retarget(d, p0, f.target, P0, &Pstar, &sc, &r);
+  const IVec rstar = Centered<Interval>(d, Pstar);
 
   // Preconditions of Theorem 2 for the start as written, decided exactly.
   // Only --normalize replaces p0 by p0' (docs/soundness.md §3), and then says so.
@@ -158,7 +195,10 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
     Verdict vc = centroid_exact ? Verdict::kVerified : Verdict::kRefuted;
     Verdict vs = scale_exact ? Verdict::kVerified : Verdict::kRefuted;
     std::string note_c = centroid_exact ? "holds exactly" : "", note_s = scale_exact ? "holds exactly" : "";
-    if (o.normalize) {
+    if (r.retargeted) {
+      vc = vs = Verdict::kVerified;
+      note_c = note_s = target_moved ? "holds for p*' by construction" : "holds exactly";
+    } else if (o.normalize) {
       // ValidateCertifyInput excluded s0 = 0; s0 > 0 exactly, but its
       // enclosure may still reach 0 (an underflowing spread): then p0' is
       // enclosed by [-inf, inf] and nothing about it is verified.
@@ -193,8 +233,9 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
       if (!scale_exact) note_s = "s(p0) != s* exactly (rational arithmetic); " + r.normalization_note;
     }
     // The sides for the certified start: p0's own offsets, or recomputed for p0'.
-    const Interval cerr = r.normalized ? sqrt((Centroid<Interval>(d, P0) - Centroid<Interval>(d, Pstar)).squaredNorm())
-                                       : r.centroid_offset;
+    const bool moved = r.normalized || target_moved;
+    const Interval cerr =
+        moved ? sqrt((Centroid<Interval>(d, P0) - Centroid<Interval>(d, Pstar)).squaredNorm()) : r.centroid_offset;
     const Interval s0 = r.normalized ? Scale<Interval>(d, P0) : s0_written;
     pre.push_back({"", "", "", "", cerr, Interval(0.0), vc, note_c});  // labels from TheoremHypotheses
     pre.push_back({"", "", "", "", s0, sc.s_star, vs, note_s});
@@ -202,7 +243,7 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
 
   const IVec delta = P0 - Pstar;
   sc.delta0 = sqrt(delta.squaredNorm());
-  const bool at_target = p0 == f.target && !r.normalized;
+  const bool at_target = p0 == f.target && !r.normalized && !target_moved;
   const Interval rr = rstar.squaredNorm();
   if (at_target) {
     sc.sin2 = Interval(1.0);  // δ(t0) = 0: no angle, and nothing left to do
@@ -219,6 +260,9 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   c.s_star = sc.s_star;
   c.lambda = lf ? sp.lambda_ff.range : sp.lambda_d2.range;
   c.lambda_w = lf ? sp.lambda_w_ff.range : sp.lambda_w.range;
+  // B*_w has weights 1/||e*_ij||: scaling the target by s0/s* divides it by s0/s*.
+  if (target_moved)
+    c.lambda_w = r.retarget_scale.lower() > 0 ? c.lambda_w / r.retarget_scale : Interval(0.0, kInf);
   c.sin2 = sc.sin2;
   c.delta0 = sc.delta0;
   c.H2 = sp.H_norm2.range;
@@ -289,7 +333,7 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
         k.lhs = sqrt((delta + Interval(2.0) * rstar).squaredNorm());
         if (k.lhs.lower() > 0) {
           k.verdict = Verdict::kVerified;
-        } else if (!r.normalized) {
+        } else if (!r.normalized && !target_moved) {
           // Exact: p0 == 2 p̄* − p*  ⇔  n p0_i == 2 Σp* − n p*_i.
           const std::vector<mpq_class> sum = ExactCentroidTimesN(d, f.target);
           bool equal = true;
@@ -330,7 +374,7 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
     return Verdict::kInconclusive;
   };
   const std::string th = "Theorem " + r.theorem;
-  const std::string for_start = r.normalized ? " (for p0')" : "";
+  const std::string for_start = r.normalized ? " (for p0')" : r.retargeted ? " (for p*')" : "";
   std::vector<std::pair<std::string, Verdict>> hyp{{"rigidity", r.check.rigidity.verdict}};
   for (const auto& k : r.conditions) hyp.push_back({k.name, k.verdict});
   if (!r.check.selftest.ok) hyp.push_back({"interval self-test", Verdict::kInconclusive});
@@ -345,7 +389,7 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   // when its enclosure excludes 0. The enclosure of ‖δ(t0)‖ alone is not
   // enough for p0: it reaches 0 when δ underflows (a start 1e-161 off p*).
   const bool schedule23_moving = gains.T_bar && !at_target;
-  const bool finite_gain_start = schedule23_moving && (!r.normalized || sc.delta0.lower() > 0);
+  const bool finite_gain_start = schedule23_moving && (!(r.normalized || target_moved) || sc.delta0.lower() > 0);
   // The claims Theorem 2/4 gives: refuted by (23) whatever the hypotheses,
   // verified with every hypothesis or at the target, else `otherwise`.
   auto from_theorem = [&](const std::string& why23, const std::string& via, const std::string& at_target_why,
@@ -353,20 +397,20 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
     if (finite_gain_start) return {Verdict::kRefuted, why23 + for_start};
     if (schedule23_moving)  // never verified under (23) unless the start is the target
       return {Verdict::kInconclusive,
-              "schedule (23): not proven, since p0' = p* is not decided (its enclosure "
-              "reaches delta = 0); with delta(t0) != 0 this claim is false"};
+              std::string("schedule (23): not proven, since ") + (r.normalized ? "p0' = p*" : "p0 = p*'") +
+                  " is not decided (its enclosure reaches delta = 0); with delta(t0) != 0 this claim is false"};
     if (all == Verdict::kVerified) return {Verdict::kVerified, via + ": every hypothesis verified" + for_start};
     if (at_target) return {Verdict::kVerified, at_target_why};
     return otherwise;
   };
   const Decision not_reached = [&]() -> Decision {
-    if (!lf && !r.normalized && !centroid_exact)
+    if (!lf && !r.normalized && !r.retargeted && !centroid_exact)
       return {Verdict::kRefuted,
               "the centroid is invariant under (2) and centroid(p0) != centroid(p*) exactly, so "
               "p(t) != p* for all t"};
-    if (!lf && !r.normalized && !scale_exact)
+    if (!lf && !r.normalized && !r.retargeted && !scale_exact)
       return {Verdict::kRefuted, "the scale is invariant under (2) and s(p0) != s* exactly, so p(t) != p* for all t"};
-    if (!lf && !r.normalized &&
+    if (!lf && !r.normalized && !target_moved &&
         verdict_of(ToString(Hypothesis::kNotReflected)) == Verdict::kRefuted)  // p0 = 2p̄* − p* ≠ p*
       return {Verdict::kRefuted,
               "p0 = 2 centroid(p*) - p* is an equilibrium of (2) (every g_ij = -g*_ij, so u = 0) other than p*"};

@@ -23,6 +23,11 @@ struct CertifyOptions {
   /// input as written, so a p0 whose centroid or scale differs from the
   /// target's (however slightly) gets those preconditions refuted.
   bool normalize = false;
+  /// Certify against the retargeted target p*′ = p̄0 + (s0/s*)(p* − p̄*) (the
+  /// target moved to the start's centroid and scale, same bearings) instead
+  /// of the file's p*, for the file's p0 (docs/theory.md §6.4). Leaderless
+  /// only (ignored with leaders); excludes `normalize`.
+  bool retarget = false;
   RigidityOptions rigidity;
   EnclosureOptions enclosures;
   /// Above this dn a certified λ_{d+2}(B*) > 0 decides rigidity (verified)
@@ -81,10 +86,18 @@ struct CertifyResult {
   /// Leaderless, not normalised: enclosures of ‖p̄(t0) − p̄*‖ and s(t0) − s*.
   Interval centroid_offset{0.0}, scale_offset{0.0};
   std::string normalization_note;
+  /// The certificate is for the retargeted target p*′, not the file's p*
+  /// (--retarget): every target quantity below is p*′'s.
+  bool retargeted = false;
+  /// Enclosure of s0/s*, the scale factor from p* to p*′ (only when retargeted).
+  Interval retarget_scale{1.0};
+  std::string retarget_note;
   /// All hypotheses of the theorem (and rigidity) verified / one refuted / else.
   Verdict conclusion = Verdict::kInconclusive;
   /// "p0" or "p0'": the start every line of this certificate is about.
   const char* start() const { return normalized ? "p0'" : "p0"; }
+  /// "p*" or "p*'": the target every line of this certificate is about.
+  const char* target() const { return retargeted ? "p*'" : "p*"; }
   /// Exit status of `certify`: 0 verified, 1 refuted, 3 inconclusive.
   int ExitCode() const;
 };
@@ -95,7 +108,8 @@ CheckCertificate CertifyCheck(const Formation& f, const SpectrumResult& estimate
 /// The input checks of Certify, cheap, so that a caller can fail fast before
 /// computing the spectrum.
 /// @throws InputError when gains, gamma or the initial condition are missing,
-///   or when `normalize` is asked for a start with every agent at one point.
+///   when `normalize` or `retarget` is asked for a start with every agent at
+///   one point, or when both are asked for.
 void ValidateCertifyInput(const Formation& f, const CertifyOptions& options = {});
 
 /// Every hypothesis of Theorem 2 or 4, each claim and the conclusion.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "lib/errors.h"
 #include "lib/gain_schedule.h"
@@ -12,6 +13,7 @@ namespace bearing_cert {
 namespace {
 
 using internal::Num;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool IsGainHypothesis(const std::string& name) { return name == "gain_9" || name == "gain_20"; }
 
@@ -19,6 +21,22 @@ Interval Margin(const std::string& relation, const Interval& lhs, const Interval
   if (relation == "<" || relation == "<=") return rhs - lhs;
   if (relation == ">" || relation == ">=") return lhs - rhs;
   return lhs - rhs;
+}
+
+// A requirement `lhs relation rhs` with its labels and margin; verdict and note to be set.
+HardwareRequirement Requirement(const std::string& name, const std::string& title, const std::string& lhs_label,
+                                const Interval& lhs, const std::string& relation, const std::string& rhs_label,
+                                const Interval& rhs) {
+  HardwareRequirement r;
+  r.name = name;
+  r.title = title;
+  r.lhs_label = lhs_label;
+  r.rhs_label = rhs_label;
+  r.relation = relation;
+  r.lhs = lhs;
+  r.rhs = rhs;
+  r.margin = Margin(relation, lhs, rhs);
+  return r;
 }
 
 // ‖e‖ of a d-vector of intervals.
@@ -132,9 +150,13 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
   const Schedule sch(gains);
   const Interval eta(profile.noise_bound);
   const Interval limit(profile.speed_limit());
+  const std::string limit_label = profile.unicycle() ? "max_wheel_speed" : "max_speed";
   B.k_max = sch.max_gain<Interval>();
   B.wheel_factor = hardware::WheelFactor<Interval>(profile);
   B.lambda_max = LambdaMaxUpperBound(f, &B.degree_max);
+  // Certified for p*' (--retarget): its weights 1/||e*'|| are those of p* divided by s0/s*.
+  if (cert.retargeted)
+    B.lambda_max = cert.retarget_scale.lower() > 0 ? B.lambda_max / cert.retarget_scale : Interval(0.0, kInf);
   B.delay_samples = profile.delay_samples();
   B.sample_period = Interval(1.0) / Interval(profile.control_rate);
   const Interval deg(static_cast<double>(B.degree_max));
@@ -196,16 +218,12 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
     B.command_model = B.wheel_factor * B.peak_input + B.noise_command;
   }
   {
-    HardwareRequirement r;
-    r.name = profile.unicycle() ? "peak_wheel_speed" : "peak_speed";
-    r.title = profile.unicycle() ? "peak wheel speed within max_wheel_speed" : "peak speed within max_speed";
-    r.lhs_label = profile.unicycle() ? "certified peak wheel speed" : "certified peak speed";
-    r.rhs_label = profile.unicycle() ? "max_wheel_speed" : "max_speed";
-    r.relation = "<=";
     const bool model_usable = envelope_ok && B.has_peak_input && B.command_model.upper() < B.command_any_state.upper();
-    r.lhs = model_usable ? B.command_model : B.command_any_state;
-    r.rhs = limit;
-    r.margin = r.rhs - r.lhs;
+    HardwareRequirement r = Requirement(
+        profile.unicycle() ? "peak_wheel_speed" : "peak_speed",
+        profile.unicycle() ? "peak wheel speed within max_wheel_speed" : "peak speed within max_speed",
+        profile.unicycle() ? "certified peak wheel speed" : "certified peak speed",
+        model_usable ? B.command_model : B.command_any_state, "<=", limit_label, limit);
     r.verdict = AtMost(r.lhs, limit, &B.command_at_t0, false);
     const std::string factor = profile.unicycle() ? " sqrt(1 + (W/2l)^2)" : "";
     if (model_usable) {
@@ -225,17 +243,13 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
 
   // Sampled-data stability of the linearisation (docs/theory.md §7).
   {
-    HardwareRequirement r;
-    r.name = "sampled_data";
-    r.title = "sampled-data stability at the control rate with the latency";
-    r.lhs_label = "dt k_max lambda_max(B*_w" + std::string(f.leader_follower() ? "_ff)" : ")");
     const int D = B.delay_samples;
-    r.rhs_label =
-        D == 0 ? "2 (no delay)" : "1/D, D = " + std::to_string(D) + (D == 1 ? " sample" : " samples") + " of delay";
-    r.relation = "<";
-    r.lhs = B.sample_period * B.k_max * B.lambda_max;
-    r.rhs = hardware::SampledGainLimit<Interval>(D);
-    r.margin = r.rhs - r.lhs;
+    HardwareRequirement r = Requirement(
+        "sampled_data", "sampled-data stability at the control rate with the latency",
+        "dt k_max lambda_max(B*_w" + std::string(f.leader_follower() ? "_ff)" : ")"),
+        B.sample_period * B.k_max * B.lambda_max, "<",
+        D == 0 ? "2 (no delay)" : "1/D, D = " + std::to_string(D) + (D == 1 ? " sample" : " samples") + " of delay",
+        hardware::SampledGainLimit<Interval>(D));
     r.verdict = r.lhs.upper() < r.rhs.lower() ? Verdict::kVerified : Verdict::kInconclusive;
     r.note =
         "zero-order hold, delay of D = ceil(latency rate) samples: every mode of the linearisation obeys "
@@ -250,20 +264,20 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
 
   // Final error at t0+T under (23).
   {
-    HardwareRequirement r;
-    r.name = "final_error";
-    r.title = "final error ||p(t0+T) - p*|| within the tolerance";
-    r.lhs_label = "envelope (11) at t0+T: e^{-beta s_T - alpha T} ||delta(t0)||";
     B.final_error_default = !profile.final_error;
+    // s* of the target certified for (s(p*') = s0 when retargeted).
     B.final_error_tolerance =
-        profile.final_error ? *profile.final_error : (Interval(1.0) / Interval(100.0) * cert.check.s_star).lower();
-    r.rhs_label = B.final_error_default ? "final_error (default: 1 % of s*)" : "final_error";
-    r.relation = "<=";
+        profile.final_error ? *profile.final_error : (Interval(1.0) / Interval(100.0) * cert.scalars.s_star).lower();
     B.final_error = hardware::FinalErrorBound(cert.scalars.delta0, cert.scalars.alpha, cert.scalars.beta,
                                               Interval(gains.h), Interval(gains.T), Interval(*gains.T_bar));
-    r.lhs = B.final_error;
-    r.rhs = Interval(B.final_error_tolerance);
-    r.margin = r.rhs - r.lhs;
+    const std::string target = cert.target();
+    HardwareRequirement r = Requirement(
+        "final_error", "final error ||p(t0+T) - " + target + "|| within the tolerance",
+        "envelope (11) at t0+T: e^{-beta s_T - alpha T} ||delta(t0)||", B.final_error, "<=",
+        !B.final_error_default ? "final_error"
+        : cert.retargeted      ? "final_error (default: 1 % of s(p*') = s(p0))"
+                               : "final_error (default: 1 % of s*)",
+        Interval(B.final_error_tolerance));
     if (!envelope_ok) {
       r.verdict = Verdict::kInconclusive;
       r.note = envelope_why;
@@ -278,15 +292,10 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
 
   // Noise at the target.
   {
-    HardwareRequirement r;
-    r.name = "noise_at_target";
-    r.title = "input driven by bearing noise at the largest gain within the limit";
-    r.lhs_label = std::string("k_max deg_max noise_bound") + (profile.unicycle() ? " sqrt(1 + (W/2l)^2)" : "");
-    r.rhs_label = profile.unicycle() ? "max_wheel_speed" : "max_speed";
-    r.relation = "<=";
-    r.lhs = B.noise_command;
-    r.rhs = limit;
-    r.margin = r.rhs - r.lhs;
+    HardwareRequirement r = Requirement(
+        "noise_at_target", "input driven by bearing noise at the largest gain within the limit",
+        std::string("k_max deg_max noise_bound") + (profile.unicycle() ? " sqrt(1 + (W/2l)^2)" : ""), B.noise_command,
+        "<=", limit_label, limit);
     const Interval reached = B.wheel_factor * B.k_max * hardware::NoiseFeedbackWorstLower(eta);
     r.verdict = AtMost(r.lhs, limit, &reached, false);
     r.note = "at p*, for every heading and every bearing error within noise_bound = " + Num(profile.noise_bound) +

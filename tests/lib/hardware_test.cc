@@ -429,3 +429,27 @@ TEST_CASE("RobotProfile::delay_samples rounds the latency up to whole periods", 
   CHECK(p.delay_samples() == 3);
   CHECK(p.sample_period() == 0.01);
 }
+
+TEST_CASE("DelaySamples: the whole-period rule is absolute and exact (issue 21, item 6)", "[hardware]") {
+  // 500 000.0004 periods is 4e-4 from a whole number: D = 500 001 (a relative
+  // tolerance of 1e-9 · 500 000 = 5e-4 took it for 500 000).
+  CHECK(DelaySamples(500000.0004, 1.0) == 500001);
+  CHECK(DelaySamples(500000.0004 / 80.0, 80.0) == 500001);
+  RobotProfile p;
+  p.control_rate = 1;
+  p.latency = 500000.0004;
+  CHECK(p.delay_samples() == 500001);
+  // Within the double nearest 1e-9 (inclusive) of a whole number: that number.
+  CHECK(DelaySamples(1e-9, 1.0) == 0);
+  CHECK(DelaySamples(std::nextafter(1e-9, 1.0), 1.0) == 1);
+  CHECK(DelaySamples(7 + 0.5e-9, 1.0) == 7);
+  CHECK(DelaySamples(7 - 0.5e-9, 1.0) == 7);
+  CHECK(DelaySamples(7 + 2e-9, 1.0) == 8);
+  CHECK(DelaySamples(7 - 2e-9, 1.0) == 7);
+  CHECK(DelaySamples(999999.0 + 1e-6, 1.0) == 1000000);
+  // The product latency · rate is exact: 0.1 · 10 is not 1 in rationals, but within 1e-9 of it.
+  CHECK(DelaySamples(0.1, 10.0) == 1);
+  CHECK(DelaySamples(0.0125, 80.0) == 1);
+  CHECK(DelaySamples(0.0, 1e6) == 0);
+  CHECK(DelaySamples(1e-3, 1e6) == 1000);
+}

@@ -5,6 +5,7 @@
 #include <rapidcheck/catch.h>
 
 #include "tests/support/soundness.h"
+#include "tests/support/soundness_hardware.h"
 
 TEST_CASE("no wrong verdict and no missed enclosure on hostile formations", "[properties][soundness]") {
   // Three properties of 100 cases each (RapidCheck's default count).
@@ -18,4 +19,15 @@ TEST_CASE("no wrong verdict and no missed enclosure on hostile formations", "[pr
       RC_ASSERT(bad.empty());
     });
   }
+}
+
+TEST_CASE("robot profiles at the extremes: every hardware bound holds, D is exact, no wrong verified",
+          "[properties][soundness][hardware]") {
+  rc::prop("hardware requirements against exact and 50-digit references", [] {
+    const bc_test::HardwareCase hc = *bc_test::GenHardwareCase();
+    RC_TAG(hc.kind);
+    const std::vector<std::string> bad = bc_test::HardwareViolations(hc);
+    for (const auto& b : bad) RC_LOG() << b << "\n";
+    RC_ASSERT(bad.empty());
+  });
 }

@@ -2,7 +2,9 @@
 // quadrotor profile (every requirement verified, certify agrees, validation
 // stays inside the certified bound), the infeasible six-robot Mona case (not
 // certified, with fixes), and the ROS 2 parameters file read back by yaml-cpp.
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <string>
 
 #include <catch2/catch.hpp>
@@ -130,4 +132,108 @@ TEST_CASE("hardware: the ROS 2 parameters file parses with the gains and the cer
   nlohmann::json without = j;
   without.erase("certificate_sha256");
   CHECK(bc::Sha256Hex(without.dump()) == sha);
+}
+
+namespace {
+
+// A bundled profile with one JSON key changed, parsed as a file would be.
+bc::RobotProfile EditedProfile(const std::string& name, const std::string& key, const nlohmann::json& value) {
+  nlohmann::json p;
+  std::ifstream in(Path(name));
+  in >> p;
+  p[key] = value;
+  return bc::ParseRobotProfile(p.dump(), name + " (edited)");
+}
+
+an::HardwareResult RunNoValidation(const bc::Problem& problem, const bc::RobotProfile& profile) {
+  an::HardwareOptions o;
+  o.validate = false;
+  return an::RunHardware(problem, profile, o);
+}
+
+// Applies a printed fix as a user would (the profile's key, or the formation
+// file) and runs `hardware` again.
+an::HardwareResult Applied(const bc::Problem& problem, const std::string& profile_name, const an::FeasibilityFix& x) {
+  bc::Problem q = problem;
+  bc::Formation& f = q.source.formation;
+  bc::RobotProfile p = bc::LoadRobotProfile(Path(profile_name)).profile;
+  if (x.parameter == "T" || x.parameter == "max_wheel_speed" || x.parameter == "max_speed" ||
+      x.parameter == "control_rate") {
+    p = EditedProfile(profile_name, x.parameter, x.needed);
+  } else if (x.parameter == "leaders") {
+    std::vector<int> leaders = f.leaders;
+    bc::VecX p0 = *f.initial;
+    for (int i = 0; i < f.n() && static_cast<double>(leaders.size()) < x.needed; ++i)
+      if (std::find(leaders.begin(), leaders.end(), i) == leaders.end()) {
+        leaders.push_back(i);
+        p0.segment(i * f.d, f.d) = f.target.segment(i * f.d, f.d);
+      }
+    std::sort(leaders.begin(), leaders.end());
+    f.leaders = leaders;
+    f.initial = p0;
+  } else if (x.parameter == "formation_scale") {
+    f.target *= x.needed;
+    f.initial = *f.initial * x.needed;
+  } else {
+    FAIL("unknown fix parameter " << x.parameter);
+  }
+  return RunNoValidation(q, p);
+}
+
+}  // namespace
+
+TEST_CASE("hardware: bearing_noise 0 gives gains at least as good as 0.002, and they certify (issue 21, item 7)",
+          "[hardware_render]") {
+  const bc::Problem problem =
+      bc::ResolveProblem(bc::LoadSource(Path("cube_leaders_near.json")), {}, bc::Needs::kTarget);
+  const an::HardwareResult noisy = RunNoValidation(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0.002));
+  const an::HardwareResult exact = RunNoValidation(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0));
+  REQUIRE(noisy.certificate.verdict == bc::Verdict::kVerified);
+  CHECK(exact.feasible);
+  CHECK(exact.relaxed.empty());
+  CHECK(exact.fixes.empty());
+  CHECK(exact.certificate.verdict == bc::Verdict::kVerified);
+  const bc::HardwareRequirement* p0 = exact.certificate.Find("peak_speed");
+  const bc::HardwareRequirement* p2 = noisy.certificate.Find("peak_speed");
+  REQUIRE(p0);
+  REQUIRE(p2);
+  CHECK(p0->lhs.upper() <= p2->lhs.upper());
+  // The noise-0.002 gains also certify on the noise-0 profile (nothing to lose).
+  an::HardwareOptions o;
+  o.validate = false;
+  o.fixed = noisy.gains;
+  CHECK(an::RunHardware(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0), o).certificate.verdict ==
+        bc::Verdict::kVerified);
+}
+
+TEST_CASE("hardware: every printed fix, applied, certifies every requirement (issue 21, item 8)", "[hardware_render]") {
+  struct Pair {
+    const char* formation;
+    const char* profile;
+  };
+  for (const Pair& c : {Pair{"six_robots.json", "mona.profile.json"}, Pair{"cube.json", "quadrotor.profile.json"}}) {
+    INFO(c.formation << " + " << c.profile);
+    const bc::Problem problem = bc::ResolveProblem(bc::LoadSource(Path(c.formation)), {}, bc::Needs::kTarget);
+    const bc::ProfileSource ps = bc::LoadRobotProfile(Path(c.profile));
+    const an::HardwareResult r = RunNoValidation(problem, ps.profile);
+    const std::string text = bc::HardwareText(problem.formation(), ps, r);
+    CHECK(text.find("  fix: ") == std::string::npos);  // only certified fixes are printed
+    int found = 0;
+    for (const an::FeasibilityFix& x : r.fixes) {
+      if (!x.found) {
+        CHECK(text.find("certified fix: " + x.parameter + " ") == std::string::npos);
+        continue;
+      }
+      ++found;
+      INFO(x.text);
+      CHECK(text.find("certified fix: ") != std::string::npos);
+      const an::HardwareResult again = Applied(problem, c.profile, x);
+      CHECK(again.certificate.verdict == bc::Verdict::kVerified);
+      CHECK(again.gains.a == x.gains.a);
+      CHECK(again.gains.b == x.gains.b);
+      CHECK(again.gains.h == x.gains.h);
+      CHECK(*again.gains.T_bar == *x.gains.T_bar);
+    }
+    if (std::string(c.formation) == "six_robots.json") CHECK(found > 0);  // a longer T does it
+  }
 }
