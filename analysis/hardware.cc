@@ -277,6 +277,18 @@ double SmallestFeasibleFactor(Make make, const RobotProfile& b, double fmax) {
   return hi;
 }
 
+/// SmallestFeasibleFactor for the model with change(model, factor) applied.
+template <typename Change>
+double FeasibleFactor(const Model& m, const RobotProfile& p, double fmax, Change change) {
+  return SmallestFeasibleFactor(
+      [&](double k) {
+        Model mk = m;
+        change(mk, k);
+        return mk;
+      },
+      p, fmax);
+}
+
 /// The floating-point model of the requirements for a formation (its p0 and
 /// γ), from the design's formulas at placeholder gains: every scalar it keeps
 /// is gain-independent.
@@ -309,7 +321,7 @@ Model BuildModel(const Formation& file, const SpectrumResult& spectrum, const Ro
 /// centroid(p*)) leaderless (in double here: the model and the validation
 /// are estimates; the certificate encloses p*', verify/certify.h).
 struct Prepared {
-  Formation model_file;  ///< the file, with the target p*' (double) when leaderless
+  Formation model_file;     ///< the file, with the target p*' (double) when leaderless
   SpectrumResult spectrum;  ///< of the file's p* (the certificate's estimate)
   Model model;
 };
@@ -319,7 +331,8 @@ Prepared Prepare(const Formation& file, const RobotProfile& profile, double gamm
   Prepared pr;
   pr.spectrum = spectrum ? *spectrum : ComputeSpectrum(file, so);
   pr.model_file = file;
-  if (!file.leader_follower()) pr.model_file.target = RetargetedTarget<double>(file.d, file.target, RequireInitial(file));
+  if (!file.leader_follower())
+    pr.model_file.target = RetargetedTarget<double>(file.d, file.target, RequireInitial(file));
   const bool moved = pr.model_file.target != file.target;
   pr.model = BuildModel(pr.model_file, moved ? ComputeSpectrum(pr.model_file, so) : pr.spectrum, profile, gamma);
   return pr;
@@ -466,8 +479,9 @@ FeasibilityFix CertifiedFix(const FixSpec& s, double gamma, const SpectrumOption
   if (s.estimate > 0) {
     double last = 0;
     for (size_t k = 0; k < kOutward.size(); ++k) {
-      const double v = s.integer ? s.estimate + static_cast<double>(k)
-                                 : RoundOutward(s.larger ? s.estimate * kOutward[k] : s.estimate / kOutward[k], s.larger);
+      const double v = s.integer
+                           ? s.estimate + static_cast<double>(k)
+                           : RoundOutward(s.larger ? s.estimate * kOutward[k] : s.estimate / kOutward[k], s.larger);
       if (v == last) continue;
       last = v;
       const auto changed = s.apply(v);
@@ -505,42 +519,27 @@ std::vector<FeasibilityFix> CertifiedFixes(const Formation& file, const RobotPro
   };
   std::vector<FixSpec> specs;
   specs.push_back({"T", " s", profile.T,
-                   profile.T * SmallestFeasibleFactor(
-                                   [&](double k) {
-                                     Model mk = m;
-                                     mk.T = m.T * k;
-                                     return mk;
-                                   },
-                                   profile, 1e4),
-                   true, false, profile_with([](RobotProfile& p, double v) {
+                   profile.T * FeasibleFactor(m, profile, 1e4, [](Model& mk, double k) { mk.T *= k; }), true, false,
+                   profile_with([](RobotProfile& p, double v) {
                      p.T = v;  // the parser's rules for T and for bounds.T_bar
                      return v <= 1e9 && v * p.control_rate <= 1e9 && (!p.T_bar_bounds || p.T_bar_bounds->hi > v);
                    }),
                    true});
   specs.push_back({profile.unicycle() ? "max_wheel_speed" : "max_speed", " m/s", m.limit,
-                   m.limit * SmallestFeasibleFactor(
-                                 [&](double k) {
-                                   Model mk = m;
-                                   mk.limit = m.limit * k;
-                                   return mk;
-                                 },
-                                 profile, 1e8),
-                   true, false, profile_with([](RobotProfile& p, double v) {
+                   m.limit * FeasibleFactor(m, profile, 1e8, [](Model& mk, double k) { mk.limit *= k; }), true, false,
+                   profile_with([](RobotProfile& p, double v) {
                      (p.unicycle() ? p.max_wheel_speed : p.max_speed) = v;
                      return v <= 1e6;
                    }),
                    true});
   specs.push_back({"control_rate", " Hz", profile.control_rate,
-                   profile.control_rate *
-                       SmallestFeasibleFactor(
-                           [&](double k) {
-                             Model mk = m;
-                             mk.dt = m.dt / k;  // same latency in seconds: D grows with the rate
-                             mk.q_limit = hardware::SampledGainLimit<double>(
-                                 DelaySamples(profile.latency, profile.control_rate * k));
-                             return mk;
-                           },
-                           profile, 1e4),
+                   profile.control_rate * FeasibleFactor(m, profile, 1e4,
+                                                         [&](Model& mk, double k) {
+                                                           mk.dt /=
+                                                               k;  // same latency in seconds: D grows with the rate
+                                                           mk.q_limit = hardware::SampledGainLimit<double>(
+                                                               DelaySamples(profile.latency, profile.control_rate * k));
+                                                         }),
                    true, false, profile_with([](RobotProfile& p, double v) {
                      p.control_rate = v;
                      return v <= 1e6 && p.latency * v <= 1e6 && p.T * v <= 1e9;
@@ -553,14 +552,13 @@ std::vector<FeasibilityFix> CertifiedFixes(const Formation& file, const RobotPro
                      return std::make_pair(WithLeaders(file, static_cast<int>(v)), profile);
                    },
                    false});
-  specs.push_back(
-      {"formation_scale", "x", 1.0,
-       [&] {
-         const double k = SmallestFeasibleFactor([&](double f) { return m.Scaled(1.0 / f, !profile.final_error); },
-                                                 profile, 1e6);
-         return k > 0 ? 1.0 / k : 0.0;
-       }(),
-       false, false, [&](double v) -> Changed { return std::make_pair(Scaled(file, v), profile); }, false});
+  specs.push_back({"formation_scale", "x", 1.0,
+                   [&] {
+                     const double k = SmallestFeasibleFactor(
+                         [&](double f) { return m.Scaled(1.0 / f, !profile.final_error); }, profile, 1e6);
+                     return k > 0 ? 1.0 / k : 0.0;
+                   }(),
+                   false, false, [&](double v) -> Changed { return std::make_pair(Scaled(file, v), profile); }, false});
   std::vector<FeasibilityFix> fixes;
   for (const FixSpec& s : specs) {
     FeasibilityFix fx = CertifiedFix(s, gamma, so, spectrum);

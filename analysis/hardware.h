@@ -62,7 +62,7 @@ struct HardwareResult {
   /// gains are then labelled not certified.
   std::vector<std::string> relaxed;
   std::vector<SearchShortfall> shortfalls;  ///< at the best point of the full set
-  std::vector<FeasibilityFix> fixes;  ///< computed when the search finds the set infeasible
+  std::vector<FeasibilityFix> fixes;        ///< computed when the search finds the set infeasible
   /// Leaderless: the certificate is for p*' = centroid(p0) + (s0/s*)(p* −
   /// centroid(p*)), the target moved to the start's centroid and scale.
   bool retargeted = false;

@@ -45,10 +45,11 @@ Assessment Assess(const Problem& problem, const AssessOptions& o) {
     at_start.initial = a.start;
   }
   // --retarget: the estimates are for p*' (its own spectrum: B*_w scales with the target).
-  const bool retarget = o.certify.retarget && !o.certify.normalize && !f.leader_follower() && Scale<double>(f.d, a.start) > 0;
+  const bool retarget =
+      o.certify.retarget && !o.certify.normalize && !f.leader_follower() && Scale<double>(f.d, a.start) > 0;
   if (retarget) at_start.target = RetargetedTarget<double>(f.d, f.target, a.start);
-  a.design = ComputeDesign(at_start, retarget && at_start.target != f.target ? ComputeSpectrum(at_start, spectrum_options)
-                                                                            : a.spectrum);
+  a.design = ComputeDesign(
+      at_start, retarget && at_start.target != f.target ? ComputeSpectrum(at_start, spectrum_options) : a.spectrum);
   if (o.certificate) {
     progress("certificate (exact rigidity, interval enclosures)");
     a.certificate = Certify(f, a.spectrum, o.certify);

@@ -226,8 +226,9 @@ int main(int argc, char** argv) {
       "Certify every hypothesis of Theorem 2 (leaderless) or 4 (leaders); exit 0/1/3 = verified/refuted/inconclusive");
   AddFile(certify, certify_c);
   AddOverrides(certify, certify_c);
-  CLI::Option* normalize = certify->add_flag(
-      "--normalize", certify_c.normalize, "Certify the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
+  CLI::Option* normalize =
+      certify->add_flag("--normalize", certify_c.normalize,
+                        "Certify the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
   certify
       ->add_flag("--retarget", certify_c.retarget,
                  "Certify p0 against p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)), the target moved to the start's "

@@ -81,9 +81,10 @@ bool Retarget(int d, const VecX& p0, const VecX& p_star, const IVec& P0, IVec* P
   r->retarget_scale = rho;
   sc->dmin = rho * sc->dmin;  // every distance of p*' is s0/s* times p*'s
   sc->s_star = s0;            // s(p*') = s0 exactly
-  r->retarget_note = "--retarget: this certificate is for p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)), the target "
-                     "moved to the start's centroid and scale (same bearings), not for the file's p*; s0/s* in " +
-                     FormatInterval(rho);
+  r->retarget_note =
+      "--retarget: this certificate is for p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)), the target "
+      "moved to the start's centroid and scale (same bearings), not for the file's p*; s0/s* in " +
+      FormatInterval(rho);
   return true;
 }
 
@@ -136,16 +137,18 @@ void ValidateCertifyInput(const Formation& f, const CertifyOptions& o) {
   RequireGamma(f);
   const VecX& p0 = RequireInitial(f);
   if (o.normalize && o.retarget)
-    throw InputError("--normalize and --retarget exclude each other: move the start (--normalize) or the target "
-                     "(--retarget), not both");
+    throw InputError(
+        "--normalize and --retarget exclude each other: move the start (--normalize) or the target "
+        "(--retarget), not both");
   if ((o.normalize || o.retarget) && !f.leader_follower()) {
     bool one_point = true;
     for (Eigen::Index i = f.d; i < p0.size() && one_point; ++i) one_point = p0[i] == p0[i % f.d];
     if (one_point)
-      throw InputError(o.normalize ? "--normalize: every agent of 'initial' is at one point (s(t0) = 0), so there is no "
-                                     "normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))"
-                                   : "--retarget: every agent of 'initial' is at one point (s(t0) = 0), so there is no "
-                                     "retargeted target p*' = centroid(p0) + (s0/s*)(p* - centroid(p*))");
+      throw InputError(o.normalize
+                           ? "--normalize: every agent of 'initial' is at one point (s(t0) = 0), so there is no "
+                             "normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))"
+                           : "--retarget: every agent of 'initial' is at one point (s(t0) = 0), so there is no "
+                             "retargeted target p*' = centroid(p0) + (s0/s*)(p* - centroid(p*))");
   }
 }
 
@@ -261,8 +264,7 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
   c.lambda = lf ? sp.lambda_ff.range : sp.lambda_d2.range;
   c.lambda_w = lf ? sp.lambda_w_ff.range : sp.lambda_w.range;
   // B*_w has weights 1/||e*_ij||: scaling the target by s0/s* divides it by s0/s*.
-  if (target_moved)
-    c.lambda_w = r.retarget_scale.lower() > 0 ? c.lambda_w / r.retarget_scale : Interval(0.0, kInf);
+  if (target_moved) c.lambda_w = r.retarget_scale.lower() > 0 ? c.lambda_w / r.retarget_scale : Interval(0.0, kInf);
   c.sin2 = sc.sin2;
   c.delta0 = sc.delta0;
   c.H2 = sp.H_norm2.range;

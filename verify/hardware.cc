@@ -27,16 +27,9 @@ Interval Margin(const std::string& relation, const Interval& lhs, const Interval
 HardwareRequirement Requirement(const std::string& name, const std::string& title, const std::string& lhs_label,
                                 const Interval& lhs, const std::string& relation, const std::string& rhs_label,
                                 const Interval& rhs) {
-  HardwareRequirement r;
-  r.name = name;
-  r.title = title;
-  r.lhs_label = lhs_label;
-  r.rhs_label = rhs_label;
-  r.relation = relation;
-  r.lhs = lhs;
-  r.rhs = rhs;
-  r.margin = Margin(relation, lhs, rhs);
-  return r;
+  return HardwareRequirement{
+      name, title, lhs_label, rhs_label, relation, lhs, rhs, Margin(relation, lhs, rhs), Verdict::kInconclusive,
+      "",   false};
 }
 
 // ‖e‖ of a d-vector of intervals.
@@ -219,11 +212,11 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
   }
   {
     const bool model_usable = envelope_ok && B.has_peak_input && B.command_model.upper() < B.command_any_state.upper();
-    HardwareRequirement r = Requirement(
-        profile.unicycle() ? "peak_wheel_speed" : "peak_speed",
-        profile.unicycle() ? "peak wheel speed within max_wheel_speed" : "peak speed within max_speed",
-        profile.unicycle() ? "certified peak wheel speed" : "certified peak speed",
-        model_usable ? B.command_model : B.command_any_state, "<=", limit_label, limit);
+    HardwareRequirement r =
+        Requirement(profile.unicycle() ? "peak_wheel_speed" : "peak_speed",
+                    profile.unicycle() ? "peak wheel speed within max_wheel_speed" : "peak speed within max_speed",
+                    profile.unicycle() ? "certified peak wheel speed" : "certified peak speed",
+                    model_usable ? B.command_model : B.command_any_state, "<=", limit_label, limit);
     r.verdict = AtMost(r.lhs, limit, &B.command_at_t0, false);
     const std::string factor = profile.unicycle() ? " sqrt(1 + (W/2l)^2)" : "";
     if (model_usable) {
@@ -271,13 +264,13 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
     B.final_error = hardware::FinalErrorBound(cert.scalars.delta0, cert.scalars.alpha, cert.scalars.beta,
                                               Interval(gains.h), Interval(gains.T), Interval(*gains.T_bar));
     const std::string target = cert.target();
-    HardwareRequirement r = Requirement(
-        "final_error", "final error ||p(t0+T) - " + target + "|| within the tolerance",
-        "envelope (11) at t0+T: e^{-beta s_T - alpha T} ||delta(t0)||", B.final_error, "<=",
-        !B.final_error_default ? "final_error"
-        : cert.retargeted      ? "final_error (default: 1 % of s(p*') = s(p0))"
-                               : "final_error (default: 1 % of s*)",
-        Interval(B.final_error_tolerance));
+    HardwareRequirement r =
+        Requirement("final_error", "final error ||p(t0+T) - " + target + "|| within the tolerance",
+                    "envelope (11) at t0+T: e^{-beta s_T - alpha T} ||delta(t0)||", B.final_error, "<=",
+                    !B.final_error_default ? "final_error"
+                    : cert.retargeted      ? "final_error (default: 1 % of s(p*') = s(p0))"
+                                           : "final_error (default: 1 % of s*)",
+                    Interval(B.final_error_tolerance));
     if (!envelope_ok) {
       r.verdict = Verdict::kInconclusive;
       r.note = envelope_why;
@@ -292,10 +285,10 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
 
   // Noise at the target.
   {
-    HardwareRequirement r = Requirement(
-        "noise_at_target", "input driven by bearing noise at the largest gain within the limit",
-        std::string("k_max deg_max noise_bound") + (profile.unicycle() ? " sqrt(1 + (W/2l)^2)" : ""), B.noise_command,
-        "<=", limit_label, limit);
+    HardwareRequirement r =
+        Requirement("noise_at_target", "input driven by bearing noise at the largest gain within the limit",
+                    std::string("k_max deg_max noise_bound") + (profile.unicycle() ? " sqrt(1 + (W/2l)^2)" : ""),
+                    B.noise_command, "<=", limit_label, limit);
     const Interval reached = B.wheel_factor * B.k_max * hardware::NoiseFeedbackWorstLower(eta);
     r.verdict = AtMost(r.lhs, limit, &reached, false);
     r.note = "at p*, for every heading and every bearing error within noise_bound = " + Num(profile.noise_bound) +

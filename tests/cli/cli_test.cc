@@ -579,3 +579,16 @@ TEST_CASE("progress goes to stderr on a terminal only, with the rate; --quiet si
   CHECK(fs::file_size(dir / "err.txt") == 0);
   fs::remove_all(dir);
 }
+
+TEST_CASE("certify --retarget: the target moved to the start's centroid and scale; --normalize excludes it", "[cli]") {
+  // The cube's start is exact dyadic with the target's centroid and scale: p*' = p*.
+  Run same = Exec("certify " + Ex("cube.json") + " --retarget --json");
+  CHECK(same.status == Exec("certify " + Ex("cube.json") + " --json").status);
+  const nlohmann::json j = Json(same);
+  REQUIRE(j.contains("retarget"));
+  CHECK(j["retarget"]["certified_for"] == "p*'");
+  RequireEnclosed(j["retarget"]["scale_ratio"]);
+  Run text = Exec("certify " + Ex("cube.json") + " --retarget");
+  CHECK(text.out.find("--retarget") != std::string::npos);
+  CHECK(Exec("certify " + Ex("cube.json") + " --retarget --normalize").status == 2);
+}

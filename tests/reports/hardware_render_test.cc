@@ -186,8 +186,10 @@ TEST_CASE("hardware: bearing_noise 0 gives gains at least as good as 0.002, and 
           "[hardware_render]") {
   const bc::Problem problem =
       bc::ResolveProblem(bc::LoadSource(Path("cube_leaders_near.json")), {}, bc::Needs::kTarget);
-  const an::HardwareResult noisy = RunNoValidation(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0.002));
-  const an::HardwareResult exact = RunNoValidation(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0));
+  const an::HardwareResult noisy =
+      RunNoValidation(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0.002));
+  const an::HardwareResult exact =
+      RunNoValidation(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0));
   REQUIRE(noisy.certificate.verdict == bc::Verdict::kVerified);
   CHECK(exact.feasible);
   CHECK(exact.relaxed.empty());

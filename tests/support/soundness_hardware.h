@@ -307,7 +307,8 @@ inline std::vector<std::string> HardwareViolations(const HardwareCase& hc) {
     } else if (q.name == "noise_at_target") {
       if (!(c * kmax * deg * eta <= limit)) bad.push_back("noise_at_target verified, but exactly it exceeds the limit");
     } else if (q.name == "peak_speed" || q.name == "peak_wheel_speed") {
-      const bool any_state = q.lhs.lower() == B.command_any_state.lower() && q.lhs.upper() == B.command_any_state.upper();
+      const bool any_state =
+          q.lhs.lower() == B.command_any_state.lower() && q.lhs.upper() == B.command_any_state.upper();
       if (any_state && !(c * kmax * deg <= limit))
         bad.push_back(q.name + " verified on the any-state bound, but exactly it exceeds the limit");
       if (q.lhs.upper() > limit) bad.push_back(q.name + " verified with its bound above the limit");
