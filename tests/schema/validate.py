@@ -452,6 +452,7 @@ def main():
         six = os.path.join(EXAMPLES, "six_robots.json")
         # Options that change the shape of the objects.
         cli("certify", cube, ["--normalize"], ok_codes=(0, 1, 3))
+        cli("certify", cube, ["--retarget"], ok_codes=(0, 1, 3))  # the "retarget" object
         cli("certify", cube, ["--spectrum-path", "sparse"], ok_codes=(0, 1, 3))
         cli("design", cube, ["--T-bar", "5", "--b", "0.01"])
         cli("certify", six, ["--h", "0.1"], ok_codes=(0, 1, 3))  # no finite peak bound
