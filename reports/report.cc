@@ -594,10 +594,12 @@ Section HardwareSection(const ReportData& r, const std::vector<FigureSpec>& figu
     std::vector<std::string> items;
     for (const auto& sf : h.shortfalls)
       items.push_back("`" + sf.requirement + "` fails by a factor of " + Short(sf.ratio) + " at the offered gains");
-    for (const auto& fx : h.fixes) items.push_back("Fix: " + Literal(fx.text) + ".");
+    for (const auto& fx : h.fixes)
+      if (fx.found) items.push_back("Certified fix: " + Literal(fx.text) + ".");
     s.blocks.push_back(Block::Paragraph(
-        "**Infeasibility** (floating-point estimates, not certificates): the requirements the offered gains miss, "
-        "and what single change of the profile or the formation would make every requirement feasible:"));
+        "**Infeasibility** (the shortfalls are floating-point estimates): the requirements the offered gains miss, "
+        "and each single change of the profile or the formation with which a fresh search certified every "
+        "requirement:"));
     s.blocks.push_back(Block::List(items));
   }
 
