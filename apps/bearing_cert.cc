@@ -225,8 +225,14 @@ int main(int argc, char** argv) {
       "Certify every hypothesis of Theorem 2 (leaderless) or 4 (leaders); exit 0/1/3 = verified/refuted/inconclusive",
       certify_c);
   AddOverrides(certify, certify_c);
-  certify->add_flag("--normalize", certify_c.options.normalize,
-                    "Certify the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
+  CLI::Option* normalize =
+      certify->add_flag("--normalize", certify_c.options.normalize,
+                        "Certify the normalised start p0' = centroid(p*) + (s*/s0)(p0 - centroid(p0))");
+  certify
+      ->add_flag("--retarget", certify_c.options.retarget,
+                 "Certify p0 against p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)), the target moved to the start's "
+                 "centroid and scale (leaderless; excludes --normalize)")
+      ->excludes(normalize);
 
   std::vector<bc::apps::Command> analysis = bc::apps::RegisterAnalysisCommands(app);
   for (auto& c : bc::apps::RegisterReportCommands(app)) analysis.push_back(c);

@@ -14,6 +14,7 @@
 #include "tests/support/soundness.h"
 #include "tests/support/soundness_yaml.h"
 #include "tests/support/soundness_equilibrium.h"
+#include "tests/support/soundness_hardware.h"
 
 int main(int argc, char** argv) {
   double minutes = 60;
@@ -32,7 +33,31 @@ int main(int argc, char** argv) {
   const rc::Gen<bc_test::YamlCase> yaml_gen = bc_test::GenYamlCase();
   const rc::Gen<bc_test::EquilibriumCase> gen_equilibrium = bc_test::GenEquilibriumCase();
   double last_report = 0;
+  const rc::Gen<bc_test::HardwareCase> hardware_gen = bc_test::GenHardwareCase();
   for (; elapsed() < minutes * 60; ++seed) {
+    if (seed % 4 == 2) {  // every fourth seed: a robot profile and the hardware requirements
+      bc_test::HardwareCase hw;
+      try {
+        hw = hardware_gen(rc::Random(seed), static_cast<int>(seed % 101)).value();
+      } catch (const rc::GenerationFailure&) {
+        ++discarded;
+        continue;
+      } catch (const rc::detail::CaseResult&) {
+        ++discarded;
+        continue;
+      }
+      ++cases;
+      ++kinds["hardware: " + hw.kind];
+      const std::vector<std::string> bad = bc_test::HardwareViolations(hw);
+      if (!bad.empty()) {
+        ++failures;
+        std::cout << "VIOLATION at seed " << seed << ":\n";
+        for (const auto& b : bad) std::cout << "  " << b << "\n";
+        bc_test::showValue(hw, std::cout);
+        std::cout << "\n";
+      }
+      continue;
+    }
     bc_test::HostileCase hc;
     try {
       if (seed % 4 == 0) {  // issue 21: equilibrium starts, under (3) and (23)
@@ -71,6 +96,7 @@ int main(int argc, char** argv) {
     // The YAML family (tests/support/soundness_yaml.h): the same seed's formation as YAML.
     try {
       const bc_test::YamlCase yc = yaml_gen(rc::Random(seed), static_cast<int>(seed % 101)).value();
+      ++cases;
       ++kinds["YAML: " + yc.kind];
       const std::vector<std::string> ybad = bc_test::YamlViolations(yc);
       if (!ybad.empty()) {

@@ -76,6 +76,7 @@ AssessOptions AssessOpts(const CommonOptions& c) {
   AssessOptions o;
   o.spectrum = ParseSpectrumPath(c.spectrum_path);
   o.certify.normalize = c.normalize;
+  o.certify.retarget = c.retarget;
   o.progress = c.progress;
   return o;
 }

@@ -49,6 +49,7 @@ struct CommonOptions {
   std::string spectrum_path = "auto";  ///< auto, dense or sparse (--spectrum-path)
   Overrides overrides;                 ///< --a --b --h --T --T-bar --gamma
   bool normalize = false;              ///< --normalize (design, certify, report)
+  bool retarget = false;               ///< certify --retarget (leaderless: certify against p*')
   /// Called once the Problem is resolved and the options are valid, before
   /// any long computation (the CLI stages its output directories here).
   std::function<void(const Problem&)> ready;
