@@ -79,16 +79,16 @@ endif()
 # The installed CLI: bin/bearing-cert, its man page, its bash completion.
 add_test(NAME install_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/install_cli.sh ${PROJECT_BINARY_DIR}
   ${PROJECT_SOURCE_DIR}/examples)
+add_test(NAME package_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR}
+  ${CMAKE_CURRENT_SOURCE_DIR}/package "${BC_CONSUMER_FLAGS}")
 # README command 1 (scripts/run.sh) on this build after its man page is removed,
 # as on a fresh machine where run.sh builds the CLI alone; not under the
-# sanitizers (no Python module there). Both tests read apps/bearing-cert.1.
+# sanitizers (no Python module there). It, install_cli and package_find_package install apps/bearing-cert.1.
 if(NOT BEARING_CERT_SANITIZE)
   add_test(NAME run_sh_installs_man COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run_sh.sh ${PROJECT_SOURCE_DIR}
     ${PROJECT_BINARY_DIR})
-  set_tests_properties(run_sh_installs_man install_cli PROPERTIES RESOURCE_LOCK bc_man_page)
+  set_tests_properties(run_sh_installs_man install_cli package_find_package PROPERTIES RESOURCE_LOCK bc_man_page)
 endif()
-add_test(NAME package_find_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR}
-  ${CMAKE_CURRENT_SOURCE_DIR}/package "${BC_CONSUMER_FLAGS}")
 
 # Every bundled formation's report renders in headless Chromium without missing images.
 add_test(NAME report_render_chromium COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/reports/render_in_chromium.sh

@@ -11,6 +11,7 @@
 #include "lib/format.h"
 #include "lib/geometry.h"
 #include "verify/equilibrium.h"
+#include "verify/exit_status.h"
 #include "verify/min_distance.h"
 
 namespace bearing_cert {
@@ -95,14 +96,7 @@ CertifyResult CertifyValidated(const Formation& f, CheckCertificate check, const
 
 }  // namespace
 
-int CertifyResult::ExitCode() const {
-  switch (conclusion) {
-    case Verdict::kVerified: return 0;
-    case Verdict::kRefuted: return 1;
-    case Verdict::kInconclusive: return 3;
-  }
-  return 3;
-}
+int CertifyResult::ExitCode() const { return ExitStatusOf(conclusion); }
 
 CheckCertificate CertifyCheck(const Formation& f, const SpectrumResult& estimate, const CertifyOptions& o) {
   CheckCertificate c;

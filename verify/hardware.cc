@@ -8,6 +8,7 @@
 #include "lib/gain_schedule.h"
 #include "lib/hardware.h"
 #include "lib/internal/format.h"
+#include "verify/exit_status.h"
 
 namespace bearing_cert {
 namespace {
@@ -111,14 +112,7 @@ Verdict AtMost(const Interval& lhs, const Interval& limit, const Interval* reach
 
 }  // namespace
 
-int HardwareCertificate::ExitCode() const {
-  switch (verdict) {
-    case Verdict::kVerified: return 0;
-    case Verdict::kRefuted: return 1;
-    case Verdict::kInconclusive: return 3;
-  }
-  return 3;
-}
+int HardwareCertificate::ExitCode() const { return ExitStatusOf(verdict); }
 
 const HardwareRequirement* HardwareCertificate::Find(const std::string& name) const {
   for (const HardwareRequirement& r : requirements)

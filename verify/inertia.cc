@@ -40,7 +40,7 @@ Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> FillReducingOrder(
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> P(N);
   cholmod_common cc;
   cholmod_start(&cc);
-  cc.print = 0;  // CHOLMOD's messages go to stdout otherwise; a failed analysis falls back below
+  cc.print = 0;        // CHOLMOD's messages go to stdout otherwise; a failed analysis falls back below
   SpMat copy = lower;  // viewAsCholmod needs a non-const compressed matrix
   copy.makeCompressed();
   cholmod_sparse view = Eigen::viewAsCholmod(copy);

@@ -80,12 +80,13 @@ bc::commands::SourceLoader Held(const bc::Source& src) {
 
 /// The shared options: --spectrum-path and --a --b --h --T --T-bar --gamma.
 bc::commands::CommonOptions Common(const std::string& spectrum_path, OptD a, OptD b, OptD h, OptD T, OptD T_bar,
-                                   OptD gamma, bool normalize = false) {
+                                   OptD gamma, bool normalize = false, bool retarget = false) {
   bc::commands::CommonOptions o;
   o.spectrum_path = spectrum_path;
   o.overrides.gains = bc::GainSpec{a, b, h, T, T_bar};
   o.overrides.gamma = gamma;
   o.normalize = normalize;
+  o.retarget = retarget;
   return o;
 }
 
@@ -242,13 +243,14 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "design_or_certify",
       [](const bc::Source& src, bool certify, OptD a, OptD b, OptD h, OptD T, OptD T_bar, OptD gamma, bool normalize,
-         const std::string& spectrum_path) {
-        const bc::commands::CommonOptions c = Common(spectrum_path, a, b, h, T, T_bar, gamma, normalize);
+         bool retarget, const std::string& spectrum_path) {
+        const bc::commands::CommonOptions c = Common(spectrum_path, a, b, h, T, T_bar, gamma, normalize, retarget);
         return ToPy(Released([&] { return bc::commands::DesignOrCertify(Held(src), c, certify).out; }));
       },
       py::arg("source"), py::arg("certify"), py::arg("a") = py::none(), py::arg("b") = py::none(),
       py::arg("h") = py::none(), py::arg("T") = py::none(), py::arg("T_bar") = py::none(),
-      py::arg("gamma") = py::none(), py::arg("normalize") = false, py::arg("spectrum_path") = "auto");
+      py::arg("gamma") = py::none(), py::arg("normalize") = false, py::arg("retarget") = false,
+      py::arg("spectrum_path") = "auto");
 
   // None keeps the CLI's default (the entry's option struct's).
   m.def(

@@ -112,7 +112,9 @@ if grep -qE "^  hardware( |$)" <<<"$HELP"; then
   done <"$DIR/profiles/catalogue.tsv"
   # Every bad profile in the directory is in the catalogue.
   for f in "$DIR"/profiles/*.json; do
-    if ! printf '%s\n' "${listed[@]}" | grep -qxF -- "${f##*/}"; then
+    # (No `printf | grep -q`: under pipefail, grep's early exit can kill printf
+    # with SIGPIPE and fail the pipeline although the name is there.)
+    if [[ " ${listed[*]} " != *" ${f##*/} "* ]]; then
       echo "FAIL [profiles/${f##*/}]: not listed in profiles/catalogue.tsv"; fail=$((fail + 1))
     fi
   done
@@ -154,7 +156,7 @@ done <"$DIR/yaml/catalogue.tsv"
 # Every YAML file in the directory is in the catalogue.
 for f in "$DIR"/yaml/*.yaml "$DIR"/yaml/*.yml; do
   [[ -e "$f" ]] || continue
-  if ! printf '%s\n' "${yaml_listed[@]}" | grep -qxF -- "${f##*/}"; then
+  if [[ " ${yaml_listed[*]} " != *" ${f##*/} "* ]]; then  # (no printf | grep -q: see the profiles)
     echo "FAIL [yaml/${f##*/}]: not listed in yaml/catalogue.tsv"; fail=$((fail + 1))
   fi
 done
@@ -222,7 +224,7 @@ hostile_case() {  # file, expected rigidity verdict
     fi
     # rigidity.verdict: the "verdict" line of the top-level "rigidity" object.
     if [[ "$sub" == check || "$sub" == certify ]] &&
-       ! sed -n '/^  "rigidity": {/,/^  }/p' "$tmp/out" | grep -q "\"verdict\": \"$want\""; then
+       ! grep -q "\"verdict\": \"$want\"" <<<"$(sed -n '/^  "rigidity": {/,/^  }/p' "$tmp/out")"; then
       echo "FAIL [hostile $sub $1]: rigidity verdict is not $want"; sed -n '/^  "rigidity": {/,/^  }/p' "$tmp/out"
       fail=$((fail + 1)); continue
     fi

@@ -272,6 +272,8 @@ TEST_CASE("issue 21: check --json on a zig-zag strip is one JSON object with use
   const double lo = j["H_norm2"]["lower"], hi = j["H_norm2"]["upper"];
   CHECK(hi - lo <= 1e-6 * hi);
   CHECK(j["rigidity"]["verdict"] == "verified");
+}
+
 TEST_CASE("issue 21: an equilibrium start under (23) at the command line", "[cli][soundness][equilibrium]") {
   // The reflection of a leaderless rectangle, and a follower slid past the
   // leader it hangs on (its bearing reversed): F(delta(t0)) = 0, so u = 0.

@@ -14,6 +14,6 @@ grep -q "Theorem 2 hypotheses: verified" <<<"$out" || fail "run.sh did not certi
 [[ -x "$PREFIX/bin/bearing-cert" ]] || fail "no bin/bearing-cert under the prefix"
 MAN="$PREFIX/share/man/man1/bearing-cert.1"
 [[ -s "$MAN" ]] || fail "run.sh installed no man page share/man/man1/bearing-cert.1"
-MANWIDTH=100 man -l "$MAN" 2>/dev/null | grep -q "Usage: bearing-cert certify " ||
-  fail "the installed man page has no section for certify"
+page="$(MANWIDTH=100 man -l "$MAN" 2>/dev/null)"
+grep -q "Usage: bearing-cert certify " <<<"$page" || fail "the installed man page has no section for certify"
 echo "run.sh test: bin/bearing-cert and its man page installed from a build without one; the cube certified"

@@ -172,6 +172,11 @@ def test_certify_normalize(cube):
     assert_same_as_cli(bc.certify(cube, normalize=True), "certify", "--normalize", CUBE)
 
 
+def test_certify_retarget(cube):
+    assert_same_as_cli(bc.certify(cube, retarget=True), "certify", "--retarget", CUBE)
+    assert "exclude each other" in one_line_input_error(lambda: bc.certify(cube, normalize=True, retarget=True))
+
+
 @needs_cli
 @pytest.mark.parametrize("path", [CUBE, SIX])
 def test_check(path):

@@ -161,13 +161,17 @@ def design(f, *, normalize=False, a=None, b=None, h=None, T=None, T_bar=None, ga
     return _result(DesignResult, out)
 
 
-def certify(f, normalize=False, *, a=None, b=None, h=None, T=None, T_bar=None, gamma=None, spectrum_path="auto"):
+def certify(f, normalize=False, *, retarget=False, a=None, b=None, h=None, T=None, T_bar=None, gamma=None,
+            spectrum_path="auto"):
     """``bearing-cert certify``: every hypothesis of Theorem 2 (leaderless) or 4 (leaders).
 
     ``verdict`` is "verified", "refuted" or "inconclusive" (exit_code 0, 1, 3).
-    ``normalize=True`` certifies the normalised start p0' (the CLI's --normalize).
+    ``normalize=True`` certifies the normalised start p0' (the CLI's --normalize);
+    ``retarget=True`` certifies p0 against p*', the target moved to p0's centroid
+    and scale (the CLI's --retarget; the two exclude each other).
     """
     out = _core.design_or_certify(_source(f), True, normalize=_convert.flag("normalize", normalize),
+                                  retarget=_convert.flag("retarget", retarget),
                                   **_gain_overrides(a, b, h, T, T_bar, gamma, spectrum_path))
     return _result(CertifyResult, out)
 
