@@ -47,31 +47,31 @@ struct HpForce {
   Big norm, lower_bound;
 };
 inline HpForce HpForceNorm(const Formation& f, const VecX& p0) {
+  // Cancellation-free (theory §5.2): P_g g* = −P_e Δ/‖e*‖ with Δ = δ_j − δ_i
+  // and e = e* + Δ, so a δ far below p's 50 digits (a start 5e-324 off p*)
+  // is not rounded away as it is in p0_j − p0_i (seed 11292 of the sweep).
   const int d = f.d;
   const std::vector<bool> leader = f.leader_mask();
   const std::vector<Big> p = ToBig(p0), ps = ToBig(f.target);
+  std::vector<Big> delta(p.size());
+  for (size_t i = 0; i < p.size(); ++i) delta[i] = p[i] - ps[i];  // exact where p0 is near p*
   std::vector<Big> F(p.size(), Big(0));
   Big identity = 0;
   for (const auto& k : f.edges) {
-    std::vector<Big> g(d), gs(d);
-    Big gg = 0, ss = 0;
+    std::vector<Big> e(d), D(d);
+    Big ee = 0, ss = 0, eD = 0;
     for (int c = 0; c < d; ++c) {
-      g[c] = p[k.j * d + c] - p[k.i * d + c];
-      gs[c] = ps[k.j * d + c] - ps[k.i * d + c];
-      gg += g[c] * g[c];
-      ss += gs[c] * gs[c];
+      const Big es = ps[k.j * d + c] - ps[k.i * d + c];
+      D[c] = delta[k.j * d + c] - delta[k.i * d + c];
+      e[c] = es + D[c];
+      ee += e[c] * e[c];
+      ss += es * es;
+      eD += e[c] * D[c];
     }
-    gg = sqrt(gg);
     ss = sqrt(ss);
-    Big dot = 0;
-    for (int c = 0; c < d; ++c) {
-      g[c] /= gg;
-      gs[c] /= ss;
-      dot += g[c] * gs[c];
-    }
     Big tt = 0;
     for (int c = 0; c < d; ++c) {
-      const Big t = gs[c] - g[c] * dot;  // P_g g* of edge i -> j; agent j gets its negative
+      const Big t = -(D[c] - e[c] * (eD / ee)) / ss;  // P_g g* of edge i -> j; agent j gets its negative
       tt += t * t;
       if (!leader[k.i]) F[k.i * d + c] += t;
       if (!leader[k.j]) F[k.j * d + c] -= t;
@@ -80,7 +80,7 @@ inline HpForce HpForceNorm(const Formation& f, const VecX& p0) {
   }
   Big s = 0, dd = 0;
   for (const Big& x : F) s += x * x;
-  for (size_t i = 0; i < p.size(); ++i) dd += (p[i] - ps[i]) * (p[i] - ps[i]);
+  for (const Big& x : delta) dd += x * x;
   return {sqrt(s), dd > 0 ? identity / sqrt(dd) : Big(0)};
 }
 
