@@ -151,6 +151,10 @@ class HpSymmetricEigen {
 
   /// The k-th eigenvalue (0-based, ascending), to about 1e-45·‖A‖.
   Big Eigenvalue(int k) const {
+    // ‖A‖ = 0 only for the zero matrix, whose eigenvalues are exactly 0 (the
+    // bisection below, with tolerance 0, stopped near ±4e-121: a false
+    // violation of "verified Cholesky never proves a false bound" for A = [0]).
+    if (norm_ == 0) return Big(0);
     // Relative to ‖A‖, which may be 1e-140 or 1e140 (hostile scales).
     const Big pad = norm_ > 0 ? norm_ * Big("1e-3") : Big(1);
     Big lo = lo_ - pad, hi = hi_ + pad;
