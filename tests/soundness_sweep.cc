@@ -9,12 +9,41 @@
 #include <cstdlib>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "tests/support/soundness.h"
 #include "tests/support/soundness_yaml.h"
 #include "tests/support/soundness_equilibrium.h"
 #include "tests/support/soundness_hardware.h"
+
+namespace {
+
+// One draw of a family's generator at this seed, or none when the draw is
+// not a valid case (RC_DISCARD, or a generation failure).
+template <typename Case>
+std::optional<Case> Draw(const rc::Gen<Case>& gen, unsigned long long seed) {
+  try {
+    return gen(rc::Random(seed), static_cast<int>(seed % 101)).value();
+  } catch (const rc::GenerationFailure&) {
+  } catch (const rc::detail::CaseResult&) {  // RC_DISCARD: the draw was not a valid file
+  }
+  return std::nullopt;
+}
+
+// Prints a case's violations with the case itself; whether there were any.
+template <typename Case>
+bool Report(const std::vector<std::string>& bad, const std::string& family, unsigned long long seed, const Case& c) {
+  if (bad.empty()) return false;
+  std::cout << "VIOLATION" << family << " at seed " << seed << ":\n";
+  for (const auto& b : bad) std::cout << "  " << b << "\n";
+  bc_test::showValue(c, std::cout);
+  std::cout << "\n";
+  return true;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   double minutes = 60;
@@ -36,78 +65,42 @@ int main(int argc, char** argv) {
   const rc::Gen<bc_test::HardwareCase> hardware_gen = bc_test::GenHardwareCase();
   for (; elapsed() < minutes * 60; ++seed) {
     if (seed % 4 == 2) {  // every fourth seed: a robot profile and the hardware requirements
-      bc_test::HardwareCase hw;
-      try {
-        hw = hardware_gen(rc::Random(seed), static_cast<int>(seed % 101)).value();
-      } catch (const rc::GenerationFailure&) {
-        ++discarded;
-        continue;
-      } catch (const rc::detail::CaseResult&) {
+      const std::optional<bc_test::HardwareCase> hw = Draw(hardware_gen, seed);
+      if (!hw) {
         ++discarded;
         continue;
       }
       ++cases;
-      ++kinds["hardware: " + hw.kind];
-      const std::vector<std::string> bad = bc_test::HardwareViolations(hw);
-      if (!bad.empty()) {
-        ++failures;
-        std::cout << "VIOLATION at seed " << seed << ":\n";
-        for (const auto& b : bad) std::cout << "  " << b << "\n";
-        bc_test::showValue(hw, std::cout);
-        std::cout << "\n";
-      }
+      ++kinds["hardware: " + hw->kind];
+      failures += Report(bc_test::HardwareViolations(*hw), "", seed, *hw);
       continue;
     }
-    bc_test::HostileCase hc;
-    try {
-      if (seed % 4 == 0) {  // issue 21: equilibrium starts, under (3) and (23)
-        const bc_test::EquilibriumCase ec = gen_equilibrium(rc::Random(seed), static_cast<int>(seed % 101)).value();
-        ++cases;
-        ++kinds["equilibrium: " + ec.kind + (ec.f.leader_follower() ? ", leaders" : "")];
-        const std::vector<std::string> bad = bc_test::EquilibriumViolations(ec);
-        if (!bad.empty()) {
-          ++failures;
-          std::cout << "VIOLATION at seed " << seed << ":\n";
-          for (const auto& b : bad) std::cout << "  " << b << "\n";
-          bc_test::showValue(ec, std::cout);
-          std::cout << "\n";
-        }
+    if (seed % 4 == 0) {  // issue 21: equilibrium starts, under (3) and (23)
+      const std::optional<bc_test::EquilibriumCase> ec = Draw(gen_equilibrium, seed);
+      if (!ec) {
+        ++discarded;
         continue;
       }
-      hc = gen(rc::Random(seed), static_cast<int>(seed % 101)).value();
-    } catch (const rc::GenerationFailure&) {
-      ++discarded;
+      ++cases;
+      ++kinds["equilibrium: " + ec->kind + (ec->f.leader_follower() ? ", leaders" : "")];
+      failures += Report(bc_test::EquilibriumViolations(*ec), "", seed, *ec);
       continue;
-    } catch (const rc::detail::CaseResult&) {  // RC_DISCARD: the draw was not a valid file
+    }
+    const std::optional<bc_test::HostileCase> hc = Draw(gen, seed);
+    if (!hc) {
       ++discarded;
       continue;
     }
     ++cases;
-    ++kinds[hc.kind + (hc.f.leader_follower() ? ", leaders" : "") + (hc.normalize ? ", --normalize" : "") +
-            (hc.sparse ? ", sparse path" : "")];
-    const std::vector<std::string> bad = bc_test::HostileViolations(hc);
-    if (!bad.empty()) {
-      ++failures;
-      std::cout << "VIOLATION at seed " << seed << ":\n";
-      for (const auto& b : bad) std::cout << "  " << b << "\n";
-      bc_test::showValue(hc, std::cout);
-      std::cout << "\n";
-    }
-    // The YAML family (tests/support/soundness_yaml.h): the same seed's formation as YAML.
-    try {
-      const bc_test::YamlCase yc = yaml_gen(rc::Random(seed), static_cast<int>(seed % 101)).value();
+    ++kinds[hc->kind + (hc->f.leader_follower() ? ", leaders" : "") + (hc->normalize ? ", --normalize" : "") +
+            (hc->sparse ? ", sparse path" : "")];
+    failures += Report(bc_test::HostileViolations(*hc), "", seed, *hc);
+    // The YAML family (tests/support/soundness_yaml.h): the same seed's formation as YAML
+    // (a draw that is no valid case is skipped, not counted).
+    if (const std::optional<bc_test::YamlCase> yc = Draw(yaml_gen, seed)) {
       ++cases;
-      ++kinds["YAML: " + yc.kind];
-      const std::vector<std::string> ybad = bc_test::YamlViolations(yc);
-      if (!ybad.empty()) {
-        ++failures;
-        std::cout << "VIOLATION (YAML) at seed " << seed << ":\n";
-        for (const auto& b : ybad) std::cout << "  " << b << "\n";
-        bc_test::showValue(yc, std::cout);
-        std::cout << "\n";
-      }
-    } catch (const rc::GenerationFailure&) {
-    } catch (const rc::detail::CaseResult&) {
+      ++kinds["YAML: " + yc->kind];
+      failures += Report(bc_test::YamlViolations(*yc), " (YAML)", seed, *yc);
     }
     if (elapsed() - last_report > 60) {
       last_report = elapsed();
