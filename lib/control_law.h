@@ -65,6 +65,24 @@ struct FeedbackKernel {
   /// The kernel with the dimension fixed at compile time (D = 0: run time).
   template <typename S, int D>
   void EvalD(const S* delta, S* out) const {
+    EvalWith<S, D>(delta, out, StoredTarget<S>{this});
+  }
+
+  /// The target as this kernel stores it: e*_k and 1/‖e*_k‖ rounded to double.
+  template <typename S>
+  struct StoredTarget {
+    const FeedbackKernel* k;
+    S estar(int edge, int c) const { return S(k->estar[static_cast<size_t>(edge) * k->d + c]); }
+    S inv_len(int edge) const { return S(k->inv_len[edge]); }
+  };
+
+  /// The one formula, with the target's e*_k and 1/‖e*_k‖ supplied by `ref`
+  /// (ref.estar(k, c), ref.inv_len(k), of any type R with S + R and S * R):
+  /// doubles for simulation (StoredTarget), enclosures of the exact values for
+  /// certificates (verify/trajectory.cc), where the rounded doubles would be
+  /// a slightly different target.
+  template <typename S, int D, typename Ref>
+  void EvalWith(const S* delta, S* out, const Ref& ref) const {
     const int dd = D > 0 ? D : d;
     const int dn = n * dd;
     for (int q = 0; q < dn; ++q) out[q] = S(0.0);
@@ -77,16 +95,15 @@ struct FeedbackKernel {
     for (int k = 0; k < m; ++k) {
       const S* di = delta + ei[k] * dd;
       const S* dj = delta + ej[k] * dd;
-      const double* es = &estar[static_cast<size_t>(k) * dd];
       S ee(0.0), ed(0.0);
       for (int c = 0; c < dd; ++c) {
         diff[c] = dj[c] - di[c];
-        e[c] = diff[c] + S(es[c]);
+        e[c] = diff[c] + ref.estar(k, c);
         ee += e[c] * e[c];
         ed += e[c] * diff[c];
       }
       const S coef = ed / ee;
-      S scale(inv_len[k]);
+      S scale = S(0.0) + ref.inv_len(k);
       if constexpr (internal::HasPowPositive<S>::value) {
         if (alpha != 1.0) {
           // ‖t_k‖^{α−1} with t_k = P_e Δ/‖e*‖; t_k = 0 contributes nothing.

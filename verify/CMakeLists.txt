@@ -8,6 +8,7 @@ add_library(bc_verify
   hardware.cc
   interval_selftest.cc
   min_distance.cc
+  trajectory.cc
   transcendental.cc
   verified_cholesky.cc)
 add_library(bearing_cert::verify ALIAS bc_verify)
