@@ -16,7 +16,7 @@ MINIMAL_PACKAGES=(cmake g++ make libeigen3-dev libspectra-dev libboost-dev libnl
   pybind11-dev python3-dev python3-numpy libopenblas-dev help2man)
 PACKAGES=("${MINIMAL_PACKAGES[@]}" catch2 librapidcheck-dev libbenchmark-dev
   gnuplot-nox chromium clang libclang-rt-14-dev clang-format clang-tidy python3-jsonschema python3-yaml
-  python3-pytest poppler-utils openmpi-bin libopenmpi-dev)
+  python3-pytest python3-mpmath poppler-utils openmpi-bin libopenmpi-dev)
 MINIMAL="${BC_MINIMAL:-0}"
 if [[ "$MINIMAL" == 1 ]]; then PACKAGES=("${MINIMAL_PACKAGES[@]}"); fi
 missing=()

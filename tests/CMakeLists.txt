@@ -71,6 +71,13 @@ add_test(NAME schema_contract COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOUR
   ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/hostile)
 set_tests_properties(schema_contract PROPERTIES TIMEOUT 900)
 
+# The trajectory certificate (`prove --json`) against a 60-digit Gragg–Bulirsch–Stoer
+# integration with the textbook feedback (python3-mpmath): every tube row's bands
+# contain the reference on six_robots, the cube and three random formations.
+add_test(NAME trajectory_reference COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/trajectory_reference.py
+  $<TARGET_FILE:bearing-cert> ${PROJECT_SOURCE_DIR}/examples)
+set_tests_properties(trajectory_reference PROPERTIES TIMEOUT 120)
+
 # The exported package works for a downstream project.
 set(BC_CONSUMER_FLAGS "")
 if(BEARING_CERT_SANITIZE)

@@ -1,6 +1,7 @@
 // soundness_sweep: the soundness harness of tests/properties/soundness_test.cc
 // for as long as you like. Draws hostile formations from consecutive seeds,
-// checks each against the exact and 50-digit references, prints every
+// checks each against the exact and 50-digit references (and, every eighth
+// seed, a trajectory certificate against float paths), prints every
 // violation with the formation file that shows it, and a summary line.
 // Usage: soundness_sweep [minutes=60] [first-seed=1]
 // Exit 0: no violation; 1: some violation (each printed); 2: bad arguments.
@@ -17,6 +18,7 @@
 #include "tests/support/soundness_yaml.h"
 #include "tests/support/soundness_equilibrium.h"
 #include "tests/support/soundness_hardware.h"
+#include "tests/support/trajectory_check.h"
 
 namespace {
 
@@ -63,6 +65,7 @@ int main(int argc, char** argv) {
   const rc::Gen<bc_test::EquilibriumCase> gen_equilibrium = bc_test::GenEquilibriumCase();
   double last_report = 0;
   const rc::Gen<bc_test::HardwareCase> hardware_gen = bc_test::GenHardwareCase();
+  const rc::Gen<bc_test::TrajectoryCase> trajectory_gen = bc_test::GenTrajectoryCase();
   for (; elapsed() < minutes * 60; ++seed) {
     if (seed % 4 == 2) {  // every fourth seed: a robot profile and the hardware requirements
       const std::optional<bc_test::HardwareCase> hw = Draw(hardware_gen, seed);
@@ -101,6 +104,16 @@ int main(int argc, char** argv) {
       ++cases;
       ++kinds["YAML: " + yc->kind];
       failures += Report(bc_test::YamlViolations(*yc), " (YAML)", seed, *yc);
+    }
+    // Issue 19: every eighth seed also the trajectory certificate's tube against
+    // float paths from its box of starts (tests/support/trajectory_check.h).
+    if (seed % 8 == 3) {
+      if (const std::optional<bc_test::TrajectoryCase> tc = Draw(trajectory_gen, seed)) {
+        ++cases;
+        ++kinds[std::string("trajectory") + (tc->f.leader_follower() ? ", leaders" : "") +
+                (tc->f.gains.T_bar ? ", (23)" : ", (3)")];
+        failures += Report(bc_test::TrajectoryViolations(*tc), " (trajectory)", seed, *tc);
+      }
     }
     if (elapsed() - last_report > 60) {
       last_report = elapsed();
