@@ -55,12 +55,12 @@ struct TubeValue {
 /// One step of the tube: what holds for every start of the set, over the
 /// whole step [s_lo, s_hi] (bands) and at its end (the endpoint enclosure).
 struct TubeSample {
-  double s_lo = 0, s_hi = 0;  ///< the step in s = ln μ
-  double t_lo = 0, t_hi = 0;  ///< the same in t (estimates of the exact map t(s))
-  Interval delta_norm{0.0};   ///< ‖δ‖ over the whole step
-  Interval min_distance{0.0}; ///< min_{i≠j} ‖p_i − p_j‖ over the whole step
-  Interval input_norm{0.0};   ///< ‖u‖ over the whole step
-  double radius = 0;          ///< the tube's radius (2-norm ball) at the step's end
+  double s_lo = 0, s_hi = 0;   ///< the step in s = ln μ
+  double t_lo = 0, t_hi = 0;   ///< the same in t (estimates of the exact map t(s))
+  Interval delta_norm{0.0};    ///< ‖δ‖ over the whole step
+  Interval min_distance{0.0};  ///< min_{i≠j} ‖p_i − p_j‖ over the whole step
+  Interval input_norm{0.0};    ///< ‖u‖ over the whole step
+  double radius = 0;           ///< the tube's radius (2-norm ball) at the step's end
   /// Centre of the ball at the step's end: full δ = p − p* (dn, leaders
   /// included); every start's true δ(s_hi) lies within `radius` of it.
   VecX centre;
@@ -93,16 +93,16 @@ struct TrajectoryCertificate {
   bool retargeted = false;
   double radius = 0;  ///< the box of starts (0: the one start p0)
   std::vector<TrajectoryClaim> claims;
-  TubeValue min_distance;  ///< min over t ≥ t0 and i ≠ j of ‖p_i − p_j‖
-  TubeValue peak_input;    ///< sup of ‖u‖ (all agents stacked) over [t0, t0+T)
+  TubeValue min_distance;      ///< min over t ≥ t0 and i ≠ j of ‖p_i − p_j‖
+  TubeValue peak_input;        ///< sup of ‖u‖ (all agents stacked) over [t0, t0+T)
   TubeValue peak_agent_input;  ///< sup over [t0, t0+T) and i of ‖u_i‖
-  TubeValue delta_at_T;    ///< ‖δ(t0+T)‖ under (23) (δ against p*, or p*′ when retargeted)
+  TubeValue delta_at_T;        ///< ‖δ(t0+T)‖ under (23) (δ against p*, or p*′ when retargeted)
   TubeBasin basin;
   long steps = 0;
-  bool completed = false;  ///< the tube reached t0+T (23) or the basin (3)
-  std::string stop_reason; ///< why it stopped, in words
+  bool completed = false;   ///< the tube reached t0+T (23) or the basin (3)
+  std::string stop_reason;  ///< why it stopped, in words
   std::vector<TubeSample> samples;
-  double seconds = 0;      ///< wall time of the tube
+  double seconds = 0;  ///< wall time of the tube
   /// All four claims verified / one refuted / else.
   Verdict conclusion = Verdict::kInconclusive;
   const TrajectoryClaim* Find(const std::string& name) const;
