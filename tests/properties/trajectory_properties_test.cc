@@ -20,7 +20,8 @@ TEST_CASE("float paths from a box of starts stay inside the trajectory certifica
     RC_TAG(tc.f.gains.T_bar ? "(23)" : "(3)");
     std::string summary;
     const std::vector<std::string> bad = bc_test::TrajectoryViolations(tc, &summary);
-    RC_TAG(summary.substr(0, summary.find(',')));
+    // completed / not completed, and why it stopped (the words before the first number).
+    RC_TAG(summary.substr(0, summary.find_first_of("0123456789=(")));
     RC_LOG() << "radius " << tc.radius << ": " << summary << "\n";
     for (const auto& b : bad) RC_LOG() << b << "\n";
     RC_ASSERT(bad.empty());

@@ -17,7 +17,7 @@ e^x by mpmath at 70 digits), the integrator Gragg-Bulirsch-Stoer extrapolation
 so the reference is exact to far more digits than any band is wide.
 
 Checks, at every tube row's s_hi (rows up to --s-check when given):
-||delta(s_hi)||, the minimum distance and ||u(s_hi)|| = k(s) ||F|| lie in the
+||delta(s_hi)|| (against p*), the minimum distance and ||u(s_hi)|| = k(s) ||F|| lie in the
 row's bands; the certified min_distance's lower end is below every reference
 minimum; delta_at_T (under (23)) contains ||delta(t0+T)||; a verified
 collision_avoided has the reference minimum >= gamma.
@@ -229,9 +229,11 @@ def check(binary, path, label, s_check=None, extra=()):
         return [f"{label}: prove exited {out.returncode}: {out.stderr.strip()}"]
     cert = json.loads(out.stdout)
     sys_ = ClosedLoop(f)
+    # The rows' delta_norm is against p*; delta_at_T against the convergence
+    # target (p*' when retargeted).
     target = retargeted_target(sys_) if cert.get("retargeted") else sys_.target
     y = list(sys_.p0)
-    delta0 = norm_mp([a - b for a, b in zip(y, target)])
+    delta0 = norm_mp([a - b for a, b in zip(y, sys_.target)])
     tol = max(1, fx(REF_TOL * delta0))
     s = 0
     H = ONE // 4
@@ -247,7 +249,7 @@ def check(binary, path, label, s_check=None, extra=()):
             break
         y, H = integrate(sys_, s, y, fx(s_hi), tol, H)
         s = fx(s_hi)
-        dn = norm_mp([a - b for a, b in zip(y, target)])
+        dn = norm_mp([a - b for a, b in zip(y, sys_.target)])
         md = min_distance(sys_, y)
         ref_min = min(ref_min, md)
         F = sys_.feedback(y)

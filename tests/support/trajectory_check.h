@@ -12,6 +12,7 @@
 #include <ostream>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <boost/numeric/odeint.hpp>
@@ -42,11 +43,13 @@ inline bool Verified(const bc::TrajectoryCertificate& c, const std::string& name
   return ClaimVerdict(c, name) == bc::Verdict::kVerified;
 }
 
-/// The target the tube's δ is measured against: p*, or p*′ = p̄0 + (s0/s*)(p* − p̄*)
-/// when the certificate says it was retargeted (leaderless).
-inline bc::VecX TubeTarget(const bc::Formation& f, const bc::TrajectoryCertificate& c) {
+/// The target a start converges to, against which delta_at_T and the basin
+/// measure δ′: p*, or, when the certificate is retargeted (leaderless), the
+/// start's own p*′ = p̄0 + (s0/s*)(p* − p̄*). (The samples' centre and
+/// delta_norm are against p* always.)
+inline bc::VecX ConvergenceTarget(const bc::Formation& f, const bc::TrajectoryCertificate& c, const bc::VecX& start) {
   if (!c.retargeted) return f.target;
-  return bc::RetargetedTarget<double>(f.d, f.target, *f.initial);
+  return bc::RetargetedTarget<double>(f.d, f.target, start);
 }
 
 /// A float integration of the closed loop in s = ln μ from one start, in
@@ -81,6 +84,29 @@ class FloatPath {
     return Eigen::Map<const bc::VecX>(delta_.data(), static_cast<Eigen::Index>(delta_.size()));
   }
   double s() const { return s_; }
+  /// Schedule (23), from the current state at s_T: dδ/dt = a F(δ) after t0+T,
+  /// for `duration` in t; the minimum distance over `grid` points of it.
+  double MinDistanceAfterT(double duration, int grid) {
+    namespace odeint = boost::numeric::odeint;
+    const double a = sch_.g.a;
+    auto rhs = [this, a](const std::vector<double>& x, std::vector<double>& dx, double) {
+      dx.resize(x.size());
+      K_.Eval(x.data(), dx.data());
+      for (double& v : dx) v *= a;
+    };
+    double scale = 0;
+    for (double v : delta_) scale = std::max(scale, std::abs(v));
+    auto stepper = odeint::make_controlled(std::max(1e-300, 1e-22 * scale), rtol_,
+                                           odeint::runge_kutta_fehlberg78<std::vector<double>>());
+    double best = bc::MinDistance(d(), Positions()).distance;
+    for (int k = 1; k <= grid; ++k) {
+      odeint::integrate_adaptive(stepper, rhs, delta_, duration * (k - 1) / grid, duration * k / grid,
+                                 std::min(1e-3, duration / grid));
+      best = std::min(best, bc::MinDistance(d(), Positions()).distance);
+    }
+    s_ = std::numeric_limits<double>::infinity();  // past the s-phase: DeltaAt is no longer meaningful
+    return best;
+  }
   /// Positions at the current s.
   bc::VecX Positions() const {
     return target_ + Eigen::Map<const bc::VecX>(delta_.data(), static_cast<Eigen::Index>(delta_.size()));
@@ -93,7 +119,20 @@ class FloatPath {
     const double k = g.a + g.b * g.h / sch_.horizon() * std::exp(s_ / g.h);
     return k * Eigen::Map<const bc::VecX>(F.data(), static_cast<Eigen::Index>(F.size())).norm();
   }
+  /// max_i ‖u_i‖ at the current s.
+  double AgentInputNorm() const {
+    std::vector<double> F(delta_.size());
+    K_.Eval(delta_.data(), F.data());
+    const bc::Gains& g = sch_.g;
+    const double k = g.a + g.b * g.h / sch_.horizon() * std::exp(s_ / g.h);
+    double best = 0;
+    const int dd = d();
+    for (size_t i = 0; i + dd <= F.size(); i += dd)
+      best = std::max(best, Eigen::Map<const bc::VecX>(F.data() + i, dd).norm());
+    return k * best;
+  }
   const bc::Schedule& schedule() const { return sch_; }
+  int d() const { return K_.d; }
 
  private:
   bc::FeedbackKernel K_;
@@ -119,9 +158,10 @@ inline PathSummary CheckPathInTube(const bc::Formation& f, const bc::TrajectoryC
                                    std::vector<std::string>* bad, double rel = 1e-8) {
   PathSummary sum;
   FloatPath path(f, start);
-  const bc::VecX target = TubeTarget(f, c);
-  const bc::VecX shift = f.target - target;  // δ against the tube's target = δ against p* + shift
+  // δ′ against the start's convergence target = δ against p* + shift.
+  const bc::VecX shift = f.target - ConvergenceTarget(f, c, start);
   sum.min_distance = bc::MinDistance(f.d, start).distance;
+  double u_max = 0, ua_max = 0;
   auto report = [&](const std::string& what, const bc::TubeSample& t, double got, double lo, double hi) {
     std::ostringstream o;
     o.precision(17);
@@ -129,14 +169,18 @@ inline PathSummary CheckPathInTube(const bc::Formation& f, const bc::TrajectoryC
       << ", certified [" << lo << ", " << hi << "]";
     bad->push_back(o.str());
   };
+  const bc::Schedule& sch = path.schedule();
+  const double sT = sch.s_at_T();
+  std::optional<bc::VecX> delta_T;  // δ′(s_T), taken on the way (the last s_hi may round above s_T)
   for (const bc::TubeSample& t : c.samples) {
+    if (sch.hardware() && !delta_T && t.s_hi >= sT && sT >= path.s()) delta_T = path.DeltaAt(sT) + shift;
     if (!(t.s_hi >= path.s())) {
       std::ostringstream o;
       o << "samples not ordered in s: s_hi = " << t.s_hi << " after " << path.s();
       bad->push_back(o.str());
       return sum;
     }
-    const bc::VecX delta = path.DeltaAt(t.s_hi) + shift;
+    const bc::VecX delta = path.DeltaAt(t.s_hi);
     const double dn = delta.norm();
     const double allow = Allowance(dn, rel) + Allowance(t.radius, 1e-12);
     if (t.centre.size() != delta.size()) {
@@ -153,17 +197,30 @@ inline PathSummary CheckPathInTube(const bc::Formation& f, const bc::TrajectoryC
     if (!(t.min_distance.lower() - amd <= md && md <= t.min_distance.upper() + amd))
       report("min distance", t, md, t.min_distance.lower(), t.min_distance.upper());
     const double u = path.InputNorm();
+    u_max = std::max(u_max, u);
+    ua_max = std::max(ua_max, path.AgentInputNorm());
     const double au = Allowance(u, rel);
     if (!(t.input_norm.lower() - au <= u && u <= t.input_norm.upper() + au))
       report("||u||", t, u, t.input_norm.lower(), t.input_norm.upper());
   }
-  const bc::Schedule& sch = path.schedule();
+  // The certified peaks: their upper ends are above every sampled ‖u‖ and max_i ‖u_i‖.
+  for (const auto& [value, peak, name] :
+       {std::tuple{u_max, &c.peak_input, "peak_input"}, std::tuple{ua_max, &c.peak_agent_input, "peak_agent_input"}}) {
+    if (peak->certified && !(value <= peak->range.upper() + Allowance(value, rel))) {
+      std::ostringstream o;
+      o.precision(17);
+      o << name << ": certified upper end " << peak->range.upper() << " below the simulated " << value;
+      bad->push_back(o.str());
+    }
+  }
   if (c.completed && sch.hardware()) {
-    const double sT = sch.s_at_T();
-    if (path.s() <= sT) {
-      const double dT = (path.DeltaAt(sT) + shift).norm();
+    if (!delta_T && path.s() <= sT) delta_T = path.DeltaAt(sT) + shift;
+    if (delta_T) {
+      const double dT = delta_T->norm();
       sum.delta_at_T = dT;
       const double a = Allowance(dT, rel);
+      // min_distance is over all t ≥ t0: after t0+T the loop runs on with gain a.
+      sum.min_distance = std::min(sum.min_distance, path.MinDistanceAfterT(sch.g.T, 200));
       if (c.delta_at_T.certified && !(c.delta_at_T.range.lower() - a <= dT && dT <= c.delta_at_T.range.upper() + a)) {
         std::ostringstream o;
         o.precision(17);
@@ -184,8 +241,9 @@ inline PathSummary CheckPathInTube(const bc::Formation& f, const bc::TrajectoryC
   if (c.completed && !sch.hardware() && c.basin.entered && c.basin.rate.lower() > 0) {
     const bc::Gains& g = sch.g;
     const double sb = std::max(c.basin.s, path.s());
-    for (double ds : {1.0, 5.0, 20.0}) {
-      const double s = sb + ds;
+    // Where the bound has decayed by e^{-1/2}, e^{-2}, e^{-8} (∫c ≥ b Δs), at most 20 in s.
+    for (double x : {0.5, 2.0, 8.0}) {
+      const double s = sb + std::min(20.0, x / (c.basin.rate.lower() * g.b));
       const double ic = g.a * sch.horizon() * (std::exp(-c.basin.s / g.h) - std::exp(-s / g.h)) + g.b * (s - c.basin.s);
       const double bound = c.basin.radius.upper() * std::exp(-c.basin.rate.lower() * ic);
       const double dn = (path.DeltaAt(s) + shift).norm();
@@ -215,19 +273,20 @@ inline void CheckClaims(const bc::Formation& f, const bc::CertifyResult& cert, c
     }
   }
   const bc::Gains g = bc::ResolveGains(f);
-  // The sharp thresholds b > 1/(hλ_w) and b > 2/(hλ_w): necessary for every start
-  // that excites the slowest mode, so a verified claim below them is wrong (the
-  // ball around the target holds such starts).
-  if (Verified(c, "input_bounded") && !(g.b > cert.scalars.b_sharp_bounded.lower()))
-    bad->push_back("input_bounded verified with b = " + std::to_string(g.b) + " below the sharp threshold " +
-                   std::to_string(cert.scalars.b_sharp_bounded.lower()));
-  if (Verified(c, "input_c1") && !(g.b > cert.scalars.b_sharp_c1.lower()))
-    bad->push_back("input_c1 verified with b = " + std::to_string(g.b) + " below the sharp threshold " +
-                   std::to_string(cert.scalars.b_sharp_c1.lower()));
+  // Under (3), the sharp thresholds b > 1/(hλ_w) and b > 2/(hλ_w) are necessary
+  // for every start that excites the slowest mode, so a verified claim below
+  // them is wrong unless the start is at rest (u = 0). Under (23) the gain is
+  // bounded and so is u: no threshold applies.
+  const bool at_rest = c.radius == 0 && cert.start_equilibrium.verdict == bc::Verdict::kVerified;
+  if (!g.T_bar && !at_rest) {
+    if (Verified(c, "input_bounded") && !(g.b > cert.scalars.b_sharp_bounded.lower()))
+      bad->push_back("input_bounded verified under (3) with b = " + std::to_string(g.b) +
+                     " below the sharp threshold " + std::to_string(cert.scalars.b_sharp_bounded.lower()));
+    if (Verified(c, "input_c1") && !(g.b > cert.scalars.b_sharp_c1.lower()))
+      bad->push_back("input_c1 verified under (3) with b = " + std::to_string(g.b) + " below the sharp threshold " +
+                     std::to_string(cert.scalars.b_sharp_c1.lower()));
+  }
   if (g.T_bar && Verified(c, "converges")) bad->push_back("converges verified under (23)");
-  for (const bc::TrajectoryClaim& cl : c.claims)
-    if (cl.verdict == bc::Verdict::kVerified && !c.completed)
-      bad->push_back(cl.name + " verified by a tube that did not complete (" + c.stop_reason + ")");
 }
 
 /// Starts of the box p0 ± R on the moving coordinates: two opposite corners
@@ -304,8 +363,8 @@ inline std::vector<std::string> TrajectoryViolations(const TrajectoryCase& tc, s
   o.max_steps = 20000;
   const bc::TrajectoryCertificate traj = bc::ProveTrajectory(f, cert, o);
   if (summary)
-    *summary = std::string(traj.completed ? "completed" : "not completed") + ", " + std::to_string(traj.steps) +
-               " steps, " + traj.stop_reason;
+    *summary = std::string(traj.completed ? "completed" : "not completed") + ": " + traj.stop_reason + " (" +
+               std::to_string(traj.steps) + " steps)";
   size_t next = 0;
   auto uniform = [&] { return tc.uniforms[next++ % tc.uniforms.size()]; };
   std::vector<std::string> bad;

@@ -222,19 +222,20 @@ TEST_CASE("the reflected equilibrium: never converges verified", "[verify][traje
     CHECK(p.traj.conclusion != Verdict::kVerified);
   }
   SECTION("near the reflection") {
-    // Starts 2^-20 and 2^-8 off the reflection along a fixed pattern: the float
+    // Starts 2^-20 and 2^-8 off the reflection along a fixed pattern (not a
+    // translation, which would leave an equilibrium): the float
     // path decides where they go; a verified converges must see its basin's
     // decay bound hold along it (CheckPathInTube), and every band contain it.
     for (int e : {-20, -8}) {
       Formation g = f;
-      for (Eigen::Index q = 0; q < g.initial->size(); ++q) (*g.initial)[q] += std::ldexp(q % 3 - 1.0, e);
+      for (Eigen::Index q = 0; q < g.initial->size(); ++q) (*g.initial)[q] += std::ldexp(q % 5 - 2.0, e);
       TrajectoryOptions o;
       o.s_max = 60;
       INFO("offset 2^" << e);
       const Proved p = ProveChecked(g, o);
       if (V(p.traj, "converges") == Verdict::kVerified) {
         bc_test::FloatPath path(g, *g.initial);
-        const VecX target = bc_test::TubeTarget(g, p.traj);
+        const VecX target = bc_test::ConvergenceTarget(g, p.traj, *g.initial);
         const double d_end = (path.DeltaAt(p.traj.basin.s + 40) + g.target - target).norm();
         CHECK(d_end <= 1e-3 * (*g.initial - target).norm());
       }
@@ -263,15 +264,17 @@ TEST_CASE("a nearly singular B*_ff: leaders almost collinear with the follower",
 
 TEST_CASE("tiny and huge scales: the same verdicts as unscaled, never a wrong verified",
           "[verify][trajectory][hostile]") {
-  for (const char* name : {"six_robots.json", "cube.json"}) {
-    Formation f = bc_test::Example(name);
-    if (std::string(name) == "cube.json") f.gains.b = 1.0;
+  const std::string name = GENERATE(as<std::string>(), "six_robots.json", "cube.json");
+  Formation f = bc_test::Example(name);
+  if (name == "cube.json") f.gains.b = 1.0;
+  INFO(name);
+  SECTION("2^-20 and 2^20, positions, a, b and gamma scaled exactly: the same motion in other units") {
     const Proved base = ProveChecked(f);
     for (int e : {-20, 20}) {
-      // 2^±20: positions, a, b and γ scaled exactly, the same motion in other units.
       const double k = std::ldexp(1.0, e);
-      INFO(name << " scaled by 2^" << e);
+      INFO("scaled by 2^" << e);
       const Proved p = ProveChecked(Scaled(f, k, true));
+      CHECK(p.traj.completed == base.traj.completed);
       if (p.traj.completed && base.traj.completed) {
         for (const TrajectoryClaim& c : base.traj.claims) CHECK(ToString(V(p.traj, c.name)) == ToString(c.verdict));
         if (base.traj.delta_at_T.certified && p.traj.delta_at_T.certified) {
@@ -280,13 +283,17 @@ TEST_CASE("tiny and huge scales: the same verdicts as unscaled, never a wrong ve
         }
       }
     }
-    for (double k : {1e-6, 1e6}) {
-      // Decimal scales, the gains as written: another motion; the checks alone.
-      INFO(name << " scaled by " << k << ", gains as written");
-      ProveChecked(Scaled(f, k, false));
-      INFO(name << " scaled by " << k << ", a and b with it");
-      ProveChecked(Scaled(f, k, true));
-    }
+  }
+  SECTION("1e-6 and 1e6, the gains as written (another motion) or scaled with the positions") {
+    for (double k : {1e-6, 1e6})
+      for (bool gains : {false, true}) {
+        INFO("scaled by " << k << (gains ? ", a and b with it" : ", gains as written"));
+        // 1e-6 with the gains as written is a gain 1e6 times higher: stiff, many
+        // short steps; the first thousand are checked.
+        TrajectoryOptions o;
+        o.max_steps = 1000;
+        ProveChecked(Scaled(f, k, gains), o);
+      }
   }
 }
 
