@@ -28,6 +28,7 @@ namespace {
 using FI = FastInterval;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxOrder = 24;
+constexpr int kPieces = 8;  ///< sub-steps for the bands
 
 // ---------------------------------------------------------------------------
 // Truncated Taylor series in σ = s − s_k with coefficients in T (FastInterval):
@@ -384,11 +385,15 @@ class Tube {
   double TimeOf(double s) const { return sch_.t0 + sch_.tau_of_s(s); }
   /// ‖δ′‖ enclosure of the ball (centre x̂, radius ρ) against the convergence target.
   Interval DeltaPrimeNorm() const;
+  /// The index into the moving coordinates of coordinate q (q moving).
+  int MovIndex(int q) const { return mov_index_[q]; }
   /// Basin test at the current state; true when entered.
   bool TryBasin();
   /// μ ≥ sup over B of the logarithmic 2-norm of J_F (moving coordinates) and
   /// ‖J_F‖₂ ≤ jnorm over B (+inf when not bounded).
-  void LogNormOver(const std::vector<FI>& B, double* mu, double* jnorm) const;
+  void LogNormOver(const std::vector<FI>& B, double* mu, double* jnorm, Mat<FI>* Jout) const;
+  /// The interval Jacobian of F (moving coordinates) over the box B.
+  Mat<FI> JacobianOver(const std::vector<FI>& B) const;
 
   const Formation& f_;
   const CertifyResult& cert_;
@@ -414,7 +419,9 @@ class Tube {
   // State: the ball {x̂ + v : ‖v‖₂ ≤ ρ} of the moving coordinates at s.
   double s_ = 0;
   VecX xc_;
-  double rho_ball_ = 0, rho_ball_old_ = 0;
+  double rho_ball_ = 0, rho_ball_old_ = 0;  ///< the set lies in the ball (x̂, ρ)
+  std::vector<FI> box_;                     ///< an interval box holding the set
+  std::vector<int> mov_index_;              ///< coordinate -> moving index (-1 for leaders)
   double tau_ = 0, tau_next_ = 1e-2;
   bool done23_ = false;
 
@@ -442,6 +449,8 @@ void Tube::Prepare() {
     if (K_.moves[i])
       for (int c = 0; c < d; ++c) S_.mov.push_back(i * d + c);
   S_.N = static_cast<int>(S_.mov.size());
+  mov_index_.assign(d * n, -1);
+  for (int i = 0; i < S_.N; ++i) mov_index_[S_.mov[i]] = i;
   for (int l : f_.leaders)
     for (int c = 0; c < d; ++c)
       if (p0_[l * d + c] != f_.target[l * d + c]) leaders_on_target_ = false;
@@ -478,6 +487,8 @@ void Tube::Prepare() {
       xc_[i] = boost::numeric::median(dl);
       const double rad = std::max(xc_[i] - dl.lower(), dl.upper() - xc_[i]);
       acc += boost::numeric::square(Interval(rad) + Interval(o_.radius));
+      const double half = (Interval(rad) + Interval(o_.radius)).upper();
+      box_.push_back(Unprotect(Interval(xc_[i]) + Interval(-half, half)));
     }
     rho_ball_ = boost::numeric::sqrt(acc).upper();
   }
@@ -544,18 +555,18 @@ void Tube::Prepare() {
 }
 
 Interval Tube::DeltaPrimeNorm() const {
-  Interval acc(0.0);
-  std::vector<double> full(S_.dn);
-  for (int q = 0; q < S_.dn; ++q) full[q] = boost::numeric::median(Protect(S_.fixed[q]));
-  for (int i = 0; i < S_.N; ++i) full[S_.mov[i]] = xc_[i];
+  // Two enclosures of the same set, intersected: the box, and the ball's
+  // ‖x̂ − D‖ ± ρ (tighter when the ball is small against ‖δ′‖).
+  Interval box(0.0), centre(0.0);
   for (int q = 0; q < S_.dn; ++q) {
-    Interval v = Interval(full[q]) - D_[q];
-    bool is_mov = K_.moves[q / S_.d] != 0;
-    if (!is_mov) v = Protect(S_.fixed[q]) - D_[q];
-    acc += boost::numeric::square(v);
+    const bool moving = K_.moves[q / S_.d] != 0;
+    box += boost::numeric::square((moving ? Protect(box_[MovIndex(q)]) : Protect(S_.fixed[q])) - D_[q]);
+    centre += boost::numeric::square((moving ? Interval(xc_[MovIndex(q)]) : Protect(S_.fixed[q])) - D_[q]);
   }
-  const Interval c = boost::numeric::sqrt(acc);
-  return Interval(std::max(0.0, (c - Interval(rho_ball_)).lower()), (c + Interval(rho_ball_)).upper());
+  const Interval b = boost::numeric::sqrt(box), c = boost::numeric::sqrt(centre);
+  const double lo = std::max(b.lower(), (c - Interval(rho_ball_)).lower());
+  const double hi = std::min(b.upper(), (c + Interval(rho_ball_)).upper());
+  return Interval(std::max(0.0, std::min(lo, hi)), hi);
 }
 
 bool Tube::TryBasin() {
@@ -591,19 +602,27 @@ bool Tube::TryBasin() {
   return true;
 }
 
-void Tube::LogNormOver(const std::vector<FI>& B, double* mu, double* jnorm) const {
+Mat<FI> Tube::JacobianOver(const std::vector<FI>& B) const {
   const int N = S_.N;
+  IntervalRoundingScope scope;
+  std::vector<DualOver<FI>> full(S_.dn), out(S_.dn);
+  Mat<FI> J(N, N);
+  for (int col = 0; col < N; ++col) {
+    for (int q = 0; q < S_.dn; ++q) full[q] = DualOver<FI>(S_.fixed[q], FI(0.0));
+    for (int i = 0; i < N; ++i) full[S_.mov[i]] = DualOver<FI>(B[i], FI(i == col ? 1.0 : 0.0));
+    S_.Eval(full.data(), out.data());
+    for (int i = 0; i < N; ++i) J(i, col) = out[S_.mov[i]].e;
+  }
+  return J;
+}
+
+void Tube::LogNormOver(const std::vector<FI>& B, double* mu, double* jnorm, Mat<FI>* Jout) const {
+  const int N = S_.N;
+  *Jout = JacobianOver(B);
+  const Mat<FI>& J = *Jout;
   IMat sym(N, N);
   {
     IntervalRoundingScope scope;
-    std::vector<DualOver<FI>> full(S_.dn), out(S_.dn);
-    Mat<FI> J(N, N);
-    for (int col = 0; col < N; ++col) {
-      for (int q = 0; q < S_.dn; ++q) full[q] = DualOver<FI>(S_.fixed[q], FI(0.0));
-      for (int i = 0; i < N; ++i) full[S_.mov[i]] = DualOver<FI>(B[i], FI(i == col ? 1.0 : 0.0));
-      S_.Eval(full.data(), out.data());
-      for (int i = 0; i < N; ++i) J(i, col) = out[S_.mov[i]].e;
-    }
     FI fro(0.0);
     for (int i = 0; i < N; ++i)
       for (int j = 0; j < N; ++j) {
@@ -660,7 +679,8 @@ bool Tube::Step() {
     }
     const Interval tauI = last ? sT_ - Interval(s_) : Interval(s_hi) - Interval(s_);
     const double tau_hi = tauI.upper();
-    const Interval Er = ExpNeg(s_, s_hi);
+    // Every instant of the step, [s, s + τ_hi], rounded outward.
+    const Interval Er = ExpNeg(s_, std::max(s_hi, (Interval(s_) + Interval(tau_hi)).upper()));
     const std::vector<FI> ccBox = GainSeries(alpha_ * Er, g_.b, w_, p + 1);
     // ∫ c over the step = α h e^{−s/h}(1 − e^{−τ/h}) + b τ, with x − x²/2 ≤ 1 − e^{−x} ≤ x.
     const Interval xh = tauI / Interval(g_.h);
@@ -670,6 +690,7 @@ bool Tube::Step() {
     std::vector<FI> Bc(N), B(N);
     std::vector<FI> Y(N), xrem(N);
     double rem_norm = kInf, mu = 0, jnorm = 0, spread_growth = 1;
+    Mat<FI> JB;
     try {
       {
         IntervalRoundingScope scope;
@@ -741,7 +762,7 @@ bool Tube::Step() {
           IntervalRoundingScope scope;
           for (int i = 0; i < N; ++i) B[i] = Bc[i] + FI(-rhat, rhat);
         }
-        LogNormOver(B, &mu, &jnorm);
+        LogNormOver(B, &mu, &jnorm, &JB);
         if (!std::isfinite(mu)) break;
         spread_growth = internal::exp(Interval(Interval(std::max(mu, 0.0)) * cint).upper()).upper();
         if (ball_ok) break;
@@ -767,8 +788,7 @@ bool Tube::Step() {
       }
     }
     tau_next_ = rem_norm > 0 ? tau * std::clamp(0.9 * std::pow(eps / rem_norm, 1.0 / (p + 1)), 0.5, 2.0) : 2 * tau;
-    const double growth = internal::exp(Interval(Interval(mu) * cint).upper()).upper();
-    // The new ball.
+    // The new ball (§8.3): centre ŷ = mid Y, radius e^{μ∫c}ρ + ε_k.
     VecX xn(N);
     double eps_k = 0;
     {
@@ -779,8 +799,14 @@ bool Tube::Step() {
         dev[i] = FI(std::max(xn[i] - Y[i].lower(), Y[i].upper() - xn[i]));
       }
       eps_k = NormUp(dev);
-      rho_ball_old_ = rho_ball_;
-      rho_ball_ = (FI(growth) * FI(rho_ball_) + FI(eps_k)).upper();
+    }
+    const double growth = internal::exp(Interval(Interval(mu) * cint).upper()).upper();
+    const double rho_new_ball = (Interval(growth) * Interval(rho_ball_) + Interval(eps_k)).upper();
+    rho_ball_old_ = rho_ball_;
+    {
+      IntervalRoundingScope scope;
+      rho_ball_ = rho_new_ball;
+      for (int i = 0; i < N; ++i) box_[i] = FI(xn[i] - rho_new_ball, xn[i] + rho_new_ball);
     }
     // Bands over the step. On each of kPieces sub-intervals Σ of [0, τ], the
     // centre's solution z(σ) lies in its Taylor polynomial with the remainder
@@ -792,7 +818,6 @@ bool Tube::Step() {
     smp.t_lo = TimeOf(s_);
     smp.t_hi = last ? sch_.t0 + g_.T : TimeOf(s_hi);
     {
-      constexpr int kPieces = 8;
       std::vector<Interval> kpiece(kPieces);
       for (int q = 0; q < kPieces; ++q) {
         const double lo = q == 0 ? s_ : (Interval(s_) + Interval(tau_hi) * Interval(q) / Interval(kPieces)).lower();
@@ -871,8 +896,7 @@ bool Tube::Step() {
     ++r_.steps;
     {
       IntervalRoundingScope scope;
-      std::vector<FI> E(N);
-      for (int i = 0; i < N; ++i) E[i] = FI(xc_[i] - rho_ball_, xc_[i] + rho_ball_);
+      const std::vector<FI>& E = box_;
       const std::vector<FI> fullE = S_.Full(E);
       const PairBounds pe = PairDistances(S_, fullE);
       if (pe.upper < dist_upper_) dist_upper_ = pe.upper;
@@ -936,9 +960,7 @@ TrajectoryCertificate Tube::Run() {
   // The start itself: its distances (a refutation at t0) and its estimate of u.
   {
     IntervalRoundingScope scope;
-    std::vector<FI> E(S_.N);
-    for (int i = 0; i < S_.N; ++i) E[i] = FI(xc_[i] - rho_ball_, xc_[i] + rho_ball_);
-    const PairBounds pe = PairDistances(S_, S_.Full(E));
+    const PairBounds pe = PairDistances(S_, S_.Full(box_));
     dist_upper_ = pe.upper;
     if (pe.upper < gamma_) {
       collision_refuted_ = true;
