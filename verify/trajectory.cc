@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cfenv>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -325,6 +326,8 @@ bool SameCentroidAndScale(const Formation& f, const VecX& p0) {
 }
 
 std::string F10(double x) {
+  if (std::isnan(x)) return "undefined";
+  if (std::isinf(x)) return x > 0 ? "infinity" : "-infinity";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.10g", x);
   return buf;
@@ -655,7 +658,7 @@ bool Tube::Step() {
     xp = TaylorCoefficients(S_, x0, GainSeries(alpha_ * Es, g_.b, w_, p), p);
   }
   // Step size from the decay of the last two coefficients (Jorba–Zou).
-  double tau = std::min(tau_next_, g_.h);
+  double tau = tau_next_;
   for (int j : {p - 1, p}) {
     double mag = 0;
     for (int i = 0; i < N; ++i) mag = std::max(mag, Mag(xp[j][i]));
@@ -910,14 +913,14 @@ bool Tube::Step() {
       smp.radius = rho_ball_;
       if (o_.record || last) {
         smp.centre.resize(S_.dn);
-        for (int q = 0; q < S_.dn; ++q) smp.centre[q] = boost::numeric::median(S_.fixed[q]);
+        for (int q = 0; q < S_.dn; ++q) smp.centre[q] = boost::numeric::median(Protect(S_.fixed[q]));
         for (int i = 0; i < N; ++i) smp.centre[S_.mov[i]] = xc_[i];
       }
     }
     // Estimates at the centre (clamped into their enclosures at the end).
     {
       VecX full(S_.dn), Fc(S_.dn);
-      for (int q = 0; q < S_.dn; ++q) full[q] = boost::numeric::median(S_.fixed[q]);
+      for (int q = 0; q < S_.dn; ++q) full[q] = boost::numeric::median(Protect(S_.fixed[q]));
       for (int i = 0; i < N; ++i) full[S_.mov[i]] = xc_[i];
       smp.delta_norm_centre = full.norm();
       double dc = kInf;
@@ -970,7 +973,7 @@ TrajectoryCertificate Tube::Run() {
   }
   {
     VecX full(S_.dn), Fc(S_.dn);
-    for (int q = 0; q < S_.dn; ++q) full[q] = boost::numeric::median(S_.fixed[q]);
+    for (int q = 0; q < S_.dn; ++q) full[q] = boost::numeric::median(Protect(S_.fixed[q]));
     for (int i = 0; i < S_.N; ++i) full[S_.mov[i]] = xc_[i];
     K_.Eval(full.data(), Fc.data());
     const double kc = boost::numeric::median(Gain(0, 0));
@@ -991,7 +994,16 @@ TrajectoryCertificate Tube::Run() {
   } else if (at_rest && !sch_.hardware()) {
     r_.stop_reason = "the start is an equilibrium (F(delta(t0)) = 0 exactly): no tube is needed";
   } else {
-    while (Step()) {
+    try {
+      while (Step()) {
+      }
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      // An enclosure outside an operation's domain (an edge of length 0 at
+      // the start, say): the tube cannot continue, nothing is claimed from it.
+      r_.stop_reason = std::string("the tube could not be enclosed at s = ") + F10(s_) + " (" + e.what() + ")";
+      failed_ = true;
     }
   }
   r_.completed = done23_ || r_.basin.entered;
@@ -1075,7 +1087,7 @@ void Tube::Claims() {
         "the tube entered the certified basin at s = " + F10(r_.basin.s) + " (t - t0 = " + F10(r_.basin.t - sch_.t0) +
         ") with ||delta'|| <= " + F10(r_.basin.radius.upper()) +
         "; there d||delta'||^2/ds <= -2 c(s) kappa ||delta'||^2 with kappa >= " + F10(r_.basin.rate.lower()) +
-        " > 0 and c(s) >= b, so ||delta'|| -> 0 as s -> inf, i.e. p(t) -> " + goal + " at t0 + T" + who;
+        " > 0 and c(s) >= b, so ||delta'|| -> 0 as s grows without bound, i.e. p(t) -> " + goal + " at t0 + T" + who;
     if (r_.retargeted)
       conv.evidence +=
           "; p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)) is the target at the start's own centroid "
@@ -1149,7 +1161,7 @@ void Tube::Claims() {
     if (bhk.lower() > 2 && (emin_ - sqrt2 * r_.basin.radius).lower() > 0) {
       c1.verdict = Verdict::kVerified;
       c1.evidence = rate + " > 2: ||du/dt|| <= C e^{(2/h - b kappa)s} -> 0 and u -> 0 at t0 + T, where u = 0 " +
-                    "afterwards, so u is C1 on [t0, inf)" + who;
+                    "afterwards, so u is C1 on [t0, infinity)" + who;
     } else {
       c1.evidence = "not proven: " + rate + " <= 2";
       if (bhl.upper() < 2)
@@ -1172,7 +1184,9 @@ void Tube::Claims() {
   const bool covered = tube_covers_all_t || collision_refuted_;
   r_.min_distance.range = Interval(std::min(dist_lower_, dist_upper_), dist_upper_);
   r_.min_distance.certified = covered && std::isfinite(dist_lower_) && std::isfinite(dist_upper_);
-  if (!r_.min_distance.certified) r_.min_distance.range = Interval(covered ? dist_lower_ : 0.0, dist_upper_);
+  if (!r_.min_distance.certified)  // distances are ≥ 0: a valid, if trivial, lower end
+    r_.min_distance.range =
+        Interval(std::min(covered && std::isfinite(dist_lower_) ? dist_lower_ : 0.0, dist_upper_), dist_upper_);
   r_.min_distance.value = ClampToEnclosure(dist_centre_, r_.min_distance.range);
   const bool u_covered =
       (r_.basin.entered && r_.basin.bh_kappa.lower() > 1) || done23_ || (at_rest && !r_.basin.entered);
@@ -1193,6 +1207,12 @@ void Tube::Claims() {
 
 TrajectoryCertificate ProveTrajectory(const Formation& f, const CertifyResult& cert, const TrajectoryOptions& options) {
   options.Validate();
+  // Every FastInterval operation runs inside a rounding scope; the caller's
+  // mode is restored here as well, whatever happens below.
+  struct KeepRounding {
+    int mode = std::fegetround();
+    ~KeepRounding() { std::fesetround(mode); }
+  } keep;
   Tube tube(f, cert, options);
   return tube.Run();
 }
