@@ -7,6 +7,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cfenv>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -28,6 +29,7 @@ namespace {
 using FI = FastInterval;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kMaxOrder = 24;
+constexpr int kPieces = 8;  ///< sub-steps for the bands
 
 // ---------------------------------------------------------------------------
 // Truncated Taylor series in σ = s − s_k with coefficients in T (FastInterval):
@@ -324,6 +326,8 @@ bool SameCentroidAndScale(const Formation& f, const VecX& p0) {
 }
 
 std::string F10(double x) {
+  if (std::isnan(x)) return "undefined";
+  if (std::isinf(x)) return x > 0 ? "infinity" : "-infinity";
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.10g", x);
   return buf;
@@ -384,11 +388,15 @@ class Tube {
   double TimeOf(double s) const { return sch_.t0 + sch_.tau_of_s(s); }
   /// ‖δ′‖ enclosure of the ball (centre x̂, radius ρ) against the convergence target.
   Interval DeltaPrimeNorm() const;
+  /// The index into the moving coordinates of coordinate q (q moving).
+  int MovIndex(int q) const { return mov_index_[q]; }
   /// Basin test at the current state; true when entered.
   bool TryBasin();
   /// μ ≥ sup over B of the logarithmic 2-norm of J_F (moving coordinates) and
   /// ‖J_F‖₂ ≤ jnorm over B (+inf when not bounded).
-  void LogNormOver(const std::vector<FI>& B, double* mu, double* jnorm) const;
+  void LogNormOver(const std::vector<FI>& B, double* mu, double* jnorm, Mat<FI>* Jout) const;
+  /// The interval Jacobian of F (moving coordinates) over the box B.
+  Mat<FI> JacobianOver(const std::vector<FI>& B) const;
 
   const Formation& f_;
   const CertifyResult& cert_;
@@ -414,7 +422,9 @@ class Tube {
   // State: the ball {x̂ + v : ‖v‖₂ ≤ ρ} of the moving coordinates at s.
   double s_ = 0;
   VecX xc_;
-  double rho_ball_ = 0, rho_ball_old_ = 0;
+  double rho_ball_ = 0, rho_ball_old_ = 0;  ///< the set lies in the ball (x̂, ρ)
+  std::vector<FI> box_;                     ///< an interval box holding the set
+  std::vector<int> mov_index_;              ///< coordinate -> moving index (-1 for leaders)
   double tau_ = 0, tau_next_ = 1e-2;
   bool done23_ = false;
 
@@ -442,6 +452,8 @@ void Tube::Prepare() {
     if (K_.moves[i])
       for (int c = 0; c < d; ++c) S_.mov.push_back(i * d + c);
   S_.N = static_cast<int>(S_.mov.size());
+  mov_index_.assign(d * n, -1);
+  for (int i = 0; i < S_.N; ++i) mov_index_[S_.mov[i]] = i;
   for (int l : f_.leaders)
     for (int c = 0; c < d; ++c)
       if (p0_[l * d + c] != f_.target[l * d + c]) leaders_on_target_ = false;
@@ -478,6 +490,8 @@ void Tube::Prepare() {
       xc_[i] = boost::numeric::median(dl);
       const double rad = std::max(xc_[i] - dl.lower(), dl.upper() - xc_[i]);
       acc += boost::numeric::square(Interval(rad) + Interval(o_.radius));
+      const double half = (Interval(rad) + Interval(o_.radius)).upper();
+      box_.push_back(Unprotect(Interval(xc_[i]) + Interval(-half, half)));
     }
     rho_ball_ = boost::numeric::sqrt(acc).upper();
   }
@@ -544,18 +558,18 @@ void Tube::Prepare() {
 }
 
 Interval Tube::DeltaPrimeNorm() const {
-  Interval acc(0.0);
-  std::vector<double> full(S_.dn);
-  for (int q = 0; q < S_.dn; ++q) full[q] = boost::numeric::median(Protect(S_.fixed[q]));
-  for (int i = 0; i < S_.N; ++i) full[S_.mov[i]] = xc_[i];
+  // Two enclosures of the same set, intersected: the box, and the ball's
+  // ‖x̂ − D‖ ± ρ (tighter when the ball is small against ‖δ′‖).
+  Interval box(0.0), centre(0.0);
   for (int q = 0; q < S_.dn; ++q) {
-    Interval v = Interval(full[q]) - D_[q];
-    bool is_mov = K_.moves[q / S_.d] != 0;
-    if (!is_mov) v = Protect(S_.fixed[q]) - D_[q];
-    acc += boost::numeric::square(v);
+    const bool moving = K_.moves[q / S_.d] != 0;
+    box += boost::numeric::square((moving ? Protect(box_[MovIndex(q)]) : Protect(S_.fixed[q])) - D_[q]);
+    centre += boost::numeric::square((moving ? Interval(xc_[MovIndex(q)]) : Protect(S_.fixed[q])) - D_[q]);
   }
-  const Interval c = boost::numeric::sqrt(acc);
-  return Interval(std::max(0.0, (c - Interval(rho_ball_)).lower()), (c + Interval(rho_ball_)).upper());
+  const Interval b = boost::numeric::sqrt(box), c = boost::numeric::sqrt(centre);
+  const double lo = std::max(b.lower(), (c - Interval(rho_ball_)).lower());
+  const double hi = std::min(b.upper(), (c + Interval(rho_ball_)).upper());
+  return Interval(std::max(0.0, std::min(lo, hi)), hi);
 }
 
 bool Tube::TryBasin() {
@@ -591,19 +605,27 @@ bool Tube::TryBasin() {
   return true;
 }
 
-void Tube::LogNormOver(const std::vector<FI>& B, double* mu, double* jnorm) const {
+Mat<FI> Tube::JacobianOver(const std::vector<FI>& B) const {
   const int N = S_.N;
+  IntervalRoundingScope scope;
+  std::vector<DualOver<FI>> full(S_.dn), out(S_.dn);
+  Mat<FI> J(N, N);
+  for (int col = 0; col < N; ++col) {
+    for (int q = 0; q < S_.dn; ++q) full[q] = DualOver<FI>(S_.fixed[q], FI(0.0));
+    for (int i = 0; i < N; ++i) full[S_.mov[i]] = DualOver<FI>(B[i], FI(i == col ? 1.0 : 0.0));
+    S_.Eval(full.data(), out.data());
+    for (int i = 0; i < N; ++i) J(i, col) = out[S_.mov[i]].e;
+  }
+  return J;
+}
+
+void Tube::LogNormOver(const std::vector<FI>& B, double* mu, double* jnorm, Mat<FI>* Jout) const {
+  const int N = S_.N;
+  *Jout = JacobianOver(B);
+  const Mat<FI>& J = *Jout;
   IMat sym(N, N);
   {
     IntervalRoundingScope scope;
-    std::vector<DualOver<FI>> full(S_.dn), out(S_.dn);
-    Mat<FI> J(N, N);
-    for (int col = 0; col < N; ++col) {
-      for (int q = 0; q < S_.dn; ++q) full[q] = DualOver<FI>(S_.fixed[q], FI(0.0));
-      for (int i = 0; i < N; ++i) full[S_.mov[i]] = DualOver<FI>(B[i], FI(i == col ? 1.0 : 0.0));
-      S_.Eval(full.data(), out.data());
-      for (int i = 0; i < N; ++i) J(i, col) = out[S_.mov[i]].e;
-    }
     FI fro(0.0);
     for (int i = 0; i < N; ++i)
       for (int j = 0; j < N; ++j) {
@@ -636,7 +658,7 @@ bool Tube::Step() {
     xp = TaylorCoefficients(S_, x0, GainSeries(alpha_ * Es, g_.b, w_, p), p);
   }
   // Step size from the decay of the last two coefficients (Jorba–Zou).
-  double tau = std::min(tau_next_, g_.h);
+  double tau = tau_next_;
   for (int j : {p - 1, p}) {
     double mag = 0;
     for (int i = 0; i < N; ++i) mag = std::max(mag, Mag(xp[j][i]));
@@ -660,7 +682,8 @@ bool Tube::Step() {
     }
     const Interval tauI = last ? sT_ - Interval(s_) : Interval(s_hi) - Interval(s_);
     const double tau_hi = tauI.upper();
-    const Interval Er = ExpNeg(s_, s_hi);
+    // Every instant of the step, [s, s + τ_hi], rounded outward.
+    const Interval Er = ExpNeg(s_, std::max(s_hi, (Interval(s_) + Interval(tau_hi)).upper()));
     const std::vector<FI> ccBox = GainSeries(alpha_ * Er, g_.b, w_, p + 1);
     // ∫ c over the step = α h e^{−s/h}(1 − e^{−τ/h}) + b τ, with x − x²/2 ≤ 1 − e^{−x} ≤ x.
     const Interval xh = tauI / Interval(g_.h);
@@ -670,6 +693,7 @@ bool Tube::Step() {
     std::vector<FI> Bc(N), B(N);
     std::vector<FI> Y(N), xrem(N);
     double rem_norm = kInf, mu = 0, jnorm = 0, spread_growth = 1;
+    Mat<FI> JB;
     try {
       {
         IntervalRoundingScope scope;
@@ -741,7 +765,7 @@ bool Tube::Step() {
           IntervalRoundingScope scope;
           for (int i = 0; i < N; ++i) B[i] = Bc[i] + FI(-rhat, rhat);
         }
-        LogNormOver(B, &mu, &jnorm);
+        LogNormOver(B, &mu, &jnorm, &JB);
         if (!std::isfinite(mu)) break;
         spread_growth = internal::exp(Interval(Interval(std::max(mu, 0.0)) * cint).upper()).upper();
         if (ball_ok) break;
@@ -767,8 +791,7 @@ bool Tube::Step() {
       }
     }
     tau_next_ = rem_norm > 0 ? tau * std::clamp(0.9 * std::pow(eps / rem_norm, 1.0 / (p + 1)), 0.5, 2.0) : 2 * tau;
-    const double growth = internal::exp(Interval(Interval(mu) * cint).upper()).upper();
-    // The new ball.
+    // The new ball (§8.3): centre ŷ = mid Y, radius e^{μ∫c}ρ + ε_k.
     VecX xn(N);
     double eps_k = 0;
     {
@@ -779,8 +802,14 @@ bool Tube::Step() {
         dev[i] = FI(std::max(xn[i] - Y[i].lower(), Y[i].upper() - xn[i]));
       }
       eps_k = NormUp(dev);
-      rho_ball_old_ = rho_ball_;
-      rho_ball_ = (FI(growth) * FI(rho_ball_) + FI(eps_k)).upper();
+    }
+    const double growth = internal::exp(Interval(Interval(mu) * cint).upper()).upper();
+    const double rho_new_ball = (Interval(growth) * Interval(rho_ball_) + Interval(eps_k)).upper();
+    rho_ball_old_ = rho_ball_;
+    {
+      IntervalRoundingScope scope;
+      rho_ball_ = rho_new_ball;
+      for (int i = 0; i < N; ++i) box_[i] = FI(xn[i] - rho_new_ball, xn[i] + rho_new_ball);
     }
     // Bands over the step. On each of kPieces sub-intervals Σ of [0, τ], the
     // centre's solution z(σ) lies in its Taylor polynomial with the remainder
@@ -792,7 +821,6 @@ bool Tube::Step() {
     smp.t_lo = TimeOf(s_);
     smp.t_hi = last ? sch_.t0 + g_.T : TimeOf(s_hi);
     {
-      constexpr int kPieces = 8;
       std::vector<Interval> kpiece(kPieces);
       for (int q = 0; q < kPieces; ++q) {
         const double lo = q == 0 ? s_ : (Interval(s_) + Interval(tau_hi) * Interval(q) / Interval(kPieces)).lower();
@@ -871,8 +899,7 @@ bool Tube::Step() {
     ++r_.steps;
     {
       IntervalRoundingScope scope;
-      std::vector<FI> E(N);
-      for (int i = 0; i < N; ++i) E[i] = FI(xc_[i] - rho_ball_, xc_[i] + rho_ball_);
+      const std::vector<FI>& E = box_;
       const std::vector<FI> fullE = S_.Full(E);
       const PairBounds pe = PairDistances(S_, fullE);
       if (pe.upper < dist_upper_) dist_upper_ = pe.upper;
@@ -886,14 +913,14 @@ bool Tube::Step() {
       smp.radius = rho_ball_;
       if (o_.record || last) {
         smp.centre.resize(S_.dn);
-        for (int q = 0; q < S_.dn; ++q) smp.centre[q] = boost::numeric::median(S_.fixed[q]);
+        for (int q = 0; q < S_.dn; ++q) smp.centre[q] = boost::numeric::median(Protect(S_.fixed[q]));
         for (int i = 0; i < N; ++i) smp.centre[S_.mov[i]] = xc_[i];
       }
     }
     // Estimates at the centre (clamped into their enclosures at the end).
     {
       VecX full(S_.dn), Fc(S_.dn);
-      for (int q = 0; q < S_.dn; ++q) full[q] = boost::numeric::median(S_.fixed[q]);
+      for (int q = 0; q < S_.dn; ++q) full[q] = boost::numeric::median(Protect(S_.fixed[q]));
       for (int i = 0; i < N; ++i) full[S_.mov[i]] = xc_[i];
       smp.delta_norm_centre = full.norm();
       double dc = kInf;
@@ -936,9 +963,7 @@ TrajectoryCertificate Tube::Run() {
   // The start itself: its distances (a refutation at t0) and its estimate of u.
   {
     IntervalRoundingScope scope;
-    std::vector<FI> E(S_.N);
-    for (int i = 0; i < S_.N; ++i) E[i] = FI(xc_[i] - rho_ball_, xc_[i] + rho_ball_);
-    const PairBounds pe = PairDistances(S_, S_.Full(E));
+    const PairBounds pe = PairDistances(S_, S_.Full(box_));
     dist_upper_ = pe.upper;
     if (pe.upper < gamma_) {
       collision_refuted_ = true;
@@ -948,7 +973,7 @@ TrajectoryCertificate Tube::Run() {
   }
   {
     VecX full(S_.dn), Fc(S_.dn);
-    for (int q = 0; q < S_.dn; ++q) full[q] = boost::numeric::median(S_.fixed[q]);
+    for (int q = 0; q < S_.dn; ++q) full[q] = boost::numeric::median(Protect(S_.fixed[q]));
     for (int i = 0; i < S_.N; ++i) full[S_.mov[i]] = xc_[i];
     K_.Eval(full.data(), Fc.data());
     const double kc = boost::numeric::median(Gain(0, 0));
@@ -969,7 +994,16 @@ TrajectoryCertificate Tube::Run() {
   } else if (at_rest && !sch_.hardware()) {
     r_.stop_reason = "the start is an equilibrium (F(delta(t0)) = 0 exactly): no tube is needed";
   } else {
-    while (Step()) {
+    try {
+      while (Step()) {
+      }
+    } catch (const InputError&) {
+      throw;
+    } catch (const std::exception& e) {
+      // An enclosure outside an operation's domain (an edge of length 0 at
+      // the start, say): the tube cannot continue, nothing is claimed from it.
+      r_.stop_reason = std::string("the tube could not be enclosed at s = ") + F10(s_) + " (" + e.what() + ")";
+      failed_ = true;
     }
   }
   r_.completed = done23_ || r_.basin.entered;
@@ -1053,7 +1087,7 @@ void Tube::Claims() {
         "the tube entered the certified basin at s = " + F10(r_.basin.s) + " (t - t0 = " + F10(r_.basin.t - sch_.t0) +
         ") with ||delta'|| <= " + F10(r_.basin.radius.upper()) +
         "; there d||delta'||^2/ds <= -2 c(s) kappa ||delta'||^2 with kappa >= " + F10(r_.basin.rate.lower()) +
-        " > 0 and c(s) >= b, so ||delta'|| -> 0 as s -> inf, i.e. p(t) -> " + goal + " at t0 + T" + who;
+        " > 0 and c(s) >= b, so ||delta'|| -> 0 as s grows without bound, i.e. p(t) -> " + goal + " at t0 + T" + who;
     if (r_.retargeted)
       conv.evidence +=
           "; p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)) is the target at the start's own centroid "
@@ -1127,7 +1161,7 @@ void Tube::Claims() {
     if (bhk.lower() > 2 && (emin_ - sqrt2 * r_.basin.radius).lower() > 0) {
       c1.verdict = Verdict::kVerified;
       c1.evidence = rate + " > 2: ||du/dt|| <= C e^{(2/h - b kappa)s} -> 0 and u -> 0 at t0 + T, where u = 0 " +
-                    "afterwards, so u is C1 on [t0, inf)" + who;
+                    "afterwards, so u is C1 on [t0, infinity)" + who;
     } else {
       c1.evidence = "not proven: " + rate + " <= 2";
       if (bhl.upper() < 2)
@@ -1150,7 +1184,9 @@ void Tube::Claims() {
   const bool covered = tube_covers_all_t || collision_refuted_;
   r_.min_distance.range = Interval(std::min(dist_lower_, dist_upper_), dist_upper_);
   r_.min_distance.certified = covered && std::isfinite(dist_lower_) && std::isfinite(dist_upper_);
-  if (!r_.min_distance.certified) r_.min_distance.range = Interval(covered ? dist_lower_ : 0.0, dist_upper_);
+  if (!r_.min_distance.certified)  // distances are ≥ 0: a valid, if trivial, lower end
+    r_.min_distance.range =
+        Interval(std::min(covered && std::isfinite(dist_lower_) ? dist_lower_ : 0.0, dist_upper_), dist_upper_);
   r_.min_distance.value = ClampToEnclosure(dist_centre_, r_.min_distance.range);
   const bool u_covered =
       (r_.basin.entered && r_.basin.bh_kappa.lower() > 1) || done23_ || (at_rest && !r_.basin.entered);
@@ -1171,6 +1207,12 @@ void Tube::Claims() {
 
 TrajectoryCertificate ProveTrajectory(const Formation& f, const CertifyResult& cert, const TrajectoryOptions& options) {
   options.Validate();
+  // Every FastInterval operation runs inside a rounding scope; the caller's
+  // mode is restored here as well, whatever happens below.
+  struct KeepRounding {
+    int mode = std::fegetround();
+    ~KeepRounding() { std::fesetround(mode); }
+  } keep;
   Tube tube(f, cert, options);
   return tube.Run();
 }
