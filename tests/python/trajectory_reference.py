@@ -240,6 +240,8 @@ def check(binary, path, label, s_check=None, extra=()):
     rows = cert.get("tube", [])
     ref_min = min_distance(sys_, y)
     checked = 0
+    sT = fx(-sys_.h * mpmath.log(1 - sys_.T / sys_.T_bar)) if sys_.T_bar is not None else None
+    delta_T = None  # ||delta'(t0+T)||, taken on the way (the last row's s_hi may round above s_T)
     for row in rows:
         s_hi = float(row["s_hi"])
         if s_check is not None and s_hi > s_check:
@@ -247,6 +249,10 @@ def check(binary, path, label, s_check=None, extra=()):
         if fx(s_hi) < s:
             bad.append(f"{label}: rows not ordered in s at s_hi = {s_hi}")
             break
+        if sT is not None and delta_T is None and s <= sT <= fx(s_hi):
+            y, H = integrate(sys_, s, y, sT, tol, H)
+            s = sT
+            delta_T = norm_mp([a - b for a, b in zip(y, target)])
         y, H = integrate(sys_, s, y, fx(s_hi), tol, H)
         s = fx(s_hi)
         dn = norm_mp([a - b for a, b in zip(y, sys_.target)])
@@ -270,15 +276,17 @@ def check(binary, path, label, s_check=None, extra=()):
         bad.append(f"{label}: collision_avoided verified, reference min distance {mpmath.nstr(ref_min, 20)} "
                    f"< gamma {sys_.gamma}")
     dT = cert.get("delta_at_T") or {}
-    if sys_.T_bar is not None and dT.get("certified") and done:
-        sT = fx(-sys_.h * mpmath.log(1 - sys_.T / sys_.T_bar))
-        if sT >= s:
+    if sT is not None and dT.get("certified") and done:
+        if delta_T is None and sT >= s:
             y, H = integrate(sys_, s, y, sT, tol, H)
-            val = norm_mp([a - b for a, b in zip(y, target)])
-            if not contains([dT["lower"], dT["upper"]], val):
-                bad.append(f"{label}: delta_at_T [{dT['lower']}, {dT['upper']}] misses the reference "
-                           f"{mpmath.nstr(val, 20)}")
-            print(f"  {label}: ||delta(t0+T)|| = {mpmath.nstr(val, 15)} in [{dT['lower']}, {dT['upper']}]")
+            delta_T = norm_mp([a - b for a, b in zip(y, target)])
+        if delta_T is None:
+            bad.append(f"{label}: the rows end before t0+T, delta_at_T not checked")
+        elif not contains([dT["lower"], dT["upper"]], delta_T):
+            bad.append(f"{label}: delta_at_T [{dT['lower']}, {dT['upper']}] misses the reference "
+                       f"{mpmath.nstr(delta_T, 20)}")
+        else:
+            print(f"  {label}: ||delta'(t0+T)|| = {mpmath.nstr(delta_T, 15)} in [{dT['lower']}, {dT['upper']}]")
     print(f"  {label}: {checked} of {len(rows)} rows checked, reference min distance {mpmath.nstr(ref_min, 12)}, "
           f"claims {claims}")
     return bad
@@ -312,7 +320,7 @@ def main():
     start = time.time()
     bad = []
     bad += check(binary, os.path.join(examples, "six_robots.json"), "six_robots")
-    bad += check(binary, os.path.join(examples, "cube.json"), "cube (s <= 2)", s_check=2.0)
+    bad += check(binary, os.path.join(examples, "cube.json"), "cube")
     rng = random.Random(19)
     with tempfile.TemporaryDirectory() as tmp:
         for k, (d, n, leaders, hw) in enumerate([(2, 4, 2, True), (3, 4, 0, False), (2, 5, 0, True)]):
@@ -320,7 +328,7 @@ def main():
             path = os.path.join(tmp, f"random{k}.json")
             with open(path, "w") as fh:
                 json.dump(f, fh)
-            bad += check(binary, path, f["name"], s_check=None if hw else 4.0)
+            bad += check(binary, path, f["name"])
     for b in bad:
         print(b)
     print(f"trajectory_reference: {len(bad)} violation(s) in {time.time() - start:.1f} s")

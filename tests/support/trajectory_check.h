@@ -323,7 +323,7 @@ inline void showValue(const TrajectoryCase& c, std::ostream& os) {
 }
 
 /// Random small formations (2D/3D, 3–6 agents, with and without leaders; not
-/// always rigid), a start near the target, gains a robot would use (moderate b
+/// always rigid), a start near the target (1 to 4 times AddProblem's), gains a robot would use (moderate b
 /// and h, so the tube stays short) under (3) or (23), a box radius 0 to 1e-2·d*_min.
 inline rc::Gen<TrajectoryCase> GenTrajectoryCase() {
   return rc::gen::exec([] {
@@ -338,6 +338,10 @@ inline rc::Gen<TrajectoryCase> GenTrajectoryCase() {
     shape.dense = true;
     c.f = *GenFormation(shape);
     AddProblem(&c.f);
+    // AddProblem's start is within about 0.3·d*_min/√n of p*; up to 4 times
+    // farther, so that the nonlinearity and the distances matter.
+    const double spread = *rc::gen::element(1.0, 2.0, 4.0);
+    *c.f.initial = c.f.target + spread * (*c.f.initial - c.f.target);
     c.f.gains.a = *Uni(1, 11) / 10.0;
     c.f.gains.b = *rc::gen::element(0.3, 1.0, 3.0);
     c.f.gains.h = *Uni(1, 5);
