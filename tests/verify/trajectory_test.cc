@@ -7,6 +7,7 @@
 #include "verify/trajectory.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -219,6 +220,7 @@ TEST_CASE("the reflected equilibrium: never converges verified", "[verify][traje
   SECTION("exactly at the reflection") {
     const Proved p = ProveChecked(f);
     CHECK(V(p.traj, "converges") != Verdict::kVerified);
+    CHECK(V(p.traj, "converges") == Verdict::kRefuted);  // an equilibrium other than p*: provably never there
     CHECK(p.traj.conclusion != Verdict::kVerified);
   }
   SECTION("near the reflection") {
@@ -294,6 +296,43 @@ TEST_CASE("tiny and huge scales: the same verdicts as unscaled, never a wrong ve
         o.max_steps = 1000;
         ProveChecked(Scaled(f, k, gains), o);
       }
+  }
+}
+
+TEST_CASE("a box of starts that holds a near-collision never verifies collision_avoided",
+          "[verify][trajectory][hostile]") {
+  // Agents 4 and 5 of the six robots start 0.595 apart: a box of ±0.2 per
+  // coordinate holds starts 0.595 − 0.4·√2 = 0.029 < γ = 0.15 apart, and ±0.25
+  // starts where they coincide (F undefined there).
+  const Formation f = bc_test::Example("six_robots.json");
+  for (double R : {0.2, 0.25}) {
+    TrajectoryOptions o;
+    o.radius = R;
+    INFO("radius " << R);
+    const Proved p = ProveChecked(f, o);
+    CHECK(V(p.traj, "collision_avoided") != Verdict::kVerified);
+    CHECK(p.traj.conclusion != Verdict::kVerified);
+    if (p.traj.min_distance.certified) CHECK(p.traj.min_distance.range.lower() <= 0.595 - 2 * R * std::sqrt(2.0));
+  }
+}
+
+TEST_CASE("the Taylor order changes the tube, not its soundness", "[verify][trajectory]") {
+  // The lowest and highest orders on the six robots and the cube: every
+  // variant's tube around the same float path, the same claims where both complete.
+  for (const char* name : {"six_robots.json", "cube.json"}) {
+    Formation f = bc_test::Example(name);
+    f.gains.b = std::string(name) == "cube.json" ? 1.0 : *f.gains.b;
+    const Proved base = ProveChecked(f);
+    for (int order : {6, 24}) {
+      TrajectoryOptions o;
+      o.order = order;
+      INFO(name << ", order " << order);
+      const Proved p = ProveChecked(f, o);
+      if (p.traj.completed && base.traj.completed)
+        for (const TrajectoryClaim& c : base.traj.claims)
+          if (c.verdict != Verdict::kInconclusive && V(p.traj, c.name) != Verdict::kInconclusive)
+            CHECK(ToString(V(p.traj, c.name)) == ToString(c.verdict));
+    }
   }
 }
 
@@ -375,5 +414,16 @@ TEST_CASE("trajectory options are validated", "[verify][trajectory]") {
   o.radius = -1;
   CHECK_THROWS_AS(ProveTrajectory(f, cert, o), InputError);
   o.radius = std::nan("");
+  CHECK_THROWS_AS(ProveTrajectory(f, cert, o), InputError);
+  o = {};
+  o.order = 3;
+  CHECK_THROWS_AS(ProveTrajectory(f, cert, o), InputError);
+  o.order = 25;
+  CHECK_THROWS_AS(ProveTrajectory(f, cert, o), InputError);
+  o = {};
+  o.basin_loss = 1;
+  CHECK_THROWS_AS(ProveTrajectory(f, cert, o), InputError);
+  o = {};
+  o.s_max = std::numeric_limits<double>::infinity();
   CHECK_THROWS_AS(ProveTrajectory(f, cert, o), InputError);
 }
