@@ -8,7 +8,7 @@ target_link_libraries(bc_commands PUBLIC bc_reports bc_analysis nlohmann_json::n
 target_include_directories(bc_commands PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_executable(bearing-cert bearing_cert.cc analysis_commands.cc hardware_command.cc mpi_campaign.cc progress.cc
-  report_commands.cc)
+  prove_command.cc report_commands.cc)
 target_link_libraries(bearing-cert PRIVATE bc_commands bc_reports CLI11::CLI11 bearing_cert_warnings)
 target_compile_definitions(bearing-cert PRIVATE BEARING_CERT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(bearing-cert PRIVATE bc_analysis)

@@ -186,9 +186,10 @@ int RunCheck(const Common& c, const CheckExport& x) {
   return r.out.exit_code;
 }
 
-int RunDesignOrCertify(const Common& c, bool certify) {
+int RunDesignOrCertify(const Common& c, bool certify,
+                       const std::optional<bc::TrajectoryOptions>& trajectory = std::nullopt) {
   ProgressLine progress(c.command, ProgressLine::Wanted(c.quiet));
-  const bc::commands::Assessed r = bc::commands::DesignOrCertify(Loader(c), Options(c, progress), certify);
+  const bc::commands::Assessed r = bc::commands::DesignOrCertify(Loader(c), Options(c, progress), certify, trajectory);
   progress.Done();
   Print(c, r.out);
   return r.out.exit_code;
@@ -201,7 +202,7 @@ int main(int argc, char** argv) {
       "bearing-cert: check, design and certify prescribed-time bearing-only formation control\n"
       "(Li, Tnunay, Zhao, Meng, Xie, Ding). Values are floating-point estimates; [lower, upper]\n"
       "are certified enclosures; verdicts are verified / refuted / inconclusive.\n"
-      "Exit status: 0 success (certify, hardware, report: all verified), 1 something refuted\n"
+      "Exit status: 0 success (certify, prove, hardware, report: all verified), 1 something refuted\n"
       "(hardware: or a validation run exceeded a certified bound), 2 bad input or usage,\n"
       "3 nothing refuted but something inconclusive, 4 internal error (a bug: please report it)."};
   app.set_version_flag("--version", std::string("bearing-cert ") + BEARING_CERT_VERSION);
@@ -233,10 +234,21 @@ int main(int argc, char** argv) {
                  "Certify p0 against p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)), the target moved to the start's "
                  "centroid and scale (leaderless; excludes --normalize)")
       ->excludes(normalize);
+  bool certify_trajectory = false;
+  bc::TrajectoryOptions certify_tube;
+  certify
+      ->add_flag("--trajectory", certify_trajectory,
+                 "Add the trajectory certificate of `prove` (validated integration of p0's trajectory) as one more "
+                 "section and the key \"trajectory\"; the exit status stays certify's (excludes --normalize, "
+                 "--retarget)")
+      ->excludes(normalize)
+      ->excludes("--retarget");
+  AddTrajectoryOptions(certify, certify_tube, false);
 
   std::vector<bc::apps::Command> analysis = bc::apps::RegisterAnalysisCommands(app);
   for (auto& c : bc::apps::RegisterReportCommands(app)) analysis.push_back(c);
   for (auto& c : bc::apps::RegisterHardwareCommands(app)) analysis.push_back(c);
+  for (auto& c : bc::apps::RegisterProveCommands(app)) analysis.push_back(c);
 
   // A first word that is no subcommand: say so, and suggest the nearest one
   // (CLI11 alone says "A subcommand is required").
@@ -272,7 +284,14 @@ int main(int argc, char** argv) {
   try {
     if (check->parsed()) return RunCheck(check_c, check_x);
     if (design->parsed()) return RunDesignOrCertify(design_c, false);
-    if (certify->parsed()) return RunDesignOrCertify(certify_c, true);
+    if (certify->parsed()) {
+      // --radius belongs to the trajectory section.
+      if (!certify_trajectory && certify->count("--radius"))
+        throw bc::InputError(
+            "certify --radius: give --trajectory too (the box of starts of the trajectory certificate)");
+      return RunDesignOrCertify(certify_c, true,
+                                certify_trajectory ? std::optional<bc::TrajectoryOptions>(certify_tube) : std::nullopt);
+    }
     for (auto& cmd : analysis)
       if (cmd.app->parsed()) return cmd.run();
   } catch (const bc::InputError& e) {

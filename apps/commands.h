@@ -15,6 +15,7 @@
 #include "lib/formation.h"
 #include "lib/problem.h"
 #include "lib/spectrum.h"
+#include "verify/trajectory.h"
 
 namespace bearing_cert::apps {
 
@@ -77,5 +78,11 @@ std::vector<Command> RegisterReportCommands(CLI::App& app);
 
 /// The `hardware` subcommand, defined in apps/hardware_command.cc.
 std::vector<Command> RegisterHardwareCommands(CLI::App& app);
+
+/// The `prove` subcommand, defined in apps/prove_command.cc.
+std::vector<Command> RegisterProveCommands(CLI::App& app);
+/// --radius, and with `all` --order --s-max --basin-loss, into `o` (prove,
+/// certify --trajectory).
+void AddTrajectoryOptions(CLI::App* cmd, TrajectoryOptions& o, bool all);
 
 }  // namespace bearing_cert::apps

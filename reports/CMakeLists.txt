@@ -11,6 +11,7 @@ add_library(bc_reports
   internal/process.cc
   report.cc
   reproduce.cc
+  trajectory_render.cc
   versions.cc)
 add_library(bearing_cert::reports ALIAS bc_reports)
 target_link_libraries(bc_reports PUBLIC bc_verify bc_analysis nlohmann_json::nlohmann_json

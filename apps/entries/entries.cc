@@ -3,12 +3,15 @@
 #include "apps/entries/entries.h"
 
 #include <cctype>
+#include <chrono>
 #include <utility>
 
 #include "analysis/json_contract.h"
 #include "lib/errors.h"
 #include "reports/hardware_render.h"
 #include "reports/render.h"
+#include "reports/trajectory_render.h"
+#include "verify/exit_status.h"
 #include "reports/versions.h"
 
 namespace bearing_cert::commands {
@@ -58,6 +61,15 @@ bool ValidNodeName(const std::string& s) {
   return true;
 }
 
+/// The trajectory certificate needs the condition certificate of the file's p0 and p*.
+void RequireFileStart(const CommonOptions& c, const char* what) {
+  if (c.normalize) throw InputError(std::string(what) + " certifies the file's p0: it does not take --normalize");
+  if (c.retarget)
+    throw InputError(std::string(what) +
+                     " certifies the file's p0 and decides the target itself (p*' for a leaderless start that "
+                     "misses p*'s centroid or scale): it does not take --retarget");
+}
+
 }  // namespace
 
 SpectrumOptions ParseSpectrumPath(const std::string& path) {
@@ -91,7 +103,13 @@ Assessed Check(const SourceLoader& load, const CommonOptions& c) {
   return {std::move(out), std::move(p), std::move(a)};
 }
 
-Assessed DesignOrCertify(const SourceLoader& load, const CommonOptions& c, bool certify) {
+Assessed DesignOrCertify(const SourceLoader& load, const CommonOptions& c, bool certify,
+                         const std::optional<TrajectoryOptions>& trajectory) {
+  if (trajectory) {
+    if (!certify) throw InputError("design: no --trajectory (certify --trajectory or prove)");
+    RequireFileStart(c, "certify --trajectory");
+    trajectory->Validate();
+  }
   AssessOptions o = AssessOpts(c);
   o.design = true;
   o.certificate = true;  // design prints the enclosures beside its estimates
@@ -102,7 +120,34 @@ Assessed DesignOrCertify(const SourceLoader& load, const CommonOptions& c, bool 
                                CertifyText(f, a.spectrum, *a.design, *a.certificate), a.certificate->ExitCode())
                         : Make("design", p, DesignJson(f, a.spectrum, *a.design, *a.certificate),
                                DesignText(f, a.spectrum, *a.design, *a.certificate), 0);
+  if (trajectory) {
+    if (c.progress) c.progress("trajectory certificate (validated integration)");
+    const TrajectoryCertificate t = ProveTrajectory(f, *a.certificate, *trajectory);
+    out.json["trajectory"] = TrajectoryJson(t);
+    out.json["timing"]["trajectory_s"] = contract::Number(t.seconds);
+    out.text += "\n" + TrajectoryText(t);
+  }
   return {std::move(out), std::move(p), std::move(a)};
+}
+
+Outcome Prove(const SourceLoader& load, const CommonOptions& c, const ProveArgs& args) {
+  const auto start = std::chrono::steady_clock::now();
+  RequireFileStart(c, "prove");
+  args.options.Validate();
+  AssessOptions o = AssessOpts(c);
+  o.design = true;
+  o.certificate = true;
+  const Problem p = Resolve(load, c, c.overrides, Needs::kControl);
+  const Assessment a = Assess(p, o);
+  const Formation& f = p.formation();
+  if (c.progress) c.progress("trajectory certificate (validated integration)");
+  const TrajectoryCertificate t = ProveTrajectory(f, *a.certificate, args.options);
+  nlohmann::json j = ProveJson(f, p.gains, p.gamma, *a.certificate, t);
+  j["timing"]["tube_s"] = contract::Number(t.seconds);
+  j["timing"]["rigidity_s"] = contract::Number(a.certificate->check.rigidity.seconds);
+  j["timing"]["total_s"] =
+      contract::Number(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return Make("prove", p, std::move(j), ProveText(f, p.gains, p.gamma, *a.certificate, t), ExitStatusOf(t.conclusion));
 }
 
 an::SimulateOptions SimOptions(const SimulateArgs& a) {

@@ -24,6 +24,7 @@
 #include "lib/formation_io.h"
 #include "lib/problem.h"
 #include "lib/robot_profile.h"
+#include "verify/trajectory.h"
 
 namespace bearing_cert::commands {
 
@@ -71,8 +72,25 @@ struct Assessed {
 
 /// `check`.
 Assessed Check(const SourceLoader& load, const CommonOptions& c);
-/// `design` (certify = false) or `certify`.
-Assessed DesignOrCertify(const SourceLoader& load, const CommonOptions& c, bool certify);
+/// `design` (certify = false) or `certify`. With `trajectory` (certify
+/// --trajectory), the trajectory certificate for those options as one more
+/// section of the text, the key "trajectory" of the JSON and timing.trajectory_s;
+/// the exit status stays certify's. @throws InputError when `trajectory` is
+/// given with --normalize or --retarget (the tube is about the file's p0 and
+/// p*), or for design.
+Assessed DesignOrCertify(const SourceLoader& load, const CommonOptions& c, bool certify,
+                         const std::optional<TrajectoryOptions>& trajectory = std::nullopt);
+
+/// The options of `prove` (the CLI's defaults are TrajectoryOptions').
+struct ProveArgs {
+  TrajectoryOptions options;
+};
+/// `prove`: the certify pipeline on the file's p0 and p* (c.normalize and
+/// c.retarget must be false), then ProveTrajectory with its condition
+/// certificate. The exit status is the trajectory conclusion's
+/// (verify/exit_status.h: 0 verified, 1 refuted, 3 inconclusive).
+/// @throws InputError for bad options (before the file is read) or input.
+Outcome Prove(const SourceLoader& load, const CommonOptions& c, const ProveArgs& args);
 
 /// The options of `simulate` and of `compare`'s simulations (the CLI's
 /// defaults): the method and coordinates by name, the rest as the simulation

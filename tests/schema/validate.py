@@ -125,7 +125,7 @@ def contract_errors(obj, schema_name):
 # The CLI objects that report wall-clock durations (under timing). Not
 # `campaign`: its object is the same bytes for any threads and MPI processes
 # (`campaign --sample-seed` is a simulate object, timed like it).
-TIMED = {"check", "design", "certify", "simulate", "reproduce"}
+TIMED = {"check", "design", "certify", "prove", "simulate", "reproduce"}
 
 
 def check_object(obj, schema_name, what, input_path=None, timing=None):
@@ -226,11 +226,43 @@ def self_test():
         }.items():
             if not contract_errors(mutant_of(hw, change), "hardware"):
                 fail("self-test: the hardware schema accepts " + name)
+    pr, _ = run(["prove", cube, "--json"], ok_codes=(0, 1, 3))
+    if pr is not None and not contract_errors(pr, "prove"):
+        other = "23" if pr["schedule"] == "3" else "3"
+        for name, change in {
+            "claims as an object": lambda m: m.__setitem__("claims", {c["name"]: c for c in m["claims"]}),
+            "a claim of another name": lambda m: m["claims"][0].__setitem__("name", "distance_above_gamma"),
+            "a claim verdict spelled true": lambda m: m["claims"][0].__setitem__("verdict", True),
+            "three claims": lambda m: m["claims"].pop(),
+            "the other schedule with the same basin and delta_at_T": lambda m: m.__setitem__("schedule", other),
+            "p*' without retargeting": lambda m: m.__setitem__("target", "p*'"),
+            "an uncertified enclosure with bounds":
+                lambda m: m["min_distance"].update(certified=False, lower=0, upper=1, note="x"),
+            "a tube row with three bounds": lambda m: m["tube"].append(
+                {"s_lo": 0, "s_hi": 1, "t_lo": 0, "t_hi": 1, "delta_norm": [0, 1, 2], "min_distance": [0, 1],
+                 "input_norm": [0, 1], "radius": 0, "delta_norm_centre": 0, "min_distance_centre": 1}),
+            "a negative radius": lambda m: m.__setitem__("radius", -1),
+            "a duration outside timing": lambda m: m.__setitem__("tube_seconds", 0.1),
+            "no tube_s in timing": lambda m: m["timing"].pop("tube_s"),
+            "the wrong command": lambda m: m.__setitem__("command", "certify"),
+        }.items():
+            if not contract_errors(mutant_of(pr, change), "prove"):
+                fail("self-test: the prove schema accepts " + name)
     try:
         strict_parse('{"value": NaN}', "self-test")
         fail("self-test: NaN parsed")
     except ValueError:
         pass
+
+
+def prove_exit_matches(obj, raw, path):
+    """prove's exit status is its conclusion's: 0 verified, 1 refuted, 3 inconclusive."""
+    if obj is None:
+        return
+    want = {"verified": 0, "refuted": 1, "inconclusive": 3}.get(obj.get("conclusion"))
+    code = raw["returncode"]
+    if code != want:
+        fail("bearing-cert prove %s: exit %d, conclusion %r" % (path, code, obj.get("conclusion")))
 
 
 def mutant_of(obj, change):
@@ -444,6 +476,8 @@ def main():
             cli("check", path)
             cli("design", path)
             cli("certify", path, ok_codes=(0, 1, 3))
+            raw = {}
+            prove_exit_matches(cli("prove", path, ok_codes=(0, 1, 3), raw=raw), raw, path)
             cli("simulate", path, ok_codes=(0, 1))
             cli("campaign", path, ["--samples", "3", "--falsify-evals", "10", "--threads", "1"], ok_codes=(0, 1))
             if not QUICK:
@@ -456,13 +490,19 @@ def main():
         cli("certify", cube, ["--spectrum-path", "sparse"], ok_codes=(0, 1, 3))
         cli("design", cube, ["--T-bar", "5", "--b", "0.01"])
         cli("certify", six, ["--h", "0.1"], ok_codes=(0, 1, 3))  # no finite peak bound
+        # The trajectory certificate: a box of starts, both schedules, and as a section of certify.
+        cli("prove", cube, ["--radius", "0.001"], ok_codes=(0, 1, 3))
+        cli("prove", cube, ["--T-bar", "5"], ok_codes=(0, 1, 3))  # schedule (23)
+        cli("prove", six, ["--radius", "0.001"], ok_codes=(0, 1, 3))
+        cli("certify", cube, ["--trajectory"], ok_codes=(0, 1, 3))
+        cli("certify", six, ["--trajectory", "--radius", "0.001"], ok_codes=(0, 1, 3))
         cli("simulate", cube, ["--out", os.path.join(tmp, "simulate-out")], ok_codes=(0, 1))  # a new directory
         cli("simulate", cube, ["--no-project", "--coordinates", "deviation", "--method", "dopri5"], ok_codes=(0, 1))
         cli("simulate", six, ["--b", "0.01"], ok_codes=(0, 1))
         # Hostile formations: each either fails as an input error with nothing
         # on stdout, or prints one object that keeps the contract.
         for path in sorted(glob.glob(os.path.join(HOSTILE, "*.json"))):
-            for command in ("check", "certify"):
+            for command in ("check", "certify", "prove"):
                 p = subprocess.run([BIN, command, path, "--json"], capture_output=True, text=True, timeout=600)
                 what = "bearing-cert %s %s --json" % (command, path)
                 if p.returncode == 2:
