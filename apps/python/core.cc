@@ -243,14 +243,38 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "design_or_certify",
       [](const bc::Source& src, bool certify, OptD a, OptD b, OptD h, OptD T, OptD T_bar, OptD gamma, bool normalize,
-         bool retarget, const std::string& spectrum_path) {
+         bool retarget, const std::string& spectrum_path, bool trajectory, OptD radius) {
         const bc::commands::CommonOptions c = Common(spectrum_path, a, b, h, T, T_bar, gamma, normalize, retarget);
-        return ToPy(Released([&] { return bc::commands::DesignOrCertify(Held(src), c, certify).out; }));
+        if (radius && !trajectory) throw bc::InputError("certify: radius needs trajectory=True");
+        std::optional<bc::TrajectoryOptions> tube;
+        if (trajectory) {
+          tube.emplace();
+          Set(tube->radius, radius);
+        }
+        return ToPy(Released([&] { return bc::commands::DesignOrCertify(Held(src), c, certify, tube).out; }));
       },
       py::arg("source"), py::arg("certify"), py::arg("a") = py::none(), py::arg("b") = py::none(),
       py::arg("h") = py::none(), py::arg("T") = py::none(), py::arg("T_bar") = py::none(),
       py::arg("gamma") = py::none(), py::arg("normalize") = false, py::arg("retarget") = false,
-      py::arg("spectrum_path") = "auto");
+      py::arg("spectrum_path") = "auto", py::arg("trajectory") = false, py::arg("radius") = py::none());
+
+  m.def(
+      "prove",
+      [](const bc::Source& src, OptD a, OptD b, OptD h, OptD T, OptD T_bar, OptD gamma,
+         const std::string& spectrum_path, OptD radius, std::optional<int> order, OptD s_max, OptD basin_loss) {
+        const bc::commands::CommonOptions c = Common(spectrum_path, a, b, h, T, T_bar, gamma);
+        bc::commands::ProveArgs args;
+        bc::TrajectoryOptions& o = args.options;
+        Set(o.radius, radius);
+        Set(o.order, order);
+        Set(o.s_max, s_max);
+        Set(o.basin_loss, basin_loss);
+        return ToPy(Released([&] { return bc::commands::Prove(Held(src), c, args); }));
+      },
+      py::arg("source"), py::arg("a") = py::none(), py::arg("b") = py::none(), py::arg("h") = py::none(),
+      py::arg("T") = py::none(), py::arg("T_bar") = py::none(), py::arg("gamma") = py::none(),
+      py::arg("spectrum_path") = "auto", py::arg("radius") = py::none(), py::arg("order") = py::none(),
+      py::arg("s_max") = py::none(), py::arg("basin_loss") = py::none());
 
   // None keeps the CLI's default (the entry's option struct's).
   m.def(

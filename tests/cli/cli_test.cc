@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -591,4 +592,202 @@ TEST_CASE("certify --retarget: the target moved to the start's centroid and scal
   Run text = Exec("certify " + Ex("cube.json") + " --retarget");
   CHECK(text.out.find("--retarget") != std::string::npos);
   CHECK(Exec("certify " + Ex("cube.json") + " --retarget --normalize").status == 2);
+}
+
+namespace {
+
+const std::set<std::string> kVerdicts = {"verified", "refuted", "inconclusive"};
+
+int ExitOf(const std::string& verdict) { return verdict == "verified" ? 0 : verdict == "refuted" ? 1 : 3; }
+
+// A quantity of the trajectory certificate: certified, lower <= value <= upper
+// (a null bound is an infinite one); otherwise no bounds and a note.
+void RequireTubeValue(const nlohmann::json& q) {
+  INFO(q.dump());
+  REQUIRE(q.is_object());
+  REQUIRE(q.contains("value"));
+  if (q["certified"] == true) {
+    REQUIRE(q.contains("lower"));
+    REQUIRE(q.contains("upper"));
+    if (q["lower"].is_number() && q["upper"].is_number()) CHECK(q["lower"].get<double>() <= q["upper"].get<double>());
+    if (q["value"].is_number() && q["lower"].is_number()) CHECK(q["lower"].get<double>() <= q["value"].get<double>());
+    if (q["value"].is_number() && q["upper"].is_number()) CHECK(q["value"].get<double>() <= q["upper"].get<double>());
+  } else {
+    CHECK(q["certified"] == false);
+    CHECK_FALSE(q.contains("lower"));
+    CHECK_FALSE(q.contains("upper"));
+    CHECK(q.contains("note"));
+  }
+}
+
+// The keys of a trajectory certificate (prove, certify --trajectory) and the
+// rules between them: four named claims, the conclusion they give, the
+// target, the schedule's keys, enclosures around their estimates.
+void RequireTrajectoryCertificate(const nlohmann::json& t, bool leaderless) {
+  INFO(t.dump().substr(0, 2000));
+  REQUIRE(t["claims"].is_array());
+  std::set<std::string> names;
+  bool all_verified = true, any_refuted = false;
+  for (const auto& c : t["claims"]) {
+    names.insert(c["name"].get<std::string>());
+    const std::string v = c["verdict"].get<std::string>();
+    CHECK(kVerdicts.count(v) == 1);
+    CHECK_FALSE(c["evidence"].get<std::string>().empty());
+    all_verified = all_verified && v == "verified";
+    any_refuted = any_refuted || v == "refuted";
+  }
+  CHECK(names == std::set<std::string>{"collision_avoided", "converges", "input_bounded", "input_c1"});
+  CHECK(t["claims"].size() == 4);
+  CHECK(t["conclusion"] == (all_verified ? "verified" : any_refuted ? "refuted" : "inconclusive"));
+  CHECK(t["leaderless"] == leaderless);
+  if (!leaderless) CHECK(t["retargeted"] == false);
+  CHECK(t["target"] == (t["retargeted"] == true ? "p*'" : "p*"));
+  CHECK(t["radius"].get<double>() >= 0);
+  for (const char* k : {"min_distance", "peak_input", "peak_agent_input"}) RequireTubeValue(t[k]);
+  if (t["schedule"] == "3") {
+    CHECK(t["delta_at_T"].is_null());
+    REQUIRE(t["basin"].is_object());
+    for (const char* k : {"radius", "rate", "bh_kappa"}) {
+      RequireTubeValue(t["basin"][k]);
+      CHECK(t["basin"][k]["certified"] == t["basin"]["entered"]);
+    }
+  } else {
+    CHECK(t["schedule"] == "23");
+    CHECK(t["basin"].is_null());
+    RequireTubeValue(t["delta_at_T"]);
+  }
+  // A verified claim rests on certified enclosures.
+  for (const auto& c : t["claims"])
+    if (c["name"] == "collision_avoided" && c["verdict"] == "verified") CHECK(t["min_distance"]["certified"] == true);
+  CHECK(t["steps"].get<long>() >= 0);
+  for (const auto& row : t["tube"]) {
+    CHECK(row["s_lo"].get<double>() <= row["s_hi"].get<double>());
+    for (const char* k : {"delta_norm", "min_distance", "input_norm"}) {
+      REQUIRE(row[k].size() == 2);
+      if (row[k][0].is_number() && row[k][1].is_number()) CHECK(row[k][0].get<double>() <= row[k][1].get<double>());
+    }
+  }
+}
+
+// The bounds "[lo, hi]" printed on the first line of `text` that starts with `label`.
+bool PrintedEnclosure(const std::string& text, const std::string& label, double* lo, double* hi) {
+  const size_t at = text.find("\n  " + label);
+  if (at == std::string::npos) return false;
+  const size_t open = text.find('[', at), end = text.find('\n', at + 1);
+  if (open == std::string::npos || open > end) return false;
+  return std::sscanf(text.c_str() + open, "[%lf, %lf]", lo, hi) == 2;
+}
+
+}  // namespace
+
+TEST_CASE("prove: claims, conclusion and exit status keep the trajectory certificate's rules", "[cli][prove]") {
+  struct Case {
+    std::string args;
+    bool leaderless;
+  };
+  for (const Case& c :
+       {Case{Ex("cube.json"), true}, Case{Ex("six_robots.json"), false}, Case{Ex("cube.json") + " --T-bar 5", true},
+        Case{Ex("six_robots.json") + " --radius 0.001", false}, Case{Ex("cube_leaders.json"), false}}) {
+    INFO(c.args);
+    const Run r = Exec("prove " + c.args + " --json");
+    const nlohmann::json j = Json(r);
+    CHECK(j["command"] == "prove");
+    RequireTrajectoryCertificate(j, c.leaderless);
+    CHECK(r.status == ExitOf(j["conclusion"].get<std::string>()));
+    CHECK(j["timing"].contains("tube_s"));
+    CHECK(j["timing"].contains("total_s"));
+    CHECK(j["schedule"] == (j["gains"]["T_bar"].is_null() ? "3" : "23"));
+    // The text says the same: each claim with its verdict, the target, the conclusion.
+    const Run text = Exec("prove " + c.args);
+    CHECK(text.status == r.status);
+    for (const auto& claim : j["claims"])
+      CHECK(text.out.find(claim["verdict"].get<std::string>() +
+                          std::string(13 - claim["verdict"].get<std::string>().size(), ' ') +
+                          claim["name"].get<std::string>()) != std::string::npos);
+    CHECK(text.out.find("convergence target               " + j["target"].get<std::string>() +
+                        (j["target"] == "p*" ? "," : " ")) != std::string::npos);
+    CHECK(text.out.find("conclusion (trajectory certificate): " + j["conclusion"].get<std::string>()) !=
+          std::string::npos);
+    // A printed enclosure is the certified one rounded outward.
+    double lo = 0, hi = 0;
+    if (j["min_distance"]["certified"] == true && j["min_distance"]["lower"].is_number() &&
+        j["min_distance"]["upper"].is_number()) {
+      REQUIRE(PrintedEnclosure(text.out, "min_{t, i!=j}", &lo, &hi));
+      CHECK(lo <= j["min_distance"]["lower"].get<double>());
+      CHECK(hi >= j["min_distance"]["upper"].get<double>());
+    }
+  }
+}
+
+TEST_CASE("prove --radius: the box is echoed, and a box holds the single start", "[cli][prove]") {
+  const nlohmann::json one = Json(Exec("prove " + Ex("six_robots.json") + " --json"));
+  const nlohmann::json box = Json(Exec("prove " + Ex("six_robots.json") + " --radius 0.001 --json"));
+  CHECK(one["radius"] == 0.0);
+  CHECK(box["radius"] == 0.001);
+  // The box contains p0: a certified band for the box encloses the single start's.
+  for (const char* k : {"min_distance", "peak_input", "peak_agent_input"}) {
+    if (one[k]["certified"] != true || box[k]["certified"] != true) continue;
+    if (!one[k]["lower"].is_number() || !box[k]["lower"].is_number()) continue;
+    INFO(k);
+    // Both contain the single start's exact value, so they intersect.
+    CHECK(box[k]["lower"].get<double>() <= one[k]["upper"].get<double>());
+    CHECK(one[k]["lower"].get<double>() <= box[k]["upper"].get<double>());
+  }
+}
+
+TEST_CASE("prove: bad flags are one-line errors naming the flag, exit 2", "[cli][prove]") {
+  Scratch s;
+  const std::string cube = Ex("cube.json");
+  for (const char* bad :
+       {"--radius -1", "--radius nan", "--radius inf", "--radius -inf", "--radius abc", "--radius 1e999", "--order 3",
+        "--order 25", "--order x", "--s-max nan", "--basin-loss -1", "--basin-loss nan"}) {
+    const std::string flag = std::string(bad).substr(0, std::string(bad).find(' '));
+    const RunErr r = ExecIn(s, s.dir, std::string("prove ") + cube + " " + bad);
+    INFO(bad);
+    RequireRefused(r, flag, flag);
+    CHECK(r.out.empty());
+  }
+  RequireRefused(ExecIn(s, s.dir, "prove " + cube + " --normalize"), "--normalize", "--normalize");
+  RequireRefused(ExecIn(s, s.dir, "prove " + cube + " --b -1"), "gains.b", "must be a finite number > 0");
+  RequireRefused(ExecIn(s, s.dir, "prove " + s.dir + "/none.json"), "none.json", "cannot read");
+}
+
+TEST_CASE("prove --help answers what is proven, for which starts, and to which target", "[cli][prove]") {
+  const Run h = Exec("prove --help");
+  CHECK(h.status == 0);
+  for (const char* s : {"--radius", "--json", "--order", "--s-max", "--basin-loss", "--a", "--T-bar", "--gamma",
+                        "--spectrum-path", "collision_avoided", "converges", "input_bounded", "input_c1",
+                        "p*' = centroid(p0) + (s0/s*)(p* - centroid(p*))", "leaders stay as written", "Exit status"})
+    CHECK(h.out.find(s) != std::string::npos);
+  CHECK(Exec("--help").out.find("prove") != std::string::npos);
+}
+
+TEST_CASE("certify --trajectory: the trajectory certificate as one more section; certify's exit status",
+          "[cli][prove]") {
+  for (const char* name : {"cube.json", "six_robots.json"}) {
+    INFO(name);
+    const Run plain = Exec(std::string("certify ") + Ex(name) + " --json");
+    const Run with = Exec(std::string("certify ") + Ex(name) + " --trajectory --radius 0.001 --json");
+    CHECK(with.status == plain.status);
+    nlohmann::json a = Json(plain), b = Json(with);
+    REQUIRE(b.contains("trajectory"));
+    RequireTrajectoryCertificate(b["trajectory"], a["mode"] == "leaderless");
+    CHECK(b["trajectory"]["radius"] == 0.001);
+    CHECK(b["timing"].contains("trajectory_s"));
+    CHECK_FALSE(b["trajectory"].contains("timing"));
+    // Everything else is certify's own object.
+    b.erase("trajectory");
+    a.erase("timing");
+    b.erase("timing");
+    CHECK(a == b);
+    const Run text = Exec(std::string("certify ") + Ex(name) + " --trajectory");
+    CHECK(text.out.find("Theorem") == 0);
+    CHECK(text.out.find("trajectory certificate") != std::string::npos);
+  }
+  Scratch s;
+  const std::string cube = Ex("cube.json");
+  RequireRefused(ExecIn(s, s.dir, "certify " + cube + " --trajectory --normalize"), "--trajectory", "--normalize");
+  RequireRefused(ExecIn(s, s.dir, "certify " + cube + " --trajectory --retarget"), "--trajectory", "--retarget");
+  RequireRefused(ExecIn(s, s.dir, "certify " + cube + " --radius 0.1"), "--radius", "--trajectory");
+  RequireRefused(ExecIn(s, s.dir, "certify " + cube + " --trajectory --radius -1"), "--radius", "--radius");
 }

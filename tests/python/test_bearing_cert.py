@@ -519,3 +519,88 @@ def test_paths_as_bytes_and_pathlike(tmp_path):
     msg = one_line_input_error(lambda: bc.check(b"/nonexistent/\xff\n.json"))
     assert msg.startswith("/nonexistent/\\xff\\n.json: ")
     assert one_line_input_error(lambda: bc.check("a\0b")) == "path: contains a NUL byte"
+
+
+# --- prove: the trajectory certificate ------------------------------------------
+
+PROVE_CLAIMS = {"collision_avoided", "converges", "input_bounded", "input_c1"}
+VERDICTS = {"verified", "refuted", "inconclusive"}
+
+
+def assert_trajectory_certificate(d, leaderless):
+    """The rules of a trajectory certificate's keys (docs/schema/prove.json)."""
+    verdicts = [c["verdict"] for c in d["claims"]]
+    assert {c["name"] for c in d["claims"]} == PROVE_CLAIMS and len(verdicts) == 4
+    assert set(verdicts) <= VERDICTS and all(c["evidence"] for c in d["claims"])
+    want = "verified" if all(v == "verified" for v in verdicts) else "refuted" if "refuted" in verdicts else "inconclusive"
+    assert d["conclusion"] == want
+    assert d["leaderless"] == leaderless and (leaderless or not d["retargeted"])
+    assert d["target"] == ("p*'" if d["retargeted"] else "p*")
+    values = [d[k] for k in ("min_distance", "peak_input", "peak_agent_input")]
+    if d["schedule"] == "3":
+        assert d["delta_at_T"] is None and isinstance(d["basin"], dict)
+        values += [d["basin"][k] for k in ("radius", "rate", "bh_kappa")]
+        assert all(v["certified"] == d["basin"]["entered"] for v in values[3:])
+    else:
+        assert d["schedule"] == "23" and d["basin"] is None
+        values.append(d["delta_at_T"])
+    for v in values:
+        q = bc.Quantity(v)
+        if q.certified:
+            assert q.lower <= q.upper and (q.value is None or q.value in q), v
+        else:
+            assert q.lower is None and q.upper is None and v["note"], v
+    for row in d["tube"]:
+        assert row["s_lo"] <= row["s_hi"]
+        for k in ("delta_norm", "min_distance", "input_norm"):
+            lo, hi = row[k]
+            assert lo is None or hi is None or lo <= hi, row
+
+
+@needs_cli
+@pytest.mark.parametrize("path,leaderless", [(CUBE, True), (SIX, False)])
+def test_prove(path, leaderless):
+    r = bc.prove(path)
+    assert isinstance(r, bc.ProveResult) and r.command == "prove"
+    assert_trajectory_certificate(r.to_dict(), leaderless)
+    assert r.verdict == r.conclusion and r.exit_code == {"verified": 0, "refuted": 1, "inconclusive": 3}[r.verdict]
+    assert r.verdicts() == {c["name"]: c["verdict"] for c in r.to_dict()["claims"]}
+    assert r.schedule == ("3" if r.gains.T_bar is None else "23")
+    assert_same_as_cli(r, "prove", path)
+    assert r.text == cli("prove", path)[0]
+    assert "prove" in r._repr_html_()
+
+
+@needs_cli
+def test_prove_options_are_the_cli_flags(six):
+    r = bc.prove(six, radius=1e-3, b=0.5)
+    assert r.radius == 1e-3 and r.gains.b == 0.5
+    assert_trajectory_certificate(r.to_dict(), False)
+    assert_same_as_cli(r, "prove", SIX, "--radius", "0.001", "--b", "0.5")
+
+
+@needs_cli
+def test_prove_bad_options_are_the_cli_s(cube):
+    for value in (-1.0, float("nan"), float("inf")):
+        with pytest.raises(bc.InputError) as e:
+            bc.prove(cube, radius=value)
+        assert str(e.value) == cli_error("prove", CUBE, "--radius", repr(value))
+    with pytest.raises(bc.InputError, match="radius"):
+        bc.prove(cube, radius="0.1")
+    with pytest.raises(bc.InputError, match="order"):
+        bc.prove(cube, order=1.5)
+
+
+@needs_cli
+def test_certify_trajectory(cube):
+    r = bc.certify(cube, trajectory=True, radius=1e-3)
+    plain = bc.certify(cube)
+    assert r.verdict == plain.verdict and r.exit_code == plain.exit_code
+    d = r.to_dict()
+    assert_trajectory_certificate(d["trajectory"], True)
+    assert d["trajectory"]["radius"] == 1e-3
+    assert_same_as_cli(r, "certify", CUBE, "--trajectory", "--radius", "0.001")
+    with pytest.raises(bc.InputError, match="trajectory"):
+        bc.certify(cube, radius=1e-3)
+    with pytest.raises(bc.InputError, match="normalize"):
+        bc.certify(cube, trajectory=True, normalize=True)

@@ -28,7 +28,7 @@ InputError.__module__ = __name__
 
 __version__ = _core.version()
 
-__all__ = ["Formation", "InputError", "check", "design", "certify", "simulate", "campaign", "hardware"]
+__all__ = ["Formation", "InputError", "check", "design", "certify", "prove", "simulate", "campaign", "hardware"]
 __all__ += _results.__all__
 
 
@@ -161,19 +161,44 @@ def design(f, *, normalize=False, a=None, b=None, h=None, T=None, T_bar=None, ga
     return _result(DesignResult, out)
 
 
-def certify(f, normalize=False, *, retarget=False, a=None, b=None, h=None, T=None, T_bar=None, gamma=None,
-            spectrum_path="auto"):
+def certify(f, normalize=False, *, retarget=False, trajectory=False, radius=None, a=None, b=None, h=None, T=None,
+            T_bar=None, gamma=None, spectrum_path="auto"):
     """``bearing-cert certify``: every hypothesis of Theorem 2 (leaderless) or 4 (leaders).
 
     ``verdict`` is "verified", "refuted" or "inconclusive" (exit_code 0, 1, 3).
     ``normalize=True`` certifies the normalised start p0' (the CLI's --normalize);
     ``retarget=True`` certifies p0 against p*', the target moved to p0's centroid
     and scale (the CLI's --retarget; the two exclude each other).
+    ``trajectory=True`` (with ``radius``) adds the trajectory certificate of
+    :func:`prove` under the key ``trajectory`` (the CLI's --trajectory --radius);
+    the verdict and exit_code stay certify's.
     """
     out = _core.design_or_certify(_source(f), True, normalize=_convert.flag("normalize", normalize),
                                   retarget=_convert.flag("retarget", retarget),
+                                  trajectory=_convert.flag("trajectory", trajectory),
+                                  radius=_convert.real("radius", radius),
                                   **_gain_overrides(a, b, h, T, T_bar, gamma, spectrum_path))
     return _result(CertifyResult, out)
+
+
+def prove(f, *, radius=None, order=None, s_max=None, basin_loss=None, a=None, b=None, h=None, T=None, T_bar=None,
+          gamma=None, spectrum_path="auto"):
+    """``bearing-cert prove``: the trajectory certificate (validated integration of the closed loop).
+
+    Proves, for every start in the box p0 +/- ``radius`` (coordinate by
+    coordinate; the leaders stay as written; None or 0: the one start p0), the
+    claims collision_avoided, converges, input_bounded and input_c1, each
+    "verified", "refuted" or "inconclusive". ``verdict`` is the conclusion
+    (exit_code 0, 1, 3). A leaderless start is certified to converge to p*'
+    (the target at its own centroid and scale): see ``target``. ``order``,
+    ``s_max``, ``basin_loss`` are the CLI's --order --s-max --basin-loss;
+    a, b, h, T, T_bar, gamma override the formation's values.
+    """
+    out = _core.prove(_source(f), radius=_convert.real("radius", radius),
+                      order=_convert.integer("order", order, *_INT), s_max=_convert.real("s_max", s_max),
+                      basin_loss=_convert.real("basin_loss", basin_loss),
+                      **_gain_overrides(a, b, h, T, T_bar, gamma, spectrum_path))
+    return _result(ProveResult, out)
 
 
 def simulate(f, *, method="fehlberg78", coordinates="polar", rtol=None, tolerance=None, post_time=None, s_max=None,

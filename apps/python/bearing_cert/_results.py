@@ -18,6 +18,7 @@ __all__ = [
     "CheckResult",
     "DesignResult",
     "CertifyResult",
+    "ProveResult",
     "SimulationResult",
     "CampaignResult",
     "HardwareResult",
@@ -349,6 +350,22 @@ class CertifyResult(DesignResult):
             ("claims (Theorem %s)" % self._d.get("theorem", "?"),
              _verdict_table(self._d.get("claims", {}), detail=lambda e: e.get("claim", "")))
         ]
+
+
+class ProveResult(Result):
+    """``prove``: the trajectory certificate; its verdict is the conclusion (all four claims)."""
+
+    __slots__ = ()
+    command = "prove"
+    _verdict_path = ("conclusion",)  # verified, refuted or inconclusive
+
+    def verdicts(self):
+        """{name: verdict} of collision_avoided, converges, input_bounded and input_c1."""
+        return {c["name"]: c["verdict"] for c in self._d["claims"]}
+
+    def _html_sections(self):
+        return [("claims (trajectory certificate, for %s)" % self._d.get("start_set", "p0"),
+                 _verdict_table(self._d.get("claims", []), detail=lambda e: e.get("evidence", "")))]
 
 
 class Trajectory:
