@@ -40,10 +40,12 @@ constexpr const char* kProveFooter =
     "Target: a leaderless start that misses centroid(p*) or the scale s* (every real start does) is certified\n"
     "to converge to p*' = centroid(p0) + (s0/s*)(p* - centroid(p*)), the target at the start's own centroid\n"
     "and scale (the same bearings: the leaderless law keeps both); the output says which target, p* or p*'.\n"
-    "Leader-follower formations converge to p* itself.\n"
+    "With --radius, each start of the box converges to its own p*'. Leader-follower formations converge to\n"
+    "p* itself (the leaders hold it).\n"
     "Numbers: [lower, upper] are certified enclosures, printed rounded outward; 'estimate' is the\n"
     "floating-point value at the tube's centre. The paper's conditions (certify) are computed first and\n"
-    "reported in one line; the trajectory certificate does not need them.\n"
+    "reported in one line; the trajectory certificate does not need them. --json: the keys of\n"
+    "docs/schema/prove.json (claims, min_distance, peak_input, delta_at_T, basin, tube, ...).\n"
     "Exit status: 0 all four claims verified, 1 a claim refuted, 3 otherwise (inconclusive), 2 bad input.";
 
 }  // namespace

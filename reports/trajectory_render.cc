@@ -46,7 +46,9 @@ std::string Row(const std::string& key, const std::string& value) {
 std::string TubeLine(const TubeValue& v, const TrajectoryCertificate& t) {
   if (v.certified)
     return FormatInterval(v.range) + "   tube centre's estimate " + FormatValue(ClampToEnclosure(v.value, v.range));
-  return "not certified" + std::string(t.steps > 0 ? " (tube centre's estimate " + FormatValue(v.value) + ")" : "");
+  if (t.steps == 0) return "not certified";
+  return "not certified (tube centre's estimate " + std::string(t.completed ? "" : "over the part done ") +
+         FormatValue(v.value) + ")";
 }
 
 std::string StartSet(const TrajectoryCertificate& t) {
@@ -150,8 +152,8 @@ std::string TrajectoryText(const TrajectoryCertificate& t) {
   } else {
     o << "basin (schedule (3)): not entered\n";
   }
-  o << Row("tube", std::to_string(t.steps) + " steps, " + (t.completed ? "completed" : "did not complete") +
-                       ", stopped: " + t.stop_reason);
+  o << "tube: " << t.steps << " steps, " << (t.completed ? "completed" : "did not complete") << "; stopped: "
+    << t.stop_reason << "\n";
   o << "conclusion (trajectory certificate): " << ToString(t.conclusion);
   if (t.conclusion == Verdict::kVerified) {
     o << ": for every start of the set, no distance reaches gamma, p(t) reaches " << TrajectoryTarget(t)

@@ -20,7 +20,7 @@ trap 'rm -rf "$tmp"' EXIT
   echo ".B hardware"
   echo "are JSON too. Examples are in the source tree under examples/."
   echo "[EXIT STATUS]"
-  echo "0 success (certify, hardware, report: everything verified); 1 something refuted (or a validation run"
+  echo "0 success (certify, prove, hardware, report: everything verified); 1 something refuted (or a validation run"
   echo "exceeded a certified bound); 2 bad input or usage; 3 nothing refuted but something inconclusive;"
   echo "4 internal error (a bug)."
 } >"$tmp/include"

@@ -4,7 +4,7 @@ _bearing_cert() {
   cur="${COMP_WORDS[COMP_CWORD]}"
   prev="${COMP_WORDS[COMP_CWORD-1]}"
   sub="${COMP_WORDS[1]}"
-  local subs="check design certify simulate compare campaign report reproduce hardware"
+  local subs="check design certify prove simulate compare campaign report reproduce hardware"
   if [[ $COMP_CWORD -eq 1 ]]; then
     COMPREPLY=($(compgen -W "$subs --help --version" -- "$cur"))
     return

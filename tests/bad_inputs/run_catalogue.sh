@@ -13,11 +13,11 @@ TIME_LIMIT=${BC_CATALOGUE_TIMEOUT:-60}
 MEM_LIMIT_KB=${BC_CATALOGUE_MEM_KB:-4000000}
 HELP="$("$BIN" --help)"
 FILE_COMMANDS=()
-for c in check design certify simulate compare campaign report; do
+for c in check design certify prove simulate compare campaign report; do
   grep -qE "^  $c( |$)" <<<"$HELP" && FILE_COMMANDS+=("$c")
 done
 DESIGN_COMMANDS=()
-for c in design certify simulate compare campaign report; do
+for c in design certify prove simulate compare campaign report; do
   grep -qE "^  $c( |$)" <<<"$HELP" && DESIGN_COMMANDS+=("$c")
 done
 # BC_CATALOGUE_SUBCOMMANDS="check certify ...": run the per-file cases through
@@ -248,11 +248,11 @@ hostile_case reflected.json verified      # start near the point reflection of p
 hostile_case negative_zero.json verified  # -0.0 coordinates are ordinary zeros
 
 # Exit 4 (internal error) is a defect whatever the input: every hostile file,
-# listed above or not, goes through check, design, certify and a fast simulate,
+# listed above or not, goes through check, design, certify, prove and a fast simulate,
 # as JSON and as text. The status must be 0-3 (never 4, never a signal or a
 # timeout) and stdout must not show NaN.
 HOSTILE_SUBS=()
-for c in check design certify simulate; do
+for c in check design certify prove simulate; do
   grep -qE "^  $c( |$)" <<<"$HELP" && HOSTILE_SUBS+=("$c")
 done
 hostile_start=$SECONDS
