@@ -152,8 +152,8 @@ std::string TrajectoryText(const TrajectoryCertificate& t) {
   } else {
     o << "basin (schedule (3)): not entered\n";
   }
-  o << "tube: " << t.steps << " steps, " << (t.completed ? "completed" : "did not complete") << "; stopped: "
-    << t.stop_reason << "\n";
+  o << "tube: " << t.steps << " steps, " << (t.completed ? "completed" : "did not complete")
+    << "; stopped: " << t.stop_reason << "\n";
   o << "conclusion (trajectory certificate): " << ToString(t.conclusion);
   if (t.conclusion == Verdict::kVerified) {
     o << ": for every start of the set, no distance reaches gamma, p(t) reaches " << TrajectoryTarget(t)
