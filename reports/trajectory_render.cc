@@ -20,12 +20,11 @@ std::string Uncertified(const TrajectoryCertificate& t) {
 }
 
 /// A TubeValue as a quantity: certified, the enclosure with the centre's
-/// estimate in it; otherwise the estimate alone (none before the first step).
+/// estimate in it; otherwise nothing but the note (an uncertified TubeValue's
+/// estimate is clamped into a range that proves nothing, so it means nothing).
 json TubeJson(const TubeValue& v, const TrajectoryCertificate& t) {
   if (v.certified) return Quantity(v.value, &v.range);
-  json j = contract::Measured(t.steps > 0 ? v.value : NAN, Uncertified(t));
-  j["note"] = Uncertified(t);
-  return j;
+  return contract::Measured(NAN, Uncertified(t));
 }
 
 /// An enclosure from the basin: certified when the basin was entered; its
@@ -43,12 +42,10 @@ std::string Row(const std::string& key, const std::string& value) {
   return k + " " + value + "\n";
 }
 
-std::string TubeLine(const TubeValue& v, const TrajectoryCertificate& t) {
+std::string TubeLine(const TubeValue& v) {
   if (v.certified)
     return FormatInterval(v.range) + "   tube centre's estimate " + FormatValue(ClampToEnclosure(v.value, v.range));
-  if (t.steps == 0) return "not certified";
-  return "not certified (tube centre's estimate " + std::string(t.completed ? "" : "over the part done ") +
-         FormatValue(v.value) + ")";
+  return "not certified";
 }
 
 std::string StartSet(const TrajectoryCertificate& t) {
@@ -137,11 +134,11 @@ std::string TrajectoryText(const TrajectoryCertificate& t) {
     o << "  " << v << c.name << "\n               " << c.evidence << "\n";
   }
   o << "enclosures ([lower, upper] certified and rounded outward; the estimate is the tube centre's):\n";
-  o << Row("min_{t, i!=j} ||p_i - p_j||", TubeLine(t.min_distance, t));
-  o << Row("peak ||u|| over [t0, t0+T)", TubeLine(t.peak_input, t));
-  o << Row("peak max_i ||u_i||", TubeLine(t.peak_agent_input, t));
+  o << Row("min_{t, i!=j} ||p_i - p_j||", TubeLine(t.min_distance));
+  o << Row("peak ||u|| over [t0, t0+T)", TubeLine(t.peak_input));
+  o << Row("peak max_i ||u_i||", TubeLine(t.peak_agent_input));
   if (t.schedule23) {
-    o << Row(std::string("||delta(t0+T)|| (against ") + TrajectoryTarget(t) + ")", TubeLine(t.delta_at_T, t));
+    o << Row(std::string("||delta(t0+T)|| (against ") + TrajectoryTarget(t) + ")", TubeLine(t.delta_at_T));
   } else if (t.basin.entered) {
     const TubeBasin& b = t.basin;
     o << "basin (schedule (3): ||delta'|| decays at a proven rate from here up to t0 + T):\n";

@@ -11,8 +11,8 @@
 #include "reports/hardware_render.h"
 #include "reports/render.h"
 #include "reports/trajectory_render.h"
-#include "verify/exit_status.h"
 #include "reports/versions.h"
+#include "verify/exit_status.h"
 
 namespace bearing_cert::commands {
 

@@ -616,6 +616,7 @@ void RequireTubeValue(const nlohmann::json& q) {
     CHECK(q["certified"] == false);
     CHECK_FALSE(q.contains("lower"));
     CHECK_FALSE(q.contains("upper"));
+    CHECK(q["value"].is_null());
     CHECK(q.contains("note"));
   }
 }

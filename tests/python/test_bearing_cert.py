@@ -549,7 +549,7 @@ def assert_trajectory_certificate(d, leaderless):
         if q.certified:
             assert q.lower <= q.upper and (q.value is None or q.value in q), v
         else:
-            assert q.lower is None and q.upper is None and v["note"], v
+            assert q.lower is None and q.upper is None and q.value is None and v["note"], v
     for row in d["tube"]:
         assert row["s_lo"] <= row["s_hi"]
         for k in ("delta_norm", "min_distance", "input_norm"):

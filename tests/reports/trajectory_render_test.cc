@@ -28,8 +28,8 @@ bc::TrajectoryCertificate Made(bool schedule23) {
   for (const char* n : {"collision_avoided", "converges", "input_bounded", "input_c1"})
     t.claims.push_back({n, bc::Verdict::kVerified, std::string("because ") + n});
   t.min_distance = {bc::Interval(0.5, 0.6), 0.55, true};
-  t.peak_input = {bc::Interval(1.0, kInf), 1.5, true};  // an infinite upper bound
-  t.peak_agent_input = {bc::Interval(0.0), NAN, false};
+  t.peak_input = {bc::Interval(1.0, kInf), 1.5, true};   // an infinite upper bound
+  t.peak_agent_input = {bc::Interval(0.0), 0.7, false};  // an estimate clamped into a range that proves nothing
   t.delta_at_T = {bc::Interval(0.01, 0.02), 0.015, true};
   t.basin.entered = !schedule23;
   t.basin.s = 3;
