@@ -604,3 +604,16 @@ def test_certify_trajectory(cube):
         bc.certify(cube, radius=1e-3)
     with pytest.raises(bc.InputError, match="normalize"):
         bc.certify(cube, trajectory=True, normalize=True)
+
+
+def test_prove_leaves_the_rounding_mode_as_it_found_it(cube):
+    """The module lives in one process: a certificate that left the FPU rounding
+    upward would change every later result (and break round-to-nearest proofs)."""
+    import ctypes
+    import ctypes.util
+
+    libm = ctypes.CDLL(ctypes.util.find_library("m"))
+    before = libm.fegetround()
+    bc.prove(cube)
+    bc.certify(cube, trajectory=True)
+    assert libm.fegetround() == before
