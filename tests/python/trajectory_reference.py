@@ -321,8 +321,19 @@ def main():
     bad = []
     bad += check(binary, os.path.join(examples, "six_robots.json"), "six_robots")
     bad += check(binary, os.path.join(examples, "cube.json"), "cube")
+    # p0 is a start of its own box: its path lies in the bands of the box's tube.
+    bad += check(binary, os.path.join(examples, "six_robots.json"), "six_robots --radius 1e-3",
+                 extra=("--radius", "1e-3"))
     rng = random.Random(19)
     with tempfile.TemporaryDirectory() as tmp:
+        # The cube between the sharp thresholds (b = 0.18): a longer tube to the basin.
+        with open(os.path.join(examples, "cube.json")) as fh:
+            cube = json.load(fh)
+        cube["gains"]["b"] = 0.18
+        path = os.path.join(tmp, "cube_b018.json")
+        with open(path, "w") as fh:
+            json.dump(cube, fh)
+        bad += check(binary, path, "cube b = 0.18")
         for k, (d, n, leaders, hw) in enumerate([(2, 4, 2, True), (3, 4, 0, False), (2, 5, 0, True)]):
             f = random_formation(rng, d, n, leaders, hw)
             path = os.path.join(tmp, f"random{k}.json")

@@ -190,6 +190,31 @@ TEST_CASE("cube with b below both sharp thresholds: converges, input neither bou
   if (p.traj.completed) CHECK(V(p.traj, "converges") == Verdict::kVerified);
 }
 
+TEST_CASE("b just below a sharp threshold never verifies the input claim", "[verify][trajectory][hostile]") {
+  // b = 0.999 / (hλ_w) and 0.999 · 2/(hλ_w) on the cube, from the certified
+  // thresholds' lower ends: input_bounded, resp. input_c1, must stay unverified
+  // (CheckClaims), whatever the tube proves about convergence.
+  const CertifyResult c = bc_test::ConditionCertificate(Cube(1.0));
+  const double bounded = c.scalars.b_sharp_bounded.lower(), c1 = c.scalars.b_sharp_c1.lower();
+  REQUIRE(bounded > 0.12);
+  REQUIRE(c1 > 0.24);
+  for (double b : {0.999 * bounded, 0.999 * c1, 1.001 * c1}) {
+    INFO("b = " << b);
+    const Proved p = ProveChecked(Cube(b));
+    if (b < bounded) CHECK(V(p.traj, "input_bounded") != Verdict::kVerified);
+    if (b < c1) CHECK(V(p.traj, "input_c1") != Verdict::kVerified);
+    if (p.traj.completed) CHECK(V(p.traj, "converges") == Verdict::kVerified);
+  }
+}
+
+TEST_CASE("a stiff case: b = 50 on the cube, short steps, the same soundness", "[verify][trajectory][hostile]") {
+  const Proved p = ProveChecked(Cube(50.0));
+  if (p.traj.completed) {
+    CHECK(V(p.traj, "converges") == Verdict::kVerified);
+    CHECK(V(p.traj, "input_c1") == Verdict::kVerified);
+  }
+}
+
 TEST_CASE("a minimum distance 2 % above gamma verifies, 2 % below never does", "[verify][trajectory][hostile]") {
   Formation f = DipSquare();
   const double m = SimulatedMinDistance(f);
