@@ -161,7 +161,8 @@ inline PathSummary CheckPathInTube(const bc::Formation& f, const bc::TrajectoryC
   // δ′ against the start's convergence target = δ against p* + shift.
   const bc::VecX shift = f.target - ConvergenceTarget(f, c, start);
   sum.min_distance = bc::MinDistance(f.d, start).distance;
-  double u_max = 0, ua_max = 0;
+  // Sampled peaks, from s = 0 on (the certified lower ends hold at the steps' starts).
+  double u_max = path.InputNorm(), ua_max = path.AgentInputNorm();
   auto report = [&](const std::string& what, const bc::TubeSample& t, double got, double lo, double hi) {
     std::ostringstream o;
     o.precision(17);
@@ -203,13 +204,20 @@ inline PathSummary CheckPathInTube(const bc::Formation& f, const bc::TrajectoryC
     if (!(t.input_norm.lower() - au <= u && u <= t.input_norm.upper() + au))
       report("||u||", t, u, t.input_norm.lower(), t.input_norm.upper());
   }
-  // The certified peaks: their upper ends are above every sampled ‖u‖ and max_i ‖u_i‖.
+  // The certified peaks: the upper end above every sampled ‖u‖ (resp. max_i ‖u_i‖);
+  // the lower end, proven at the steps' starts for every start, below the largest.
   for (const auto& [value, peak, name] :
        {std::tuple{u_max, &c.peak_input, "peak_input"}, std::tuple{ua_max, &c.peak_agent_input, "peak_agent_input"}}) {
     if (peak->certified && !(value <= peak->range.upper() + Allowance(value, rel))) {
       std::ostringstream o;
       o.precision(17);
       o << name << ": certified upper end " << peak->range.upper() << " below the simulated " << value;
+      bad->push_back(o.str());
+    }
+    if (!(peak->range.lower() <= value + Allowance(value, rel))) {
+      std::ostringstream o;
+      o.precision(17);
+      o << name << ": certified lower end " << peak->range.lower() << " above the simulated peak " << value;
       bad->push_back(o.str());
     }
   }
