@@ -10,6 +10,7 @@
 
 #include "lib/conditions.h"
 #include "lib/format.h"
+#include "lib/geometry.h"
 
 namespace bearing_cert {
 namespace {
@@ -777,6 +778,206 @@ FigureSpec MinDistanceFigure(const FigureContext& c) {
   return fig;
 }
 
+// ---- the trajectory certificate's tube ------------------------------------
+
+// One band of a tube figure: the enclosure [lo, hi] holds over all of [s_lo, s_hi].
+struct TubeBand {
+  double s_lo, s_hi, lo, hi;
+};
+
+// The steps' enclosures of `field` as bands, at most kMaxTubeBands: above it
+// each band is the hull of consecutive steps (still an enclosure over their
+// union). Steps with a non-finite end are left out (`skipped` counts them).
+std::vector<TubeBand> TubeBands(const TrajectoryCertificate& t, Interval TubeSample::*field, int* skipped) {
+  const std::size_t n = t.samples.size();
+  const std::size_t block = std::max<std::size_t>(1, (n + kMaxTubeBands - 1) / kMaxTubeBands);
+  std::vector<TubeBand> bands;
+  *skipped = 0;
+  for (std::size_t k0 = 0; k0 < n; k0 += block) {
+    TubeBand b{kNaN, kNaN, kInf, -kInf};
+    for (std::size_t k = k0; k < std::min(n, k0 + block); ++k) {
+      const TubeSample& x = t.samples[k];
+      const Interval& v = x.*field;
+      if (!Finite(x.s_lo) || !Finite(x.s_hi) || !Finite(v.lower()) || !Finite(v.upper())) {
+        ++*skipped;
+        continue;
+      }
+      if (!Finite(b.s_lo)) b.s_lo = x.s_lo;
+      b.s_hi = x.s_hi;
+      b.lo = std::min(b.lo, v.lower());
+      b.hi = std::max(b.hi, v.upper());
+    }
+    if (Finite(b.s_lo)) bands.push_back(b);
+  }
+  return bands;
+}
+
+// "s lo hi" at both ends of each band (gnuplot's filledcurves draws the
+// staircase), lo and hi printed outward so the data still enclose. Lower ends
+// below `floor` (a log axis: 0) are drawn at it.
+std::string BandRows(const std::vector<TubeBand>& bands, double floor) {
+  std::ostringstream o;
+  for (const TubeBand& b : bands) {
+    const std::string lo = b.lo < floor ? Num(floor) : FormatDirected(b.lo, false), hi = FormatDirected(b.hi, true);
+    o << Num(b.s_lo) << " " << lo << " " << hi << "\n" << Num(b.s_hi) << " " << lo << " " << hi << "\n";
+  }
+  return o.str();
+}
+
+// The simulation's samples before t0 + T in the tube's s-range, as "s y" lines.
+template <typename Y>
+int SimulationRows(const SimulationResult& sim, double s_end, std::ostringstream* o, Y y) {
+  int points = 0;
+  for (const TrajectoryRow& row : sim.rows) {
+    if (row.phase != "s" || !Finite(row.s) || row.s > s_end) continue;
+    const double v = y(row);
+    if (!Finite(v)) continue;
+    *o << Num(row.s) << " " << Num(v) << "\n";
+    ++points;
+  }
+  return points;
+}
+
+std::string TubeSetup(const std::string& ylabel) {
+  return "set xlabel 's = ln μ(t) (dimensionless; the tube is integrated in s)'\nset ylabel " + GnuplotQuote(ylabel) +
+         "\n" + KeyBelow() + "set grid lc rgb '#dddddd'\n";
+}
+
+std::string TubeNoData(const FigureContext& c) {
+  if (!c.trajectory) return "no trajectory certificate was computed";
+  return "the tube recorded no step (" + c.trajectory->stop_reason + ")";
+}
+
+// The vertical line where the tube entered the certified basin (schedule (3)).
+std::string MarkBasin(const TrajectoryCertificate& t) {
+  if (!t.basin.entered || !Finite(t.basin.s)) return "";
+  return "set arrow 11 from " + Num(t.basin.s) + ", graph 0 to " + Num(t.basin.s) +
+         ", graph 1 nohead dt 2 lc rgb '#2ca02c'\nset label 11 'basin entered' at " + Num(t.basin.s) +
+         ", graph 0.5 center rotate by 90 offset char -1, 0 tc rgb '#2ca02c'\n";
+}
+
+std::string TubeCaptionTail(const TrajectoryCertificate& t, int skipped, std::size_t bands) {
+  std::string s;
+  if (bands < t.samples.size() - static_cast<std::size_t>(skipped))
+    s += " Each band merges consecutive steps (the hull of their enclosures), " + std::to_string(bands) +
+         " bands for " + std::to_string(t.samples.size()) + " steps.";
+  if (skipped > 0) s += " " + std::to_string(skipped) + " steps without a finite enclosure are not drawn.";
+  if (!t.completed) s += " The tube stopped before it was complete: " + t.stop_reason + ".";
+  if (t.basin.entered)
+    s += " Green dashed line: where the tube entered the certified basin (s = " + Short(t.basin.s) +
+         "); after it ‖δ‖ decays at the proven rate, not drawn here.";
+  return s;
+}
+
+FigureSpec TubeErrorFigure(const FigureContext& c) {
+  FigureSpec fig =
+      NewFigure("tube_error", "", "Trajectory certificate: ‖δ‖ as a certified band around the simulation (log scale)");
+  const std::string setup = TubeSetup("‖p - p*‖ (log scale)");
+  if (!c.trajectory || c.trajectory->samples.empty())
+    return EmptyFigure(fig, setup, TubeNoData(c), true, "No band: " + TubeNoData(c) + ".");
+  const TrajectoryCertificate& t = *c.trajectory;
+  int skipped = 0;
+  const std::vector<TubeBand> bands = TubeBands(t, &TubeSample::delta_norm, &skipped);
+  // The simulation's ‖δ‖ against the tube's target: p*, or p*' when the tube was retargeted.
+  const Formation& f = c.formation;
+  const bool same_size = c.start.size() == f.target.size();
+  const VecX target = t.retargeted && same_size ? RetargetedTarget<double>(f.d, f.target, c.start) : f.target;
+  const double s_end = bands.empty() ? 0 : bands.back().s_hi;
+  std::ostringstream sim;
+  const int points = SimulationRows(c.simulation, s_end, &sim, [&](const TrajectoryRow& row) {
+    const double e = row.p.size() == target.size() ? (row.p - target).norm() : kNaN;
+    return Positive(e) ? e : kNaN;
+  });
+  // The axis floor: a decade below the smallest positive value drawn.
+  double smallest = kInf, largest = 0;
+  for (const TubeBand& b : bands) {
+    if (Positive(b.lo)) smallest = std::min(smallest, b.lo);
+    if (Positive(b.hi)) {
+      smallest = std::min(smallest, b.hi);
+      largest = std::max(largest, b.hi);
+    }
+  }
+  if (!(largest > 0))
+    return EmptyFigure(fig, setup, "no step has a positive upper bound of ‖δ‖", true,
+                       "No band: no step of the tube has a finite positive upper bound of ‖δ‖.");
+  const double floor = smallest / 10;
+  fig.plot.data.emplace_back("tube_error_band.dat", BandRows(bands, floor));
+  std::string s = setup + LogY() + "set yrange [" + Num(floor) + ":" + Num(3 * largest) + "]\n";
+  s += "set xrange [" + Num(bands.front().s_lo) + ":" + Num(s_end) + "]\n" + MarkBasin(t);
+  std::string plot =
+      "plot 'gnuplot/tube_error_band.dat' using 1:2:3 with filledcurves fc rgb '#fdd0a2' fill solid 1.0 border lc "
+      "rgb '#e6550d' title 'certified enclosure of ‖δ‖ over each step (band)'";
+  if (points > 0) {
+    fig.plot.data.emplace_back("tube_error_simulation.dat", sim.str());
+    plot +=
+        ", 'gnuplot/tube_error_simulation.dat' using 1:2 with linespoints lw 1.5 pt 7 ps 0.4 lc rgb '#1f77b4' "
+        "title 'simulation (floating-point estimate)'";
+  }
+  fig.plot.commands = s + plot + "\n";
+  bool clamped = false;
+  for (const TubeBand& b : bands) clamped = clamped || b.lo < floor;
+  fig.caption =
+      "Orange band: for every start of the certified set" +
+      std::string(t.radius > 0 ? " (the box p0 ± " + Short(t.radius) + ")" : " (the one start p0)") +
+      ", ‖δ(s)‖ = ‖p(s) − " + (t.retargeted ? "p*'" : "p*") +
+      "‖ lies inside the band over each step of the tube: a certified enclosure, rounded outward. Blue: the "
+      "floating-point simulation of the same start, an estimate (" +
+      (points > 0 ? std::to_string(points) + " recorded samples" : std::string("no sample in this range")) + ")." +
+      (t.retargeted ? " The start misses p*'s centroid or scale, so δ is measured against p*', the target at the "
+                      "start's own centroid and scale (same bearings), which the law converges to."
+                    : "") +
+      (clamped ? " Lower ends at 0 (or below the axis) are drawn at its bottom." : "") +
+      TubeCaptionTail(t, skipped, bands.size());
+  return fig;
+}
+
+FigureSpec TubeMinDistanceFigure(const FigureContext& c) {
+  FigureSpec fig = NewFigure("tube_min_distance", "",
+                             "Trajectory certificate: the minimum distance as a certified band around the simulation, "
+                             "with γ");
+  const std::string setup = TubeSetup("min_{i≠j} ‖p_i - p_j‖ (length unit)");
+  if (!c.trajectory || c.trajectory->samples.empty())
+    return EmptyFigure(fig, setup, TubeNoData(c), false, "No band: " + TubeNoData(c) + ".");
+  const TrajectoryCertificate& t = *c.trajectory;
+  int skipped = 0;
+  const std::vector<TubeBand> bands = TubeBands(t, &TubeSample::min_distance, &skipped);
+  if (bands.empty())
+    return EmptyFigure(fig, setup, "no step has a finite enclosure", false,
+                       "No band: no step of the tube has a finite enclosure of the minimum distance.");
+  const double s_end = bands.back().s_hi;
+  std::ostringstream sim;
+  const int points =
+      SimulationRows(c.simulation, s_end, &sim, [](const TrajectoryRow& row) { return row.min_distance; });
+  const double gamma = c.simulation.gamma;
+  fig.plot.data.emplace_back("tube_min_distance_band.dat", BandRows(bands, -kInf));
+  std::string s = setup + "set yrange [0:*]\nset offsets 0, 0, graph 0.08, 0\n";
+  s += "set xrange [" + Num(bands.front().s_lo) + ":" + Num(s_end) + "]\n" + MarkBasin(t);
+  std::string plot =
+      "plot 'gnuplot/tube_min_distance_band.dat' using 1:2:3 with filledcurves fc rgb '#fdd0a2' fill solid 1.0 "
+      "border lc rgb '#e6550d' title 'certified enclosure of the minimum distance over each step (band)'";
+  if (points > 0) {
+    fig.plot.data.emplace_back("tube_min_distance_simulation.dat", sim.str());
+    plot +=
+        ", 'gnuplot/tube_min_distance_simulation.dat' using 1:2 with lines lw 2 lc rgb '#1f77b4' title "
+        "'simulation (floating-point estimate)'";
+  }
+  if (Positive(gamma))
+    plot += ", " + Num(gamma) + " with lines dt 2 lw 2 lc rgb '#d62728' title " +
+            GnuplotQuote("γ = " + Short(gamma) + " (collision radius)");
+  fig.plot.commands = s + plot + "\n";
+  const TrajectoryClaim* collision = t.Find("collision_avoided");
+  fig.caption =
+      "Orange band: for every start of the certified set, min_{i≠j} ‖p_i(s) − p_j(s)‖ lies inside the band over each "
+      "step of the tube (a certified enclosure, rounded outward). Blue: the floating-point simulation of the same "
+      "start, an estimate. Red dashed: γ = " +
+      Short(gamma) + "; the collision claim is " + (collision ? ToString(collision->verdict) : "absent") +
+      (t.min_distance.certified
+           ? ", with the certified minimum over the tube in " + FormatInterval(t.min_distance.range)
+           : std::string(", the tube's minimum distance is not certified")) +
+      "." + TubeCaptionTail(t, skipped, bands.size());
+  return fig;
+}
+
 }  // namespace
 
 FigureSpec HardwareSpeedFigure(const RobotProfile& profile, const analysis::HardwareResult& r) {
@@ -888,8 +1089,8 @@ FigureSpec HardwareSpeedFigure(const RobotProfile& profile, const analysis::Hard
 }
 
 std::vector<std::string> FigureStems(bool hardware) {
-  std::vector<std::string> stems = {"formation", "initial", "trajectories", "error_t",
-                                    "error_s",   "inputs",  "inputs_s",     "min_distance"};
+  std::vector<std::string> stems = {"formation", "initial",  "trajectories", "error_t",    "error_s",
+                                    "inputs",    "inputs_s", "min_distance", "tube_error", "tube_min_distance"};
   if (hardware) stems.emplace_back(kHardwareFigureStem);
   return stems;
 }
@@ -903,8 +1104,8 @@ std::string ProjectionNote(int d) {
 }
 
 std::vector<FigureSpec> BuildFigures(const FigureContext& c) {
-  return {FormationFigure(c), InitialFigure(c), TrajectoryFigure(c), ErrorTimeFigure(c),
-          ErrorSFigure(c),    InputFigure(c),   InputTailFigure(c),  MinDistanceFigure(c)};
+  return {FormationFigure(c), InitialFigure(c),   TrajectoryFigure(c),  ErrorTimeFigure(c), ErrorSFigure(c),
+          InputFigure(c),     InputTailFigure(c), MinDistanceFigure(c), TubeErrorFigure(c), TubeMinDistanceFigure(c)};
 }
 
 }  // namespace bearing_cert

@@ -12,6 +12,7 @@
 #include "lib/robot_profile.h"
 #include "reports/gnuplot.h"
 #include "verify/certify.h"
+#include "verify/trajectory.h"
 
 namespace bearing_cert {
 
@@ -22,6 +23,9 @@ struct FigureContext {
   const CertifyResult& certificate;
   const analysis::SimulationResult& simulation;
   VecX start;  ///< p(t0) the simulation started from
+  /// The trajectory certificate of the same start; nullptr: none was computed
+  /// (its figures then say so inside the plot).
+  const TrajectoryCertificate* trajectory = nullptr;
 };
 
 /// One figure of the report: the plot and what to say about it.
@@ -40,6 +44,10 @@ constexpr int kMaxCurves = 64;
 constexpr int kMaxColouredAgents = 8;
 /// Most edges drawn in a formation picture.
 constexpr int kMaxEdges = 20000;
+
+/// Most bands drawn per figure of the trajectory certificate's tube; above it
+/// consecutive steps are merged (the hull of their enclosures, still one).
+constexpr int kMaxTubeBands = 4000;
 
 /// The stems of every figure, in report order; with `hardware`, the hardware
 /// section's figure (kHardwareFigureStem) last.

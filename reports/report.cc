@@ -397,6 +397,80 @@ Section SimulationSection(const ReportData& r, const std::vector<FigureSpec>& fi
   return s;
 }
 
+// ---- the trajectory certificate ---------------------------------------------
+
+// A certified value's two cells: the enclosure and the tube centre's estimate
+// (clamped into it, so the printed estimate lies inside the printed enclosure).
+std::pair<std::string, std::string> TubeCells(const TubeValue& v) {
+  if (!v.certified) return {"not certified", "—"};
+  return {Enc(v.range), Val(v.value)};
+}
+
+Section TrajectorySection(const ReportData& r, const std::vector<FigureSpec>& figures) {
+  const TrajectoryCertificate& t = r.trajectory;
+  const SimulationResult& sim = r.simulation;
+  const std::string start = r.simulated_normalized ? "p0'" : "p0";
+  Section s{"trajectory", "Trajectory certificate: a validated tube around the simulation", {}};
+  std::string intro =
+      "A validated enclosure of the closed loop " + std::string(r.formation.leader_follower() ? "(18)" : "(2)") +
+      " under schedule " + (t.schedule23 ? "(23)" : "(3)") + " from t0 for " +
+      (t.radius > 0 ? "every start in the box " + start + " ± " + Short(t.radius) + " (coordinate by coordinate)"
+                    : "the start " + start + " the simulation uses") +
+      " (docs/theory.md §8): in s = ln μ, an interval Taylor step for the tube's centre and a logarithmic-norm "
+      "(Gronwall) bound for its radius" +
+      (t.schedule23 ? ", up to t0 + T" : ", until it enters a certified basin around the target") + ". " +
+      std::to_string(t.steps) + " steps; " + (t.completed ? "complete" : "**not complete**") +
+      (t.stop_reason.empty() ? "" : " (" + Literal(t.stop_reason) + ")") +
+      ". Unlike the sufficient conditions above, this certificate is about the specific gains and start; what it "
+      "verifies holds for the exact trajectory, and the simulation's curves in its figures are estimates only.";
+  s.blocks.push_back(Block::Paragraph(intro));
+  if (t.retargeted)
+    s.blocks.push_back(Block::Paragraph(
+        "The start misses p*'s centroid or scale (every real leaderless start does): the trajectory converges to "
+        "p*' = p̄0 + (s0/s*)(p* − p̄*), the target shape at the start's own centroid and scale (same bearings), "
+        "and δ below is measured against p*'."));
+  Table claims{{"claim", "verdict", "evidence"}, {}};
+  for (const TrajectoryClaim& k : t.claims)
+    claims.rows.push_back({"`" + k.name + "`", Verdicts(k.verdict), Literal(k.evidence)});
+  s.blocks.push_back(Block::Tab(claims));
+  s.blocks.push_back(Block::Paragraph("Conclusion of the trajectory certificate: " + Verdicts(t.conclusion) + "."));
+
+  Table v{{"quantity", "certified enclosure", "tube centre (estimate)", "simulation (estimate)", "compare with"}, {}};
+  auto row = [&](const std::string& name, const TubeValue& x, const std::string& simulated, const std::string& with) {
+    const auto [enc, est] = TubeCells(x);
+    v.rows.push_back({name, enc, est, simulated, with});
+  };
+  row("min over t ≥ t0, i ≠ j of ‖p_i − p_j‖", t.min_distance, Val(sim.min_distance), "γ = " + Short(sim.gamma));
+  const auto peak = sim.PeakInput();
+  row("peak ‖u‖ over [t0, t0 + T)", t.peak_input, peak ? Val(*peak) : "unbounded or overflows",
+      r.certificate.scalars.peak_input_bound
+          ? "bound (12)–(14) ≤ " + FormatBound(r.certificate.scalars.peak_input_bound->upper(), true)
+          : "no finite bound (12)–(14)");
+  row("peak ‖u_i‖ over [t0, t0 + T) and i", t.peak_agent_input, "—", "");
+  if (t.schedule23)
+    row("‖δ(t0 + T)‖", t.delta_at_T, t.retargeted ? "— (the simulation measures against p*)" : Val(sim.delta_final),
+        "tolerance · ‖δ(t0)‖ = " + Short(sim.tolerance * sim.delta0));
+  s.blocks.push_back(Block::Paragraph(
+      "Certified values (the exact value lies in the enclosure, printed with outward rounding; the tube centre and "
+      "the simulation are floating-point estimates):"));
+  s.blocks.push_back(Block::Tab(v));
+  if (!t.schedule23) {
+    Table b{{"basin (schedule (3))", "value"}, {}};
+    if (t.basin.entered) {
+      b.rows.push_back({"entered at s = ln μ", Val(t.basin.s) + " (t − t0 ≈ " + Short(t.basin.t) + " s, an estimate)"});
+      b.rows.push_back({"‖δ′‖ there (certified enclosure)", Enc(t.basin.radius)});
+      b.rows.push_back({"proven rate κ: ‖δ′(s)‖ ≤ r·exp(−κ ∫ c) after it", Enc(t.basin.rate)});
+      b.rows.push_back({"b·h·κ (input bounded when > 1, C¹ when > 2)", Enc(t.basin.bh_kappa)});
+    } else {
+      b.rows.push_back({"entered", "**no**: the tube did not reach a certified basin"});
+    }
+    s.blocks.push_back(Block::Tab(b));
+  }
+  s.blocks.push_back(FigureBlock(figures, "tube_error"));
+  s.blocks.push_back(FigureBlock(figures, "tube_min_distance"));
+  return s;
+}
+
 Section NotVerifiedSection(const ReportData& r) {
   const CertifyResult& c = r.certificate;
   const SimulationResult& sim = r.simulation;
@@ -716,6 +790,18 @@ HardwareReport ComputeHardware(const Formation& f, const ReportOptions& o, const
   return hw;
 }
 
+// The trajectory certificate of the start the simulation used: the file's p0,
+// or p0' with --normalize, then given a condition certificate of p0' as written
+// (ProveTrajectory takes one computed without --normalize/--retarget).
+TrajectoryCertificate ProveSimulatedStart(const Formation& f, const ReportData& r, const ReportOptions& o) {
+  if (!o.certify.normalize && !o.certify.retarget) return ProveTrajectory(f, r.certificate, o.trajectory);
+  Formation g = f;
+  g.initial = r.simulated_start;
+  CertifyOptions co = o.certify;
+  co.normalize = co.retarget = false;
+  return ProveTrajectory(g, Certify(g, r.spectrum, co), o.trajectory);
+}
+
 ReportData Compute(const Formation& f, const ReportOptions& o, const ProfileSource* profile) {
   // The hardware stage first: its input errors (a unicycle profile for a
   // formation in 3D, ...) come before the long work.
@@ -746,6 +832,8 @@ ReportData Compute(const Formation& f, const ReportOptions& o, const ProfileSour
   r.simulated_start = std::move(a.start);
   r.simulated_normalized = a.start_normalized;
   r.hardware = std::move(hardware);
+  if (o.progress) o.progress("trajectory certificate");
+  r.trajectory = ProveSimulatedStart(problem.formation(), r, o);
   return r;
 }
 
@@ -799,14 +887,15 @@ std::string VerdictLine(const ReportData& r) {
 }
 
 std::vector<std::string> ReportSectionIds(bool hardware) {
-  std::vector<std::string> ids = {"formation", "rigidity", "hypotheses", "gains", "simulation", "not-verified"};
+  std::vector<std::string> ids = {"formation",  "rigidity",   "hypotheses",  "gains",
+                                  "simulation", "trajectory", "not-verified"};
   if (hardware) ids.emplace_back("hardware");
   ids.emplace_back("reproduce");
   return ids;
 }
 
 std::vector<FigureSpec> ReportFigures(const ReportData& r) {
-  const FigureContext ctx{r.formation, r.design, r.certificate, r.simulation, r.simulated_start};
+  const FigureContext ctx{r.formation, r.design, r.certificate, r.simulation, r.simulated_start, &r.trajectory};
   std::vector<FigureSpec> figures = BuildFigures(ctx);
   if (r.hardware) figures.push_back(HardwareSpeedFigure(r.hardware->profile.profile, r.hardware->result));
   return figures;
@@ -823,6 +912,7 @@ Document BuildReportDocument(const ReportData& r, const std::vector<FigureSpec>&
   doc.sections.push_back(HypothesesSection(r));
   doc.sections.push_back(GainsSection(r));
   doc.sections.push_back(SimulationSection(r, figures));
+  doc.sections.push_back(TrajectorySection(r, figures));
   doc.sections.push_back(NotVerifiedSection(r));
   if (r.hardware) doc.sections.push_back(HardwareSection(r, figures));
   doc.sections.push_back(ReproduceSection(r, gnuplot_version, pdf_note));
@@ -921,6 +1011,7 @@ ReportOutcome MakeReport(const Formation& f, const ReportOptions& o, const std::
   // Input errors and a missing gnuplot first, before any long computation.
   ValidateCertifyInput(f, o.certify);
   o.simulate.Validate();
+  o.trajectory.Validate();
   // The profile is read once, here, and checked before anything is created.
   std::optional<ProfileSource> profile;
   if (!o.profile_path.empty()) {

@@ -21,6 +21,7 @@
 #include "reports/figures.h"
 #include "reports/gnuplot.h"
 #include "verify/certify.h"
+#include "verify/trajectory.h"
 
 namespace bearing_cert {
 
@@ -51,6 +52,9 @@ struct ReportOptions {
   SpectrumOptions spectrum;
   CertifyOptions certify;
   analysis::SimulateOptions simulate;
+  /// The trajectory certificate of the "Trajectory certificate" section (always
+  /// computed: a report's formation has gains, γ and an initial condition).
+  TrajectoryOptions trajectory;
   GnuplotOptions gnuplot;
   PdfOptions pdf;
   /// The formation file: named in "how to reproduce"; never written over.
@@ -99,13 +103,18 @@ struct ReportData {
   VecX simulated_start;               ///< p(t0) the simulation started from
   bool simulated_normalized = false;  ///< simulated_start is the normalised p0' of the certificate
   analysis::SimulateOptions simulate_options;
+  /// The trajectory certificate (verify/trajectory.h) of the simulated start
+  /// (p0, or p0' with --normalize), so its tube and the simulation's curves are
+  /// of one start.
+  TrajectoryCertificate trajectory;
   std::string input_path, input_sha256, command;
   /// Present when ReportOptions::profile_path was given.
   std::optional<HardwareReport> hardware;
 };
 
 /// Runs the stages: the hardware stage first when a profile is given (its
-/// input errors are immediate), then spectrum, design, certificate, simulation.
+/// input errors are immediate), then spectrum, design, certificate, simulation,
+/// trajectory certificate.
 /// @throws InputError when gains, gamma or the initial condition are missing,
 ///   an option is invalid, or the profile is unreadable or invalid or does not
 ///   fit the formation (the same message as `hardware`). Numerical outcomes are

@@ -6,11 +6,15 @@
 
 #include <stdlib.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <catch2/catch.hpp>
 
@@ -112,6 +116,39 @@ std::map<std::string, std::string> BundledFormations() {
   return out;
 }
 
+// "[lower, upper]" as printed by FormatEnclosure; false when the cell is not one.
+bool ParseEnclosure(const std::string& cell, double* lo, double* hi) {
+  if (cell.empty() || cell[0] != '[') return false;
+  char* end = nullptr;
+  *lo = std::strtod(cell.c_str() + 1, &end);
+  if (end == nullptr || *end != ',') return false;
+  const char* second = end + 1;
+  *hi = std::strtod(second, &end);
+  return end != second && *end == ']';
+}
+
+// A figure's data file by name (empty when absent).
+std::string FigureData(const std::vector<FigureSpec>& figures, const std::string& stem, const std::string& file) {
+  for (const FigureSpec& f : figures)
+    if (f.plot.stem == stem)
+      for (const auto& [name, text] : f.plot.data)
+        if (name == file) return text;
+  return "";
+}
+
+// The rows of whitespace-separated numbers of a data file.
+std::vector<std::vector<double>> Rows(const std::string& text) {
+  std::vector<std::vector<double>> rows;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream l(line);
+    std::vector<double> row;
+    for (double x; l >> x;) row.push_back(x);
+    if (!row.empty()) rows.push_back(row);
+  }
+  return rows;
+}
+
 std::string FirstWordFor(int exit_code) {
   return exit_code == 0 ? "VERIFIED" : (exit_code == 1 ? "FAILS" : "NOT CERTIFIED");
 }
@@ -125,8 +162,7 @@ TEST_CASE("Report document: verdict first, sections in order, every figure liste
       const ReportData r = ComputeReport(f, Options(name));
       const std::string first = expected.empty() ? FirstWordFor(r.certificate.ExitCode()) : expected;
       CHECK(first == FirstWordFor(r.certificate.ExitCode()));
-      const FigureContext ctx{r.formation, r.design, r.certificate, r.simulation, r.simulated_start};
-      const std::vector<FigureSpec> figures = BuildFigures(ctx);
+      const std::vector<FigureSpec> figures = ReportFigures(r);
       const Document doc = BuildReportDocument(r, figures, "gnuplot (test)");
       CHECK_THAT(doc.verdict, StartsWith(first + ":"));
       CHECK(doc.verdict.find('\n') == std::string::npos);
@@ -335,5 +371,113 @@ TEST_CASE("Report text: the integrator the run used, no wall-clock time, a rerun
             "a controlled Dormand–Prince 5(4) step on the deviation δ (relative tolerance 1e-09; docs/theory.md §5)"));
     CHECK_THAT(md, !Contains("Fehlberg"));
     CHECK_THAT(md, !Contains("polar"));
+  }
+}
+
+// The "Trajectory certificate" section and its two tube figures: the claims with
+// the certificate's own verdicts, every printed estimate inside its printed
+// enclosure, the bands' data well formed and enclosing the simulation's curve.
+TEST_CASE("Report: the trajectory certificate's section and the tube figures", "[reports][report][trajectory]") {
+  for (const char* name : {"six_robots", "cube"}) {
+    SECTION(name) {
+      const Formation f = LoadFormation(Example(name));
+      const ReportData r = ComputeReport(f, Options(name));
+      const TrajectoryCertificate& t = r.trajectory;
+      const std::vector<FigureSpec> figures = ReportFigures(r);
+      const Document doc = BuildReportDocument(r, figures, "gnuplot (test)");
+      const Section* section = nullptr;
+      for (const Section& s : doc.sections)
+        if (s.id == "trajectory") section = &s;
+      REQUIRE(section != nullptr);
+      std::vector<const Table*> tables;
+      std::vector<std::string> shown;
+      for (const Block& b : section->blocks) {
+        if (b.kind == Block::Kind::kTable) tables.push_back(&b.table);
+        if (b.kind == Block::Kind::kFigure) shown.push_back(b.figure.stem);
+      }
+      CHECK(shown == std::vector<std::string>{"tube_error", "tube_min_distance"});
+      // The four claims, each with the certificate's verdict.
+      REQUIRE(tables.size() >= 2);
+      const Table& claims = *tables[0];
+      REQUIRE(t.claims.size() == 4);
+      REQUIRE(claims.rows.size() == t.claims.size());
+      for (std::size_t k = 0; k < t.claims.size(); ++k) {
+        CHECK_THAT(claims.rows[k][0], Contains(t.claims[k].name));
+        CHECK_THAT(claims.rows[k][1], Contains(ToString(t.claims[k].verdict)));
+      }
+      // Certified values: the printed estimate lies inside the printed enclosure.
+      const Table& values = *tables[1];
+      int enclosed = 0;
+      for (const auto& row : values.rows) {
+        INFO(row[0] + " | " + row[1] + " | " + row[2]);
+        double lo = 0, hi = 0;
+        if (!ParseEnclosure(row[1], &lo, &hi)) {
+          CHECK(row[1] == "not certified");
+          continue;
+        }
+        ++enclosed;
+        CHECK(lo <= hi);
+        const double estimate = std::strtod(row[2].c_str(), nullptr);
+        CHECK(lo <= estimate);
+        CHECK(estimate <= hi);
+      }
+      // The minimum distance: the simulation's minimum over its samples is an
+      // upper bound of the true minimum, so never below the certified lower end
+      // (up to the integration's relative tolerance).
+      if (t.min_distance.certified) CHECK(r.simulation.min_distance >= t.min_distance.range.lower() * (1 - 1e-6));
+      // The other tables' enclosures (the basin under (3)) are well formed.
+      for (std::size_t k = 2; k < tables.size(); ++k)
+        for (const auto& row : tables[k]->rows) {
+          double lo = 0, hi = 0;
+          if (ParseEnclosure(row[1], &lo, &hi)) CHECK(lo <= hi);
+        }
+      // The issue's done-when: the six robots' collision claim verified, with a
+      // certified minimum distance and ‖δ(t0+T)‖; the cube's tube enters the basin.
+      if (std::string(name) == "six_robots") {
+        CHECK(t.Find("collision_avoided")->verdict == Verdict::kVerified);
+        CHECK(t.min_distance.certified);
+        CHECK(t.delta_at_T.certified);
+        CHECK(enclosed >= 2);
+      } else {
+        CHECK(t.basin.entered);
+      }
+      // The figures: bands with lo <= hi over steps in s order, and every sample
+      // of the simulation's curve inside the band of its step (relative slack
+      // 1e-6 for the integration error of the estimate).
+      REQUIRE_FALSE(t.samples.empty());
+      for (const char* stem : {"tube_error", "tube_min_distance"}) {
+        INFO(stem);
+        const auto band = Rows(FigureData(figures, stem, std::string(stem) + "_band.dat"));
+        const auto sim = Rows(FigureData(figures, stem, std::string(stem) + "_simulation.dat"));
+        REQUIRE(!band.empty());
+        REQUIRE(!sim.empty());
+        CHECK(band.size() % 2 == 0);
+        double floor = INFINITY;
+        for (const auto& b : band) {
+          REQUIRE(b.size() == 3);
+          CHECK(b[1] <= b[2]);
+          floor = std::min(floor, b[1]);
+        }
+        for (std::size_t k = 1; k < band.size(); ++k) CHECK(band[k - 1][0] <= band[k][0]);
+        for (const auto& p : sim) {
+          REQUIRE(p.size() == 2);
+          bool inside = false;
+          for (std::size_t k = 0; k + 1 < band.size() && !inside; k += 2) {
+            if (p[0] < band[k][0] || p[0] > band[k + 1][0]) continue;
+            // On the log axis of ‖δ‖ a lower end at the axis floor stands for 0.
+            const bool at_floor = std::string(stem) == "tube_error" && band[k][1] == floor;
+            inside = p[1] <= band[k][2] * (1 + 1e-6) && (at_floor || p[1] >= band[k][1] * (1 - 1e-6));
+          }
+          INFO("simulation at s = " << p[0] << ": " << p[1]);
+          CHECK(inside);
+        }
+      }
+      // And the figures of the whole report, in order, each once.
+      std::vector<std::string> all;
+      for (const Section& s : doc.sections)
+        for (const Block& b : s.blocks)
+          if (b.kind == Block::Kind::kFigure) all.push_back(b.figure.stem);
+      CHECK(all == FigureStems());
+    }
   }
 }
