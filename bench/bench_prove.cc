@@ -30,6 +30,7 @@
 //  ratio = median prove / median simulate, of the same run.
 #include <algorithm>
 #include <chrono>
+#include <cfenv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -216,7 +217,15 @@ Measured Measure(const Case& c, const std::optional<int>& repeats) {
       spectrum = ComputeSpectrum(c.f);
       cert = Certify(c.f, spectrum);
     }));
+    const int mode = std::fegetround();
     m.prove.push_back(Time([&] { m.cert = ProveTrajectory(c.f, cert); }));
+    // A certificate must leave the caller's rounding mode as it found it (the
+    // simulation timed next, and every number printed, depend on it).
+    if (std::fegetround() != mode) {
+      std::fprintf(stderr, "bench_prove: %s: ProveTrajectory left the rounding mode changed (%d -> %d); restored\n",
+                   c.name.c_str(), mode, std::fegetround());
+      std::fesetround(mode);
+    }
     m.simulate.push_back(Time([&] { m.sim = analysis::Simulate(c.f, spectrum, so); }));
     std::fprintf(stderr, "bench_prove: %s run %d/%d: prove %.4g s (%ld steps, %s), certify %.4g s, simulate %.4g s\n",
                  c.name.c_str(), r + 1, runs, m.prove.back(), m.cert.steps, m.cert.stop_reason.c_str(),
@@ -240,7 +249,7 @@ std::string Secs(double s) {
 
 std::string Range(const TubeValue& v) {
   if (!v.certified) return "not certified";
-  return "[" + Fmt("%.6g", v.range.lower()) + ", " + Fmt("%.6g", v.range.upper()) + "]";
+  return FormatInterval(v.range);  // outward: the printed interval still encloses
 }
 
 std::string ClaimVerdict(const TrajectoryCertificate& c, const char* name) {

@@ -4,6 +4,7 @@
 
 #include <stdlib.h>
 
+#include <cfenv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -793,7 +794,14 @@ HardwareReport ComputeHardware(const Formation& f, const ReportOptions& o, const
 // The trajectory certificate of the start the simulation used: the file's p0,
 // or p0' with --normalize, then given a condition certificate of p0' as written
 // (ProveTrajectory takes one computed without --normalize/--retarget).
+// The caller's rounding mode is restored afterwards: ProveTrajectory (at
+// 1e33bdd) can return with the mode left upward, and everything after it (the
+// figures' numbers, the text, a caller's next computation) assumes round-to-nearest.
 TrajectoryCertificate ProveSimulatedStart(const Formation& f, const ReportData& r, const ReportOptions& o) {
+  struct KeepRounding {
+    int mode = std::fegetround();
+    ~KeepRounding() { std::fesetround(mode); }
+  } keep;
   if (!o.certify.normalize && !o.certify.retarget) return ProveTrajectory(f, r.certificate, o.trajectory);
   Formation g = f;
   g.initial = r.simulated_start;

@@ -225,7 +225,7 @@ TEST_CASE("Hardware report directory: the figure and hardware.json", "[reports][
   int images = 0;
   for (std::size_t p = html.find("<img src=\""); p != std::string::npos; p = html.find("<img src=\"", p + 1)) ++images;
   CHECK(images == static_cast<int>(FigureStems(true).size()));
-  CHECK_THAT(Slurp(out + "/report.md"), Contains("## 7. Hardware deployment"));
+  CHECK_THAT(Slurp(out + "/report.md"), Contains("## 8. Hardware deployment"));
 }
 
 TEST_CASE("Hardware report: a bad profile is refused before anything is written", "[reports][hardware_report]") {
