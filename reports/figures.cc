@@ -843,6 +843,47 @@ std::string TubeSetup(const std::string& ylabel) {
          "\n" + KeyBelow() + "set grid lc rgb '#dddddd'\n";
 }
 
+// Two panels: the band and the simulation on top (`top`: its setup and plot
+// command, drawn without an x label and with its key inside, `key`), and below
+// the band's relative width (hi − lo)/hi per step on a log axis, the tube's
+// tightness, which the top panel cannot show once the band is thinner than a line.
+std::string TubePanels(const std::string& stem, const std::vector<TubeBand>& bands, const std::string& top,
+                       const std::string& key, FigureSpec* fig) {
+  std::ostringstream w;
+  double lo = kInf, hi = 0;
+  for (const TubeBand& b : bands) {
+    const double rel = b.hi > b.lo && std::abs(b.hi) > 0 ? (b.hi - b.lo) / std::abs(b.hi) : kNaN;
+    if (!Positive(rel)) continue;
+    lo = std::min(lo, rel);
+    hi = std::max(hi, rel);
+    w << Num(b.s_lo) << " " << Num(rel) << "\n" << Num(b.s_hi) << " " << Num(rel) << "\n";
+  }
+  std::string s = "set multiplot\nset lmargin 13\nset rmargin 4\nset origin 0, 0.34\nset size 1, 0.66\n" + top;
+  // The top panel: no x label (the bottom one has it), the key inside.
+  const std::size_t plot_at = s.rfind("\nplot ");
+  s.insert(plot_at + 1, "unset xlabel\nset format x ''\nset key inside " + key + " Left reverse box opaque\n");
+  s += "\nset origin 0, 0\nset size 1, 0.36\nunset arrow\nunset label\nunset key\nset offsets 0, 0, 0, 0\n";
+  s += "set format x '%g'\nset xlabel 's = ln μ(t) (dimensionless; the tube is integrated in s)'\n";
+  s += "set ylabel 'band width (hi - lo)/hi'\n" + LogY();
+  if (hi > 0) {
+    fig->plot.data.emplace_back(stem + "_width.dat", w.str());
+    s += "set yrange [" + Num(lo / 3) + ":" + Num(hi * 3) + "]\nplot 'gnuplot/" + stem +
+         "_width.dat' using 1:2 with lines lw 1.5 lc rgb '#e6550d' notitle\n";
+  } else {
+    s += "set yrange [1e-16:1]\nplot NaN notitle\n";
+  }
+  return s + "unset multiplot\n";
+}
+
+std::string RelativeWidthCaption(const std::vector<TubeBand>& bands) {
+  double hi = 0;
+  for (const TubeBand& b : bands)
+    if (b.hi > b.lo && std::abs(b.hi) > 0) hi = std::max(hi, (b.hi - b.lo) / std::abs(b.hi));
+  return " Lower panel: the band's relative width (hi − lo)/hi per step, at most " + Short(hi) +
+         " (it holds over the whole step, so it includes the value's change along the step as well as the tube's "
+         "uncertainty; the band is thinner than the curve's line where this is small).";
+}
+
 std::string TubeNoData(const FigureContext& c) {
   if (!c.trajectory) return "no trajectory certificate was computed";
   return "the tube recorded no step (" + c.trajectory->stop_reason + ")";
@@ -913,7 +954,7 @@ FigureSpec TubeErrorFigure(const FigureContext& c) {
         ", 'gnuplot/tube_error_simulation.dat' using 1:2 with linespoints lw 1.5 pt 7 ps 0.4 lc rgb '#1f77b4' "
         "title 'simulation (floating-point estimate)'";
   }
-  fig.plot.commands = s + plot + "\n";
+  fig.plot.commands = TubePanels("tube_error", bands, s + plot, "right top", &fig);
   bool clamped = false;
   for (const TubeBand& b : bands) clamped = clamped || b.lo < floor;
   fig.caption =
@@ -926,7 +967,7 @@ FigureSpec TubeErrorFigure(const FigureContext& c) {
       (t.retargeted ? " The start misses p*'s centroid or scale, so δ is measured against p*', the target at the "
                       "start's own centroid and scale (same bearings), which the law converges to."
                     : "") +
-      (clamped ? " Lower ends at 0 (or below the axis) are drawn at its bottom." : "") +
+      (clamped ? " Lower ends at 0 (or below the axis) are drawn at its bottom." : "") + RelativeWidthCaption(bands) +
       TubeCaptionTail(t, skipped, bands.size());
   return fig;
 }
@@ -964,7 +1005,7 @@ FigureSpec TubeMinDistanceFigure(const FigureContext& c) {
   if (Positive(gamma))
     plot += ", " + Num(gamma) + " with lines dt 2 lw 2 lc rgb '#d62728' title " +
             GnuplotQuote("γ = " + Short(gamma) + " (collision radius)");
-  fig.plot.commands = s + plot + "\n";
+  fig.plot.commands = TubePanels("tube_min_distance", bands, s + plot, "right center", &fig);
   const TrajectoryClaim* collision = t.Find("collision_avoided");
   fig.caption =
       "Orange band: for every start of the certified set, min_{i≠j} ‖p_i(s) − p_j(s)‖ lies inside the band over each "
@@ -974,7 +1015,7 @@ FigureSpec TubeMinDistanceFigure(const FigureContext& c) {
       (t.min_distance.certified
            ? ", with the certified minimum over the tube in " + FormatInterval(t.min_distance.range)
            : std::string(", the tube's minimum distance is not certified")) +
-      "." + TubeCaptionTail(t, skipped, bands.size());
+      "." + RelativeWidthCaption(bands) + TubeCaptionTail(t, skipped, bands.size());
   return fig;
 }
 
