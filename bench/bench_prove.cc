@@ -13,14 +13,15 @@
 //  - cube: examples/cube.json with its file gains (b = 5) and with b = 1.
 //  - random 3D formations, for each n of --sizes: bench::RandomFormation3D(n,
 //    6, 42 + n), start p* + uniform noise of ±5 % of d*_min on each moving
-//    coordinate (seed 7 + n), h = 2, T = 10, a = 0.5, b = 3/(h λ) (b h λ = 3,
-//    above both sharp thresholds; λ = λ_{d+2}(B*_w) leaderless, λ_min((B*_w)_ff)
-//    with leaders), γ = d*_min / 2; in two variants: leaderless under schedule
-//    (3), and agents 0, 1, 2 as leaders (on their targets) under (23) with
-//    T̄ = 1.02 T.
+//    coordinate (seed 7 + n), h = 2, T = 10, a = 0.5, γ = d*_min / 2; in two
+//    variants: leaderless under schedule (3) with b = 3/(h λ_{d+2}(B*_w)) (b h λ
+//    = 3, above both sharp thresholds), and agents 0, 1, 2 as leaders (on their
+//    targets) under (23) with T̄ = 1.05 T and b = 1.5/(h λ_min((B*_w)_ff)) (the
+//    tube integrates up to t0 + T there, where the gain is largest: a larger
+//    b h λ makes it stiffer, with many more steps).
 //
 // Per case, R runs (default 3; a case whose first run of ProveTrajectory takes
-// more than 20 s runs once unless --repeats is given), medians of the
+// more than 5 s runs once unless --repeats is given), medians of the
 // std::chrono::steady_clock wall time of:
 //  - prove: ProveTrajectory(f, cert) alone (default TrajectoryOptions);
 //  - certify: ComputeSpectrum + Certify, the condition certificate prove takes
@@ -45,6 +46,7 @@
 #include <nlohmann/json.hpp>
 
 #include "analysis/simulate.h"
+#include "bench/plain_bench.h"
 #include "bench/random_formation.h"
 #include "lib/formation_io.h"
 #include "lib/spectrum.h"
@@ -60,25 +62,14 @@ using nlohmann::json;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using bench::Fmt;
+using bench::Median;
+using bench::Secs;
+using bench::Time;
 
 // The floating-point figures for the six robots (the simulation of this
 // run is the comparison; these are printed beside it).
 constexpr double kSixDeltaAtT = 0.0138851, kSixMinDistance = 0.594982;
-
-template <class F>
-double Time(F&& f) {
-  const auto t0 = Clock::now();
-  f();
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-double Median(std::vector<double> x) {
-  if (x.empty()) return NAN;
-  std::sort(x.begin(), x.end());
-  const size_t k = x.size() / 2;
-  return x.size() % 2 ? x[k] : 0.5 * (x[k - 1] + x[k]);
-}
 
 struct Args {
   std::vector<int> sizes{10, 20, 50};
@@ -93,22 +84,11 @@ const char* const kHelp =
     "\n"
     "  --sizes N1,N2,...   agent counts of the random 3D formations (default 10,20,50)\n"
     "  --repeats R         runs per case, medians reported (default 3; a case whose first\n"
-    "                      prove takes more than 20 s runs once unless --repeats is given)\n"
+    "                      prove takes more than 5 s runs once unless --repeats is given)\n"
     "  --json              one JSON object on stdout instead of the tables\n"
     "  --help              this text\n";
 
-[[noreturn]] void Usage(const std::string& what) {
-  std::fprintf(stderr, "bench_prove: %s (see --help)\n", what.c_str());
-  std::exit(2);
-}
-
-int PositiveInt(const std::string& s, const char* flag) {
-  char* end = nullptr;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0' || v < 1 || v > 100000)
-    Usage(std::string(flag) + " expects a positive integer, got '" + s + "'");
-  return static_cast<int>(v);
-}
+[[noreturn]] void Usage(const std::string& what) { bench::Usage("bench_prove", what); }
 
 Args ParseArgs(int argc, char** argv) {
   Args a;
@@ -122,17 +102,9 @@ Args ParseArgs(int argc, char** argv) {
       std::fputs(kHelp, stdout);
       std::exit(0);
     } else if (arg == "--sizes") {
-      a.sizes.clear();
-      std::stringstream ss(value("--sizes"));
-      std::string item;
-      while (std::getline(ss, item, ',')) {
-        const int n = PositiveInt(item, "--sizes");
-        if (n < 4) Usage("--sizes: each size must be at least 4 (three leaders and a follower)");
-        a.sizes.push_back(n);
-      }
-      if (a.sizes.empty()) Usage("--sizes expects a comma-separated list of agent counts");
+      a.sizes = bench::ParseSizes("bench_prove", value("--sizes"), 4);  // three leaders and a follower
     } else if (arg == "--repeats") {
-      a.repeats = PositiveInt(value("--repeats"), "--repeats");
+      a.repeats = bench::PositiveInt("bench_prove", value("--repeats"), "--repeats", 1000);
     } else if (arg == "--json") {
       a.json = true;
     } else {
@@ -174,8 +146,8 @@ Case RandomCase(int n, bool leaders) {
   f.gains.a = 0.5;
   f.gains.h = h;
   f.gains.T = T;
-  f.gains.b = 3 / (h * lambda);
-  if (leaders) f.gains.T_bar = 1.02 * T;
+  f.gains.b = (leaders ? 1.5 : 3) / (h * lambda);
+  if (leaders) f.gains.T_bar = 1.05 * T;
   f.gamma = dmin / 2;
   f.name = "random 3D n = " + std::to_string(n) + (leaders ? ", 3 leaders, (23)" : ", leaderless, (3)");
   return {(leaders ? "random_leaders_n" : "random_leaderless_n") + std::to_string(n),
@@ -230,21 +202,9 @@ Measured Measure(const Case& c, const std::optional<int>& repeats) {
     std::fprintf(stderr, "bench_prove: %s run %d/%d: prove %.4g s (%ld steps, %s), certify %.4g s, simulate %.4g s\n",
                  c.name.c_str(), r + 1, runs, m.prove.back(), m.cert.steps, m.cert.stop_reason.c_str(),
                  m.certify.back(), m.simulate.back());
-    if (r == 0 && !repeats && m.prove.back() > 20) runs = 1;
+    if (r == 0 && !repeats && m.prove.back() > 5) runs = 1;
   }
   return m;
-}
-
-std::string Fmt(const char* format, double x) {
-  if (!std::isfinite(x)) return "—";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
-}
-
-std::string Secs(double s) {
-  if (!std::isfinite(s)) return "—";
-  return Fmt(s >= 100 ? "%.0f" : s >= 10 ? "%.1f" : s >= 1 ? "%.2f" : s >= 0.01 ? "%.3f" : "%.2g", s);
 }
 
 std::string Range(const TubeValue& v) {

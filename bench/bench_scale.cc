@@ -64,6 +64,7 @@
 #include <Eigen/CholmodSupport>
 #include <nlohmann/json.hpp>
 
+#include "bench/plain_bench.h"
 #include "bench/random_formation.h"
 #include "lib/bearing_laplacian.h"
 #include "lib/formation_io.h"
@@ -81,19 +82,13 @@ using namespace bearing_cert;
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using bench::Clock;
+using bench::Fmt;
+using bench::Median;
+using bench::Secs;
+using bench::Since;
+using bench::Time;
 using Values = std::map<std::string, double>;
-
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-template <class F>
-double Time(F&& f) {
-  const auto t0 = Clock::now();
-  f();
-  return Since(t0);
-}
-
-double Median(std::vector<double> x);
 
 /// In-process phases: the median of up to 5 calls, repeated while they have
 /// taken less than a second in all (a phase of a second or more runs once), so
@@ -134,19 +129,9 @@ const char* const kHelp =
     "\n"
     "Each measurement runs in a forked child process (peak memory per size from wait4).\n";
 
-[[noreturn]] void Usage(const std::string& what) {
-  std::fprintf(stderr, "bench_scale: %s (see --help)\n", what.c_str());
-  std::exit(2);
-}
+[[noreturn]] void Usage(const std::string& what) { bench::Usage("bench_scale", what); }
 
-int PositiveInt(const std::string& s, const char* flag) {
-  char* end = nullptr;
-  errno = 0;
-  const long v = std::strtol(s.c_str(), &end, 10);
-  if (s.empty() || *end != '\0' || errno != 0 || v < 1 || v > 100000000)
-    Usage(std::string(flag) + " expects a positive integer, got '" + s + "'");
-  return static_cast<int>(v);
-}
+int PositiveInt(const std::string& s, const char* flag) { return bench::PositiveInt("bench_scale", s, flag); }
 
 Args ParseArgs(int argc, char** argv) {
   Args a;
@@ -160,15 +145,7 @@ Args ParseArgs(int argc, char** argv) {
       std::fputs(kHelp, stdout);
       std::exit(0);
     } else if (arg == "--sizes") {
-      a.sizes.clear();
-      std::stringstream ss(value("--sizes"));
-      std::string item;
-      while (std::getline(ss, item, ',')) {
-        const int n = PositiveInt(item, "--sizes");
-        if (n < 2) Usage("--sizes: each size must be at least 2");
-        a.sizes.push_back(n);
-      }
-      if (a.sizes.empty()) Usage("--sizes expects a comma-separated list of agent counts");
+      a.sizes = bench::ParseSizes("bench_scale", value("--sizes"), 2);
     } else if (arg == "--repeats") {
       a.repeats = PositiveInt(value("--repeats"), "--repeats");
     } else if (arg == "--cli") {
@@ -381,26 +358,6 @@ Values Dense(int n) {
   SpectralEnclosures e;
   const double te = Time([&] { e = EncloseSpectrum(f, s, eo); });
   return {{"spectrum", ts}, {"enclose", te}, {"seconds", ts + te}};
-}
-
-double Median(std::vector<double> x) {
-  if (x.empty()) return NAN;
-  std::sort(x.begin(), x.end());
-  const size_t k = x.size() / 2;
-  return x.size() % 2 ? x[k] : 0.5 * (x[k - 1] + x[k]);
-}
-
-std::string Fmt(const char* format, double x) {
-  if (!std::isfinite(x)) return "—";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, format, x);
-  return buf;
-}
-
-/// Seconds with three significant digits (at least millisecond resolution).
-std::string Secs(double s) {
-  if (!std::isfinite(s)) return "—";
-  return Fmt(s >= 100 ? "%.0f" : s >= 10 ? "%.1f" : s >= 1 ? "%.2f" : "%.3f", s);
 }
 
 std::string Phase(double s, double total) {
