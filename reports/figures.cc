@@ -884,6 +884,12 @@ std::string RelativeWidthCaption(const std::vector<TubeBand>& bands) {
          "uncertainty; the band is thinner than the curve's line where this is small).";
 }
 
+// The tube's s-range, 3 % wider on the right so the basin's line at its end shows.
+std::string TubeXRange(const std::vector<TubeBand>& bands) {
+  const double lo = bands.front().s_lo, hi = bands.back().s_hi;
+  return "set xrange [" + Num(lo) + ":" + Num(hi + 0.03 * std::max(hi - lo, 1e-12)) + "]\n";
+}
+
 std::string TubeNoData(const FigureContext& c) {
   if (!c.trajectory) return "no trajectory certificate was computed";
   return "the tube recorded no step (" + c.trajectory->stop_reason + ")";
@@ -944,7 +950,7 @@ FigureSpec TubeErrorFigure(const FigureContext& c) {
   const double floor = smallest / 10;
   fig.plot.data.emplace_back("tube_error_band.dat", BandRows(bands, floor));
   std::string s = setup + LogY() + "set yrange [" + Num(floor) + ":" + Num(3 * largest) + "]\n";
-  s += "set xrange [" + Num(bands.front().s_lo) + ":" + Num(s_end) + "]\n" + MarkBasin(t);
+  s += TubeXRange(bands) + MarkBasin(t);
   std::string plot =
       "plot 'gnuplot/tube_error_band.dat' using 1:2:3 with filledcurves fc rgb '#fdd0a2' fill solid 1.0 border lc "
       "rgb '#e6550d' title 'certified enclosure of ‖δ‖ over each step (band)'";
@@ -992,7 +998,7 @@ FigureSpec TubeMinDistanceFigure(const FigureContext& c) {
   const double gamma = c.simulation.gamma;
   fig.plot.data.emplace_back("tube_min_distance_band.dat", BandRows(bands, -kInf));
   std::string s = setup + "set yrange [0:*]\nset offsets 0, 0, graph 0.08, 0\n";
-  s += "set xrange [" + Num(bands.front().s_lo) + ":" + Num(s_end) + "]\n" + MarkBasin(t);
+  s += TubeXRange(bands) + MarkBasin(t);
   std::string plot =
       "plot 'gnuplot/tube_min_distance_band.dat' using 1:2:3 with filledcurves fc rgb '#fdd0a2' fill solid 1.0 "
       "border lc rgb '#e6550d' title 'certified enclosure of the minimum distance over each step (band)'";
@@ -1005,7 +1011,7 @@ FigureSpec TubeMinDistanceFigure(const FigureContext& c) {
   if (Positive(gamma))
     plot += ", " + Num(gamma) + " with lines dt 2 lw 2 lc rgb '#d62728' title " +
             GnuplotQuote("γ = " + Short(gamma) + " (collision radius)");
-  fig.plot.commands = TubePanels("tube_min_distance", bands, s + plot, "right center", &fig);
+  fig.plot.commands = TubePanels("tube_min_distance", bands, s + plot, "left center", &fig);
   const TrajectoryClaim* collision = t.Find("collision_avoided");
   fig.caption =
       "Orange band: for every start of the certified set, min_{i≠j} ‖p_i(s) − p_j(s)‖ lies inside the band over each "
