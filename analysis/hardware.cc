@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <chrono>
 #include <cstdio>
 #include <limits>
 
@@ -15,7 +16,9 @@
 #include "lib/gain_schedule.h"
 #include "lib/hardware.h"
 #include "lib/internal/format.h"
+#include "analysis/simulate.h"
 #include "verify/certify.h"
+#include "verify/trajectory.h"
 
 namespace bearing_cert::analysis {
 namespace {
@@ -96,10 +99,37 @@ Gains FromX(const double* x, double T) {
   return g;
 }
 
+/// The ln-ratios of the requirements at some gains: the condition model
+/// (Model::G) or the trajectory route's simulation model (TubeModel::G).
+using Ratios = std::function<std::array<double, kNumReq>(const Gains&)>;
+
 struct SearchState {
   const Model* model = nullptr;
   std::array<bool, kNumReq> active{};
   int evaluations = 0;
+  Ratios ratios;  ///< empty: model->G
+  /// The last point's ratios: NLopt asks every constraint at one point in turn.
+  std::array<double, 4> last_x{};
+  std::array<double, kNumReq> last{};
+  bool has_last = false;
+  /// Every point evaluated (a simulation each on the trajectory route), with its worst ratio.
+  std::vector<std::pair<std::array<double, 4>, double>>* visited = nullptr;
+
+  std::array<double, kNumReq> At(const double* x) {
+    std::array<double, 4> key{x[0], x[1], x[2], x[3]};
+    if (has_last && key == last_x) return last;
+    const Gains g = FromX(x, model->T);
+    last = ratios ? ratios(g) : model->G(g);
+    last_x = key;
+    has_last = true;
+    if (visited) {
+      double worst = -kInf;
+      for (int j = 0; j < kNumReq; ++j)
+        if (active[j]) worst = std::max(worst, std::isnan(last[j]) ? kInf : last[j]);
+      visited->push_back({key, worst});
+    }
+    return last;
+  }
 };
 
 struct MinimaxConstraint {
@@ -119,7 +149,7 @@ double MinimaxObjective(unsigned /*n*/, const double* x, double* /*grad*/, void*
 double MinimaxConstraintFn(unsigned /*n*/, const double* x, double* /*grad*/, void* data) {
   auto* c = static_cast<MinimaxConstraint*>(data);
   ++c->s->evaluations;
-  return ConstraintValue(c->s->model->G(FromX(x, c->s->model->T))[c->j] + kMargin - x[4]);
+  return ConstraintValue(c->s->At(x)[c->j] + kMargin - x[4]);
 }
 
 double PeakObjective(unsigned /*n*/, const double* x, double* /*grad*/, void* data) {
@@ -132,7 +162,7 @@ double PeakObjective(unsigned /*n*/, const double* x, double* /*grad*/, void* da
 double ConstraintFn(unsigned /*n*/, const double* x, double* /*grad*/, void* data) {
   auto* c = static_cast<MinimaxConstraint*>(data);
   ++c->s->evaluations;
-  return ConstraintValue(c->s->model->G(FromX(x, c->s->model->T))[c->j] + kMargin);
+  return ConstraintValue(c->s->At(x)[c->j] + kMargin);
 }
 
 double WorstViolation(const Model& m, const std::array<bool, kNumReq>& active, const Gains& g) {
@@ -151,14 +181,25 @@ struct SearchResult {
   int evaluations = 0;
 };
 
-SearchResult Minimax(const Model& m, const std::array<bool, kNumReq>& active, const Bounds& b) {
-  SearchState st{&m, active, 0};
+/// Minimax from the given starts on `ratios` (empty: the condition model),
+/// each start limited to `maxeval` evaluations.
+SearchResult MinimaxFrom(const Model& m, const std::array<bool, kNumReq>& active, const Bounds& b,
+                         const std::vector<std::array<double, 4>>& starts, int maxeval, const Ratios& ratios = {},
+                         std::vector<std::pair<std::array<double, 4>, double>>* visited = nullptr) {
+  SearchState st;
+  st.model = &m;
+  st.active = active;
+  st.ratios = ratios;
+  st.visited = visited;
   std::array<MinimaxConstraint, kNumReq> cons{};
   SearchResult best;
-  const double b_need = std::log(4.0 / (m.K * 2.0));  // twice b_min at h = 2
-  const std::array<std::array<double, 4>, 3> starts{{{std::log(0.2), b_need, std::log(2.0), std::log(0.1 * m.T)},
-                                                     {std::log(0.05), b_need, std::log(4.0), std::log(m.T)},
-                                                     {std::log(0.5), b_need, std::log(1.0), std::log(0.01 * m.T)}}};
+  auto worst_at = [&](const double* x) {
+    const auto r = st.At(x);
+    double worst = -kInf;
+    for (int j = 0; j < kNumReq; ++j)
+      if (active[j]) worst = std::max(worst, std::isfinite(r[j]) || r[j] > 0 ? r[j] : -kInf);
+    return std::isnan(worst) ? kInf : worst;
+  };
   for (const auto& s0 : starts) {
     nlopt::opt opt(nlopt::LN_COBYLA, 5);
     std::vector<double> lo(b.lo.begin(), b.lo.end()), hi(b.hi.begin(), b.hi.end());
@@ -172,17 +213,17 @@ SearchResult Minimax(const Model& m, const std::array<bool, kNumReq>& active, co
       if (active[j]) opt.add_inequality_constraint(MinimaxConstraintFn, &cons[j], 1e-9);
     }
     opt.set_xtol_rel(1e-10);
-    opt.set_maxeval(3000);
+    opt.set_maxeval(maxeval);
     std::vector<double> x(5);
     for (int k = 0; k < 4; ++k) x[k] = std::min(std::max(s0[k], b.lo[k]), b.hi[k]);
-    x[4] = WorstViolation(m, active, FromX(x.data(), m.T)) + kMargin + 1;
+    x[4] = worst_at(x.data()) + kMargin + 1;
     if (!std::isfinite(x[4])) x[4] = 1e3;
     double f = 0;
     try {
       opt.optimize(x, f);
     } catch (const std::exception&) {  // roundoff or a forced stop: keep the point reached
     }
-    const double w = WorstViolation(m, active, FromX(x.data(), m.T));
+    const double w = worst_at(x.data());
     if (w < best.worst) {
       best.worst = w;
       std::copy(x.begin(), x.begin() + 4, best.x.begin());
@@ -192,10 +233,24 @@ SearchResult Minimax(const Model& m, const std::array<bool, kNumReq>& active, co
   return best;
 }
 
+/// The condition model's three fixed starts.
+std::vector<std::array<double, 4>> FixedStarts(const Model& m) {
+  const double b_need = std::log(4.0 / (m.K * 2.0));  // twice b_min at h = 2
+  return {{std::log(0.2), b_need, std::log(2.0), std::log(0.1 * m.T)},
+          {std::log(0.05), b_need, std::log(4.0), std::log(m.T)},
+          {std::log(0.5), b_need, std::log(1.0), std::log(0.01 * m.T)}};
+}
+
+SearchResult Minimax(const Model& m, const std::array<bool, kNumReq>& active, const Bounds& b) {
+  return MinimaxFrom(m, active, b, FixedStarts(m), 3000);
+}
+
 /// Minimises the certified peak command subject to the active requirements, from a feasible start.
 SearchResult MinimisePeak(const Model& m, const std::array<bool, kNumReq>& active, const Bounds& b,
                           const std::array<double, 4>& start) {
-  SearchState st{&m, active, 0};
+  SearchState st;
+  st.model = &m;
+  st.active = active;
   std::array<MinimaxConstraint, kNumReq> cons{};
   nlopt::opt opt(nlopt::LN_COBYLA, 4);
   opt.set_lower_bounds(std::vector<double>(b.lo.begin(), b.lo.end()));
@@ -384,27 +439,209 @@ Offer SearchGains(const Model& m, const RobotProfile& profile) {
 
 /// The certificate of the gains, exactly as `certify` computes it (leaderless:
 /// for p*', `certify --retarget`), plus the deployment's requirements.
+/// With `tube`, the trajectory certificate decides collision, peak and final
+/// error too (for the same gains, γ and start; leaderless it converges to p*'
+/// by itself, so it gets the certificate without --retarget).
 HardwareCertificate CertifyGains(const Formation& file, const SpectrumResult& spectrum, const RobotProfile& profile,
-                                 double gamma, const Gains& g) {
+                                 double gamma, const Gains& g, bool tube = false) {
   Formation fg = file;
   fg.gains = GainSpec{g.a, g.b, g.h, g.T, g.T_bar};
+  fg.gamma = gamma;
   ValidateGains(fg.gains, fg.gamma);
   CertifyOptions co;
   co.retarget = !file.leader_follower();
-  return CertifyHardware(fg, g, gamma, profile, Certify(fg, spectrum, co));
+  CertifyResult cert = Certify(fg, spectrum, co);
+  std::optional<TrajectoryCertificate> tc;
+  if (tube) {
+    TrajectoryOptions to;
+    to.record = false;
+    tc = ProveTrajectory(fg, co.retarget ? Certify(fg, spectrum, {}) : cert, to);
+  }
+  return CertifyHardware(fg, g, gamma, profile, std::move(cert), std::move(tc));
+}
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+/// The trajectory route's floating-point model: the exact closed loop
+/// simulated (analysis/simulate.h) gives the peak of max_i ‖u_i‖, ‖δ(t0+T)‖
+/// and the minimum distance, the quantities the tube certifies; sampled data
+/// and noise as Model::G. Slot kGain holds collision, ln(γ / min distance):
+/// the gain condition is a premise of the condition route only.
+struct TubeModel {
+  const Model* m = nullptr;
+  const Formation* file = nullptr;  ///< Prepared::model_file (p*' when leaderless)
+  const SpectrumResult* spectrum = nullptr;
+  int* simulations = nullptr;
+
+  std::array<double, kNumReq> G(const Gains& g) const {
+    std::array<double, kNumReq> r = m->G(g);
+    Formation f = *file;
+    f.gains = GainSpec{g.a, g.b, g.h, g.T, g.T_bar};
+    SimulateOptions so;
+    so.post_time = 0;
+    so.rtol = 1e-8;
+    so.grid = 400;
+    ++*simulations;
+    SimulationResult sr;
+    try {
+      sr = Simulate(f, *spectrum, so);
+    } catch (const InputError&) {
+      sr.status = SimulationStatus::kFailed;
+    }
+    if (sr.status == SimulationStatus::kFailed) {
+      r[kGain] = r[kPeak] = r[kFinal] = kInf;
+      return r;
+    }
+    double peak = 0;
+    for (const TrajectoryRow& row : sr.rows)
+      if (row.phase == "s")
+        for (double u : row.u_agent) peak = std::max(peak, u);
+    r[kGain] = std::log(m->gamma / sr.min_distance);
+    r[kPeak] = std::log(m->c * (peak + Schedule(g).max_gain<double>() * m->deg * m->eta) / m->limit);
+    if (m->cs.delta0 > 0) r[kFinal] = std::log(sr.delta_final / m->tol);
+    return r;
+  }
+};
+
+/// The trajectory route's search: a minimax of the simulation model's
+/// ln-ratios (COBYLA, `maxeval` simulations per start) from the hint and one
+/// fixed start of a nearly constant gain; the best `count` distinct points
+/// visited, rounded (feasible ones only, or the single best when none is).
+struct TubeSearch {
+  std::vector<std::pair<Gains, double>> candidates;  ///< gains and worst ln-ratio, best first
+  bool feasible = false;
+  std::vector<SearchShortfall> shortfalls;  ///< at the best point (estimates)
+};
+
+TubeSearch SearchGainsTube(const Model& m, const Formation& model_file, const SpectrumResult& spectrum,
+                           const RobotProfile& profile, const std::optional<Gains>& hint, int maxeval, int count,
+                           int* simulations) {
+  const TubeModel tm{&m, &model_file, &spectrum, simulations};
+  const Ratios ratios = [&tm](const Gains& g) { return tm.G(g); };
+  const std::array<bool, kNumReq> active = m.Active();
+  const Bounds b = SearchBounds(profile, m.T);
+  std::vector<std::array<double, 4>> starts;
+  if (hint)
+    starts.push_back({std::log(hint->a), std::log(hint->b), std::log(hint->h), std::log(*hint->T_bar - hint->T)});
+  starts.push_back({std::log(0.5 / std::max(m.lambda_bar, 1e-300) / m.T * 10), std::log(1e-3), 0.0, std::log(m.T)});
+  std::vector<std::pair<std::array<double, 4>, double>> visited;
+  MinimaxFrom(m, active, b, starts, maxeval, ratios, &visited);
+  std::stable_sort(visited.begin(), visited.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+  TubeSearch ts;
+  ts.feasible = !visited.empty() && visited.front().second + kMargin <= 0;
+  for (const auto& [x, worst] : visited) {
+    if (static_cast<int>(ts.candidates.size()) >= count || (ts.feasible && worst + kMargin > 0)) break;
+    if (!std::isfinite(worst)) break;
+    const Gains g = Rounded(FromX(x.data(), m.T));
+    bool distinct = true;
+    for (const auto& [c, w] : ts.candidates)
+      distinct = distinct && (std::abs(std::log(c.a / g.a)) > 1e-2 || std::abs(std::log(c.b / g.b)) > 1e-2 ||
+                              std::abs(std::log(c.h / g.h)) > 1e-2 ||
+                              std::abs(std::log((*c.T_bar - c.T) / (*g.T_bar - g.T))) > 1e-2);
+    if (distinct) ts.candidates.push_back({g, worst});
+    if (!ts.feasible) break;
+  }
+  if (!visited.empty()) {
+    const auto r = tm.G(FromX(visited.front().first.data(), m.T));
+    const std::array<const char*, kNumReq> names{"collision", m.names[kPeak], m.names[kSampled], m.names[kFinal],
+                                                 m.names[kNoise]};
+    for (int j = 0; j < kNumReq; ++j)
+      if (active[j] && r[j] + kMargin > 0) ts.shortfalls.push_back({names[j], std::exp(r[j])});
+  }
+  return ts;
 }
 
 /// A fresh search and certificate for (file, profile), as `hardware` would
 /// run them: the gains when every requirement is certified.
-std::optional<Gains> CertifiedGains(const Formation& file, const RobotProfile& profile, double gamma,
-                                    const SpectrumOptions& so, const SpectrumResult* spectrum) {
+/// The validation of `gains` (analysis/hardware_validation.h) against the
+/// bounds the certificate `hc` used.
+ValidationResult ValidateGains(const Prepared& pr, const RobotProfile& profile, double gamma, const Gains& gains,
+                               const HardwareCertificate& hc, const ValidationOptions& options) {
+  ValidationBounds vb;
+  vb.final_error_tolerance = hc.bounds.final_error_tolerance;
+  vb.gamma = gamma;
+  vb.command_bound_any_state = hc.bounds.command_any_state.upper();
+  // The bound the peak requirement's verdict rests on: the tube's when it proved it.
+  const HardwareRequirement* peak = hc.Find(pr.model.names[kPeak]);
+  vb.command_bound_model = !peak                             ? kInf
+                           : peak->route == kRouteTrajectory ? peak->trajectory->lhs.upper()
+                                                             : peak->lhs.upper();
+  Formation fg = pr.model_file;  // the robots converge to p*' when leaderless
+  fg.gains = GainSpec{gains.a, gains.b, gains.h, gains.T, gains.T_bar};
+  return ValidateHardware(fg, gains, profile, vb, options);
+}
+
+/// The trajectory route for a prepared file: the simulation-based search,
+/// the hardware certificate with the tube for each candidate (at most
+/// `count`), and, with `validation`, the validation of every certified one;
+/// the chosen candidate is the certified one with the highest validated
+/// success (ties: the best estimate).
+struct TubeChoice {
+  TrajectoryRoute route;
+  TubeSearch search;
+  std::vector<HardwareCertificate> certificates;  ///< one per route.candidates
+  std::vector<std::optional<ValidationResult>> validations;
+  std::optional<size_t> chosen;
+};
+
+TubeChoice ChooseByTube(const Formation& file, const Prepared& pr, const RobotProfile& profile, double gamma,
+                        const std::optional<Gains>& hint, int maxeval, int count, const ValidationOptions* validation) {
+  TubeChoice tc;
+  tc.route.ran = tc.route.searched = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  tc.search =
+      SearchGainsTube(pr.model, pr.model_file, pr.spectrum, profile, hint, maxeval, count, &tc.route.simulations);
+  tc.route.search_seconds = Seconds(t0);
+  tc.route.feasible = tc.search.feasible;
+  for (const auto& [g, worst] : tc.search.candidates) {
+    TubeCandidate c;
+    c.gains = g;
+    c.worst_ratio = worst;
+    HardwareCertificate hc = CertifyGains(file, pr.spectrum, profile, gamma, g, true);
+    c.tube_seconds = hc.trajectory ? hc.trajectory->seconds : 0;
+    tc.route.tube_seconds += c.tube_seconds;
+    c.verdict = hc.verdict;
+    std::optional<ValidationResult> v;
+    if (validation && hc.verdict == Verdict::kVerified) {
+      const auto tv = std::chrono::steady_clock::now();
+      v = ValidateGains(pr, profile, gamma, g, hc, *validation);
+      tc.route.validation_seconds += Seconds(tv);
+      c.success_rate = v->success_rate;
+    }
+    if (hc.verdict == Verdict::kVerified &&
+        (!tc.chosen || c.success_rate.value_or(0) > tc.route.candidates[*tc.chosen].success_rate.value_or(0)))
+      tc.chosen = tc.route.candidates.size();
+    tc.route.candidates.push_back(c);
+    tc.certificates.push_back(std::move(hc));
+    tc.validations.push_back(std::move(v));
+  }
+  return tc;
+}
+
+/// Budgets of the trajectory route: the full run, and each fresh search of a fix.
+constexpr int kTubeEvaluations = 150, kFixTubeEvaluations = 60;
+
+/// A fresh search and certificate for (file, profile), as `hardware` would
+/// run them (without the validation): the gains and the route when every
+/// requirement is certified, by the condition route (re-verified by the tube
+/// with `tube`) or, with `tube_search`, by the trajectory route's search.
+std::optional<std::pair<Gains, std::string>> CertifiedGains(const Formation& file, const RobotProfile& profile,
+                                                            double gamma, const SpectrumOptions& so,
+                                                            const SpectrumResult* spectrum, bool tube,
+                                                            bool tube_search) {
   try {
     const Prepared pr = Prepare(file, profile, gamma, so, spectrum);
     if (!(pr.model.K > 0) || !std::isfinite(pr.model.K)) return std::nullopt;
     const Offer offer = SearchGains(pr.model, profile);
-    if (!offer.feasible) return std::nullopt;
-    if (CertifyGains(file, pr.spectrum, profile, gamma, offer.gains).verdict != Verdict::kVerified) return std::nullopt;
-    return offer.gains;
+    if (offer.feasible &&
+        CertifyGains(file, pr.spectrum, profile, gamma, offer.gains, tube).verdict == Verdict::kVerified)
+      return std::make_pair(offer.gains, std::string(kRouteCondition));
+    if (!tube_search) return std::nullopt;
+    const TubeChoice tc = ChooseByTube(file, pr, profile, gamma, offer.gains, kFixTubeEvaluations, 2, nullptr);
+    if (!tc.chosen) return std::nullopt;
+    return std::make_pair(tc.route.candidates[*tc.chosen].gains, std::string(kRouteTrajectory));
   } catch (const InputError&) {  // a changed formation the certificate refuses as input
     return std::nullopt;
   }
@@ -465,50 +702,89 @@ struct FixSpec {
   bool integer = false;
   std::function<std::optional<std::pair<Formation, RobotProfile>>(double)> apply;
   bool same_spectrum = true;  ///< the formation does not change
+  /// The trajectory route's estimate (simulation model; 0 when none or not tried).
+  double tube_estimate = 0;
 };
 
 /// Outward steps from the estimate: the first value whose fresh search
 /// certifies every requirement is the fix (at most kOutward.size() searches).
 constexpr std::array<double, 5> kOutward{1, 1.02, 1.1, 1.5, 3};
 
-FeasibilityFix CertifiedFix(const FixSpec& s, double gamma, const SpectrumOptions& so, const SpectrumResult& spectrum) {
+/// Outward steps on the trajectory route (each a simulation search and up to two tubes).
+constexpr std::array<double, 3> kTubeOutward{1, 1.02, 1.1};
+
+FeasibilityFix CertifiedFix(const FixSpec& s, double gamma, const SpectrumOptions& so, const SpectrumResult& spectrum,
+                            bool tube) {
   FeasibilityFix fx;
   fx.parameter = s.parameter;
   fx.current = s.current;
   fx.needed = s.larger ? kInf : 0;
-  if (s.estimate > 0) {
+  // From `estimate` outward, `steps` values: the first one certified is the fix.
+  auto outward = [&](double estimate, auto steps, bool tube_search) {
     double last = 0;
-    for (size_t k = 0; k < kOutward.size(); ++k) {
-      const double v = s.integer
-                           ? s.estimate + static_cast<double>(k)
-                           : RoundOutward(s.larger ? s.estimate * kOutward[k] : s.estimate / kOutward[k], s.larger);
+    for (size_t k = 0; k < steps.size(); ++k) {
+      const double v = s.integer ? estimate + static_cast<double>(k)
+                                 : RoundOutward(s.larger ? estimate * steps[k] : estimate / steps[k], s.larger);
       if (v == last) continue;
       last = v;
       const auto changed = s.apply(v);
-      if (!changed) break;
+      if (!changed) return false;
       ++fx.attempts;
-      const auto g = CertifiedGains(changed->first, changed->second, gamma, so, s.same_spectrum ? &spectrum : nullptr);
+      const auto g = CertifiedGains(changed->first, changed->second, gamma, so, s.same_spectrum ? &spectrum : nullptr,
+                                    tube, tube_search);
       if (!g) continue;
       fx.found = true;
       fx.needed = v;
-      fx.gains = *g;
+      fx.gains = g->first;
+      fx.route = g->second;
       fx.text = s.parameter + " = " + Num(v) + s.unit + " (now " + Num(s.current) + s.unit +
-                "): a fresh search certifies every requirement with a = " + Num(g->a) + ", b = " + Num(g->b) +
-                ", h = " + Num(g->h) + ", T_bar = " + Num(*g->T_bar);
-      return fx;
+                "): a fresh search certifies every requirement (" + g->second + ") with a = " + Num(fx.gains.a) +
+                ", b = " + Num(fx.gains.b) + ", h = " + Num(fx.gains.h) + ", T_bar = " + Num(*fx.gains.T_bar);
+      return true;
     }
-  }
-  fx.text = s.estimate > 0 ? "no certified " + s.parameter + ": " + std::to_string(fx.attempts) +
-                                 " fresh searches from the floating-point estimate " + Num(s.estimate) + s.unit +
-                                 " outward certified no value"
-                           : "no " + s.parameter + " in the searched range is feasible in floating point";
+    return false;
+  };
+  if (tube && s.tube_estimate > 0 && (s.estimate <= 0 || (s.larger == (s.tube_estimate < s.estimate))) &&
+      outward(s.tube_estimate, kTubeOutward, true))
+    return fx;
+  if (s.estimate > 0 && outward(s.estimate, kOutward, false)) return fx;
+  fx.text = s.estimate > 0 || s.tube_estimate > 0
+                ? "no certified " + s.parameter + ": " + std::to_string(fx.attempts) +
+                      " fresh searches from the floating-point estimate" +
+                      (s.tube_estimate > 0 ? "s " + Num(s.tube_estimate) + s.unit + " (trajectory route) and " : " ") +
+                      (s.estimate > 0 ? Num(s.estimate) + s.unit : std::string("none")) +
+                      " (condition route) outward certified no value"
+                : "no " + s.parameter + " in the searched range is feasible in floating point";
   return fx;
+}
+
+/// The trajectory route's estimate of a fix: the smallest factor in [1, fmax]
+/// (log bisection, 8 steps) at which its simulation search finds a feasible
+/// point with the model changed; 0 when none at fmax.
+template <typename Change>
+double TubeFeasibleFactor(const Prepared& pr, const RobotProfile& profile, double fmax, Change change, int* sims) {
+  auto feasible = [&](double k) {
+    Model mk = pr.model;
+    change(mk, k);
+    RobotProfile pk = profile;
+    pk.T = mk.T;
+    return SearchGainsTube(mk, pr.model_file, pr.spectrum, pk, std::nullopt, 40, 1, sims).feasible;
+  };
+  if (!feasible(fmax)) return 0;
+  double lo = 1, hi = fmax;
+  for (int it = 0; it < 8; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    (feasible(mid) ? hi : lo) = mid;
+  }
+  return hi;
 }
 
 /// One certified fix per parameter (T, the speed limit, the control rate,
 /// the number of leaders, the formation's scale), or none.
-std::vector<FeasibilityFix> CertifiedFixes(const Formation& file, const RobotProfile& profile, const Model& m,
-                                           double gamma, const SpectrumOptions& so, const SpectrumResult& spectrum) {
+std::vector<FeasibilityFix> CertifiedFixes(const Formation& file, const RobotProfile& profile, const Prepared& pr,
+                                           double gamma, const SpectrumOptions& so, bool tube, int* sims) {
+  const Model& m = pr.model;
+  const SpectrumResult& spectrum = pr.spectrum;
   using Changed = std::optional<std::pair<Formation, RobotProfile>>;
   auto profile_with = [&](auto set) {
     return [&file, &profile, set](double v) -> Changed {
@@ -559,9 +835,15 @@ std::vector<FeasibilityFix> CertifiedFixes(const Formation& file, const RobotPro
                      return k > 0 ? 1.0 / k : 0.0;
                    }(),
                    false, false, [&](double v) -> Changed { return std::make_pair(Scaled(file, v), profile); }, false});
+  if (tube) {  // the trajectory route's estimates, for the two parameters it is sensitive to
+    specs[0].tube_estimate = profile.T * TubeFeasibleFactor(
+                                             pr, profile, 16, [](Model& mk, double k) { mk.T *= k; }, sims);
+    specs[1].tube_estimate = m.limit * TubeFeasibleFactor(
+                                           pr, profile, 16, [](Model& mk, double k) { mk.limit *= k; }, sims);
+  }
   std::vector<FeasibilityFix> fixes;
   for (const FixSpec& s : specs) {
-    FeasibilityFix fx = CertifiedFix(s, gamma, so, spectrum);
+    FeasibilityFix fx = CertifiedFix(s, gamma, so, spectrum, tube);
     if (s.parameter == "leaders" && fx.found)
       fx.text = std::to_string(static_cast<int>(fx.needed)) + " leaders (now " + Num(s.current) +
                 "; agents promoted in index order, each held at its target)" + fx.text.substr(fx.text.find(':'));
@@ -605,6 +887,7 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
   const Model& m = pr.model;
 
   Gains chosen;
+  std::optional<Offer> offer;
   if (o.fixed) {
     chosen = *o.fixed;
     chosen.T = profile.T;
@@ -621,36 +904,77 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
       throw InputError(problem.source.path + ": the rate constant K of the theorem is not positive (" + Num(m.K) +
                        "): no gain can meet the requirements (is the target rigid, and for a leaderless file is "
                        "theta(t0) != 0?)");
-    const Offer offer = SearchGains(m, profile);
-    res.evaluations = offer.evaluations;
-    res.feasible = offer.feasible;
-    res.relaxed = offer.relaxed;
-    res.shortfalls = offer.shortfalls;
-    chosen = offer.gains;
+    offer = SearchGains(m, profile);
+    res.evaluations = offer->evaluations;
+    res.feasible = offer->feasible;
+    res.relaxed = offer->relaxed;
+    res.shortfalls = offer->shortfalls;
+    chosen = offer->gains;
+  }
+
+  // Re-certify the offered gains, exactly as `certify` would (leaderless: `certify --retarget`), and by the tube.
+  progress(o.trajectory ? "certificate of the gains (interval arithmetic, trajectory certificate)"
+                        : "certificate of the gains (interval arithmetic)");
+  res.trajectory.ran = o.trajectory;
+  res.certificate = CertifyGains(file, pr.spectrum, profile, gamma, chosen, o.trajectory);
+  if (res.certificate.trajectory) res.trajectory.tube_seconds += res.certificate.trajectory->seconds;
+  std::optional<ValidationResult> validation;
+
+  // The trajectory route's search, when the condition route's gains are not certified.
+  if (o.trajectory && res.searched && res.certificate.verdict != Verdict::kVerified) {
+    progress("trajectory route: simulation search, tube certificate of the best candidates");
+    TubeChoice tc = ChooseByTube(file, pr, profile, gamma, chosen, kTubeEvaluations, o.trajectory_candidates,
+                                 o.validate ? &o.validation : nullptr);
+    const double condition_tube_seconds = res.trajectory.tube_seconds;
+    res.trajectory = tc.route;
+    res.trajectory.tube_seconds += condition_tube_seconds;
+    const bool offer_tube = tc.chosen || (!res.feasible && !tc.certificates.empty());
+    if (offer_tube) {
+      const size_t k = tc.chosen.value_or(0);
+      res.trajectory.chosen = true;
+      chosen = tc.route.candidates[k].gains;
+      res.certificate = std::move(tc.certificates[k]);
+      validation = std::move(tc.validations[k]);
+      res.feasible = tc.search.feasible;
+      res.algorithm += "; trajectory route: COBYLA minimax of the simulated requirements (" +
+                       std::to_string(res.trajectory.simulations) + " simulations of the exact model), the best " +
+                       std::to_string(tc.route.candidates.size()) +
+                       " candidates rounded and certified by the trajectory certificate, the one with the highest "
+                       "validated success chosen";
+      res.relaxed.clear();
+      res.shortfalls = tc.search.shortfalls;
+      if (!tc.chosen)
+        for (const SearchShortfall& sf : tc.search.shortfalls) res.relaxed.push_back(sf.requirement);
+    }
   }
   res.gains = chosen;
   res.b_sharp_bounded = BSharp(0, chosen.h, m.design.scalars.lambda_w);
   res.b_sharp_c1 = BSharp(1, chosen.h, m.design.scalars.lambda_w);
-
-  // Re-certify the offered gains, exactly as `certify` would (leaderless: `certify --retarget`).
-  progress("certificate of the gains (interval arithmetic)");
-  res.certificate = CertifyGains(file, pr.spectrum, profile, gamma, chosen);
+  {
+    int moving = 0;
+    for (bool l : file.leader_mask()) moving += l ? 0 : 1;
+    res.final_error_noise_estimate =
+        m.lambda_bar > 0 && m.design.scalars.lambda_w > 0
+            ? std::sqrt(static_cast<double>(moving)) * m.deg * m.eta / m.design.scalars.lambda_w
+            : kInf;
+  }
+  if (const auto& tc = res.certificate.trajectory) {
+    bool all = true;
+    for (const char* name : {"collision", m.names[kPeak], m.names[kFinal]}) {
+      const HardwareRequirement* q = res.certificate.Find(name);
+      all = all && q && q->trajectory && q->trajectory->verdict == Verdict::kVerified;
+    }
+    res.trajectory.reverified = all && tc->completed;
+  }
   if (res.searched && !res.feasible) {
     progress("certified fixes (a fresh search and certificate per value)");
-    res.fixes = CertifiedFixes(file, profile, m, gamma, o.spectrum, pr.spectrum);
+    res.fixes = CertifiedFixes(file, profile, pr, gamma, o.spectrum, o.trajectory, &res.trajectory.simulations);
   }
 
   if (o.validate) {
     progress("validation on simulated robots");
-    ValidationBounds vb;
-    vb.final_error_tolerance = res.certificate.bounds.final_error_tolerance;
-    vb.gamma = gamma;
-    vb.command_bound_any_state = res.certificate.bounds.command_any_state.upper();
-    const HardwareRequirement* peak = res.certificate.Find(m.names[kPeak]);
-    vb.command_bound_model = peak ? peak->lhs.upper() : kInf;
-    Formation fg = pr.model_file;  // the robots converge to p*' when leaderless
-    fg.gains = GainSpec{chosen.a, chosen.b, chosen.h, chosen.T, chosen.T_bar};
-    res.validation = ValidateHardware(fg, chosen, profile, vb, o.validation);
+    if (!validation) validation = ValidateGains(pr, profile, gamma, chosen, res.certificate, o.validation);
+    res.validation = std::move(validation);
     // A run above the bound the peak requirement certified falsifies it.
     res.falsified = res.validation->exceed_any_state_bound > 0 || res.validation->exceed_model_bound > 0;
   }

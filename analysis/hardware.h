@@ -24,6 +24,14 @@ struct HardwareOptions {
   std::optional<Gains> fixed;
   bool validate = true;
   ValidationOptions validation;
+  /// The second route (docs/theory.md §7.1): the trajectory certificate
+  /// (verify/trajectory.h) decides collision, peak and final error too, the
+  /// search looks for gains it proves, and every emitted gain set is
+  /// re-verified by it. Off: the condition bounds alone (faster).
+  bool trajectory = true;
+  /// Trajectory route: candidates of the simulation-based search certified
+  /// by the tube (and validated, to prefer the highest success) at most.
+  int trajectory_candidates = 3;
   std::function<void(const std::string&)> progress;
   /// @throws InputError for bad options.
   void Validate() const;
@@ -35,6 +43,7 @@ struct HardwareOptions {
 /// given) certified every requirement; then `gains` are that search's.
 struct FeasibilityFix {
   std::string parameter;  ///< "T", "max_wheel_speed" / "max_speed", "control_rate", "leaders", "formation_scale"
+  std::string route;      ///< the route that certified the fix (kRouteCondition / kRouteTrajectory), "" when none
   double current = 0;
   /// The certified value (found); +inf/0 when none. Tried from the
   /// floating-point estimate outward (larger T, limit, rate, leaders; smaller scale).
@@ -49,6 +58,30 @@ struct FeasibilityFix {
 struct SearchShortfall {
   std::string requirement;
   double ratio = 0;  ///< lhs/limit (or limit/lhs for a ">" condition) at the best point: > 1 means failed
+};
+
+/// One candidate of the trajectory route: gains the simulation-based search
+/// found, the tube's certificate of them and their validated success.
+struct TubeCandidate {
+  Gains gains;
+  double worst_ratio = 0;                    ///< max ln(lhs/limit) of the simulation model (estimate; <= 0 feasible)
+  Verdict verdict = Verdict::kInconclusive;  ///< the hardware certificate with both routes
+  std::optional<double> success_rate;        ///< validation of these gains (certified candidates only)
+  double tube_seconds = 0;                   ///< wall time of ProveTrajectory
+};
+
+/// What the trajectory route did (docs/theory.md §7.1).
+struct TrajectoryRoute {
+  bool ran = false;                       ///< the route was used (not --no-trajectory)
+  bool searched = false;                  ///< its simulation-based search ran
+  bool feasible = false;                  ///< some simulated candidate met every requirement (estimate)
+  int simulations = 0;                    ///< floating-point simulations of the search
+  std::vector<TubeCandidate> candidates;  ///< certified by the tube, best estimate first
+  bool chosen = false;                    ///< the emitted gains are one of these candidates
+  /// Every requirement the tube decides (collision, peak, final error) is
+  /// verified by it for the emitted gains.
+  bool reverified = false;
+  double search_seconds = 0, tube_seconds = 0, validation_seconds = 0;  ///< wall times (timing only)
 };
 
 struct HardwareResult {
@@ -72,6 +105,11 @@ struct HardwareResult {
   /// Some run exceeded the certified peak the requirement used.
   bool falsified = false;
   double gamma = 0;
+  TrajectoryRoute trajectory;
+  /// What bounded bearing errors could add to the final error, an estimate
+  /// (linearisation at the target: a constant feedback error of at most
+  /// sqrt(m) deg_max η held by B*_w, m the agents that move): sqrt(m) deg_max η / λ_w.
+  double final_error_noise_estimate = 0;
   /// 0 verified, 1 refuted or falsified by validation, 3 inconclusive.
   int ExitCode() const;
 };

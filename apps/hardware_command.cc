@@ -26,6 +26,7 @@ struct HardwareArgs {
   std::string out;
   bool force = false;
   bool no_validate = false;
+  bool no_trajectory = false;
 };
 
 int RunHardwareCommand(const HardwareArgs& a) {
@@ -37,6 +38,7 @@ int RunHardwareCommand(const HardwareArgs& a) {
   }
   commands::HardwareArgs args = a.args;
   args.validate = !a.no_validate;
+  args.trajectory = !a.no_trajectory;
   ProgressLine progress(a.c.command, ProgressLine::Wanted(a.c.quiet));
   commands::HardwareRun r = commands::Hardware(
       Loader(a.c), [&a] { return LoadRobotProfile(a.profile); }, Options(a.c, progress), args);
@@ -78,6 +80,9 @@ std::vector<Command> RegisterHardwareCommands(CLI::App& app) {
   cmd->add_option("--threads", a->args.validation.threads,
                   "Validation threads (0 = all cores); results do not depend on it");
   cmd->add_flag("--no-validate", a->no_validate, "Skip the validation Monte Carlo");
+  cmd->add_flag("--no-trajectory", a->no_trajectory,
+                "Skip the trajectory certificate (the second route: tube-proved collision, peak and final error, "
+                "its gain search and re-verification); the condition bounds alone, faster");
   return {Command{cmd, [a]() { return RunHardwareCommand(*a); }}};
 }
 

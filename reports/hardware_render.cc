@@ -45,6 +45,50 @@ json RetargetJson(const CertifyResult& c) {
   return t;
 }
 
+json Tube(const TubeValue& v) {
+  json j = Enc(v.range);
+  j["value"] = v.value;
+  j["certified"] = v.certified;
+  return j;
+}
+
+// The trajectory route: what the tube certified for the emitted gains, the
+// candidates it certified, and its cost (durations only in "timing").
+json TrajectoryRouteJson(const analysis::HardwareResult& r) {
+  const analysis::TrajectoryRoute& t = r.trajectory;
+  if (!t.ran) return nullptr;
+  json j = {{"searched", t.searched},
+            {"feasible_in_floating_point", t.feasible},
+            {"simulations", t.simulations},
+            {"chosen", t.chosen},
+            {"reverified", t.reverified}};
+  json cands = json::array();
+  for (const analysis::TubeCandidate& c : t.candidates)
+    cands.push_back(
+        {{"gains", {{"a", c.gains.a}, {"b", c.gains.b}, {"h", c.gains.h}, {"T", c.gains.T}, {"T_bar", *c.gains.T_bar}}},
+         {"worst_log_ratio", contract::Measured(c.worst_ratio)},
+         {"verdict", ToString(c.verdict)},
+         {"success_rate", contract::Measured(c.success_rate, "not validated (not certified)")}});
+  j["candidates"] = cands;
+  if (const auto& tc = r.certificate.trajectory) {
+    json claims = json::array();
+    for (const TrajectoryClaim& c : tc->claims)
+      claims.push_back({{"name", c.name}, {"verdict", ToString(c.verdict)}, {"evidence", c.evidence}});
+    j["certificate"] = {{"claims", claims},
+                        {"min_distance", Tube(tc->min_distance)},
+                        {"peak_input", Tube(tc->peak_input)},
+                        {"peak_agent_input", Tube(tc->peak_agent_input)},
+                        {"delta_at_T", Tube(tc->delta_at_T)},
+                        {"steps", tc->steps},
+                        {"completed", tc->completed},
+                        {"stop_reason", tc->stop_reason},
+                        {"retargeted", tc->retargeted}};
+  } else {
+    j["certificate"] = nullptr;
+  }
+  return j;
+}
+
 }  // namespace
 
 json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::HardwareResult& r) {
@@ -80,21 +124,35 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
   j["theorem"] = hc.certificate.theorem;
   json reqs = json::array();
   for (const HardwareRequirement& q : hc.requirements) {
-    reqs.push_back({{"name", q.name},
-                    {"title", q.title},
-                    {"verdict", ToString(q.verdict)},
-                    {"lhs", Enc(q.lhs)},
-                    {"lhs_label", q.lhs_label},
-                    {"relation", q.relation},
-                    {"rhs", Enc(q.rhs)},
-                    {"rhs_label", q.rhs_label},
-                    {"margin", Enc(q.margin)},
-                    {"hypothesis", q.hypothesis},
-                    {"note", q.note}});
+    json rq = {{"name", q.name},
+               {"title", q.title},
+               {"verdict", ToString(q.verdict)},
+               {"route", q.route.empty() ? json(nullptr) : json(q.route)},
+               {"condition_verdict", ToString(q.condition_verdict)},
+               {"lhs", Enc(q.lhs)},
+               {"lhs_label", q.lhs_label},
+               {"relation", q.relation},
+               {"rhs", Enc(q.rhs)},
+               {"rhs_label", q.rhs_label},
+               {"margin", Enc(q.margin)},
+               {"hypothesis", q.hypothesis},
+               {"needed", q.needed},
+               {"note", q.note}};
+    if (q.trajectory)
+      rq["trajectory"] = {{"verdict", ToString(q.trajectory->verdict)},
+                          {"lhs", Enc(q.trajectory->lhs)},
+                          {"lhs_label", q.trajectory->lhs_label},
+                          {"margin", Enc(q.trajectory->margin)},
+                          {"note", q.trajectory->note}};
+    else
+      rq["trajectory"] = nullptr;
+    reqs.push_back(rq);
   }
   j["requirements"] = reqs;
   const HardwareRequirement* peak = hc.Find(p.unicycle() ? "peak_wheel_speed" : "peak_speed");
-  if (peak) j[p.unicycle() ? "peak_wheel_speed_bound" : "peak_speed_bound"] = Enc(peak->lhs);
+  if (peak)
+    j[p.unicycle() ? "peak_wheel_speed_bound" : "peak_speed_bound"] =
+        Enc(peak->route == kRouteTrajectory ? peak->trajectory->lhs : peak->lhs);
   j["bounds"] = {{"k_max", Enc(B.k_max)},
                  {"lambda_max_upper", Enc(B.lambda_max)},
                  {"wheel_factor", Enc(B.wheel_factor)},
@@ -106,6 +164,14 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
                  {"final_error_tolerance_default", B.final_error_default},
                  {"noise_command", Enc(B.noise_command)}};
   if (B.has_peak_input) j["bounds"]["peak_input"] = Enc(B.peak_input);
+  if (B.has_tube_command) j["bounds"]["command_tube"] = Enc(B.command_tube);
+  j["final_error_noise_estimate"] = {
+      {"value", contract::Measured(r.final_error_noise_estimate)},
+      {"estimate", true},
+      {"note",
+       "what bearing errors within noise_bound could add to the final error: sqrt(m) deg_max noise_bound / "
+       "lambda_w, a constant feedback error held by the linearisation at the target (not certified)"}};
+  j["trajectory"] = TrajectoryRouteJson(r);
   j["sharp_thresholds"] = {{"b_sharp_bounded", contract::Measured(r.b_sharp_bounded)},
                            {"b_sharp_c1", contract::Measured(r.b_sharp_c1)}};
   json fixes = json::array();
@@ -116,6 +182,7 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
                                              "no value tried certified every requirement")},
                {"found", x.found},
                {"certified", x.found},
+               {"route", x.route.empty() ? json(nullptr) : json(x.route)},
                {"attempts", x.attempts},
                {"text", x.text}};
     if (x.found)
@@ -147,6 +214,10 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
   j["exit_status"] = r.ExitCode();
   const std::string sha = Sha256Hex(j.dump());
   j["certificate_sha256"] = sha;
+  if (r.trajectory.ran)  // durations only here, outside the hashed certificate
+    j["trajectory"]["timing"] = {{"search_seconds", r.trajectory.search_seconds},
+                                 {"tube_seconds", r.trajectory.tube_seconds},
+                                 {"validation_seconds", r.trajectory.validation_seconds}};
   return j;
 }
 
@@ -181,16 +252,51 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
     for (const auto& s : r.relaxed) o << " " << s;
     o << "\n";
   }
-  o << "requirements (certified, interval arithmetic):\n";
+  o << "requirements (certified, interval arithmetic; each proved by the condition bound or the trajectory "
+       "certificate):\n";
   for (const HardwareRequirement& q : hc.requirements) {
     char head[64];
     std::snprintf(head, sizeof head, "  %-13s", ToString(q.verdict));
-    o << head << q.name << ": " << q.lhs_label << " = " << FormatEnclosure(q.lhs) << "  " << q.relation << "  "
-      << q.rhs_label << " = " << FormatEnclosure(q.rhs) << "\n";
+    o << head << q.name << (q.route.empty() ? "" : " [proved by the " + q.route + "]")
+      << (q.needed ? "" : " [not needed]") << ": " << q.lhs_label << " = " << FormatEnclosure(q.lhs) << "  "
+      << q.relation << "  " << q.rhs_label << " = " << FormatEnclosure(q.rhs) << "\n";
     if (q.name != "rigidity" && !q.hypothesis)
-      o << "               margin " << FormatEnclosure(q.margin) << "; " << q.note << "\n";
-    else if (q.verdict != Verdict::kVerified && !q.note.empty())
+      o << "               condition bound " << ToString(q.condition_verdict) << ", margin "
+        << FormatEnclosure(q.margin) << "; " << q.note << "\n";
+    else if ((q.verdict != Verdict::kVerified || !q.needed) && !q.note.empty())
       o << "               " << q.note << "\n";
+    if (q.trajectory)
+      o << "               trajectory certificate " << ToString(q.trajectory->verdict) << ": "
+        << q.trajectory->lhs_label << " = " << FormatEnclosure(q.trajectory->lhs) << "  " << q.relation << "  "
+        << q.rhs_label << ", margin " << FormatEnclosure(q.trajectory->margin) << "; " << q.trajectory->note << "\n";
+    if (q.name == "final_error")
+      o << "               bearing errors within noise_bound could add about " << Num(r.final_error_noise_estimate)
+        << " (estimate, not certified: sqrt(m) deg_max noise_bound / lambda_w, a constant feedback error held by "
+           "the linearisation at the target)\n";
+  }
+  if (r.trajectory.ran) {
+    const analysis::TrajectoryRoute& t = r.trajectory;
+    o << "trajectory certificate (validated integration of the exact closed loop, exact bearings, from p0):";
+    if (const auto& tc = hc.trajectory) {
+      o << " " << tc->steps << " steps, " << (tc->completed ? "completed" : "stopped: " + tc->stop_reason) << "\n  ";
+      for (size_t k = 0; k < tc->claims.size(); ++k)
+        o << (k ? ", " : "") << tc->claims[k].name << " " << ToString(tc->claims[k].verdict);
+      o << "\n  the emitted gains are " << (t.reverified ? "" : "NOT ")
+        << "re-verified by it (collision, peak and final error each proved by the tube)\n";
+    } else {
+      o << " not run\n";
+    }
+    if (t.searched) {
+      o << "  trajectory route search: " << t.simulations << " simulations, " << t.candidates.size()
+        << " candidate(s) certified by the tube" << (t.feasible ? "" : " (none feasible in the simulations)") << ":\n";
+      for (const analysis::TubeCandidate& c : t.candidates)
+        o << "    a = " << FormatNumber(c.gains.a, 0) << ", b = " << FormatNumber(c.gains.b, 0)
+          << ", h = " << FormatNumber(c.gains.h, 0) << ", T_bar = " << FormatNumber(*c.gains.T_bar, 0) << ": "
+          << ToString(c.verdict)
+          << (c.success_rate ? ", validated success " + Num(*c.success_rate) : std::string(", not validated")) << "\n";
+    }
+    o << "  cost: search " << Num(t.search_seconds) << " s, tube " << Num(t.tube_seconds) << " s, validation of "
+      << "candidates " << Num(t.validation_seconds) << " s\n";
   }
   o << "bounds: k_max = " << FormatEnclosure(B.k_max) << ", lambda_max <= " << FormatBound(B.lambda_max.upper(), true)
     << ", wheel factor = " << FormatEnclosure(B.wheel_factor) << ", deg_max = " << B.degree_max << "\n";
@@ -212,12 +318,15 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
     const analysis::ValidationResult& v = *r.validation;
     o << "validation (simulated " << ToString(p.model) << "s: zero-order hold, latency, truncated Gaussian noise, "
       << "saturation; measurements, not certificates): " << v.runs << " runs, seed " << v.seed << "\n";
+    o << "  in plain words: the certificate assumes exact bearings; with bearing noise " << Num(100 * v.success_rate)
+      << " % of these runs met every tolerance (final error and distance)\n";
     o << "  success rate " << Num(v.success_rate) << ", max final error " << Num(v.max_final_error) << " (tolerance "
       << Num(B.final_error_tolerance) << "), min distance " << Num(v.min_distance) << " (gamma " << Num(r.gamma)
       << ")\n";
+    const HardwareRequirement* peak = hc.Find(p.unicycle() ? "peak_wheel_speed" : "peak_speed");
     o << "  peak " << (p.unicycle() ? "wheel speed " : "speed ") << Num(v.peak_command) << " (limit "
       << Num(p.speed_limit()) << ", certified bound "
-      << FormatBound(hc.Find(p.unicycle() ? "peak_wheel_speed" : "peak_speed")->lhs.upper(), true)
+      << FormatBound(peak->route == kRouteTrajectory ? peak->trajectory->lhs.upper() : peak->lhs.upper(), true)
       << "), runs hitting the limit " << v.runs_hitting_limit << "\n";
     if (r.falsified)
       o << "  FALSIFIED: " << v.exceed_model_bound

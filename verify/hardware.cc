@@ -28,9 +28,16 @@ Interval Margin(const std::string& relation, const Interval& lhs, const Interval
 HardwareRequirement Requirement(const std::string& name, const std::string& title, const std::string& lhs_label,
                                 const Interval& lhs, const std::string& relation, const std::string& rhs_label,
                                 const Interval& rhs) {
-  return HardwareRequirement{
-      name, title, lhs_label, rhs_label, relation, lhs, rhs, Margin(relation, lhs, rhs), Verdict::kInconclusive,
-      "",   false};
+  HardwareRequirement r;
+  r.name = name;
+  r.title = title;
+  r.lhs_label = lhs_label;
+  r.rhs_label = rhs_label;
+  r.relation = relation;
+  r.lhs = lhs;
+  r.rhs = rhs;
+  r.margin = Margin(relation, lhs, rhs);
+  return r;
 }
 
 // ‖e‖ of a d-vector of intervals.
@@ -121,7 +128,7 @@ const HardwareRequirement* HardwareCertificate::Find(const std::string& name) co
 }
 
 HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, double gamma, const RobotProfile& profile,
-                                    CertifyResult certificate) {
+                                    CertifyResult certificate, std::optional<TrajectoryCertificate> tube) {
   if (!gains.T_bar)
     throw InputError("hardware: the gains need T_bar (schedule (23)): give it with --T-bar or let hardware choose it");
   if (gains.T != profile.T)
@@ -129,9 +136,10 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
   if (profile.unicycle() && f.d != 2)
     throw InputError("hardware: model \"unicycle\" needs a planar formation (dimension 2), this one has dimension " +
                      std::to_string(f.d));
-  (void)gamma;
   HardwareCertificate hc;
   hc.certificate = std::move(certificate);
+  hc.trajectory = std::move(tube);
+  const TrajectoryCertificate* tc = hc.trajectory ? &*hc.trajectory : nullptr;
   const CertifyResult& cert = hc.certificate;
   HardwareBounds& B = hc.bounds;
   const Schedule sch(gains);
@@ -188,11 +196,48 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
     }
     hc.requirements.push_back(r);
   }
+  const size_t n_hypotheses = hc.requirements.size();
   const bool envelope_ok = envelope == Verdict::kVerified;
   const std::string envelope_why =
       "the bound rests on the envelope (11), whose hypotheses (rigidity, (7) and the preconditions) are not all "
       "verified (" +
       envelope_missing.substr(envelope_missing.empty() ? 0 : 1) + ")";
+
+  // Collision avoidance: Theorem 1 or 3 (through (7)), or the tube.
+  {
+    const Interval g(gamma);
+    const CertifiedCondition* c7 = nullptr;
+    for (const CertifiedCondition& c : cert.conditions)
+      if (c.name == "collision_7") c7 = &c;
+    HardwareRequirement r =
+        Requirement("collision", "every distance between agents above gamma", c7 ? c7->lhs_label : "(7)",
+                    c7 ? c7->lhs : Interval(0.0), c7 ? c7->relation : "<", c7 ? c7->rhs_label : "(7)",
+                    c7 ? c7->rhs : Interval(0.0));
+    const CertifiedClaim* claim = nullptr;
+    for (const CertifiedClaim& c : cert.claims)
+      if (c.name == "distance_above_gamma") claim = &c;
+    r.verdict = claim ? claim->verdict : Verdict::kInconclusive;
+    r.note = claim ? "certify's claim distance_above_gamma: " + claim->reason : "no claim";
+    if (tc) {
+      TubeDecision t;
+      t.lhs_label = "certified min distance along the tube";
+      t.lhs = tc->min_distance.range;
+      t.margin = t.lhs - g;
+      const TrajectoryClaim* ca = tc->Find("collision_avoided");
+      if (tc->min_distance.certified && t.lhs.lower() > g.upper()) {
+        t.verdict = Verdict::kVerified;
+        t.note = "every distance stays above gamma along the whole tube";
+      } else if (ca && ca->verdict != Verdict::kInconclusive) {
+        t.verdict = ca->verdict;
+        t.note = "claim collision_avoided: " + ca->evidence;
+      } else {
+        t.note = tc->min_distance.certified ? "the tube's lower bound does not clear gamma"
+                                            : "the tube certified no minimum distance (" + tc->stop_reason + ")";
+      }
+      r.trajectory = t;
+    }
+    hc.requirements.push_back(r);
+  }
 
   // Peak wheel speed (or speed).
   const Interval u0 = sch.initial_gain<Interval>() * FeedbackAtStart(f, p0);
@@ -204,6 +249,7 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
     B.has_peak_input = true;
     B.command_model = B.wheel_factor * B.peak_input + B.noise_command;
   }
+  bool peak_uses_envelope = false;
   {
     const bool model_usable = envelope_ok && B.has_peak_input && B.command_model.upper() < B.command_any_state.upper();
     HardwareRequirement r =
@@ -211,6 +257,7 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
                     profile.unicycle() ? "peak wheel speed within max_wheel_speed" : "peak speed within max_speed",
                     profile.unicycle() ? "certified peak wheel speed" : "certified peak speed",
                     model_usable ? B.command_model : B.command_any_state, "<=", limit_label, limit);
+    peak_uses_envelope = model_usable;
     r.verdict = AtMost(r.lhs, limit, &B.command_at_t0, false);
     const std::string factor = profile.unicycle() ? " sqrt(1 + (W/2l)^2)" : "";
     if (model_usable) {
@@ -225,6 +272,30 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
     if (r.verdict == Verdict::kRefuted)
       r.note += "; refuted: already at t0 the input with exact bearings needs " + FormatInterval(B.command_at_t0) +
                 " at the worst heading";
+    if (tc) {
+      TubeDecision t;
+      t.lhs_label = std::string(profile.unicycle() ? "sqrt(1 + (W/2l)^2) " : "") +
+                    "(tube's peak max_i ||u_i|| + k_max deg_max noise_bound)";
+      if (tc->peak_agent_input.certified) {
+        B.command_tube = B.wheel_factor * tc->peak_agent_input.range + B.noise_command;
+        B.has_tube_command = true;
+        t.lhs = B.command_tube;
+        t.margin = limit - t.lhs;
+        const Interval reached = B.wheel_factor * tc->peak_agent_input.range;
+        t.verdict = AtMost(t.lhs, limit, &reached, false);
+        t.note =
+            "the trajectory certificate's sup over [t0, t0+T) of max_i ||u_i|| along the exact trajectory, plus what "
+            "bearing errors within noise_bound add at the largest gain";
+        if (t.verdict == Verdict::kRefuted)
+          t.note +=
+              "; refuted: with exact bearings the input reaches " + FormatInterval(reached) + " at the worst heading";
+      } else {
+        t.lhs = Interval(0.0, kInf);
+        t.margin = limit - t.lhs;
+        t.note = "the tube certified no peak input (" + tc->stop_reason + ")";
+      }
+      r.trajectory = t;
+    }
     hc.requirements.push_back(r);
   }
 
@@ -274,6 +345,24 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
       if (r.verdict != Verdict::kVerified)
         r.note += "; the bound exceeds the tolerance, which proves nothing against it (the bound is not tight)";
     }
+    if (tc) {
+      TubeDecision t;
+      t.lhs_label = "tube's certified ||delta(t0+T)||";
+      if (tc->delta_at_T.certified) {
+        t.lhs = tc->delta_at_T.range;
+        t.margin = r.rhs - t.lhs;
+        t.verdict = t.lhs.upper() <= r.rhs.lower()  ? Verdict::kVerified
+                    : t.lhs.lower() > r.rhs.upper() ? Verdict::kRefuted
+                                                    : Verdict::kInconclusive;
+        t.note = "the exact trajectory's ||delta(t0+T)|| (continuous-time model, exact bearings)" +
+                 std::string(t.verdict == Verdict::kRefuted ? "; refuted: it certainly exceeds the tolerance" : "");
+      } else {
+        t.lhs = Interval(0.0, kInf);
+        t.margin = r.rhs - t.lhs;
+        t.note = "the tube certified no ||delta(t0+T)|| (" + tc->stop_reason + ")";
+      }
+      r.trajectory = t;
+    }
     hc.requirements.push_back(r);
   }
 
@@ -292,8 +381,39 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
     hc.requirements.push_back(r);
   }
 
+  // Either route proves a requirement; a refutation by either stands (both are sound).
+  for (HardwareRequirement& r : hc.requirements) {
+    r.condition_verdict = r.verdict;
+    const Verdict tube_verdict = r.trajectory ? r.trajectory->verdict : Verdict::kInconclusive;
+    if (r.verdict == Verdict::kRefuted || tube_verdict == Verdict::kRefuted)
+      r.verdict = Verdict::kRefuted;
+    else if (r.verdict == Verdict::kVerified || tube_verdict == Verdict::kVerified)
+      r.verdict = Verdict::kVerified;
+    if (r.verdict == Verdict::kVerified)
+      r.route = r.condition_verdict == Verdict::kVerified ? kRouteCondition : kRouteTrajectory;
+  }
+  // The hypotheses are premises of the condition route only: collision (Theorem
+  // 1/3), the envelope (11) for the final error and the peak (12)-(14). When the
+  // tube proved collision and the final error, and the peak is proved by the
+  // tube or by the bound that holds at every state, no requirement rests on them.
+  auto by_tube = [&](const char* name) {
+    const HardwareRequirement* q = hc.Find(name);
+    return q && q->trajectory && q->trajectory->verdict == Verdict::kVerified;
+  };
+  const HardwareRequirement* peak = hc.Find(profile.unicycle() ? "peak_wheel_speed" : "peak_speed");
+  const bool peak_free = by_tube(profile.unicycle() ? "peak_wheel_speed" : "peak_speed") ||
+                         (peak && peak->condition_verdict == Verdict::kVerified && !peak_uses_envelope);
+  const bool free_of_hypotheses = by_tube("collision") && by_tube("final_error") && peak_free;
+  for (size_t k = 0; k < n_hypotheses; ++k) {
+    hc.requirements[k].needed = !free_of_hypotheses;
+    if (free_of_hypotheses)
+      hc.requirements[k].note +=
+          (hc.requirements[k].note.empty() ? "" : "; ") +
+          std::string("not needed: the trajectory certificate proves collision, peak and final error directly");
+  }
   hc.verdict = Verdict::kVerified;
-  for (const HardwareRequirement& r : hc.requirements) hc.verdict = And(hc.verdict, r.verdict);
+  for (const HardwareRequirement& r : hc.requirements)
+    if (r.needed) hc.verdict = And(hc.verdict, r.verdict);
   return hc;
 }
 

@@ -5,6 +5,7 @@
 // the two sides compared and the margin.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,10 +14,28 @@
 #include "lib/verdict.h"
 #include "verify/certify.h"
 #include "verify/interval.h"
+#include "verify/trajectory.h"
 
 namespace bearing_cert {
 
+/// The routes that can prove a requirement (docs/theory.md §7.1).
+inline constexpr const char* kRouteCondition = "condition bound";
+inline constexpr const char* kRouteTrajectory = "trajectory certificate";
+
+/// The trajectory certificate's side of a requirement: `lhs relation rhs`
+/// with the tube's certified numbers (verify/trajectory.h).
+struct TubeDecision {
+  std::string lhs_label;
+  Interval lhs{0.0};
+  Interval margin{0.0};
+  Verdict verdict = Verdict::kInconclusive;
+  std::string note;
+};
+
 /// One requirement: `lhs relation rhs`, decided for the whole enclosure.
+/// lhs, margin and note are the condition route's (the paper's bounds);
+/// `trajectory` the tube's when it decides this requirement; `verdict` is
+/// verified when either route proves it.
 struct HardwareRequirement {
   std::string name;   ///< JSON name: rigidity, collision_7, gain_20, ..., peak_wheel_speed, sampled_data, final_error,
                       ///< noise_at_target
@@ -29,6 +48,13 @@ struct HardwareRequirement {
   Verdict verdict = Verdict::kInconclusive;
   std::string note;         ///< why this verdict, and for which model the bound holds
   bool hypothesis = false;  ///< one of the theorem's hypotheses (or rigidity), not a physical requirement
+  Verdict condition_verdict = Verdict::kInconclusive;  ///< the condition route's own verdict
+  std::optional<TubeDecision> trajectory;              ///< the tube's decision (collision, peak, final error)
+  /// Which route proved it (kRouteCondition or kRouteTrajectory), "" when none did.
+  std::string route;
+  /// False for a hypothesis the verdict does not rest on: the trajectory
+  /// certificate proved every physical requirement that would have needed it.
+  bool needed = true;
 };
 
 /// Certified quantities of the deployment (enclosures).
@@ -53,6 +79,11 @@ struct HardwareBounds {
   double final_error_tolerance = 0;
   bool final_error_default = false;  ///< tolerance = 1 % of s* (rounded down)
   Interval noise_command{0.0};  ///< c · k_max · deg_max · η: the wheel speed bearing errors can drive at the target
+  /// The trajectory route's peak: c · (peak_agent_input + k_max · deg_max · η),
+  /// the tube's certified sup of max_i ‖u_i‖ plus what bearing errors add
+  /// (`has_tube_command` false when the tube certified no peak).
+  Interval command_tube{0.0};
+  bool has_tube_command = false;
 };
 
 /// The hardware certificate.
@@ -60,7 +91,9 @@ struct HardwareCertificate {
   CertifyResult certificate;  ///< Theorem 2 or 4 for the gains, exactly as `certify` computes it
   HardwareBounds bounds;
   std::vector<HardwareRequirement> requirements;  ///< rigidity and the hypotheses first, then the physical ones
-  Verdict verdict = Verdict::kInconclusive;       ///< And over every requirement
+  Verdict verdict = Verdict::kInconclusive;       ///< And over every needed requirement
+  /// The trajectory certificate used for the second route (none: not run).
+  std::optional<TrajectoryCertificate> trajectory;
   /// Exit status as `certify`: 0 verified, 1 refuted, 3 inconclusive.
   int ExitCode() const;
   /// The requirement named `name`, or nullptr.
@@ -72,10 +105,15 @@ struct HardwareCertificate {
 Interval LambdaMaxUpperBound(const Formation& f, int* degree_max);
 
 /// Decides every requirement for f's gains (schedule (23): T_bar given,
-/// gains.T == profile.T) from `certificate`, computed for the same formation.
+/// gains.T == profile.T) from `certificate`, computed for the same formation,
+/// and, when `tube` is given (ProveTrajectory for the same gains, γ and
+/// start), by the trajectory certificate too: collision from its certified
+/// minimum distance, the peak from its certified peak of max_i ‖u_i‖, the
+/// final error from its certified ‖δ(t0+T)‖.
 /// @throws InputError when the gains have no T_bar, T differs from the
 ///   profile's, or a unicycle profile meets a formation with d != 2.
 HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, double gamma, const RobotProfile& profile,
-                                    CertifyResult certificate);
+                                    CertifyResult certificate,
+                                    std::optional<TrajectoryCertificate> tube = std::nullopt);
 
 }  // namespace bearing_cert

@@ -205,6 +205,7 @@ HardwareRun Hardware(const SourceLoader& load, const std::function<ProfileSource
     o.fixed = g;
   }
   o.validate = args.validate;
+  o.trajectory = args.trajectory;
   o.validation = args.validation;
   o.progress = c.progress;
   an::HardwareResult r = an::RunHardware(p, ps.profile, o);

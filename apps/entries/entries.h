@@ -129,6 +129,7 @@ struct HardwareArgs {
   std::string node_name = "bearing_formation_controller";
   analysis::ValidationOptions validation;  ///< runs, seed, threads
   bool validate = true;
+  bool trajectory = true;  ///< the trajectory certificate's route (--no-trajectory: off)
 };
 struct HardwareRun {
   Outcome out;
