@@ -477,12 +477,21 @@ struct TubeModel {
 
   std::array<double, kNumReq> G(const Gains& g) const {
     std::array<double, kNumReq> r = m->G(g);
+    // Far outside the closed-form requirements (sampled data, noise: the peak
+    // is at least the noise term), a point is infeasible whatever the
+    // simulation says, and its huge gains make the integration stiff: skip it.
+    const double analytic = std::max(r[kSampled], r[kNoise]);
+    if (analytic > 1) {
+      r[kGain] = r[kPeak] = r[kFinal] = analytic;
+      return r;
+    }
     Formation f = *file;
     f.gains = GainSpec{g.a, g.b, g.h, g.T, g.T_bar};
     SimulateOptions so;
     so.post_time = 0;
     so.rtol = 1e-8;
     so.grid = 400;
+    so.max_steps = 20000;  // a bounded cost; a stopped simulation counts as failed
     ++*simulations;
     SimulationResult sr;
     try {
@@ -490,7 +499,7 @@ struct TubeModel {
     } catch (const InputError&) {
       sr.status = SimulationStatus::kFailed;
     }
-    if (sr.status == SimulationStatus::kFailed) {
+    if (sr.status != SimulationStatus::kOk) {
       r[kGain] = r[kPeak] = r[kFinal] = kInf;
       return r;
     }
@@ -555,6 +564,19 @@ TubeSearch SearchGainsTube(const Model& m, const Formation& model_file, const Sp
 
 /// A fresh search and certificate for (file, profile), as `hardware` would
 /// run them: the gains when every requirement is certified.
+/// Every requirement the trajectory certificate decides (collision, peak,
+/// final error) is verified by it, and the tube reached its end.
+bool Reverified(const HardwareCertificate& hc) {
+  if (!hc.trajectory || !hc.trajectory->completed) return false;
+  int proved = 0;
+  for (const HardwareRequirement& q : hc.requirements)
+    if (q.trajectory) {
+      if (q.trajectory->verdict != Verdict::kVerified) return false;
+      ++proved;
+    }
+  return proved == 3;
+}
+
 /// The validation of `gains` (analysis/hardware_validation.h) against the
 /// bounds the certificate `hc` used.
 ValidationResult ValidateGains(const Prepared& pr, const RobotProfile& profile, double gamma, const Gains& gains,
@@ -621,27 +643,41 @@ TubeChoice ChooseByTube(const Formation& file, const Prepared& pr, const RobotPr
 }
 
 /// Budgets of the trajectory route: the full run, and each fresh search of a fix.
-constexpr int kTubeEvaluations = 150, kFixTubeEvaluations = 60;
+constexpr int kTubeEvaluations = 250, kFixTubeEvaluations = 80;
+
+/// A certified fix's gains: the route that proved them and whether the
+/// trajectory certificate re-verifies them.
+struct FixGains {
+  Gains gains;
+  std::string route;
+  bool reverified = false;
+};
 
 /// A fresh search and certificate for (file, profile), as `hardware` would
-/// run them (without the validation): the gains and the route when every
-/// requirement is certified, by the condition route (re-verified by the tube
-/// with `tube`) or, with `tube_search`, by the trajectory route's search.
-std::optional<std::pair<Gains, std::string>> CertifiedGains(const Formation& file, const RobotProfile& profile,
-                                                            double gamma, const SpectrumOptions& so,
-                                                            const SpectrumResult* spectrum, bool tube,
-                                                            bool tube_search) {
+/// run them (without the validation): the gains when every requirement is
+/// certified, by the condition route or, with `tube_search`, by the
+/// trajectory route's search (one candidate, `hint` as one start); with
+/// `tube`, the gains found are re-verified by the trajectory certificate.
+std::optional<FixGains> CertifiedGains(const Formation& file, const RobotProfile& profile, double gamma,
+                                       const SpectrumOptions& so, const SpectrumResult* spectrum, bool tube,
+                                       bool tube_search, const std::optional<Gains>& hint) {
   try {
     const Prepared pr = Prepare(file, profile, gamma, so, spectrum);
     if (!(pr.model.K > 0) || !std::isfinite(pr.model.K)) return std::nullopt;
     const Offer offer = SearchGains(pr.model, profile);
-    if (offer.feasible &&
-        CertifyGains(file, pr.spectrum, profile, gamma, offer.gains, tube).verdict == Verdict::kVerified)
-      return std::make_pair(offer.gains, std::string(kRouteCondition));
+    if (offer.feasible && CertifyGains(file, pr.spectrum, profile, gamma, offer.gains).verdict == Verdict::kVerified) {
+      FixGains fg{offer.gains, kRouteCondition, false};
+      if (tube) fg.reverified = Reverified(CertifyGains(file, pr.spectrum, profile, gamma, offer.gains, true));
+      return fg;
+    }
     if (!tube_search) return std::nullopt;
-    const TubeChoice tc = ChooseByTube(file, pr, profile, gamma, offer.gains, kFixTubeEvaluations, 2, nullptr);
+    std::optional<Gains> start = hint;
+    if (start) start->T = profile.T;
+    if (start && !(*start->T_bar > start->T)) start->T_bar = profile.T + (*hint->T_bar - hint->T);
+    const TubeChoice tc = ChooseByTube(file, pr, profile, gamma, start ? start : std::optional<Gains>(offer.gains),
+                                       kFixTubeEvaluations, 1, nullptr);
     if (!tc.chosen) return std::nullopt;
-    return std::make_pair(tc.route.candidates[*tc.chosen].gains, std::string(kRouteTrajectory));
+    return FixGains{tc.route.candidates[*tc.chosen].gains, kRouteTrajectory, Reverified(tc.certificates[*tc.chosen])};
   } catch (const InputError&) {  // a changed formation the certificate refuses as input
     return std::nullopt;
   }
@@ -714,13 +750,14 @@ constexpr std::array<double, 5> kOutward{1, 1.02, 1.1, 1.5, 3};
 constexpr std::array<double, 3> kTubeOutward{1, 1.02, 1.1};
 
 FeasibilityFix CertifiedFix(const FixSpec& s, double gamma, const SpectrumOptions& so, const SpectrumResult& spectrum,
-                            bool tube) {
+                            bool tube, const std::optional<Gains>& hint) {
   FeasibilityFix fx;
   fx.parameter = s.parameter;
   fx.current = s.current;
+  fx.tube_estimate = s.tube_estimate;
   fx.needed = s.larger ? kInf : 0;
   // From `estimate` outward, `steps` values: the first one certified is the fix.
-  auto outward = [&](double estimate, auto steps, bool tube_search) {
+  auto outward = [&](double estimate, auto steps, bool tube_search, const std::optional<Gains>& start) {
     double last = 0;
     for (size_t k = 0; k < steps.size(); ++k) {
       const double v = s.integer ? estimate + static_cast<double>(k)
@@ -731,23 +768,32 @@ FeasibilityFix CertifiedFix(const FixSpec& s, double gamma, const SpectrumOption
       if (!changed) return false;
       ++fx.attempts;
       const auto g = CertifiedGains(changed->first, changed->second, gamma, so, s.same_spectrum ? &spectrum : nullptr,
-                                    tube, tube_search);
+                                    tube, tube_search, start);
       if (!g) continue;
       fx.found = true;
       fx.needed = v;
-      fx.gains = g->first;
-      fx.route = g->second;
+      fx.gains = g->gains;
+      fx.route = g->route;
+      fx.reverified = g->reverified;
       fx.text = s.parameter + " = " + Num(v) + s.unit + " (now " + Num(s.current) + s.unit +
-                "): a fresh search certifies every requirement (" + g->second + ") with a = " + Num(fx.gains.a) +
-                ", b = " + Num(fx.gains.b) + ", h = " + Num(fx.gains.h) + ", T_bar = " + Num(*fx.gains.T_bar);
+                "): a fresh search certifies every requirement (" + g->route + ") with a = " + Num(fx.gains.a) +
+                ", b = " + Num(fx.gains.b) + ", h = " + Num(fx.gains.h) + ", T_bar = " + Num(*fx.gains.T_bar) +
+                (tube ? g->reverified ? ", re-verified by the trajectory certificate"
+                                      : ", NOT re-verified by the trajectory certificate"
+                      : "");
       return true;
     }
     return false;
   };
-  if (tube && s.tube_estimate > 0 && (s.estimate <= 0 || (s.larger == (s.tube_estimate < s.estimate))) &&
-      outward(s.tube_estimate, kTubeOutward, true))
+  const bool tube_first =
+      tube && s.tube_estimate > 0 && (s.estimate <= 0 || s.larger == (s.tube_estimate < s.estimate));
+  if (tube_first && outward(s.tube_estimate, kTubeOutward, true, hint)) return fx;
+  if (s.estimate > 0 && outward(s.estimate, kOutward, false, std::nullopt)) {
+    if (tube_first)
+      fx.text += "; the trajectory route's estimate " + Num(s.tube_estimate) + s.unit + " and " +
+                 std::to_string(kTubeOutward.size() - 1) + " values outward certified no value";
     return fx;
-  if (s.estimate > 0 && outward(s.estimate, kOutward, false)) return fx;
+  }
   fx.text = s.estimate > 0 || s.tube_estimate > 0
                 ? "no certified " + s.parameter + ": " + std::to_string(fx.attempts) +
                       " fresh searches from the floating-point estimate" +
@@ -762,13 +808,20 @@ FeasibilityFix CertifiedFix(const FixSpec& s, double gamma, const SpectrumOption
 /// (log bisection, 8 steps) at which its simulation search finds a feasible
 /// point with the model changed; 0 when none at fmax.
 template <typename Change>
-double TubeFeasibleFactor(const Prepared& pr, const RobotProfile& profile, double fmax, Change change, int* sims) {
+double TubeFeasibleFactor(const Prepared& pr, const RobotProfile& profile, double fmax, Change change,
+                          const std::optional<Gains>& hint, int* sims) {
   auto feasible = [&](double k) {
     Model mk = pr.model;
     change(mk, k);
     RobotProfile pk = profile;
     pk.T = mk.T;
-    return SearchGainsTube(mk, pr.model_file, pr.spectrum, pk, std::nullopt, 40, 1, sims).feasible;
+    std::optional<Gains> start = hint;
+    if (start) {
+      start->T_bar = mk.T + (*start->T_bar - start->T);
+      start->T = mk.T;
+    }
+    const TubeSearch ts = SearchGainsTube(mk, pr.model_file, pr.spectrum, pk, start, kFixTubeEvaluations, 1, sims);
+    return ts.feasible;
   };
   if (!feasible(fmax)) return 0;
   double lo = 1, hi = fmax;
@@ -782,7 +835,8 @@ double TubeFeasibleFactor(const Prepared& pr, const RobotProfile& profile, doubl
 /// One certified fix per parameter (T, the speed limit, the control rate,
 /// the number of leaders, the formation's scale), or none.
 std::vector<FeasibilityFix> CertifiedFixes(const Formation& file, const RobotProfile& profile, const Prepared& pr,
-                                           double gamma, const SpectrumOptions& so, bool tube, int* sims) {
+                                           double gamma, const SpectrumOptions& so, bool tube,
+                                           const std::optional<Gains>& hint, int* sims) {
   const Model& m = pr.model;
   const SpectrumResult& spectrum = pr.spectrum;
   using Changed = std::optional<std::pair<Formation, RobotProfile>>;
@@ -837,13 +891,13 @@ std::vector<FeasibilityFix> CertifiedFixes(const Formation& file, const RobotPro
                    false, false, [&](double v) -> Changed { return std::make_pair(Scaled(file, v), profile); }, false});
   if (tube) {  // the trajectory route's estimates, for the two parameters it is sensitive to
     specs[0].tube_estimate = profile.T * TubeFeasibleFactor(
-                                             pr, profile, 16, [](Model& mk, double k) { mk.T *= k; }, sims);
+                                             pr, profile, 16, [](Model& mk, double k) { mk.T *= k; }, hint, sims);
     specs[1].tube_estimate = m.limit * TubeFeasibleFactor(
-                                           pr, profile, 16, [](Model& mk, double k) { mk.limit *= k; }, sims);
+                                           pr, profile, 16, [](Model& mk, double k) { mk.limit *= k; }, hint, sims);
   }
   std::vector<FeasibilityFix> fixes;
   for (const FixSpec& s : specs) {
-    FeasibilityFix fx = CertifiedFix(s, gamma, so, spectrum, tube);
+    FeasibilityFix fx = CertifiedFix(s, gamma, so, spectrum, tube, hint);
     if (s.parameter == "leaders" && fx.found)
       fx.text = std::to_string(static_cast<int>(fx.needed)) + " leaders (now " + Num(s.current) +
                 "; agents promoted in index order, each held at its target)" + fx.text.substr(fx.text.find(':'));
@@ -951,24 +1005,24 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
   res.b_sharp_bounded = BSharp(0, chosen.h, m.design.scalars.lambda_w);
   res.b_sharp_c1 = BSharp(1, chosen.h, m.design.scalars.lambda_w);
   {
+    // What bearing errors could add to the final error (an estimate): near the
+    // target the deviation from the exact trajectory obeys e' <= -k lambda_w e +
+    // k ||w||, ||w|| <= sqrt(m) deg_max eta, so e(t0+T) <= ||w||/lambda_w (1 -
+    // exp(-lambda_w int k)), int k = a T + b h ln(T_bar/(T_bar - T)).
     int moving = 0;
     for (bool l : file.leader_mask()) moving += l ? 0 : 1;
-    res.final_error_noise_estimate =
-        m.lambda_bar > 0 && m.design.scalars.lambda_w > 0
-            ? std::sqrt(static_cast<double>(moving)) * m.deg * m.eta / m.design.scalars.lambda_w
-            : kInf;
+    const double lw = m.design.scalars.lambda_w;
+    const double w = std::sqrt(static_cast<double>(moving)) * m.deg * m.eta;
+    const double k_int =
+        chosen.a * chosen.T + chosen.b * chosen.h * std::log(*chosen.T_bar / (*chosen.T_bar - chosen.T));
+    res.final_error_noise_estimate = lw > 0 ? w / lw * -std::expm1(-lw * k_int) : w * k_int;
   }
-  if (const auto& tc = res.certificate.trajectory) {
-    bool all = true;
-    for (const char* name : {"collision", m.names[kPeak], m.names[kFinal]}) {
-      const HardwareRequirement* q = res.certificate.Find(name);
-      all = all && q && q->trajectory && q->trajectory->verdict == Verdict::kVerified;
-    }
-    res.trajectory.reverified = all && tc->completed;
-  }
+  res.trajectory.reverified = Reverified(res.certificate);
   if (res.searched && !res.feasible) {
     progress("certified fixes (a fresh search and certificate per value)");
-    res.fixes = CertifiedFixes(file, profile, pr, gamma, o.spectrum, o.trajectory, &res.trajectory.simulations);
+    res.fixes = CertifiedFixes(file, profile, pr, gamma, o.spectrum, o.trajectory,
+                               res.trajectory.chosen ? std::optional<Gains>(chosen) : std::nullopt,
+                               &res.trajectory.simulations);
   }
 
   if (o.validate) {

@@ -51,6 +51,10 @@ struct FeasibilityFix {
   bool found = false;  ///< a certified fix
   Gains gains;         ///< the gains the fresh search chose and the certificate verified (found)
   int attempts = 0;    ///< fresh searches run
+  /// The trajectory route's floating-point estimate (0: none or not tried).
+  double tube_estimate = 0;
+  /// The fix's gains are re-verified by the trajectory certificate (found, trajectory route on).
+  bool reverified = false;
   std::string text;
 };
 
@@ -107,8 +111,9 @@ struct HardwareResult {
   double gamma = 0;
   TrajectoryRoute trajectory;
   /// What bounded bearing errors could add to the final error, an estimate
-  /// (linearisation at the target: a constant feedback error of at most
-  /// sqrt(m) deg_max η held by B*_w, m the agents that move): sqrt(m) deg_max η / λ_w.
+  /// (linearisation at the target, a worst-case constant feedback error of at
+  /// most ‖w‖ = sqrt(m) deg_max η, m the agents that move, against the rate
+  /// k λ_w): ‖w‖/λ_w · (1 − exp(−λ_w ∫k)), ∫k over [t0, t0+T].
   double final_error_noise_estimate = 0;
   /// 0 verified, 1 refuted or falsified by validation, 3 inconclusive.
   int ExitCode() const;

@@ -53,7 +53,7 @@ json Tube(const TubeValue& v) {
 }
 
 // The trajectory route: what the tube certified for the emitted gains, the
-// candidates it certified, and its cost (durations only in "timing").
+// candidates it certified (its durations are in the top-level `timing`).
 json TrajectoryRouteJson(const analysis::HardwareResult& r) {
   const analysis::TrajectoryRoute& t = r.trajectory;
   if (!t.ran) return nullptr;
@@ -142,6 +142,9 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
       rq["trajectory"] = {{"verdict", ToString(q.trajectory->verdict)},
                           {"lhs", Enc(q.trajectory->lhs)},
                           {"lhs_label", q.trajectory->lhs_label},
+                          {"relation", q.trajectory->relation},
+                          {"rhs", Enc(q.trajectory->rhs)},
+                          {"rhs_label", q.trajectory->rhs_label},
                           {"margin", Enc(q.trajectory->margin)},
                           {"note", q.trajectory->note}};
     else
@@ -183,6 +186,10 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
                {"found", x.found},
                {"certified", x.found},
                {"route", x.route.empty() ? json(nullptr) : json(x.route)},
+               {"trajectory_estimate",
+                contract::Measured(x.tube_estimate > 0 ? std::optional<double>(x.tube_estimate) : std::nullopt,
+                                   "none: the trajectory route found no value or was off")},
+               {"reverified", x.reverified},
                {"attempts", x.attempts},
                {"text", x.text}};
     if (x.found)
@@ -214,10 +221,11 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
   j["exit_status"] = r.ExitCode();
   const std::string sha = Sha256Hex(j.dump());
   j["certificate_sha256"] = sha;
-  if (r.trajectory.ran)  // durations only here, outside the hashed certificate
-    j["trajectory"]["timing"] = {{"search_seconds", r.trajectory.search_seconds},
-                                 {"tube_seconds", r.trajectory.tube_seconds},
-                                 {"validation_seconds", r.trajectory.validation_seconds}};
+  if (r.trajectory.ran) {  // durations only in `timing`, outside the hashed certificate
+    j["timing"]["trajectory_search_s"] = r.trajectory.search_seconds;
+    j["timing"]["trajectory_tube_s"] = r.trajectory.tube_seconds;
+    j["timing"]["trajectory_validation_s"] = r.trajectory.validation_seconds;
+  }
   return j;
 }
 
@@ -257,7 +265,7 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
   for (const HardwareRequirement& q : hc.requirements) {
     char head[64];
     std::snprintf(head, sizeof head, "  %-13s", ToString(q.verdict));
-    o << head << q.name << (q.route.empty() ? "" : " [proved by the " + q.route + "]")
+    o << head << q.name << (q.route.empty() || q.hypothesis ? "" : " [proved by the " + q.route + "]")
       << (q.needed ? "" : " [not needed]") << ": " << q.lhs_label << " = " << FormatEnclosure(q.lhs) << "  "
       << q.relation << "  " << q.rhs_label << " = " << FormatEnclosure(q.rhs) << "\n";
     if (q.name != "rigidity" && !q.hypothesis)
@@ -267,12 +275,17 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
       o << "               " << q.note << "\n";
     if (q.trajectory)
       o << "               trajectory certificate " << ToString(q.trajectory->verdict) << ": "
-        << q.trajectory->lhs_label << " = " << FormatEnclosure(q.trajectory->lhs) << "  " << q.relation << "  "
-        << q.rhs_label << ", margin " << FormatEnclosure(q.trajectory->margin) << "; " << q.trajectory->note << "\n";
+        << q.trajectory->lhs_label << " = " << FormatEnclosure(q.trajectory->lhs) << "  " << q.trajectory->relation
+        << "  " << q.trajectory->rhs_label << " = " << FormatEnclosure(q.trajectory->rhs) << ", margin "
+        << FormatEnclosure(q.trajectory->margin) << "; " << q.trajectory->note << "\n";
     if (q.name == "final_error")
       o << "               bearing errors within noise_bound could add about " << Num(r.final_error_noise_estimate)
-        << " (estimate, not certified: sqrt(m) deg_max noise_bound / lambda_w, a constant feedback error held by "
-           "the linearisation at the target)\n";
+        << " (estimate, not certified: worst-case constant bearing errors in the linearisation at the target, "
+           "sqrt(m) deg_max noise_bound / lambda_w (1 - exp(-lambda_w int k dt)))"
+        << (r.validation ? "; measured with random noise: max final error " + Num(r.validation->max_final_error) +
+                               " over " + std::to_string(r.validation->runs) + " validation runs"
+                         : std::string())
+        << "\n";
   }
   if (r.trajectory.ran) {
     const analysis::TrajectoryRoute& t = r.trajectory;

@@ -860,7 +860,7 @@ std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g,
   std::vector<std::string> head = {"report.html",     "report.md",      "certificate.json",
                                    "simulation.json", "trajectory.csv", std::string(kAnimationStem) + ".svg"};
   if (r.hardware) {
-    WriteFileAtomic(dir + "/hardware.json", r.hardware->json.dump(2) + "\n", inputs);
+    WriteFileAtomic(dir + "/hardware.json", contract::WithoutTiming(r.hardware->json).dump(2) + "\n", inputs);
     head.emplace_back("hardware.json");
   }
   files.insert(files.begin(), head.begin(), head.end());

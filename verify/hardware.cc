@@ -222,6 +222,9 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
       TubeDecision t;
       t.lhs_label = "certified min distance along the tube";
       t.lhs = tc->min_distance.range;
+      t.relation = ">";
+      t.rhs_label = "gamma";
+      t.rhs = g;
       t.margin = t.lhs - g;
       const TrajectoryClaim* ca = tc->Find("collision_avoided");
       if (tc->min_distance.certified && t.lhs.lower() > g.upper()) {
@@ -276,6 +279,9 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
       TubeDecision t;
       t.lhs_label = std::string(profile.unicycle() ? "sqrt(1 + (W/2l)^2) " : "") +
                     "(tube's peak max_i ||u_i|| + k_max deg_max noise_bound)";
+      t.relation = "<=";
+      t.rhs_label = limit_label;
+      t.rhs = limit;
       if (tc->peak_agent_input.certified) {
         B.command_tube = B.wheel_factor * tc->peak_agent_input.range + B.noise_command;
         B.has_tube_command = true;
@@ -348,6 +354,9 @@ HardwareCertificate CertifyHardware(const Formation& f, const Gains& gains, doub
     if (tc) {
       TubeDecision t;
       t.lhs_label = "tube's certified ||delta(t0+T)||";
+      t.relation = r.relation;
+      t.rhs_label = r.rhs_label;
+      t.rhs = r.rhs;
       if (tc->delta_at_T.certified) {
         t.lhs = tc->delta_at_T.range;
         t.margin = r.rhs - t.lhs;

@@ -25,8 +25,8 @@ inline constexpr const char* kRouteTrajectory = "trajectory certificate";
 /// The trajectory certificate's side of a requirement: `lhs relation rhs`
 /// with the tube's certified numbers (verify/trajectory.h).
 struct TubeDecision {
-  std::string lhs_label;
-  Interval lhs{0.0};
+  std::string lhs_label, relation, rhs_label;
+  Interval lhs{0.0}, rhs{0.0};
   Interval margin{0.0};
   Verdict verdict = Verdict::kInconclusive;
   std::string note;

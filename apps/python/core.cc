@@ -322,13 +322,14 @@ PYBIND11_MODULE(_core, m) {
       "hardware",
       [](const bc::Source& src, const bc::ProfileSource& profile, OptD a, OptD b, OptD h, OptD T_bar, OptD gamma,
          const std::string& spectrum_path, std::optional<int> runs, std::optional<std::uint64_t> seed,
-         std::optional<int> threads, bool validate, const std::string& node_name) {
+         std::optional<int> threads, bool validate, const std::string& node_name, bool trajectory) {
         const bc::commands::CommonOptions c = Common(spectrum_path, a, b, h, std::nullopt, T_bar, gamma);
         bc::commands::HardwareArgs args;
         Set(args.validation.runs, runs);
         Set(args.validation.seed, seed);
         Set(args.validation.threads, threads);
         args.validate = validate;
+        args.trajectory = trajectory;
         args.node_name = node_name;
         const bc::commands::HardwareRun r = Released([&] {
           return bc::commands::Hardware(
@@ -342,5 +343,5 @@ PYBIND11_MODULE(_core, m) {
       py::arg("h") = py::none(), py::arg("T_bar") = py::none(), py::arg("gamma") = py::none(),
       py::arg("spectrum_path") = "auto", py::arg("runs") = py::none(), py::arg("seed") = py::none(),
       py::arg("threads") = py::none(), py::arg("validate") = true,
-      py::arg("node_name") = "bearing_formation_controller");
+      py::arg("node_name") = "bearing_formation_controller", py::arg("trajectory") = true);
 }

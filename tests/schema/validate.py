@@ -223,6 +223,8 @@ def self_test():
                 lambda m: m.__setitem__("peak_wheel_speed_bound", m.pop("peak_speed_bound")),
             "a short certificate_sha256": lambda m: m.__setitem__("certificate_sha256", "abc"),
             "an exit status of 2": lambda m: m.__setitem__("exit_status", 2),
+            "a route spelled tube": lambda m: m["requirements"][-1].__setitem__("route", "tube"),
+            "a requirement without its trajectory decision": lambda m: m["requirements"][-1].pop("trajectory"),
         }.items():
             if not contract_errors(mutant_of(hw, change), "hardware"):
                 fail("self-test: the hardware schema accepts " + name)
@@ -326,6 +328,7 @@ def check_hardware(tmp):
         (near, quad, given + (no_validate if QUICK else [])),  # given gains: no search
         (cube, quad, no_validate),  # leaderless: theorem 2
         (near, quad, no_validate + ["--out", params]),  # ros2_params
+        (six, mona, no_validate + ["--no-trajectory"]),  # trajectory null, condition route alone
     ]
     for path, profile, extra in cases:
         raw = {}

@@ -224,16 +224,19 @@ def _profile(profile):
 
 
 def hardware(f, profile, *, runs=None, seed=None, threads=None, validate=True, a=None, b=None, h=None, T_bar=None,
-             gamma=None, node_name="bearing_formation_controller", spectrum_path="auto"):
+             gamma=None, node_name="bearing_formation_controller", spectrum_path="auto", trajectory=True):
     """``bearing-cert hardware FILE --profile PROFILE``: gains for a robot profile, every requirement certified.
 
     ``profile`` is a profile file's path or a dict with its keys. Give all of
     a, b, h, T_bar to certify fixed gains (T is the profile's). ``ros2_params``
     of the result is the file ``--out FILE.yaml --node-name NODE`` writes.
+    ``trajectory=False`` is ``--no-trajectory``: the condition bounds alone,
+    without the trajectory certificate's route.
     """
     out = _core.hardware(_source(f), _profile(profile), runs=_convert.integer("runs", runs, *_INT),
                          seed=_convert.integer("seed", seed, *_UINT64),
                          threads=_convert.integer("threads", threads, *_INT),
                          validate=_convert.flag("validate", validate), node_name=_convert.text("node_name", node_name),
+                         trajectory=_convert.flag("trajectory", trajectory),
                          **_common(spectrum_path, a=a, b=b, h=h, T_bar=T_bar, gamma=gamma))
     return _result(HardwareResult, out, out["ros2_params"])
