@@ -103,6 +103,13 @@ Gains FromX(const double* x, double T) {
 /// (Model::G) or the trajectory route's simulation model (TubeModel::G).
 using Ratios = std::function<std::array<double, kNumReq>(const Gains&)>;
 
+/// A point the search evaluated: x, the worst active ln-ratio and every ratio.
+struct Visit {
+  std::array<double, 4> x{};
+  double worst = 0;
+  std::array<double, kNumReq> ratios{};
+};
+
 struct SearchState {
   const Model* model = nullptr;
   std::array<bool, kNumReq> active{};
@@ -112,8 +119,8 @@ struct SearchState {
   std::array<double, 4> last_x{};
   std::array<double, kNumReq> last{};
   bool has_last = false;
-  /// Every point evaluated (a simulation each on the trajectory route), with its worst ratio.
-  std::vector<std::pair<std::array<double, 4>, double>>* visited = nullptr;
+  /// Every point evaluated (a simulation each on the trajectory route).
+  std::vector<Visit>* visited = nullptr;
 
   std::array<double, kNumReq> At(const double* x) {
     std::array<double, 4> key{x[0], x[1], x[2], x[3]};
@@ -126,7 +133,7 @@ struct SearchState {
       double worst = -kInf;
       for (int j = 0; j < kNumReq; ++j)
         if (active[j]) worst = std::max(worst, std::isnan(last[j]) ? kInf : last[j]);
-      visited->push_back({key, worst});
+      visited->push_back({key, worst, last});
     }
     return last;
   }
@@ -185,7 +192,7 @@ struct SearchResult {
 /// each start limited to `maxeval` evaluations.
 SearchResult MinimaxFrom(const Model& m, const std::array<bool, kNumReq>& active, const Bounds& b,
                          const std::vector<std::array<double, 4>>& starts, int maxeval, const Ratios& ratios = {},
-                         std::vector<std::pair<std::array<double, 4>, double>>* visited = nullptr) {
+                         std::vector<Visit>* visited = nullptr) {
   SearchState st;
   st.model = &m;
   st.active = active;
@@ -516,8 +523,9 @@ struct TubeModel {
 
 /// The trajectory route's search: a minimax of the simulation model's
 /// ln-ratios (COBYLA, `maxeval` simulations per start) from the hint and one
-/// fixed start of a nearly constant gain; the best `count` distinct points
-/// visited, rounded (feasible ones only, or the single best when none is).
+/// fixed start of a nearly constant gain; up to `count` distinct points
+/// visited, rounded: the best, then the feasible ones with the most
+/// final-error and peak margin (only the best when none is feasible).
 struct TubeSearch {
   std::vector<std::pair<Gains, double>> candidates;  ///< gains and worst ln-ratio, best first
   bool feasible = false;
@@ -535,25 +543,38 @@ TubeSearch SearchGainsTube(const Model& m, const Formation& model_file, const Sp
   if (hint)
     starts.push_back({std::log(hint->a), std::log(hint->b), std::log(hint->h), std::log(*hint->T_bar - hint->T)});
   starts.push_back({std::log(0.5 / std::max(m.lambda_bar, 1e-300) / m.T * 10), std::log(1e-3), 0.0, std::log(m.T)});
-  std::vector<std::pair<std::array<double, 4>, double>> visited;
+  std::vector<Visit> visited;
   MinimaxFrom(m, active, b, starts, maxeval, ratios, &visited);
-  std::stable_sort(visited.begin(), visited.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+  std::stable_sort(visited.begin(), visited.end(), [](const Visit& x, const Visit& y) { return x.worst < y.worst; });
   TubeSearch ts;
-  ts.feasible = !visited.empty() && visited.front().second + kMargin <= 0;
-  for (const auto& [x, worst] : visited) {
-    if (static_cast<int>(ts.candidates.size()) >= count || (ts.feasible && worst + kMargin > 0)) break;
-    if (!std::isfinite(worst)) break;
-    const Gains g = Rounded(FromX(x.data(), m.T));
-    bool distinct = true;
+  ts.feasible = !visited.empty() && visited.front().worst + kMargin <= 0 && std::isfinite(visited.front().worst);
+  auto distinct = [&ts](const Gains& g) {
     for (const auto& [c, w] : ts.candidates)
-      distinct = distinct && (std::abs(std::log(c.a / g.a)) > 1e-2 || std::abs(std::log(c.b / g.b)) > 1e-2 ||
-                              std::abs(std::log(c.h / g.h)) > 1e-2 ||
-                              std::abs(std::log((*c.T_bar - c.T) / (*g.T_bar - g.T))) > 1e-2);
-    if (distinct) ts.candidates.push_back({g, worst});
-    if (!ts.feasible) break;
-  }
-  if (!visited.empty()) {
-    const auto r = tm.G(FromX(visited.front().first.data(), m.T));
+      if (std::abs(std::log(c.a / g.a)) <= 1e-2 && std::abs(std::log(c.b / g.b)) <= 1e-2 &&
+          std::abs(std::log(c.h / g.h)) <= 1e-2 && std::abs(std::log((*c.T_bar - c.T) / (*g.T_bar - g.T))) <= 1e-2)
+        return false;
+    return true;
+  };
+  if (!visited.empty() && std::isfinite(visited.front().worst)) {
+    ts.candidates.push_back({Rounded(FromX(visited.front().x.data(), m.T)), visited.front().worst});
+    // Then, among the feasible points, the one with the most final-error
+    // margin, the one with the most peak margin, then the next best (bearing
+    // noise eats into the final error and the peak first).
+    for (int k = 0; ts.feasible && static_cast<int>(ts.candidates.size()) < count && k < 3; ++k) {
+      const int key = k == 0 ? kFinal : k == 1 ? kPeak : -1;
+      const Visit* pick = nullptr;
+      for (const Visit& v : visited) {
+        if (v.worst + kMargin > 0) break;
+        if (!distinct(Rounded(FromX(v.x.data(), m.T)))) continue;
+        if (key < 0) {
+          pick = &v;
+          break;
+        }
+        if (!pick || v.ratios[key] < pick->ratios[key]) pick = &v;
+      }
+      if (pick) ts.candidates.push_back({Rounded(FromX(pick->x.data(), m.T)), pick->worst});
+    }
+    const auto& r = visited.front().ratios;
     const std::array<const char*, kNumReq> names{"collision", m.names[kPeak], m.names[kSampled], m.names[kFinal],
                                                  m.names[kNoise]};
     for (int j = 0; j < kNumReq; ++j)
@@ -575,6 +596,14 @@ bool Reverified(const HardwareCertificate& hc) {
       ++proved;
     }
   return proved == 3;
+}
+
+/// The route a verified certificate rests on: the trajectory certificate when
+/// some requirement needed it (or it made the hypotheses unneeded).
+std::string RouteOf(const HardwareCertificate& hc) {
+  for (const HardwareRequirement& q : hc.requirements)
+    if (q.route == kRouteTrajectory || !q.needed) return kRouteTrajectory;
+  return kRouteCondition;
 }
 
 /// The validation of `gains` (analysis/hardware_validation.h) against the
@@ -638,12 +667,13 @@ TubeChoice ChooseByTube(const Formation& file, const Prepared& pr, const RobotPr
     tc.route.candidates.push_back(c);
     tc.certificates.push_back(std::move(hc));
     tc.validations.push_back(std::move(v));
+    if (tc.chosen && !validation) break;  // nothing to prefer it by: the best estimate certified
   }
   return tc;
 }
 
 /// Budgets of the trajectory route: the full run, and each fresh search of a fix.
-constexpr int kTubeEvaluations = 250, kFixTubeEvaluations = 80;
+constexpr int kTubeEvaluations = 250, kFixTubeEvaluations = 60;
 
 /// A certified fix's gains: the route that proved them and whether the
 /// trajectory certificate re-verifies them.
@@ -654,30 +684,28 @@ struct FixGains {
 };
 
 /// A fresh search and certificate for (file, profile), as `hardware` would
-/// run them (without the validation): the gains when every requirement is
-/// certified, by the condition route or, with `tube_search`, by the
-/// trajectory route's search (one candidate, `hint` as one start); with
-/// `tube`, the gains found are re-verified by the trajectory certificate.
+/// run them without the validation (which, when on, may prefer another
+/// certified candidate of the trajectory route): the gains when every
+/// requirement is certified, by the condition route or, with `tube_search`,
+/// by the trajectory route's search from the condition route's offer; with
+/// `tube`, the gains are re-verified by the trajectory certificate.
 std::optional<FixGains> CertifiedGains(const Formation& file, const RobotProfile& profile, double gamma,
                                        const SpectrumOptions& so, const SpectrumResult* spectrum, bool tube,
-                                       bool tube_search, const std::optional<Gains>& hint) {
+                                       bool tube_search, int candidates) {
   try {
     const Prepared pr = Prepare(file, profile, gamma, so, spectrum);
     if (!(pr.model.K > 0) || !std::isfinite(pr.model.K)) return std::nullopt;
     const Offer offer = SearchGains(pr.model, profile);
-    if (offer.feasible && CertifyGains(file, pr.spectrum, profile, gamma, offer.gains).verdict == Verdict::kVerified) {
-      FixGains fg{offer.gains, kRouteCondition, false};
-      if (tube) fg.reverified = Reverified(CertifyGains(file, pr.spectrum, profile, gamma, offer.gains, true));
-      return fg;
+    HardwareCertificate hc = CertifyGains(file, pr.spectrum, profile, gamma, offer.gains, tube && offer.feasible);
+    if (hc.verdict == Verdict::kVerified) {
+      if (tube && !hc.trajectory) hc = CertifyGains(file, pr.spectrum, profile, gamma, offer.gains, true);
+      return FixGains{offer.gains, RouteOf(hc), tube && Reverified(hc)};
     }
     if (!tube_search) return std::nullopt;
-    std::optional<Gains> start = hint;
-    if (start) start->T = profile.T;
-    if (start && !(*start->T_bar > start->T)) start->T_bar = profile.T + (*hint->T_bar - hint->T);
-    const TubeChoice tc = ChooseByTube(file, pr, profile, gamma, start ? start : std::optional<Gains>(offer.gains),
-                                       kFixTubeEvaluations, 1, nullptr);
+    const TubeChoice tc = ChooseByTube(file, pr, profile, gamma, offer.gains, kTubeEvaluations, candidates, nullptr);
     if (!tc.chosen) return std::nullopt;
-    return FixGains{tc.route.candidates[*tc.chosen].gains, kRouteTrajectory, Reverified(tc.certificates[*tc.chosen])};
+    return FixGains{tc.route.candidates[*tc.chosen].gains, RouteOf(tc.certificates[*tc.chosen]),
+                    Reverified(tc.certificates[*tc.chosen])};
   } catch (const InputError&) {  // a changed formation the certificate refuses as input
     return std::nullopt;
   }
@@ -750,14 +778,14 @@ constexpr std::array<double, 5> kOutward{1, 1.02, 1.1, 1.5, 3};
 constexpr std::array<double, 3> kTubeOutward{1, 1.02, 1.1};
 
 FeasibilityFix CertifiedFix(const FixSpec& s, double gamma, const SpectrumOptions& so, const SpectrumResult& spectrum,
-                            bool tube, const std::optional<Gains>& hint) {
+                            bool tube, int candidates) {
   FeasibilityFix fx;
   fx.parameter = s.parameter;
   fx.current = s.current;
   fx.tube_estimate = s.tube_estimate;
   fx.needed = s.larger ? kInf : 0;
   // From `estimate` outward, `steps` values: the first one certified is the fix.
-  auto outward = [&](double estimate, auto steps, bool tube_search, const std::optional<Gains>& start) {
+  auto outward = [&](double estimate, auto steps, bool tube_search) {
     double last = 0;
     for (size_t k = 0; k < steps.size(); ++k) {
       const double v = s.integer ? estimate + static_cast<double>(k)
@@ -768,7 +796,7 @@ FeasibilityFix CertifiedFix(const FixSpec& s, double gamma, const SpectrumOption
       if (!changed) return false;
       ++fx.attempts;
       const auto g = CertifiedGains(changed->first, changed->second, gamma, so, s.same_spectrum ? &spectrum : nullptr,
-                                    tube, tube_search, start);
+                                    tube, tube_search, candidates);
       if (!g) continue;
       fx.found = true;
       fx.needed = v;
@@ -787,8 +815,8 @@ FeasibilityFix CertifiedFix(const FixSpec& s, double gamma, const SpectrumOption
   };
   const bool tube_first =
       tube && s.tube_estimate > 0 && (s.estimate <= 0 || s.larger == (s.tube_estimate < s.estimate));
-  if (tube_first && outward(s.tube_estimate, kTubeOutward, true, hint)) return fx;
-  if (s.estimate > 0 && outward(s.estimate, kOutward, false, std::nullopt)) {
+  if (tube_first && outward(s.tube_estimate, kTubeOutward, true)) return fx;
+  if (s.estimate > 0 && outward(s.estimate, kOutward, false)) {
     if (tube_first)
       fx.text += "; the trajectory route's estimate " + Num(s.tube_estimate) + s.unit + " and " +
                  std::to_string(kTubeOutward.size() - 1) + " values outward certified no value";
@@ -805,7 +833,7 @@ FeasibilityFix CertifiedFix(const FixSpec& s, double gamma, const SpectrumOption
 }
 
 /// The trajectory route's estimate of a fix: the smallest factor in [1, fmax]
-/// (log bisection, 8 steps) at which its simulation search finds a feasible
+/// (log bisection, 6 steps) at which its simulation search finds a feasible
 /// point with the model changed; 0 when none at fmax.
 template <typename Change>
 double TubeFeasibleFactor(const Prepared& pr, const RobotProfile& profile, double fmax, Change change,
@@ -825,7 +853,7 @@ double TubeFeasibleFactor(const Prepared& pr, const RobotProfile& profile, doubl
   };
   if (!feasible(fmax)) return 0;
   double lo = 1, hi = fmax;
-  for (int it = 0; it < 8; ++it) {
+  for (int it = 0; it < 6; ++it) {
     const double mid = std::sqrt(lo * hi);
     (feasible(mid) ? hi : lo) = mid;
   }
@@ -836,7 +864,7 @@ double TubeFeasibleFactor(const Prepared& pr, const RobotProfile& profile, doubl
 /// the number of leaders, the formation's scale), or none.
 std::vector<FeasibilityFix> CertifiedFixes(const Formation& file, const RobotProfile& profile, const Prepared& pr,
                                            double gamma, const SpectrumOptions& so, bool tube,
-                                           const std::optional<Gains>& hint, int* sims) {
+                                           const std::optional<Gains>& hint, int candidates, int* sims) {
   const Model& m = pr.model;
   const SpectrumResult& spectrum = pr.spectrum;
   using Changed = std::optional<std::pair<Formation, RobotProfile>>;
@@ -897,7 +925,7 @@ std::vector<FeasibilityFix> CertifiedFixes(const Formation& file, const RobotPro
   }
   std::vector<FeasibilityFix> fixes;
   for (const FixSpec& s : specs) {
-    FeasibilityFix fx = CertifiedFix(s, gamma, so, spectrum, tube, hint);
+    FeasibilityFix fx = CertifiedFix(s, gamma, so, spectrum, tube, candidates);
     if (s.parameter == "leaders" && fx.found)
       fx.text = std::to_string(static_cast<int>(fx.needed)) + " leaders (now " + Num(s.current) +
                 "; agents promoted in index order, each held at its target)" + fx.text.substr(fx.text.find(':'));
@@ -970,8 +998,10 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
   progress(o.trajectory ? "certificate of the gains (interval arithmetic, trajectory certificate)"
                         : "certificate of the gains (interval arithmetic)");
   res.trajectory.ran = o.trajectory;
-  res.certificate = CertifyGains(file, pr.spectrum, profile, gamma, chosen, o.trajectory);
-  if (res.certificate.trajectory) res.trajectory.tube_seconds += res.certificate.trajectory->seconds;
+  // An infeasible offer (the gain condition relaxed) goes to the trajectory
+  // route's own search; the tube re-verifies the gains finally emitted.
+  res.certificate =
+      CertifyGains(file, pr.spectrum, profile, gamma, chosen, o.trajectory && (res.feasible || !res.searched));
   std::optional<ValidationResult> validation;
 
   // The trajectory route's search, when the condition route's gains are not certified.
@@ -979,9 +1009,7 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
     progress("trajectory route: simulation search, tube certificate of the best candidates");
     TubeChoice tc = ChooseByTube(file, pr, profile, gamma, chosen, kTubeEvaluations, o.trajectory_candidates,
                                  o.validate ? &o.validation : nullptr);
-    const double condition_tube_seconds = res.trajectory.tube_seconds;
     res.trajectory = tc.route;
-    res.trajectory.tube_seconds += condition_tube_seconds;
     const bool offer_tube = tc.chosen || (!res.feasible && !tc.certificates.empty());
     if (offer_tube) {
       const size_t k = tc.chosen.value_or(0);
@@ -991,9 +1019,10 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
       validation = std::move(tc.validations[k]);
       res.feasible = tc.search.feasible;
       res.algorithm += "; trajectory route: COBYLA minimax of the simulated requirements (" +
-                       std::to_string(res.trajectory.simulations) + " simulations of the exact model), the best " +
-                       std::to_string(tc.route.candidates.size()) +
-                       " candidates rounded and certified by the trajectory certificate, the one with the highest "
+                       std::to_string(res.trajectory.simulations) +
+                       " simulations of the exact model), its best points (at most " +
+                       std::to_string(o.trajectory_candidates) +
+                       ") rounded and certified by the trajectory certificate, the certified one with the highest "
                        "validated success chosen";
       res.relaxed.clear();
       res.shortfalls = tc.search.shortfalls;
@@ -1001,6 +1030,10 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
         for (const SearchShortfall& sf : tc.search.shortfalls) res.relaxed.push_back(sf.requirement);
     }
   }
+  if (o.trajectory && !res.certificate.trajectory)
+    res.certificate = CertifyGains(file, pr.spectrum, profile, gamma, chosen, true);
+  if (o.trajectory && !res.trajectory.chosen && res.certificate.trajectory)
+    res.trajectory.tube_seconds += res.certificate.trajectory->seconds;
   res.gains = chosen;
   res.b_sharp_bounded = BSharp(0, chosen.h, m.design.scalars.lambda_w);
   res.b_sharp_c1 = BSharp(1, chosen.h, m.design.scalars.lambda_w);
@@ -1020,9 +1053,11 @@ HardwareResult RunHardware(const Problem& problem, const RobotProfile& profile, 
   res.trajectory.reverified = Reverified(res.certificate);
   if (res.searched && !res.feasible) {
     progress("certified fixes (a fresh search and certificate per value)");
+    const auto tf = std::chrono::steady_clock::now();
     res.fixes = CertifiedFixes(file, profile, pr, gamma, o.spectrum, o.trajectory,
                                res.trajectory.chosen ? std::optional<Gains>(chosen) : std::nullopt,
-                               &res.trajectory.simulations);
+                               o.trajectory_candidates, &res.trajectory.simulations);
+    res.trajectory.fixes_seconds = Seconds(tf);
   }
 
   if (o.validate) {

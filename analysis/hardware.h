@@ -86,6 +86,7 @@ struct TrajectoryRoute {
   /// verified by it for the emitted gains.
   bool reverified = false;
   double search_seconds = 0, tube_seconds = 0, validation_seconds = 0;  ///< wall times (timing only)
+  double fixes_seconds = 0;  ///< wall time of the certified fixes (both routes)
 };
 
 struct HardwareResult {

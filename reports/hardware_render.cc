@@ -172,8 +172,9 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
       {"value", contract::Measured(r.final_error_noise_estimate)},
       {"estimate", true},
       {"note",
-       "what bearing errors within noise_bound could add to the final error: sqrt(m) deg_max noise_bound / "
-       "lambda_w, a constant feedback error held by the linearisation at the target (not certified)"}};
+       "what bearing errors within noise_bound could add to the final error (not certified): worst-case constant "
+       "bearing errors in the linearisation at the target, sqrt(m) deg_max noise_bound / lambda_w (1 - "
+       "exp(-lambda_w int k dt)); the validation's max_final_error is what random ones did"}};
   j["trajectory"] = TrajectoryRouteJson(r);
   j["sharp_thresholds"] = {{"b_sharp_bounded", contract::Measured(r.b_sharp_bounded)},
                            {"b_sharp_c1", contract::Measured(r.b_sharp_c1)}};
@@ -221,12 +222,18 @@ json HardwareJson(const Formation& f, const ProfileSource& ps, const analysis::H
   j["exit_status"] = r.ExitCode();
   const std::string sha = Sha256Hex(j.dump());
   j["certificate_sha256"] = sha;
-  if (r.trajectory.ran) {  // durations only in `timing`, outside the hashed certificate
-    j["timing"]["trajectory_search_s"] = r.trajectory.search_seconds;
-    j["timing"]["trajectory_tube_s"] = r.trajectory.tube_seconds;
-    j["timing"]["trajectory_validation_s"] = r.trajectory.validation_seconds;
-  }
+
   return j;
+}
+
+json HardwareTiming(const analysis::HardwareResult& r) {
+  json t = json::object();
+  if (!r.trajectory.ran) return t;
+  t["trajectory_search_s"] = r.trajectory.search_seconds;
+  t["trajectory_tube_s"] = r.trajectory.tube_seconds;
+  t["trajectory_validation_s"] = r.trajectory.validation_seconds;
+  t["fixes_s"] = r.trajectory.fixes_seconds;
+  return t;
 }
 
 std::string HardwareText(const Formation& f, const ProfileSource& ps, const analysis::HardwareResult& r) {
@@ -294,8 +301,18 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
       o << " " << tc->steps << " steps, " << (tc->completed ? "completed" : "stopped: " + tc->stop_reason) << "\n  ";
       for (size_t k = 0; k < tc->claims.size(); ++k)
         o << (k ? ", " : "") << tc->claims[k].name << " " << ToString(tc->claims[k].verdict);
-      o << "\n  the emitted gains are " << (t.reverified ? "" : "NOT ")
-        << "re-verified by it (collision, peak and final error each proved by the tube)\n";
+      o << "\n  "
+        << (t.reverified ? "the emitted gains are re-verified by it: collision, peak and final error each proved by "
+                           "the tube"
+                         : "it does not prove every one of collision, peak and final error for these gains")
+        << "\n";
+      // The requirements that keep the gains from being certified, with the tube's certified numbers.
+      if (hc.verdict != Verdict::kVerified)
+        for (const HardwareRequirement& q : hc.requirements)
+          if (q.needed && q.verdict != Verdict::kVerified && q.trajectory)
+            o << "  not met: " << q.name << ": the tube certifies " << q.trajectory->lhs_label << " = "
+              << FormatEnclosure(q.trajectory->lhs) << " against " << q.trajectory->rhs_label << " = "
+              << FormatEnclosure(q.trajectory->rhs) << " (" << ToString(q.trajectory->verdict) << ")\n";
     } else {
       o << " not run\n";
     }
@@ -309,7 +326,7 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
           << (c.success_rate ? ", validated success " + Num(*c.success_rate) : std::string(", not validated")) << "\n";
     }
     o << "  cost: search " << Num(t.search_seconds) << " s, tube " << Num(t.tube_seconds) << " s, validation of "
-      << "candidates " << Num(t.validation_seconds) << " s\n";
+      << "candidates " << Num(t.validation_seconds) << " s, certified fixes " << Num(t.fixes_seconds) << " s\n";
   }
   o << "bounds: k_max = " << FormatEnclosure(B.k_max) << ", lambda_max <= " << FormatBound(B.lambda_max.upper(), true)
     << ", wheel factor = " << FormatEnclosure(B.wheel_factor) << ", deg_max = " << B.degree_max << "\n";

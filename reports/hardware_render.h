@@ -18,6 +18,11 @@ namespace bearing_cert {
 nlohmann::json HardwareJson(const Formation& f, const ProfileSource& profile, const analysis::HardwareResult& r);
 
 /// The readable report of the same.
+/// The trajectory route's wall times, for the envelope's `timing` (empty
+/// when the route was off): never inside HardwareJson, whose bytes are a
+/// function of the input.
+nlohmann::json HardwareTiming(const analysis::HardwareResult& r);
+
 std::string HardwareText(const Formation& f, const ProfileSource& profile, const analysis::HardwareResult& r);
 
 /// The ROS 2 parameters file: `node_name: ros__parameters: {...}` with the

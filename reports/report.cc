@@ -106,7 +106,8 @@ std::string DefaultCommand(const ReportData& r) {
 
 std::string DefaultHardwareCommand(const ReportOptions& o) {
   return "bearing-cert hardware " + (o.input_path.empty() ? std::string("FILE") : o.input_path) + " --profile " +
-         o.profile_path + ValidationFlags(o.hardware_validation) + " --json";
+         o.profile_path + ValidationFlags(o.hardware_validation) + (o.hardware_trajectory ? "" : " --no-trajectory") +
+         " --json";
 }
 
 const FigureSpec* FindFigure(const std::vector<FigureSpec>& figures, const std::string& stem) {
@@ -708,6 +709,7 @@ HardwareReport ComputeHardware(const Formation& f, const ReportOptions& o, const
   ho.spectrum = o.spectrum;
   ho.validate = true;
   ho.validation = o.hardware_validation;
+  ho.trajectory = o.hardware_trajectory;
   if (o.progress) ho.progress = [&o](const std::string& what) { o.progress("hardware: " + what); };
   hw.result = analysis::RunHardware(problem, profile.profile, ho);
   hw.json = HardwareJson(problem.formation(), profile, hw.result);
@@ -860,7 +862,7 @@ std::vector<std::string> WriteReportFiles(const ReportData& r, const Gnuplot& g,
   std::vector<std::string> head = {"report.html",     "report.md",      "certificate.json",
                                    "simulation.json", "trajectory.csv", std::string(kAnimationStem) + ".svg"};
   if (r.hardware) {
-    WriteFileAtomic(dir + "/hardware.json", contract::WithoutTiming(r.hardware->json).dump(2) + "\n", inputs);
+    WriteFileAtomic(dir + "/hardware.json", r.hardware->json.dump(2) + "\n", inputs);
     head.emplace_back("hardware.json");
   }
   files.insert(files.begin(), head.begin(), head.end());

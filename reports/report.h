@@ -70,6 +70,8 @@ struct ReportOptions {
   /// The hardware stage's validation (`hardware --runs --seed --threads`); the
   /// defaults are `hardware`'s.
   analysis::ValidationOptions hardware_validation;
+  /// The hardware stage's trajectory route (`hardware --no-trajectory`: false).
+  bool hardware_trajectory = true;
   /// The `hardware ... --json` command line that prints hardware.json; empty:
   /// built from input_path, profile_path and hardware_validation.
   std::string hardware_command;

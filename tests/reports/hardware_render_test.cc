@@ -16,6 +16,7 @@
 #include "lib/sha256.h"
 #include "reports/hardware_render.h"
 #include "verify/certify.h"
+#include "verify/trajectory.h"
 
 namespace bc = bearing_cert;
 namespace an = bearing_cert::analysis;
@@ -30,12 +31,16 @@ struct Run {
   an::HardwareResult result;
 };
 
-Run HardwareOn(const std::string& formation, const std::string& profile, int runs) {
+// `hardware` on two bundled files; `trajectory` false: the condition route
+// alone (--no-trajectory), what the tests of that route are about.
+Run HardwareOn(const std::string& formation, const std::string& profile, int runs, bool trajectory = false) {
   Run r{bc::ResolveProblem(bc::LoadSource(Path(formation)), {}, bc::Needs::kTarget),
         bc::LoadRobotProfile(Path(profile)),
         {}};
   an::HardwareOptions o;
-  o.validation.runs = runs;
+  o.trajectory = trajectory;
+  o.validate = runs > 0;
+  o.validation.runs = std::max(runs, 1);
   o.validation.threads = 2;
   r.result = an::RunHardware(r.problem, r.profile.profile, o);
   return r;
@@ -145,15 +150,18 @@ bc::RobotProfile EditedProfile(const std::string& name, const std::string& key, 
   return bc::ParseRobotProfile(p.dump(), name + " (edited)");
 }
 
-an::HardwareResult RunNoValidation(const bc::Problem& problem, const bc::RobotProfile& profile) {
+an::HardwareResult RunNoValidation(const bc::Problem& problem, const bc::RobotProfile& profile,
+                                   bool trajectory = true) {
   an::HardwareOptions o;
   o.validate = false;
+  o.trajectory = trajectory;
   return an::RunHardware(problem, profile, o);
 }
 
 // Applies a printed fix as a user would (the profile's key, or the formation
 // file) and runs `hardware` again.
-an::HardwareResult Applied(const bc::Problem& problem, const std::string& profile_name, const an::FeasibilityFix& x) {
+an::HardwareResult Applied(const bc::Problem& problem, const std::string& profile_name, const an::FeasibilityFix& x,
+                           bool trajectory = true) {
   bc::Problem q = problem;
   bc::Formation& f = q.source.formation;
   bc::RobotProfile p = bc::LoadRobotProfile(Path(profile_name)).profile;
@@ -177,7 +185,7 @@ an::HardwareResult Applied(const bc::Problem& problem, const std::string& profil
   } else {
     FAIL("unknown fix parameter " << x.parameter);
   }
-  return RunNoValidation(q, p);
+  return RunNoValidation(q, p, trajectory);
 }
 
 }  // namespace
@@ -187,9 +195,9 @@ TEST_CASE("hardware: bearing_noise 0 gives gains at least as good as 0.002, and 
   const bc::Problem problem =
       bc::ResolveProblem(bc::LoadSource(Path("cube_leaders_near.json")), {}, bc::Needs::kTarget);
   const an::HardwareResult noisy =
-      RunNoValidation(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0.002));
+      RunNoValidation(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0.002), false);
   const an::HardwareResult exact =
-      RunNoValidation(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0));
+      RunNoValidation(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0), false);
   REQUIRE(noisy.certificate.verdict == bc::Verdict::kVerified);
   CHECK(exact.feasible);
   CHECK(exact.relaxed.empty());
@@ -203,6 +211,7 @@ TEST_CASE("hardware: bearing_noise 0 gives gains at least as good as 0.002, and 
   // The noise-0.002 gains also certify on the noise-0 profile (nothing to lose).
   an::HardwareOptions o;
   o.validate = false;
+  o.trajectory = false;
   o.fixed = noisy.gains;
   CHECK(an::RunHardware(problem, EditedProfile("quadrotor.profile.json", "bearing_noise", 0), o).certificate.verdict ==
         bc::Verdict::kVerified);
@@ -217,7 +226,7 @@ TEST_CASE("hardware: every printed fix, applied, certifies every requirement (is
     INFO(c.formation << " + " << c.profile);
     const bc::Problem problem = bc::ResolveProblem(bc::LoadSource(Path(c.formation)), {}, bc::Needs::kTarget);
     const bc::ProfileSource ps = bc::LoadRobotProfile(Path(c.profile));
-    const an::HardwareResult r = RunNoValidation(problem, ps.profile);
+    const an::HardwareResult r = RunNoValidation(problem, ps.profile, false);  // the condition route's fixes
     const std::string text = bc::HardwareText(problem.formation(), ps, r);
     CHECK(text.find("  fix: ") == std::string::npos);  // only certified fixes are printed
     int found = 0;
@@ -229,7 +238,7 @@ TEST_CASE("hardware: every printed fix, applied, certifies every requirement (is
       ++found;
       INFO(x.text);
       CHECK(text.find("certified fix: ") != std::string::npos);
-      const an::HardwareResult again = Applied(problem, c.profile, x);
+      const an::HardwareResult again = Applied(problem, c.profile, x, false);
       CHECK(again.certificate.verdict == bc::Verdict::kVerified);
       CHECK(again.gains.a == x.gains.a);
       CHECK(again.gains.b == x.gains.b);
@@ -238,4 +247,143 @@ TEST_CASE("hardware: every printed fix, applied, certifies every requirement (is
     }
     if (std::string(c.formation) == "six_robots.json") CHECK(found > 0);  // a longer T does it
   }
+}
+
+namespace {
+
+// The trajectory route's side of a requirement, or nullptr.
+const bc::TubeDecision* TubeOf(const an::HardwareResult& r, const std::string& name) {
+  const bc::HardwareRequirement* q = r.certificate.Find(name);
+  return q && q->trajectory ? &*q->trajectory : nullptr;
+}
+
+// The trajectory certificate run afresh on the emitted gains (not the one
+// `hardware` kept): collision, the peak with the noise term and the final
+// error against the profile, each proved by the tube.
+void CheckReverifies(const bc::Problem& problem, const bc::RobotProfile& profile, const an::HardwareResult& r) {
+  bc::Formation f = problem.formation();
+  f.gains = bc::GainSpec{r.gains.a, r.gains.b, r.gains.h, r.gains.T, r.gains.T_bar};
+  const bc::CertifyResult cert = bc::Certify(f, bc::ComputeSpectrum(f));
+  bc::TrajectoryOptions to;
+  to.record = false;
+  const bc::TrajectoryCertificate tc = bc::ProveTrajectory(f, cert, to);
+  REQUIRE(tc.completed);
+  REQUIRE(tc.min_distance.certified);
+  CHECK(tc.min_distance.range.lower() > r.gamma);
+  REQUIRE(tc.peak_agent_input.certified);
+  const bc::HardwareBounds& B = r.certificate.bounds;
+  const bc::Interval command = B.wheel_factor * tc.peak_agent_input.range + B.noise_command;
+  CHECK(command.upper() <= profile.speed_limit());
+  REQUIRE(tc.delta_at_T.certified);
+  CHECK(tc.delta_at_T.range.upper() <= B.final_error_tolerance);
+}
+
+}  // namespace
+
+TEST_CASE("hardware: a requirement proved only by the trajectory certificate is reported as such",
+          "[hardware_render][trajectory]") {
+  // Six Mona robots with twice the settling time: the condition bounds prove
+  // neither the gain condition nor the final error for any gains the search
+  // offers ((20) needs b ~ 1e3), the tube can.
+  const bc::Problem problem = bc::ResolveProblem(bc::LoadSource(Path("six_robots.json")), {}, bc::Needs::kTarget);
+  const bc::ProfileSource ps = bc::LoadRobotProfile(Path("mona.profile.json"));
+  const bc::RobotProfile profile = EditedProfile("mona.profile.json", "T", 2 * ps.profile.T);
+  const an::HardwareResult r = RunNoValidation(problem, profile);
+  const std::string text = bc::HardwareText(problem.formation(), ps, r);
+  const nlohmann::json j = bc::HardwareJson(problem.formation(), ps, r);
+  INFO(text);
+  REQUIRE(r.trajectory.ran);
+  REQUIRE(r.certificate.trajectory);
+  int tube_only = 0;
+  for (size_t k = 0; k < r.certificate.requirements.size(); ++k) {
+    const bc::HardwareRequirement& q = r.certificate.requirements[k];
+    const nlohmann::json& jq = j.at("requirements").at(k);
+    CHECK(jq.at("name") == q.name);
+    // The route named is the one whose verdict is verified, the condition bound first.
+    if (q.verdict == bc::Verdict::kVerified && q.condition_verdict != bc::Verdict::kVerified) {
+      ++tube_only;
+      REQUIRE(q.trajectory);
+      CHECK(q.trajectory->verdict == bc::Verdict::kVerified);
+      CHECK(q.route == bc::kRouteTrajectory);
+      CHECK(jq.at("route") == bc::kRouteTrajectory);
+      CHECK(text.find(q.name + " [proved by the trajectory certificate]") != std::string::npos);
+    } else if (q.condition_verdict == bc::Verdict::kVerified) {
+      CHECK(q.route == bc::kRouteCondition);
+    } else {
+      CHECK(q.route.empty());
+      CHECK(jq.at("route").is_null());
+    }
+    // A verified trajectory side clears its limit with the tube's own numbers.
+    if (q.trajectory && q.trajectory->verdict == bc::Verdict::kVerified) CHECK(q.trajectory->margin.lower() >= 0);
+  }
+  if (r.certificate.verdict == bc::Verdict::kVerified) {
+    CHECK(tube_only > 0);
+    CHECK(r.trajectory.reverified);
+    CheckReverifies(problem, profile, r);
+    // The hypotheses the condition route needs are then not needed, and say so.
+    const bc::HardwareRequirement* gain = r.certificate.Find("gain_20");
+    REQUIRE(gain);
+    if (gain->verdict != bc::Verdict::kVerified) CHECK_FALSE(gain->needed);
+  } else {
+    // Not certified: some needed physical requirement is not, with the tube's numbers printed.
+    bool named = false;
+    for (const bc::HardwareRequirement& q : r.certificate.requirements)
+      if (q.needed && !q.hypothesis && q.verdict != bc::Verdict::kVerified && q.trajectory)
+        named = named || text.find("not met: " + q.name) != std::string::npos;
+    CHECK(named);
+  }
+}
+
+TEST_CASE(
+    "hardware: six Mona robots at T = 35 s, either certified and re-verified or a named requirement with the "
+    "tube's numbers, and fixes that certify when applied",
+    "[hardware_render][trajectory]") {
+  const bc::Problem problem = bc::ResolveProblem(bc::LoadSource(Path("six_robots.json")), {}, bc::Needs::kTarget);
+  const bc::ProfileSource ps = bc::LoadRobotProfile(Path("mona.profile.json"));
+  const an::HardwareResult r = RunNoValidation(problem, ps.profile);
+  const std::string text = bc::HardwareText(problem.formation(), ps, r);
+  INFO(text);
+  REQUIRE(r.certificate.trajectory);
+  if (r.certificate.verdict == bc::Verdict::kVerified) {
+    CHECK(r.trajectory.reverified);
+    CheckReverifies(problem, ps.profile, r);
+    return;
+  }
+  CHECK(r.ExitCode() != 0);
+  CHECK(text.find("NOT certified") != std::string::npos);
+  // Which requirement fails, with the tube's certified enclosure: a finite,
+  // certified range that does not clear the limit.
+  int named = 0;
+  for (const char* name : {"collision", "peak_wheel_speed", "final_error"}) {
+    const bc::HardwareRequirement* q = r.certificate.Find(name);
+    REQUIRE(q);
+    const bc::TubeDecision* t = TubeOf(r, name);
+    REQUIRE(t);
+    if (q->verdict == bc::Verdict::kVerified) continue;
+    ++named;
+    CHECK(std::isfinite(t->lhs.upper()));
+    CHECK(t->margin.lower() < 0);
+    CHECK(text.find("not met: " + std::string(name) + ": the tube certifies") != std::string::npos);
+  }
+  CHECK(named > 0);
+  // The tube's final error is the exact model's: a refutation means its lower end exceeds the tolerance.
+  const bc::TubeDecision* fe = TubeOf(r, "final_error");
+  if (fe->verdict == bc::Verdict::kRefuted) CHECK(fe->lhs.lower() > r.certificate.bounds.final_error_tolerance);
+  // Every certified fix, applied, certifies again with the same gains (a rerun of `hardware` without validation).
+  int found = 0;
+  for (const an::FeasibilityFix& x : r.fixes) {
+    if (!x.found) continue;
+    ++found;
+    INFO(x.text);
+    CHECK_FALSE(x.route.empty());
+    if (x.route == bc::kRouteTrajectory) CHECK(x.reverified);
+    if (x.parameter != "T") continue;  // one rerun (each costs a search and a tube); the condition route's: above
+    const an::HardwareResult again = Applied(problem, "mona.profile.json", x);
+    CHECK(again.certificate.verdict == bc::Verdict::kVerified);
+    CHECK(again.gains.a == x.gains.a);
+    CHECK(again.gains.b == x.gains.b);
+    CHECK(again.gains.h == x.gains.h);
+    CHECK(*again.gains.T_bar == *x.gains.T_bar);
+  }
+  CHECK(found > 0);
 }

@@ -65,7 +65,8 @@ ReportOptions Options(const std::string& formation, const std::string& profile) 
   o.profile_path = profile.empty() ? "" : Example(profile);
   o.hardware_validation.runs = kRuns;
   o.hardware_validation.threads = 2;
-  o.pdf.enabled = false;  // report.pdf is tested in render_in_chromium.sh
+  o.hardware_trajectory = false;  // the tube of this case costs seconds; the route is tested in hardware_render_test
+  o.pdf.enabled = false;          // report.pdf is tested in render_in_chromium.sh
   return o;
 }
 
@@ -77,6 +78,7 @@ json HardwareObject(const std::string& formation, const std::string& profile) {
   analysis::HardwareOptions o;
   o.validation.runs = kRuns;
   o.validation.threads = 3;  // results do not depend on it
+  o.trajectory = false;      // as Options below
   const analysis::HardwareResult r = analysis::RunHardware(p, ps.profile, o);
   json j = HardwareJson(p.formation(), ps, r);
   contract::Stamp(j, "hardware", ToolVersion(), p.source.sha256);

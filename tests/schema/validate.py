@@ -324,10 +324,10 @@ def check_hardware(tmp):
     cases = [
         (near, quad, validate),  # certified, single integrator, validated
         (six, mona, no_validate if QUICK else []),  # unicycle, infeasible: shortfalls and fixes
-        (near, quad, no_validate),  # validation null
-        (near, quad, given + (no_validate if QUICK else [])),  # given gains: no search
+        (near, quad, no_validate + ["--no-trajectory"]),  # validation null (the tube is covered above)
+        (near, quad, given + (no_validate if QUICK else []) + ["--no-trajectory"]),  # given gains: no search
         (cube, quad, no_validate),  # leaderless: theorem 2
-        (near, quad, no_validate + ["--out", params]),  # ros2_params
+        (near, quad, no_validate + ["--out", params, "--no-trajectory"]),  # ros2_params
         (six, mona, no_validate + ["--no-trajectory"]),  # trajectory null, condition route alone
     ]
     for path, profile, extra in cases:
