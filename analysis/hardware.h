@@ -24,6 +24,14 @@ struct HardwareOptions {
   std::optional<Gains> fixed;
   bool validate = true;
   ValidationOptions validation;
+  /// The second route (docs/theory.md §7.1): the trajectory certificate
+  /// (verify/trajectory.h) decides collision, peak and final error too, the
+  /// search looks for gains it proves, and every emitted gain set is
+  /// re-verified by it. Off: the condition bounds alone (faster).
+  bool trajectory = true;
+  /// Trajectory route: candidates of the simulation-based search certified
+  /// by the tube (and validated, to prefer the highest success) at most.
+  int trajectory_candidates = 3;
   std::function<void(const std::string&)> progress;
   /// @throws InputError for bad options.
   void Validate() const;
@@ -35,6 +43,7 @@ struct HardwareOptions {
 /// given) certified every requirement; then `gains` are that search's.
 struct FeasibilityFix {
   std::string parameter;  ///< "T", "max_wheel_speed" / "max_speed", "control_rate", "leaders", "formation_scale"
+  std::string route;      ///< the route that certified the fix (kRouteCondition / kRouteTrajectory), "" when none
   double current = 0;
   /// The certified value (found); +inf/0 when none. Tried from the
   /// floating-point estimate outward (larger T, limit, rate, leaders; smaller scale).
@@ -42,6 +51,10 @@ struct FeasibilityFix {
   bool found = false;  ///< a certified fix
   Gains gains;         ///< the gains the fresh search chose and the certificate verified (found)
   int attempts = 0;    ///< fresh searches run
+  /// The trajectory route's floating-point estimate (0: none or not tried).
+  double tube_estimate = 0;
+  /// The fix's gains are re-verified by the trajectory certificate (found, trajectory route on).
+  bool reverified = false;
   std::string text;
 };
 
@@ -49,6 +62,31 @@ struct FeasibilityFix {
 struct SearchShortfall {
   std::string requirement;
   double ratio = 0;  ///< lhs/limit (or limit/lhs for a ">" condition) at the best point: > 1 means failed
+};
+
+/// One candidate of the trajectory route: gains the simulation-based search
+/// found, the tube's certificate of them and their validated success.
+struct TubeCandidate {
+  Gains gains;
+  double worst_ratio = 0;                    ///< max ln(lhs/limit) of the simulation model (estimate; <= 0 feasible)
+  Verdict verdict = Verdict::kInconclusive;  ///< the hardware certificate with both routes
+  std::optional<double> success_rate;        ///< validation of these gains (certified candidates only)
+  double tube_seconds = 0;                   ///< wall time of ProveTrajectory
+};
+
+/// What the trajectory route did (docs/theory.md §7.1).
+struct TrajectoryRoute {
+  bool ran = false;                       ///< the route was used (not --no-trajectory)
+  bool searched = false;                  ///< its simulation-based search ran
+  bool feasible = false;                  ///< some simulated candidate met every requirement (estimate)
+  int simulations = 0;                    ///< floating-point simulations of the search
+  std::vector<TubeCandidate> candidates;  ///< certified by the tube, best estimate first
+  bool chosen = false;                    ///< the emitted gains are one of these candidates
+  /// Every requirement the tube decides (collision, peak, final error) is
+  /// verified by it for the emitted gains.
+  bool reverified = false;
+  double search_seconds = 0, tube_seconds = 0, validation_seconds = 0;  ///< wall times (timing only)
+  double fixes_seconds = 0;  ///< wall time of the certified fixes (both routes)
 };
 
 struct HardwareResult {
@@ -72,6 +110,12 @@ struct HardwareResult {
   /// Some run exceeded the certified peak the requirement used.
   bool falsified = false;
   double gamma = 0;
+  TrajectoryRoute trajectory;
+  /// What bounded bearing errors could add to the final error, an estimate
+  /// (linearisation at the target, a worst-case constant feedback error of at
+  /// most ‖w‖ = sqrt(m) deg_max η, m the agents that move, against the rate
+  /// k λ_w): ‖w‖/λ_w · (1 − exp(−λ_w ∫k)), ∫k over [t0, t0+T].
+  double final_error_noise_estimate = 0;
   /// 0 verified, 1 refuted or falsified by validation, 3 inconclusive.
   int ExitCode() const;
 };

@@ -107,7 +107,8 @@ std::string DefaultCommand(const ReportData& r) {
 
 std::string DefaultHardwareCommand(const ReportOptions& o) {
   return "bearing-cert hardware " + (o.input_path.empty() ? std::string("FILE") : o.input_path) + " --profile " +
-         o.profile_path + ValidationFlags(o.hardware_validation) + " --json";
+         o.profile_path + ValidationFlags(o.hardware_validation) + (o.hardware_trajectory ? "" : " --no-trajectory") +
+         " --json";
 }
 
 const FigureSpec* FindFigure(const std::vector<FigureSpec>& figures, const std::string& stem) {
@@ -783,6 +784,7 @@ HardwareReport ComputeHardware(const Formation& f, const ReportOptions& o, const
   ho.spectrum = o.spectrum;
   ho.validate = true;
   ho.validation = o.hardware_validation;
+  ho.trajectory = o.hardware_trajectory;
   if (o.progress) ho.progress = [&o](const std::string& what) { o.progress("hardware: " + what); };
   hw.result = analysis::RunHardware(problem, profile.profile, ho);
   hw.json = HardwareJson(problem.formation(), profile, hw.result);

@@ -223,6 +223,8 @@ def self_test():
                 lambda m: m.__setitem__("peak_wheel_speed_bound", m.pop("peak_speed_bound")),
             "a short certificate_sha256": lambda m: m.__setitem__("certificate_sha256", "abc"),
             "an exit status of 2": lambda m: m.__setitem__("exit_status", 2),
+            "a route spelled tube": lambda m: m["requirements"][-1].__setitem__("route", "tube"),
+            "a requirement without its trajectory decision": lambda m: m["requirements"][-1].pop("trajectory"),
         }.items():
             if not contract_errors(mutant_of(hw, change), "hardware"):
                 fail("self-test: the hardware schema accepts " + name)
@@ -354,10 +356,11 @@ def check_hardware(tmp):
     cases = [
         (near, quad, validate),  # certified, single integrator, validated
         (six, mona, no_validate if QUICK else []),  # unicycle, infeasible: shortfalls and fixes
-        (near, quad, no_validate),  # validation null
-        (near, quad, given + (no_validate if QUICK else [])),  # given gains: no search
+        (near, quad, no_validate + ["--no-trajectory"]),  # validation null (the tube is covered above)
+        (near, quad, given + (no_validate if QUICK else []) + ["--no-trajectory"]),  # given gains: no search
         (cube, quad, no_validate),  # leaderless: theorem 2
-        (near, quad, no_validate + ["--out", params]),  # ros2_params
+        (near, quad, no_validate + ["--out", params, "--no-trajectory"]),  # ros2_params
+        (six, mona, no_validate + ["--no-trajectory"]),  # trajectory null, condition route alone
     ]
     for path, profile, extra in cases:
         raw = {}
