@@ -255,7 +255,8 @@ HardwareRun Hardware(const SourceLoader& load, const std::function<ProfileSource
   o.progress = c.progress;
   an::HardwareResult r = an::RunHardware(p, ps.profile, o);
   nlohmann::json j = HardwareJson(p.formation(), ps, r);
-  for (const auto& [key, seconds] : HardwareTiming(r).items()) j["timing"][key] = seconds;
+  const nlohmann::json timing = HardwareTiming(r);  // durations outside the hashed certificate
+  for (auto it = timing.begin(); it != timing.end(); ++it) j["timing"][it.key()] = it.value();
   std::string yaml = Ros2ParamsYaml(r, ps.profile, args.node_name, j["certificate_sha256"].get<std::string>(),
                                     p.source.sha256, ps.sha256);
   Outcome out = Make("hardware", p, std::move(j), HardwareText(p.formation(), ps, r), r.ExitCode());

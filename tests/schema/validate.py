@@ -124,7 +124,8 @@ def contract_errors(obj, schema_name):
 
 # The CLI objects that report wall-clock durations (under timing). Not
 # `campaign`: its object is the same bytes for any threads and MPI processes
-# (`campaign --sample-seed` is a simulate object, timed like it).
+# (`campaign --sample-seed` is a simulate object, timed like it). `hardware`
+# is timed when its trajectory route ran (its search, tubes and fixes).
 TIMED = {"check", "design", "certify", "prove", "simulate", "reproduce"}
 
 
@@ -137,7 +138,8 @@ def check_object(obj, schema_name, what, input_path=None, timing=None):
     if obj.get("version") != VERSION:
         fail(what + ": version %r is not --version's %r" % (obj.get("version"), VERSION))
     if timing is None:
-        timing = obj.get("command") in TIMED or (obj.get("command") == "campaign" and "sample_seed" in obj)
+        timing = (obj.get("command") in TIMED or (obj.get("command") == "campaign" and "sample_seed" in obj)
+                  or (obj.get("command") == "hardware" and obj.get("trajectory") is not None))
     if timing != ("timing" in obj):
         fail(what + (": no timing" if timing else ": has timing (must not)"))
 
