@@ -310,14 +310,18 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
       if (hc.verdict != Verdict::kVerified)
         for (const HardwareRequirement& q : hc.requirements)
           if (q.needed && q.verdict != Verdict::kVerified && q.trajectory)
-            o << "  not met: " << q.name << ": the tube certifies " << q.trajectory->lhs_label << " = "
+            o << "  not met: " << q.name << ", in the tube's certified numbers: " << q.trajectory->lhs_label << " = "
               << FormatEnclosure(q.trajectory->lhs) << " against " << q.trajectory->rhs_label << " = "
-              << FormatEnclosure(q.trajectory->rhs) << " (" << ToString(q.trajectory->verdict) << ")\n";
+              << FormatEnclosure(q.trajectory->rhs) << " ("
+              << (q.trajectory->verdict == Verdict::kRefuted ? "refuted: the limit is certainly exceeded"
+                                                             : "inconclusive: the enclosure straddles the limit")
+              << ")\n";
     } else {
       o << " not run\n";
     }
     if (t.searched) {
-      o << "  trajectory route search: " << t.simulations << " simulations, " << t.candidates.size()
+      o << "  trajectory route search: " << t.simulations
+        << " floating-point simulations (the search's and the certified fixes' estimates), " << t.candidates.size()
         << " candidate(s) certified by the tube" << (t.feasible ? "" : " (none feasible in the simulations)") << ":\n";
       for (const analysis::TubeCandidate& c : t.candidates)
         o << "    a = " << FormatNumber(c.gains.a, 0) << ", b = " << FormatNumber(c.gains.b, 0)
@@ -348,15 +352,17 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
     const analysis::ValidationResult& v = *r.validation;
     o << "validation (simulated " << ToString(p.model) << "s: zero-order hold, latency, truncated Gaussian noise, "
       << "saturation; measurements, not certificates): " << v.runs << " runs, seed " << v.seed << "\n";
-    o << "  in plain words: the certificate assumes exact bearings; with bearing noise " << Num(100 * v.success_rate)
-      << " % of these runs met every tolerance (final error and distance)\n";
+    o << "  in plain words: the certificate assumes exact bearings; with bearing noise, "
+      << std::lround(v.success_rate * v.runs) << " of these " << v.runs << " runs ("
+      << FormatNumber(100 * v.success_rate, 3) << " %) met every tolerance (final error and distance)\n";
     o << "  success rate " << Num(v.success_rate) << ", max final error " << Num(v.max_final_error) << " (tolerance "
       << Num(B.final_error_tolerance) << "), min distance " << Num(v.min_distance) << " (gamma " << Num(r.gamma)
       << ")\n";
     const HardwareRequirement* peak = hc.Find(p.unicycle() ? "peak_wheel_speed" : "peak_speed");
     o << "  peak " << (p.unicycle() ? "wheel speed " : "speed ") << Num(v.peak_command) << " (limit "
       << Num(p.speed_limit()) << ", certified bound "
-      << FormatBound(peak->route == kRouteTrajectory ? peak->trajectory->lhs.upper() : peak->lhs.upper(), true)
+      << FormatBound(peak->trajectory ? std::min(peak->trajectory->lhs.upper(), peak->lhs.upper()) : peak->lhs.upper(),
+                     true)
       << "), runs hitting the limit " << v.runs_hitting_limit << "\n";
     if (r.falsified)
       o << "  FALSIFIED: " << v.exceed_model_bound

@@ -155,7 +155,6 @@ struct TargetRef {
 
 FI Sq(const FI& x) { return boost::numeric::square(x); }
 double Mag(const FI& x) { return std::max(std::abs(x.lower()), std::abs(x.upper())); }
-double MagI(const Interval& x) { return std::max(std::abs(x.lower()), std::abs(x.upper())); }
 
 /// The problem as the tube sees it.
 struct Setup {
@@ -265,39 +264,46 @@ PairBounds PairDistances(const Setup& S, const std::vector<FI>& delta) {
 }
 
 /// Upper bound of the logarithmic 2-norm λ_max((J + Jᵀ)/2) over the interval
-/// Jacobian J (moving rows and columns): a float estimate of the largest
-/// eigenvalue of the midpoint, then a verified proof that σI − sym(J) ≻ 0 for
-/// every matrix of the enclosure (Rump's bound); Gershgorin if that fails.
-double LogNormUpper(const IMat& sym) {
+/// Jacobian J (moving rows and columns; `sym` is its symmetric part, an exactly
+/// symmetric interval matrix). Every X in `sym` is M + E with M the float
+/// midpoints and |E_ij| ≤ r_ij (rounded up), so λ_max(X) ≤ λ_max(M) + ‖E‖₂ (Weyl)
+/// and ‖E‖₂ ≤ max_i Σ_j r_ij (E symmetric: ‖E‖₂ ≤ √(‖E‖₁‖E‖∞)). λ_max(M) < σ is
+/// proven for the point matrix M by Rump's verified Cholesky of σI − M, with σ
+/// a float estimate of its largest eigenvalue plus a margin (docs/theory.md
+/// §8.3). The row sums of the radii, not N times the largest radius (which
+/// Rump's bound charges an interval matrix), keep the bound near the true
+/// log-norm for sparse Jacobians. Gershgorin if the proof fails.
+double LogNormUpper(const Mat<FI>& sym) {
   const Eigen::Index N = sym.rows();
   MatX mid(N, N);
-  double radius_rowsum = 0;
-  for (Eigen::Index i = 0; i < N; ++i) {
-    double rs = 0;
-    for (Eigen::Index j = 0; j < N; ++j) {
-      mid(i, j) = boost::numeric::median(sym(i, j));
-      rs += boost::numeric::width(sym(i, j));
+  double radius_rowsum = 0, gersh = -kInf;
+  {
+    IntervalRoundingScope scope;  // one mode switch for the O(N²) loops
+    for (Eigen::Index i = 0; i < N; ++i) {
+      FI rs(0.0), g = sym(i, i);
+      for (Eigen::Index j = 0; j < N; ++j) {
+        const FI& x = sym(i, j);
+        const double m = boost::numeric::median(x);
+        mid(i, j) = m;
+        rs += FI(std::max((FI(m) - FI(x.lower())).upper(), (FI(x.upper()) - FI(m)).upper()));
+        if (j != i) g += FI(0.0, std::max(std::abs(x.lower()), std::abs(x.upper())));
+      }
+      radius_rowsum = std::max(radius_rowsum, rs.upper());
+      gersh = std::max(gersh, g.upper());
     }
-    radius_rowsum = std::max(radius_rowsum, rs);
   }
-  double gersh = -kInf;
-  for (Eigen::Index i = 0; i < N; ++i) {
-    Interval r = sym(i, i);
-    for (Eigen::Index j = 0; j < N; ++j)
-      if (j != i) r += Interval(0.0, MagI(sym(i, j)));
-    gersh = std::max(gersh, r.upper());
-  }
-  if (!std::isfinite(gersh)) return kInf;
+  if (!std::isfinite(gersh) || !std::isfinite(radius_rowsum)) return kInf;
   const Eigen::SelfAdjointEigenSolver<MatX> es(mid, Eigen::EigenvaluesOnly);
   if (es.info() != Eigen::Success) return gersh;
   const double lam = es.eigenvalues().maxCoeff();
   const double scale = std::max(1e-300, mid.cwiseAbs().maxCoeff());
-  double margin = radius_rowsum + 1e-12 * scale * static_cast<double>(N);
-  for (int attempt = 0; attempt < 6; ++attempt) {
-    const double sigma = lam + margin;
+  const IMat neg = (-mid).cast<Interval>();
+  double margin = 1e-12 * scale * static_cast<double>(N);
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const double sigma_mid = lam + margin;
+    const double sigma = (Interval(sigma_mid) + Interval(radius_rowsum)).upper();
     if (sigma >= gersh) break;
-    const IMat neg = -sym;
-    if (ProveMinEigenvalueAbove(neg, -sigma).proven) return sigma;
+    if (ProveMinEigenvalueAbove(neg, -sigma_mid).proven) return sigma;
     margin *= 8;
   }
   return gersh;
@@ -623,13 +629,13 @@ void Tube::LogNormOver(const std::vector<FI>& B, double* mu, double* jnorm, Mat<
   const int N = S_.N;
   *Jout = JacobianOver(B);
   const Mat<FI>& J = *Jout;
-  IMat sym(N, N);
+  Mat<FI> sym(N, N);
   {
     IntervalRoundingScope scope;
     FI fro(0.0);
     for (int i = 0; i < N; ++i)
       for (int j = 0; j < N; ++j) {
-        sym(i, j) = Protect((J(i, j) + J(j, i)) * FI(0.5));
+        sym(i, j) = (J(i, j) + J(j, i)) * FI(0.5);
         fro += Sq(J(i, j));
       }
     *jnorm = boost::numeric::sqrt(fro).upper();  // ‖J‖₂ ≤ ‖J‖_F

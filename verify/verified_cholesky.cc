@@ -15,53 +15,51 @@ PdCertificate ProveMinEigenvalueAbove(const IMat& A, double sigma) {
   const double u = std::ldexp(1.0, -53), eta = std::ldexp(1.0, -1075);
   if (!(4.0 * (N + 1) * u < 1)) return cert;
   // Midpoint with sigma subtracted (diagonal rounded down), and the radius r
-  // covering both the enclosure's width and the midpoint rounding.
+  // covering both the enclosure's width and the midpoint rounding; all of it
+  // in one upward rounding scope (one mode switch, not several per entry),
+  // which ends before the Cholesky: Rump's bound is for round to nearest.
   MatX M(N, N);
-  Interval r(0.0);
-  for (Eigen::Index i = 0; i < N; ++i)
-    for (Eigen::Index j = 0; j < N; ++j) {
-      Interval a = A(i, j);
-      if (i == j) a -= Interval(sigma);
-      const double m = boost::numeric::median(a);
-      M(i, j) = m;
-      // Rounded up: m − lo in round-to-nearest can fall below the true radius
-      // (e.g. [−1e-20, 1] with m = 0.5).
-      const double rad =
-          std::max((Interval(m) - Interval(a.lower())).upper(), (Interval(a.upper()) - Interval(m)).upper());
-      r = Interval(std::max(r.upper(), rad));
+  {
+    using FI = FastInterval;
+    IntervalRoundingScope scope;
+    double r = 0;
+    for (Eigen::Index i = 0; i < N; ++i)
+      for (Eigen::Index j = 0; j < N; ++j) {
+        FI a = Unprotect(A(i, j));
+        if (i == j) a -= FI(sigma);
+        const double m = boost::numeric::median(a);
+        M(i, j) = m;
+        // Rounded up: m − lo can fall below the true radius (e.g. [−1e-20, 1] with m = 0.5).
+        r = std::max(r, std::max((FI(m) - FI(a.lower())).upper(), (FI(a.upper()) - FI(m)).upper()));
+      }
+    // Symmetrise: the enclosure must contain X for the exact symmetric matrix;
+    // using (M_ij + M_ji)/2 would need its own error term, so take the mean and
+    // widen r by the half difference.
+    double extra = 0;
+    for (Eigen::Index i = 0; i < N; ++i)
+      for (Eigen::Index j = i + 1; j < N; ++j) {
+        if (M(i, j) == M(j, i)) continue;
+        const FI mean = (FI(M(i, j)) + FI(M(j, i))) / FI(2.0);
+        const double m = boost::numeric::median(mean);
+        const FI d1 = FI(m) - FI(M(i, j)), d2 = FI(m) - FI(M(j, i));
+        extra = std::max(extra, std::max(boost::numeric::norm(d1), boost::numeric::norm(d2)));
+        M(i, j) = M(j, i) = m;
+      }
+    r = (FI(r) + FI(extra)).upper();
+    cert.radius = r;
+    FI trace(0.0);
+    double max_diag = 0;
+    for (Eigen::Index i = 0; i < N; ++i) {
+      if (M(i, i) < 0) return cert;  // a_ii ≥ 0 is a hypothesis of the bound
+      trace += FI(M(i, i));
+      max_diag = std::max(max_diag, M(i, i));
     }
-  // Symmetrise: the enclosure must contain X for the exact symmetric matrix;
-  // using (M_ij + M_ji)/2 would need its own error term, so take the mean and
-  // widen r by the half difference.
-  double extra = 0;
-  for (Eigen::Index i = 0; i < N; ++i)
-    for (Eigen::Index j = i + 1; j < N; ++j) {
-      if (M(i, j) == M(j, i)) continue;
-      const Interval mean = (Interval(M(i, j)) + Interval(M(j, i))) / Interval(2.0);
-      const double m = boost::numeric::median(mean);
-      const Interval d1 = Interval(m) - Interval(M(i, j)), d2 = Interval(m) - Interval(M(j, i));
-      const double rad = std::max(boost::numeric::norm(d1), boost::numeric::norm(d2));
-      extra = std::max(extra, rad);
-      M(i, j) = M(j, i) = m;
-    }
-  r = r + Interval(extra);
-  cert.radius = r.upper();
-  Interval trace(0.0);
-  double max_diag = 0;
-  for (Eigen::Index i = 0; i < N; ++i) {
-    if (M(i, i) < 0) return cert;  // a_ii ≥ 0 is a hypothesis of the bound
-    trace += Interval(M(i, i));
-    max_diag = std::max(max_diag, M(i, i));
-  }
-  const Interval IN(static_cast<double>(N));
-  const Interval k2 = Interval(2.0) * (IN + Interval(1.0));
-  const Interval gamma = k2 * Interval(u) / (Interval(1.0) - k2 * Interval(u));
-  const Interval c =
-      Interval(0.5) * gamma * trace + Interval(4.0) * Interval(eta) * IN * (k2 + Interval(max_diag)) + IN * r;
-  cert.rump_c = c.upper();
-  for (Eigen::Index i = 0; i < N; ++i) {
-    Interval shifted = Interval(M(i, i)) - Interval(cert.rump_c);
-    M(i, i) = shifted.lower();
+    const FI IN(static_cast<double>(N));
+    const FI k2 = FI(2.0) * (IN + FI(1.0));
+    const FI gamma = k2 * FI(u) / (FI(1.0) - k2 * FI(u));
+    const FI c = FI(0.5) * gamma * trace + FI(4.0) * FI(eta) * IN * (k2 + FI(max_diag)) + IN * FI(r);
+    cert.rump_c = c.upper();
+    for (Eigen::Index i = 0; i < N; ++i) M(i, i) = (FI(M(i, i)) - FI(cert.rump_c)).lower();
   }
   // Plain right-looking Cholesky, round to nearest, no contraction
   // (-ffp-contract=off is set project-wide).

@@ -363,7 +363,7 @@ TEST_CASE(
     ++named;
     CHECK(std::isfinite(t->lhs.upper()));
     CHECK(t->margin.lower() < 0);
-    CHECK(text.find("not met: " + std::string(name) + ": the tube certifies") != std::string::npos);
+    CHECK(text.find("not met: " + std::string(name) + ", in the tube's certified numbers: ") != std::string::npos);
   }
   CHECK(named > 0);
   // The tube's final error is the exact model's: a refutation means its lower end exceeds the tolerance.
