@@ -314,7 +314,7 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
               << FormatEnclosure(q.trajectory->lhs) << " against " << q.trajectory->rhs_label << " = "
               << FormatEnclosure(q.trajectory->rhs) << " ("
               << (q.trajectory->verdict == Verdict::kRefuted ? "refuted: the limit is certainly exceeded"
-                                                             : "inconclusive: the enclosure straddles the limit")
+                                                             : "inconclusive: this bound does not prove the limit")
               << ")\n";
     } else {
       o << " not run\n";

@@ -74,24 +74,64 @@ Series<T> operator*(Series<T> x, const T& y) {
   for (int j = 0; j <= t_degree; ++j) x.c[j] *= y;
   return x;
 }
+// The products and quotients of one kernel evaluation, kept from the
+// previous pass of TaylorCoefficients. Pass q evaluates the kernel on
+// x_0..x_q; coefficient j < q of every intermediate depends on the inputs'
+// coefficients 0..j only, which are the same sets as in pass q − 1, so it is
+// taken from the tape and only coefficient q is computed: O(q) per product
+// instead of O(q²). The kernel's sequence of operations does not depend on
+// the values (Series has no comparisons), so the k-th product of every pass is
+// the same product.
+template <class T>
+struct SeriesTape {
+  static thread_local bool on;
+  static thread_local size_t next;
+  static thread_local std::vector<Series<T>> ops;
+  /// The k-th result's record (a new one in pass 0), or nullptr when off.
+  static Series<T>* Next() {
+    if (!on) return nullptr;
+    if (t_degree == 0) {
+      if (next == ops.size()) ops.emplace_back();
+      return &ops[next++];
+    }
+    return next < ops.size() ? &ops[next++] : nullptr;
+  }
+};
+template <class T>
+thread_local bool SeriesTape<T>::on = false;
+template <class T>
+thread_local size_t SeriesTape<T>::next = 0;
+template <class T>
+thread_local std::vector<Series<T>> SeriesTape<T>::ops;
+
 template <class T>
 Series<T> operator*(const Series<T>& x, const Series<T>& y) {
   Series<T> r;
-  for (int j = 0; j <= t_degree; ++j) {
+  Series<T>* rec = SeriesTape<T>::Next();
+  const int q = t_degree;
+  const int from = rec ? q : 0;
+  for (int j = 0; j < from; ++j) r.c[j] = rec->c[j];
+  for (int j = from; j <= q; ++j) {
     T acc = x.c[0] * y.c[j];
     for (int i = 1; i <= j; ++i) acc += x.c[i] * y.c[j - i];
     r.c[j] = acc;
   }
+  if (rec) rec->c[q] = r.c[q];
   return r;
 }
 template <class T>
 Series<T> operator/(const Series<T>& x, const Series<T>& y) {
   Series<T> r;
-  for (int j = 0; j <= t_degree; ++j) {
+  Series<T>* rec = SeriesTape<T>::Next();
+  const int q = t_degree;
+  const int from = rec ? q : 0;
+  for (int j = 0; j < from; ++j) r.c[j] = rec->c[j];
+  for (int j = from; j <= q; ++j) {
     T acc = x.c[j];
     for (int i = 1; i <= j; ++i) acc -= y.c[i] * r.c[j - i];
     r.c[j] = acc / y.c[0];
   }
+  if (rec) rec->c[q] = r.c[q];
   return r;
 }
 
@@ -198,8 +238,17 @@ std::vector<std::vector<FI>> TaylorCoefficients(const Setup& S, const std::vecto
   std::vector<std::vector<FI>> x(order + 1, std::vector<FI>(S.N));
   x[0] = x0;
   std::vector<Series<FI>> full(S.dn), out(S.dn);
+  using Tape = SeriesTape<FI>;
+  struct Off {  // the tape off and the degree back to 0 on every exit (an interval domain error throws)
+    ~Off() {
+      Tape::on = false;
+      t_degree = 0;
+    }
+  } off;
+  Tape::on = true;
   for (int q = 0; q < order; ++q) {
     t_degree = q;
+    Tape::next = 0;
     for (int i = 0; i < S.dn; ++i) full[i] = Series<FI>(0.0);
     for (int i = 0; i < S.dn; ++i) full[i].c[0] = S.fixed[i];
     for (int i = 0; i < S.N; ++i)
@@ -213,7 +262,6 @@ std::vector<std::vector<FI>> TaylorCoefficients(const Setup& S, const std::vecto
       x[q + 1][i] = acc / div;
     }
   }
-  t_degree = 0;
   return x;
 }
 
@@ -283,7 +331,7 @@ double LogNormUpper(const Mat<FI>& sym) {
       FI rs(0.0), g = sym(i, i);
       for (Eigen::Index j = 0; j < N; ++j) {
         const FI& x = sym(i, j);
-        const double m = boost::numeric::median(x);
+        const double m = 0.5 * x.lower() + 0.5 * x.upper();  // any float works: the radius is taken from it
         mid(i, j) = m;
         rs += FI(std::max((FI(m) - FI(x.lower())).upper(), (FI(x.upper()) - FI(m)).upper()));
         if (j != i) g += FI(0.0, std::max(std::abs(x.lower()), std::abs(x.upper())));

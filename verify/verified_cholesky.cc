@@ -27,7 +27,9 @@ PdCertificate ProveMinEigenvalueAbove(const IMat& A, double sigma) {
       for (Eigen::Index j = 0; j < N; ++j) {
         FI a = Unprotect(A(i, j));
         if (i == j) a -= FI(sigma);
-        const double m = boost::numeric::median(a);
+        // Any float works as the midpoint (the radius is taken from it); not
+        // Boost's median, which switches the mode to nearest and back.
+        const double m = 0.5 * a.lower() + 0.5 * a.upper();
         M(i, j) = m;
         // Rounded up: m − lo can fall below the true radius (e.g. [−1e-20, 1] with m = 0.5).
         r = std::max(r, std::max((FI(m) - FI(a.lower())).upper(), (FI(a.upper()) - FI(m)).upper()));
@@ -40,7 +42,7 @@ PdCertificate ProveMinEigenvalueAbove(const IMat& A, double sigma) {
       for (Eigen::Index j = i + 1; j < N; ++j) {
         if (M(i, j) == M(j, i)) continue;
         const FI mean = (FI(M(i, j)) + FI(M(j, i))) / FI(2.0);
-        const double m = boost::numeric::median(mean);
+        const double m = 0.5 * mean.lower() + 0.5 * mean.upper();
         const FI d1 = FI(m) - FI(M(i, j)), d2 = FI(m) - FI(M(j, i));
         extra = std::max(extra, std::max(boost::numeric::norm(d1), boost::numeric::norm(d2)));
         M(i, j) = M(j, i) = m;
