@@ -272,9 +272,14 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
   for (const HardwareRequirement& q : hc.requirements) {
     char head[64];
     std::snprintf(head, sizeof head, "  %-13s", ToString(q.verdict));
+    // The headline states what proved it: the tube's numbers when the trajectory certificate did.
+    const bool by_tube = q.route == kRouteTrajectory && q.trajectory;
     o << head << q.name << (q.route.empty() || q.hypothesis ? "" : " [proved by the " + q.route + "]")
-      << (q.needed ? "" : " [not needed]") << ": " << q.lhs_label << " = " << FormatEnclosure(q.lhs) << "  "
-      << q.relation << "  " << q.rhs_label << " = " << FormatEnclosure(q.rhs) << "\n";
+      << (q.needed ? "" : " [not needed]") << ": " << (by_tube ? q.trajectory->lhs_label : q.lhs_label) << " = "
+      << FormatEnclosure(by_tube ? q.trajectory->lhs : q.lhs) << "  "
+      << (by_tube ? q.trajectory->relation : q.relation) << "  "
+      << (by_tube ? q.trajectory->rhs_label : q.rhs_label) << " = "
+      << FormatEnclosure(by_tube ? q.trajectory->rhs : q.rhs) << "\n";
     if (q.name != "rigidity" && !q.hypothesis)
       o << "               condition bound " << ToString(q.condition_verdict) << ", margin "
         << FormatEnclosure(q.margin) << "; " << q.note << "\n";

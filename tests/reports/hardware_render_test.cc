@@ -387,3 +387,32 @@ TEST_CASE(
   }
   CHECK(found > 0);
 }
+
+TEST_CASE("hardware: the six robots started halfway to the target are certified at T = 35 s by the trajectory route",
+          "[hardware_render][trajectory]") {
+  // The paper's hexagon with a Mona-like robot at the profile's own T: the
+  // condition bounds prove neither the peak wheel speed nor the final error
+  // for any gains ((20) is short by a factor of about 180), the tube proves
+  // both with a few per cent of margin; the emitted gains re-verify afresh.
+  const bc::Problem problem =
+      bc::ResolveProblem(bc::LoadSource(Path("six_robots_near.json")), {}, bc::Needs::kTarget);
+  const bc::ProfileSource ps = bc::LoadRobotProfile(Path("mona.profile.json"));
+  const an::HardwareResult r = RunNoValidation(problem, ps.profile);
+  const std::string text = bc::HardwareText(problem.formation(), ps, r);
+  INFO(text);
+  REQUIRE(r.certificate.verdict == bc::Verdict::kVerified);
+  CHECK(r.ExitCode() == 0);
+  CHECK(r.trajectory.reverified);
+  CheckReverifies(problem, ps.profile, r);
+  for (const char* name : {"peak_wheel_speed", "final_error"}) {
+    const bc::HardwareRequirement* q = r.certificate.Find(name);
+    REQUIRE(q);
+    CHECK(q->condition_verdict != bc::Verdict::kVerified);
+    CHECK(q->route == bc::kRouteTrajectory);
+    REQUIRE(q->trajectory);
+    CHECK(q->trajectory->margin.lower() > 0);
+    // The headline carries the numbers that proved it: the tube's.
+    CHECK(text.find(std::string(name) + " [proved by the trajectory certificate]: " + q->trajectory->lhs_label) !=
+          std::string::npos);
+  }
+}
