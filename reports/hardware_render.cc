@@ -276,9 +276,8 @@ std::string HardwareText(const Formation& f, const ProfileSource& ps, const anal
     const bool by_tube = q.route == kRouteTrajectory && q.trajectory;
     o << head << q.name << (q.route.empty() || q.hypothesis ? "" : " [proved by the " + q.route + "]")
       << (q.needed ? "" : " [not needed]") << ": " << (by_tube ? q.trajectory->lhs_label : q.lhs_label) << " = "
-      << FormatEnclosure(by_tube ? q.trajectory->lhs : q.lhs) << "  "
-      << (by_tube ? q.trajectory->relation : q.relation) << "  "
-      << (by_tube ? q.trajectory->rhs_label : q.rhs_label) << " = "
+      << FormatEnclosure(by_tube ? q.trajectory->lhs : q.lhs) << "  " << (by_tube ? q.trajectory->relation : q.relation)
+      << "  " << (by_tube ? q.trajectory->rhs_label : q.rhs_label) << " = "
       << FormatEnclosure(by_tube ? q.trajectory->rhs : q.rhs) << "\n";
     if (q.name != "rigidity" && !q.hypothesis)
       o << "               condition bound " << ToString(q.condition_verdict) << ", margin "

@@ -394,8 +394,7 @@ TEST_CASE("hardware: the six robots started halfway to the target are certified 
   // condition bounds prove neither the peak wheel speed nor the final error
   // for any gains ((20) is short by a factor of about 180), the tube proves
   // both with a few per cent of margin; the emitted gains re-verify afresh.
-  const bc::Problem problem =
-      bc::ResolveProblem(bc::LoadSource(Path("six_robots_near.json")), {}, bc::Needs::kTarget);
+  const bc::Problem problem = bc::ResolveProblem(bc::LoadSource(Path("six_robots_near.json")), {}, bc::Needs::kTarget);
   const bc::ProfileSource ps = bc::LoadRobotProfile(Path("mona.profile.json"));
   const an::HardwareResult r = RunNoValidation(problem, ps.profile);
   const std::string text = bc::HardwareText(problem.formation(), ps, r);
