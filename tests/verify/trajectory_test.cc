@@ -154,6 +154,35 @@ TEST_CASE("six robots with a box of starts: every start's float path inside the 
   if (p.traj.completed) CHECK(V(p.traj, "collision_avoided") == Verdict::kVerified);
 }
 
+TEST_CASE("six robots and the cube with a box of 1e-4: the tube completes and every corner's path is inside",
+          "[verify][trajectory]") {
+  // Regression of the log-norm bound (theory §8.3): with N times the largest
+  // radius of the interval Jacobian instead of the radii's row sums, the ball
+  // grew until both tubes stopped "too wide" (the box limit was 1e-6 on the
+  // six robots). Corners and random starts of the box are simulated.
+  for (const char* name : {"six_robots.json", "cube.json"}) {
+    INFO(name);
+    Formation f = bc_test::Example(name);
+    if (std::string(name) == "cube.json") f.gains.b = 1.0;
+    TrajectoryOptions o;
+    o.radius = 1e-4;
+    const Proved p = ProveChecked(f, o, 4);
+    REQUIRE(p.traj.completed);
+    CHECK(V(p.traj, "collision_avoided") == Verdict::kVerified);
+    CHECK(V(p.traj, "input_bounded") == Verdict::kVerified);
+    if (f.leaders.empty()) {
+      CHECK(V(p.traj, "converges") == Verdict::kVerified);
+      CHECK(V(p.traj, "input_c1") == Verdict::kVerified);
+    } else {
+      // Under (23): ‖δ(t0+T)‖ > 0 for every start of the box (the paths' values
+      // inside the enclosure are checked above), so convergence is refuted for all.
+      REQUIRE(p.traj.delta_at_T.certified);
+      CHECK(p.traj.delta_at_T.range.lower() > 0);
+      CHECK(V(p.traj, "converges") == Verdict::kRefuted);
+    }
+  }
+}
+
 TEST_CASE("cube with b = 1: converges, input bounded and C1 verified", "[verify][trajectory]") {
   const Formation f = Cube(1.0);
   const Proved p = ProveChecked(f);
