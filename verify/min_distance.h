@@ -16,15 +16,24 @@ Interval EnclosePairDistance(int d, const double* a, const double* b);
 
 /// Enclosure of d_min over all pairs (n ≥ 2).
 ///
-/// Why no pair can be missed: the agents are sorted by their exact coordinate
-/// along one axis; every pair (i, j) that the sweep skips has an enclosed
-/// axis gap whose LOWER end already exceeds u, the upper end of some pair's
-/// enclosed distance seen so far, and |x_j − x_i| ≤ ‖p_j − p_i‖, so that pair
-/// is certainly farther apart than the minimum. Every minimising pair is
-/// therefore evaluated, and [min of lower ends, final u] encloses d_min.
-/// Cost: O(n log n) sort plus the pairs inside an axis slab of width u, i.e.
-/// O(n) for spread-out points; O(n²) only when nearly all points lie in one
-/// slab across the axis of largest spread.
+/// First an upper bound u: the least upper end of the enclosed distances of
+/// the pairs adjacent in the order along the axis of largest spread (some
+/// pair is at most u apart, so d_min ≤ u). Then, for d ≤ 3, a uniform grid of
+/// cells of side h = 2^e > u: the cell of an agent is floor(x / h) per
+/// coordinate, exact because dividing by a power of two is exact (an agent
+/// whose scaled coordinate would underflow, or whose index would leave ±2^62,
+/// sends the whole call to the sweep below). Two agents whose cells differ by
+/// 2 or more along some axis have that coordinate more than h > u ≥ d_min
+/// apart, so every minimising pair lies in the same or adjacent cells, and
+/// exactly those pairs are evaluated: [least lower end, least upper end]
+/// encloses d_min. Cost O(n) expected (O(n log n) for the sort), a few dozen
+/// pairs per agent on a lattice.
+///
+/// The sweep (d > 3, or the exceptional coordinates above): every pair (i, j)
+/// it skips has an enclosed axis gap whose LOWER end already exceeds u, the
+/// upper end of some pair's enclosed distance seen so far, and
+/// |x_j − x_i| ≤ ‖p_j − p_i‖, so that pair is certainly farther apart than the
+/// minimum. O(n²) when nearly all points lie in one slab across the axis.
 Interval EncloseMinDistance(int d, const VecX& p);
 
 }  // namespace bearing_cert

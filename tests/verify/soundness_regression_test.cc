@@ -282,3 +282,65 @@ TEST_CASE("Schedule (23) with a start 1e-161 off the target: convergence and C1 
     CHECK(Claim(r, "input_bounded_and_C1").verdict == Verdict::kRefuted);
   }
 }
+
+TEST_CASE("d*_min by the grid: the same enclosure as every pair, on lattices, clusters, tiny and huge scales",
+          "[verify][soundness][min_distance]") {
+  // Brute force over all pairs: [least lower end, least upper end]. The grid
+  // evaluates every pair closer than its cell, so its upper end is the same
+  // double and its lower end lies between the brute force's and d_min's
+  // enclosure (the exact minimum, 50 digits, inside both).
+  std::mt19937_64 rng(2026);
+  auto brute = [](int d, const VecX& p) {
+    const int n = static_cast<int>(p.size()) / d;
+    double lo = INFINITY, hi = INFINITY;
+    Big best = -1;
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const Interval e = EnclosePairDistance(d, &p[i * d], &p[j * d]);
+        lo = std::min(lo, e.lower());
+        hi = std::min(hi, e.upper());
+        Big s = 0;
+        for (int c = 0; c < d; ++c)
+          s += (Big(p[j * d + c]) - Big(p[i * d + c])) * (Big(p[j * d + c]) - Big(p[i * d + c]));
+        if (best < 0 || s < best) best = s;
+      }
+    return std::tuple<double, double, Big>{lo, hi, sqrt(best)};
+  };
+  auto check = [&](int d, const VecX& p, const std::string& what) {
+    INFO(what << ", d = " << d << ", n = " << p.size() / d);
+    const Interval g = EncloseMinDistance(d, p);
+    const auto [lo, hi, exact] = brute(d, p);
+    CHECK(g.upper() == hi);
+    CHECK(g.lower() >= lo);
+    CHECK(Contains(g, exact));
+  };
+  for (int d : {2, 3, 4}) {
+    for (double scale : {1.0, 1e-200, 1e200, 0x1p-1060, 3e-7}) {
+      // A jittered lattice (ties everywhere), uniform points and a tight cluster inside a wide spread.
+      const int k = d == 2 ? 8 : d == 3 ? 4 : 3;
+      int n = 1;
+      for (int c = 0; c < d; ++c) n *= k;
+      VecX lattice(n * d), jitter(n * d), cluster(n * d);
+      std::uniform_real_distribution<double> u(-1, 1);
+      for (int i = 0; i < n; ++i) {
+        int r = i;
+        for (int c = 0; c < d; ++c, r /= k) {
+          lattice[i * d + c] = scale * (r % k);
+          jitter[i * d + c] = scale * ((r % k) + 1e-3 * u(rng));
+          cluster[i * d + c] = scale * (i < 5 ? 1e-9 * u(rng) : 10 * u(rng));
+        }
+      }
+      check(d, lattice, "lattice, scale " + std::to_string(scale));
+      check(d, jitter, "jittered lattice, scale " + std::to_string(scale));
+      check(d, cluster, "cluster, scale " + std::to_string(scale));
+    }
+  }
+  SECTION("coordinates whose cell would underflow or overflow: the sweep, the same answer") {
+    VecX p(6);
+    p << 5e-324, 0, 1e300, 1, -1e300, 2;  // subnormal next to huge coordinates
+    check(2, p, "subnormal and huge");
+    VecX q(6);
+    q << 0, 0, 1e-300, 0, 1e300, 0;
+    check(2, q, "cells beyond 2^62");
+  }
+}
