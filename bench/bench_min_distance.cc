@@ -1,6 +1,8 @@
 // Cost of the certified d*_min (verify/min_distance.h) against the
 // floating-point sweep (lib/geometry.h), n agents uniform in a cube in R³,
-// with and without a pair 1e-300 apart (Google Benchmark, medians of 5).
+// with and without a pair 1e-300 apart, and a 40 x 40 x 40 lattice (64 000
+// agents, spacing 0.1: the sweep's worst case, O(n^{5/3}); the grid's O(n))
+// (Google Benchmark, medians of 5).
 // Usage: bench_min_distance [N_MAX=100000] [--benchmark_...]
 // The certified line's label holds the enclosure and the floating-point value.
 #include <cmath>
@@ -27,6 +29,20 @@ VecX Positions(int n, bool tiny) {
   return p;
 }
 
+// A k x k x k lattice of spacing 0.1.
+VecX Lattice(int k) {
+  VecX p(3 * k * k * k);
+  int q = 0;
+  for (int x = 0; x < k; ++x)
+    for (int y = 0; y < k; ++y)
+      for (int z = 0; z < k; ++z) {
+        p[q++] = 0.1 * x;
+        p[q++] = 0.1 * y;
+        p[q++] = 0.1 * z;
+      }
+  return p;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -49,5 +65,13 @@ int main(int argc, char** argv) {
           });
     }
   }
+  const VecX lattice = Lattice(40);
+  bench::Add(
+      "min_distance/certified/lattice=40^3", 5, [lattice] { return EncloseMinDistance(3, lattice); },
+      [](const Interval& enc, benchmark::State&) {
+        char label[96];
+        std::snprintf(label, sizeof label, "[%.17g, %.17g]", enc.lower(), enc.upper());
+        return std::string(label);
+      });
   return bench::RunAll();
 }
