@@ -267,6 +267,7 @@ std::vector<std::vector<FI>> TaylorCoefficients(const Setup& S, const std::vecto
 
 /// The c-series of c(s_k + σ) = α e^{−(s_k+σ)/h} + b with E ∋ e^{−ξ/h} for the instants ξ.
 std::vector<FI> GainSeries(const Interval& alpha_E, double b, const std::vector<Interval>& w, int order) {
+  if (static_cast<size_t>(order) + 2 > w.size()) throw std::logic_error("GainSeries: order beyond the stored w_j");
   std::vector<FI> cc(order + 2);
   for (int j = 0; j <= order + 1; ++j) cc[j] = Unprotect(alpha_E * w[j]);
   cc[0] = Unprotect(alpha_E + Interval(b));
@@ -602,9 +603,10 @@ void Tube::Prepare() {
   else if (bhl > 1)
     loss_target_ = std::min(loss_target_, 0.5 * (1 - 1 / bhl));
   // Series data.
-  w_.resize(kMaxOrder + 2);
+  // GainSeries(·, order) reads w_[0..order+1], and the enclosure asks for order p + 1 ≤ kMaxOrder + 1.
+  w_.resize(kMaxOrder + 3);
   w_[0] = Interval(1.0);
-  for (int j = 1; j <= kMaxOrder + 1; ++j) w_[j] = w_[j - 1] * Interval(-1.0) / Interval(g_.h) / Interval(j);
+  for (int j = 1; j <= kMaxOrder + 2; ++j) w_[j] = w_[j - 1] * Interval(-1.0) / Interval(g_.h) / Interval(j);
   alpha_ = Interval(g_.a) * Interval(S_.H) / Interval(g_.h);
   if (sch_.hardware())
     sT_ = Interval(g_.h) * internal::log(Interval(*g_.T_bar) / (Interval(*g_.T_bar) - Interval(g_.T)));
