@@ -26,12 +26,6 @@ class RoundingScope {
   int old_;
 };
 
-// The radius of an interval around its rounded midpoint m, rounded up
-// (m − lo in round-to-nearest can fall below the true radius).
-double RadiusAbout(const Interval& a, double m) {
-  return std::max((Interval(m) - Interval(a.lower())).upper(), (Interval(a.upper()) - Interval(m)).upper());
-}
-
 // A fill-reducing symmetric order: CHOLMOD's analysis (the better of AMD and
 // METIS nested dissection; on 3D formations METIS halves the factorisation
 // time of an AMD order). Returns P with P A Pᵀ to be factorised.

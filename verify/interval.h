@@ -105,6 +105,13 @@ inline IVec ToInterval(const VecX& x) {
 
 /// The same enclosure as an Interval (no arithmetic).
 inline Interval Protect(const FastInterval& x) { return Interval(x.lower(), x.upper()); }
+/// The radius of x about a float m (any float: a midpoint, rounded as it
+/// came), rounded up: m − lo in round to nearest can fall below the true
+/// radius. I is Interval, or FastInterval inside an IntervalRoundingScope.
+template <class I>
+double RadiusAbout(const I& x, double m) {
+  return std::max((I(m) - I(x.lower())).upper(), (I(x.upper()) - I(m)).upper());
+}
 /// The same enclosure as a FastInterval (no arithmetic).
 inline FastInterval Unprotect(const Interval& x) { return FastInterval(x.lower(), x.upper()); }
 

@@ -61,26 +61,35 @@ Interval EnclosePairDistance(int d, const double* a, const double* b) {
 
 namespace {
 
-// The sweep of the header comment, from the upper bound `upper` (the upper end
-// of some pair's enclosed distance) and the lower ends seen so far.
-Interval SweepMinDistance(int d, const VecX& p, const std::vector<int>& order, int axis, double lower, double upper) {
-  const int n = static_cast<int>(p.size() / d);
-  IntervalRoundingScope rounding;  // FastInterval below: the mode set once
-  auto consider = [&](int i, int j) {
+// The least lower end and the least upper end of the enclosed distances of the
+// pairs evaluated so far (FastInterval: called inside an IntervalRoundingScope).
+struct LeastDistance {
+  int d;
+  const VecX& p;
+  double lower = kInf, upper = kInf;
+  void Add(int i, int j) {
     const FastInterval dist = PairDistanceIn<FastInterval>(d, &p[i * d], &p[j * d]);
     lower = std::min(lower, dist.lower());
     upper = std::min(upper, dist.upper());
-  };
+  }
+};
+
+// The sweep of the header comment, continuing `least` (whose upper end is
+// that of some pair's enclosed distance).
+Interval SweepMinDistance(const std::vector<int>& order, int axis, LeastDistance least) {
+  const int d = least.d, n = static_cast<int>(least.p.size() / d);
+  const VecX& p = least.p;
+  IntervalRoundingScope rounding;  // FastInterval below: the mode set once
   for (int a = 0; a < n; ++a) {
     const int i = order[a];
     for (int b = a + 2; b < n; ++b) {
       const int j = order[b];
       const FastInterval gap = FastInterval(p[j * d + axis]) - FastInterval(p[i * d + axis]);
-      if (gap.lower() > upper) break;  // this and every later j: certainly farther than the minimum
-      consider(i, j);
+      if (gap.lower() > least.upper) break;  // this and every later j: certainly farther than the minimum
+      least.Add(i, j);
     }
   }
-  return Interval(lower, upper);
+  return Interval(least.lower, least.upper);
 }
 
 // Exact integer cell coordinates floor(x / 2^e) of every agent, or false when
@@ -105,22 +114,18 @@ Interval EncloseMinDistance(int d, const VecX& p) {
   if (n < 2) return Interval(kInf);
   const int axis = SweepAxis(d, p);
   const std::vector<int> order = OrderAlong(d, p, axis);
-  double upper = kInf, lower = kInf;
+  LeastDistance least{d, p};
   {
     IntervalRoundingScope rounding;
-    for (int a = 0; a + 1 < n; ++a) {
-      const FastInterval dist = PairDistanceIn<FastInterval>(d, &p[order[a] * d], &p[order[a + 1] * d]);
-      lower = std::min(lower, dist.lower());
-      upper = std::min(upper, dist.upper());
-    }
+    for (int a = 0; a + 1 < n; ++a) least.Add(order[a], order[a + 1]);
   }
+  const double upper = least.upper;
   if (upper == 0) return Interval(0.0);  // two agents coincide exactly (every distance is >= 0)
   // A uniform grid of cells of side h = 2^e > upper (d <= 3): any pair closer
   // than upper lies in the same or adjacent cells (see the header).
   std::vector<long long> cells;
   const int e = std::isfinite(upper) ? std::ilogb(upper) + 1 : 0;
-  if (d > 3 || !std::isfinite(upper) || !ExactCells(p, e, &cells))
-    return SweepMinDistance(d, p, order, axis, lower, upper);
+  if (d > 3 || !std::isfinite(upper) || !ExactCells(p, e, &cells)) return SweepMinDistance(order, axis, least);
   struct Key {
     long long c[3];
     bool operator==(const Key& o) const { return c[0] == o.c[0] && c[1] == o.c[1] && c[2] == o.c[2]; }
@@ -140,26 +145,22 @@ Interval EncloseMinDistance(int d, const VecX& p) {
   std::unordered_map<Key, std::vector<int>, KeyHash> grid;
   grid.reserve(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) grid[key_of(i)].push_back(i);
+  // Every neighbouring cell (offsets in {-1, 0, 1}^d); each pair once (j > i).
+  const int reach = d == 3 ? 27 : d == 2 ? 9 : 3;
   IntervalRoundingScope rounding;
   for (int i = 0; i < n; ++i) {
     const Key k = key_of(i);
-    // Every neighbouring cell (offsets in {-1, 0, 1}^d); each pair once (j > i).
-    const int reach = d == 3 ? 27 : d == 2 ? 9 : 3;
     for (int o = 0; o < reach; ++o) {
       Key nk = k;
       int r = o;
       for (int c = 0; c < d; ++c, r /= 3) nk.c[c] += r % 3 - 1;
       const auto it = grid.find(nk);
       if (it == grid.end()) continue;
-      for (int j : it->second) {
-        if (j <= i) continue;
-        const FastInterval dist = PairDistanceIn<FastInterval>(d, &p[i * d], &p[j * d]);
-        lower = std::min(lower, dist.lower());
-        upper = std::min(upper, dist.upper());
-      }
+      for (int j : it->second)
+        if (j > i) least.Add(i, j);
     }
   }
-  return Interval(lower, upper);
+  return Interval(least.lower, least.upper);
 }
 
 }  // namespace bearing_cert

@@ -334,8 +334,8 @@ double LogNormUpper(const Mat<FI>& sym) {
         const FI& x = sym(i, j);
         const double m = 0.5 * x.lower() + 0.5 * x.upper();  // any float works: the radius is taken from it
         mid(i, j) = m;
-        rs += FI(std::max((FI(m) - FI(x.lower())).upper(), (FI(x.upper()) - FI(m)).upper()));
-        if (j != i) g += FI(0.0, std::max(std::abs(x.lower()), std::abs(x.upper())));
+        rs += FI(RadiusAbout(x, m));
+        if (j != i) g += FI(0.0, Mag(x));
       }
       radius_rowsum = std::max(radius_rowsum, rs.upper());
       gersh = std::max(gersh, g.upper());

@@ -31,8 +31,7 @@ PdCertificate ProveMinEigenvalueAbove(const IMat& A, double sigma) {
         // Boost's median, which switches the mode to nearest and back.
         const double m = 0.5 * a.lower() + 0.5 * a.upper();
         M(i, j) = m;
-        // Rounded up: m − lo can fall below the true radius (e.g. [−1e-20, 1] with m = 0.5).
-        r = std::max(r, std::max((FI(m) - FI(a.lower())).upper(), (FI(a.upper()) - FI(m)).upper()));
+        r = std::max(r, RadiusAbout(a, m));  // e.g. [−1e-20, 1] with m = 0.5
       }
     // Symmetrise: the enclosure must contain X for the exact symmetric matrix;
     // using (M_ij + M_ji)/2 would need its own error term, so take the mean and
